@@ -32,7 +32,9 @@ from .demodulator_integrator import DemodulatorIntegrator
 from .discrete_demodulator_integrator import DiscreteDemodulatorIntegrator
 from .discrete_high_pass_filter import DiscreteHighPassFilter
 from .high_pass_filter import HighPassFilter
+from .log_barrier import LogBarrier
 from .navigation_function import NavigationFunction
+from .normalized_demodulator_integrator import NormalizedDemodulatorIntegrator
 from .obstacle_detector import ObstacleDetector
 from .particle_plant import ParticlePlant
 from .tracking_controller import TrackingController
@@ -48,10 +50,11 @@ class EscLoop:
     sensor: SourceSensor
     navigation: NavigationFunction
     filter: HighPassFilter
-    esc: DemodulatorIntegrator
+    esc: DemodulatorIntegrator | NormalizedDemodulatorIntegrator
     plant: ParticlePlant | WheeledPlant | None
     detector: ObstacleDetector | None = None
     tracker: TrackingController | None = None
+    barrier: LogBarrier | None = None
 
     def signals(self) -> dict:
         """The logged signals: robot position q, ESC centre p_hat, phi and e (and for a wheeled robot its
@@ -76,6 +79,7 @@ class AveragedLoop:
     sensor: SourceSensor
     navigation: NavigationFunction
     model: AveragedModel
+    barrier: LogBarrier | None = None
 
     def signals(self) -> dict:
         return {"p_av": self.model.GetOutputPort("p_av")}
@@ -106,8 +110,20 @@ def add_measurement(builder: DiagramBuilder, scenario: Scenario, prefix: str = "
     return sensor, nav, f0
 
 
+def add_filter_input(builder: DiagramBuilder, scenario: Scenario, nav: NavigationFunction, prefix: str = ""):
+    """The measurement the high-pass filter reads: the NavigationFunction's ``y`` for the paper's loop,
+    and for the normalized loop a LogBarrier's psi of it (returns (port, LogBarrier or None))."""
+    if not scenario.esc.is_normalized:
+        return nav.GetOutputPort("y"), None
+    barrier = builder.AddNamedSystem(prefix + "log_barrier", LogBarrier())
+    builder.Connect(nav.GetOutputPort("y"), barrier.GetInputPort("y"))
+    builder.Connect(nav.GetOutputPort("grad_phi"), barrier.GetInputPort("grad_phi"))
+    return barrier.GetOutputPort("psi"), barrier
+
+
 def add_controller(builder: DiagramBuilder, scenario: Scenario, prefix: str = ""):
-    """HighPassFilter -> DemodulatorIntegrator (continuous or discretised); the filter's ``y`` left open."""
+    """HighPassFilter -> DemodulatorIntegrator (continuous or discretised; normalized for
+    ``esc.loop: normalized``); the filter's ``y`` left open."""
     e = scenario.esc
     start = scenario.start
     geometry = scenario.make_geometry()
@@ -116,6 +132,10 @@ def add_controller(builder: DiagramBuilder, scenario: Scenario, prefix: str = ""
     if e.is_discrete:
         hpf = DiscreteHighPassFilter(e.h, e.sample_period)
         esc = DiscreteDemodulatorIntegrator(e.omega, e.alpha, e.C, e.sample_period, tuple(start), vmax)
+    elif e.is_normalized:
+        hpf = HighPassFilter(e.h)
+        speed = e.speed if vmax is None else min(e.speed, vmax)
+        esc = NormalizedDemodulatorIntegrator(e.omega, e.alpha, e.C, speed, e.speed_filter, tuple(start))
     else:
         hpf = HighPassFilter(e.h)
         esc = DemodulatorIntegrator(e.omega, e.alpha, e.C, tuple(start), vmax)
@@ -155,7 +175,8 @@ def add_esc_loop(
         position = esc.GetOutputPort("reference")
     builder.Connect(position, sensor.GetInputPort("q"))
     builder.Connect(position, nav.GetInputPort("q"))
-    builder.Connect(nav.GetOutputPort("y"), hpf.GetInputPort("y"))
+    y, barrier = add_filter_input(builder, scenario, nav, prefix)
+    builder.Connect(y, hpf.GetInputPort("y"))
     detector = None
     if scenario.has_online_map:
         nav_cfg = scenario.navigation
@@ -175,7 +196,7 @@ def add_esc_loop(
         builder.Connect(position, detector.GetInputPort("q"))
         builder.Connect(measured_f0, detector.GetInputPort("f0"))
         builder.Connect(detector.GetOutputPort("obstacle_map"), nav.GetInputPort("obstacle_map"))
-    return EscLoop(sensor, nav, hpf, esc, plant, detector, tracker)
+    return EscLoop(sensor, nav, hpf, esc, plant, detector, tracker, barrier)
 
 
 def build_probe_loop(scenario: Scenario, with_loggers: bool = False) -> Diagram:
@@ -193,12 +214,14 @@ def build_probe_loop(scenario: Scenario, with_loggers: bool = False) -> Diagram:
 
 def build_stages(scenario: Scenario):
     """The probe loop cut in two Diagrams, for the fast path: the memoryless measurement (input q,
-    output phi) and the controller (input y = phi, outputs q = p_hat + alpha z, p_hat and eta)."""
+    output y: phi, or psi for the normalized loop) and the controller (input y, outputs
+    q = p_hat + alpha z, p_hat and eta)."""
     builder = DiagramBuilder()
     sensor, nav, _ = add_measurement(builder, scenario)
     q = builder.ExportInput(sensor.GetInputPort("q"), "q")
     builder.ConnectInput(q, nav.GetInputPort("q"))
-    builder.ExportOutput(nav.GetOutputPort("phi"), "phi")
+    y, _ = add_filter_input(builder, scenario, nav)
+    builder.ExportOutput(y, "y")
     measurement = builder.Build()
     measurement.set_name("measurement")
     builder = DiagramBuilder()
@@ -213,22 +236,26 @@ def build_stages(scenario: Scenario):
 
 
 def add_averaged_model(builder: DiagramBuilder, scenario: Scenario, prefix: str = "averaged_") -> AveragedLoop:
-    """Add the averaged model p_av' = K [I + (h/omega) J] grad phi(p_av), from p_av(0) = the start."""
+    """Add the averaged model p_av' = K [I + (h/omega) J] grad phi(p_av), from p_av(0) = the start (for the
+    normalized loop: of grad psi from a LogBarrier, with the speed normalisation)."""
     e = scenario.esc
     sensor = builder.AddNamedSystem(prefix + "source_sensor", SourceSensor(scenario.make_source_field()))
     nav = builder.AddNamedSystem(
         prefix + "navigation_function", NavigationFunction(scenario.make_obstacle_map())
     )
+    speed = dict(speed=e.speed, speed_filter=e.speed_filter) if e.is_normalized else {}
     model = builder.AddNamedSystem(
-        prefix + "model", AveragedModel(e.omega, e.alpha, e.C, e.h, p_av0=tuple(scenario.start))
+        prefix + "model", AveragedModel(e.omega, e.alpha, e.C, e.h, p_av0=tuple(scenario.start), **speed)
     )
     p_av = model.GetOutputPort("p_av")
     builder.Connect(p_av, sensor.GetInputPort("q"))
     builder.Connect(p_av, nav.GetInputPort("q"))
     builder.Connect(sensor.GetOutputPort("f0"), nav.GetInputPort("f0"))
     builder.Connect(sensor.GetOutputPort("grad_f0"), nav.GetInputPort("grad_f0"))
-    builder.Connect(nav.GetOutputPort("grad_phi"), model.GetInputPort("grad_phi"))
-    return AveragedLoop(sensor, nav, model)
+    _, barrier = add_filter_input(builder, scenario, nav, prefix)
+    gradient = nav.GetOutputPort("grad_phi") if barrier is None else barrier.GetOutputPort("grad_psi")
+    builder.Connect(gradient, model.GetInputPort("grad_phi"))
+    return AveragedLoop(sensor, nav, model, barrier)
 
 
 def _add_monitor(builder, scenario: Scenario, loop: EscLoop) -> None:

@@ -77,6 +77,14 @@ def _parser() -> argparse.ArgumentParser:
     bench.add_argument("--out", type=Path, default=Path("out") / "bench",
                        help="folder for work_precision.png and bench.json (default out/bench)")
     bench.add_argument("--no-scaling", action="store_true", help="skip the obstacle and duration scaling")
+    sw = sub.add_parser(
+        "sweep", help="a scenario over seeded random worlds and a parameter grid, in parallel; CSV and plots"
+    )
+    sw.add_argument("spec", help="the sweep spec (YAML; see navesc_drake/sweeps/)")
+    sw.add_argument("--out", type=Path, required=True, help="folder for results.csv, summary.json and the plots")
+    sw.add_argument("--scheduler", default="", help="a Dask scheduler address (default: local processes)")
+    sw.add_argument("--workers", type=int, default=0, help="local processes (default: the spec's, 0 = one per core)")
+    sw.add_argument("--quiet", action="store_true", help="no progress bar")
     dia = sub.add_parser("diagram", help="render the scenario's Diagram graph to SVG or PNG")
     dia.add_argument("scenario", help="a bundled name (navesc list) or a YAML file")
     dia.add_argument("--out", type=Path, required=True, help="FILE.svg or FILE.png")
@@ -287,6 +295,36 @@ def _cmd_diagram(args) -> int:
     return 0
 
 
+def _cmd_sweep(args) -> int:
+    import time
+
+    from .sweep import execute, load_sweep, summarize_rows, write
+
+    sweep = load_sweep(args.spec)
+    _check_out_dir(args.out, args.spec)
+    if args.workers < 0:
+        raise ScenarioError(f"must be >= 0, got {args.workers}", "--workers", args.spec)
+    t0 = time.perf_counter()
+    rows = execute(sweep, scheduler=args.scheduler, workers=args.workers, progress=not args.quiet)
+    summary = summarize_rows(sweep, rows)
+    wall = time.perf_counter() - t0
+    try:
+        write(sweep, rows, summary, args.out, wall)
+    except OSError as err:
+        raise ScenarioError(f"cannot write: {err.strerror or err}", "--out", str(args.out)) from None
+    print(f"{sweep.spec.name}: {len(rows)} runs of {sweep.base.name} on {sweep.spec.worlds.count} random worlds "
+          f"({sweep.spec.duration:g} s each) in {wall:.1f} s wall")
+    print(f"{'grid point':<36} {'reached':>9} {'rate':>6} {'collided':>8} {'median t':>9} {'min clear':>9}")
+    for p in summary:
+        from .sweep import label
+
+        med = "-" if p["median_time_to_reach_s"] is None else f"{p['median_time_to_reach_s']:.1f} s"
+        print(f"{label(sweep, p['params']):<36} {p['reached']:>4}/{p['runs']:<4} {100 * p['success_rate']:>5.0f}% "
+              f"{p['collisions']:>8} {med:>9} {p['min_clearance_m']:>7.3f} m")
+    print(f"-> {args.out}")
+    return 0
+
+
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     command = {
@@ -296,6 +334,7 @@ def main(argv=None) -> int:
         "linearize": _cmd_linearize,
         "bench": _cmd_bench,
         "diagram": _cmd_diagram,
+        "sweep": _cmd_sweep,
     }
     try:
         return command[args.command](args)

@@ -162,6 +162,25 @@ def phi_value(obstacle_map: ObstacleMap, f0, x, y):
     return phi_from_f0(f0, obstacle_map.beta(x, y), obstacle_map.k)
 
 
+def phi_gap(obstacle_map: ObstacleMap, f0, x, y) -> float:
+    """1 - phi at one point, in floats without cancellation: -expm1(log f0 - log D / k) with log D from the
+    log domain. Positive on the free space even where phi itself rounds to 1 (1 - phi < 1.1e-16, e.g.
+    far from the source for large k), 0 on the boundary and inside obstacles."""
+    k = obstacle_map.k
+    x, y, f0 = float(x), float(y), float(f0)
+    betas = [float(sh.beta(x, y)) for sh in obstacle_map.shapes()]
+    if min(betas) <= 0.0:
+        return 0.0
+    if f0 <= 0.0:
+        return 1.0
+    # log phi = -softplus(L) / k with L = log beta - k log f0 (phi = (1 + beta / f0^k)^(-1/k)),
+    # or -softplus(log beta - log(0.1 f0)) for k = 0: no difference of two large logs
+    log_beta = math.fsum(math.log(b) for b in betas)
+    L = log_beta - (math.log(K0_WEIGHT * f0) if k == 0 else k * math.log(f0))
+    softplus = L + math.log1p(math.exp(-L)) if L > 0 else math.log1p(math.exp(L))
+    return -math.expm1(-softplus / (1.0 if k == 0 else k))
+
+
 def phi_and_gradient(obstacle_map: ObstacleMap, f0, grad_f0, x, y):
     """phi and its closed-form gradient at (x, y), given f0 and grad f0 there."""
     if _is_numeric(f0) and _is_numeric(x):

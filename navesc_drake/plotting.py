@@ -248,3 +248,47 @@ def plot_continuous_vs_discrete(continuous, discrete, path=None):
     fig.suptitle(f"{sc.name}: continuous against discretised ESC", fontsize=10)
     fig.tight_layout()
     return _finish(fig, path)
+
+
+def plot_sweep(doc: dict, rows: list[dict], success_path=None, clearance_path=None):
+    """The sweep's summary plots: success rate per grid point (with collisions) and the fraction of
+    worlds reached by time t; the histogram of the minimum clearance per grid point."""
+    points = doc["points"]
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11, 4.2), constrained_layout=True)
+    x = np.arange(len(points))
+    rates = [100 * p["success_rate"] for p in points]
+    ax.bar(x, rates, color=[colors[i % len(colors)] for i in x])
+    for i, p in enumerate(points):
+        ax.text(i, rates[i] + 1.5, f"{p['reached']}/{p['runs']}\n{p['collisions']} collided", ha="center", fontsize=8)
+    ax.set_xticks(x, [p["label"].replace(", ", "\n") for p in points], fontsize=8)
+    ax.set_ylim(0, 118)
+    ax.set_ylabel("reached the source [%]")
+    ax.set_title(f"{doc['name']}: {points[0]['runs']} random worlds per point")
+    horizon = doc["duration_s"]
+    for i, p in enumerate(points):
+        times = np.sort([r["time_to_reach_s"] for r in rows if r["point"] == p["point"] and r["reached"]])
+        t = np.concatenate([[0.0], times, [horizon]])
+        frac = 100 * np.concatenate([[0.0], np.arange(1, len(times) + 1), [len(times)]]) / p["runs"]
+        ax2.step(t, frac, where="post", color=colors[i % len(colors)], label=p["label"])
+    ax2.set_xlim(0, horizon)
+    ax2.set_ylim(0, 102)
+    ax2.set_xlabel("t [s]")
+    ax2.set_ylabel("reached by t [%]")
+    ax2.set_title("time to reach (within the goal tolerance, staying)")
+    ax2.grid(alpha=0.3)
+    ax2.legend(fontsize=8, loc="lower right")
+    _finish(fig, success_path)
+    fig2, ax3 = plt.subplots(figsize=(6.5, 4.2), constrained_layout=True)
+    clear = [r["min_clearance_m"] for r in rows]
+    bins = np.linspace(min(0.0, min(clear)), max(clear) * 1.02, 30)
+    for i, p in enumerate(points):
+        c = [r["min_clearance_m"] for r in rows if r["point"] == p["point"]]
+        ax3.hist(c, bins=bins, histtype="step", lw=1.6, color=colors[i % len(colors)], label=p["label"])
+    ax3.axvline(0.0, color="k", lw=1)
+    ax3.set_xlabel("minimum clearance to obstacles and wall over the run [m]")
+    ax3.set_ylabel("worlds")
+    ax3.set_title("clearance (0 = contact)")
+    ax3.legend(fontsize=8)
+    _finish(fig2, clearance_path)
+    return fig, fig2

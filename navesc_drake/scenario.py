@@ -91,6 +91,16 @@ class EscConfig:
     # 0: the continuous ESC; > 0: the discretised ESC sampled at omega_s = sample_ratio * omega
     # (the paper's robot runs use 10).
     sample_ratio: float = 0.0
+    # ``paper``: the paper's loop; ``normalized``: the non-stalling loop (LogBarrier psi = -log(1 - phi)
+    # before the filter, NormalizedDemodulatorIntegrator capping the averaged speed near ``speed`` [m/s];
+    # ``speed_filter`` [rad/s] low-passes e^2 for the normalisation). Continuous ESC only.
+    loop: str = "paper"
+    speed: float = 0.1
+    speed_filter: float = 4.0
+
+    @property
+    def is_normalized(self) -> bool:
+        return self.loop == "normalized"
 
     @property
     def is_discrete(self) -> bool:
@@ -340,6 +350,13 @@ class Scenario:
         positive("esc.h", self.esc.h)
         if not (math.isfinite(self.esc.sample_ratio) and self.esc.sample_ratio >= 0):
             fail("esc.sample_ratio", f"must be >= 0 (0: continuous ESC), got {self.esc.sample_ratio:g}")
+        if self.esc.loop not in ESC_LOOPS:
+            fail("esc.loop", f"unknown loop {self.esc.loop!r}; one of " + ", ".join(ESC_LOOPS))
+        if self.esc.is_normalized:
+            positive("esc.speed", self.esc.speed)
+            positive("esc.speed_filter", self.esc.speed_filter)
+            if self.esc.is_discrete:
+                fail("esc.loop", "the normalized loop is continuous only (set esc.sample_ratio to 0)")
         if not math.isfinite(self.esc.C) or self.esc.C == 0:
             fail("esc.C", f"must be a nonzero number (C < 0 descends), got {self.esc.C:g}")
         nav = self.navigation
@@ -403,6 +420,7 @@ class Scenario:
 
 
 K_POLICIES = ("fixed", "increment", "adaptive")
+ESC_LOOPS = ("paper", "normalized")
 ROBOT_MODELS = ("particle", "mecanum", "omni")
 DETECTION_MODELS = ("none", "proximity", "lidar")
 

@@ -38,6 +38,7 @@ from .builder import (
     signal_ports,
 )
 from .compiled import compile_diagram, symbolic_system
+from .log_barrier import DELTA
 from .scenario import Scenario
 
 IMPLEMENTATIONS = ("fast", "compiled", "modular")
@@ -237,8 +238,10 @@ def _run_fast(scenario: Scenario, duration: float, progress):
     _run(simulator, duration, progress)
     log = controller_log.FindLog(simulator.get_context())
     data = log.data().T
-    phi = phi_log.FindLog(simulator.get_context()).data().T
-    signals = {"q": data[:, 0:2], "p_hat": data[:, 2:4], "phi": phi, "e": phi - data[:, 4:5]}
+    y = phi_log.FindLog(simulator.get_context()).data().T
+    # phi from the filter's input: y itself, or phi = 1 + delta - exp(-psi) for the normalized loop
+    phi = 1.0 + DELTA - np.exp(-y) if scenario.esc.is_normalized else y
+    signals = {"q": data[:, 0:2], "p_hat": data[:, 2:4], "phi": phi, "e": y - data[:, 4:5]}
     return simulator, log.sample_times(), signals
 
 
