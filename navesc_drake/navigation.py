@@ -18,6 +18,8 @@ import dataclasses
 import math
 
 import numpy as np
+from pydrake.autodiffutils import AutoDiffXd
+from pydrake.symbolic import Expression, if_then_else
 
 from .world import DiscWorkspace, product_and_gradient
 
@@ -57,8 +59,22 @@ def phi_from_f0(f0, beta, k):
     """phi = f0 / (f0^k + beta)^(1/k), from the measured f0 and the map's beta (k = 0: phi_0); the plain
     formula (for AutoDiffXd and Expression; floats go through ``phi_and_gradient``'s log domain)."""
     if k == 0:
-        return K0_WEIGHT * f0 / (K0_WEIGHT * f0 + beta)
-    return f0 * (f0**k + beta) ** (-1.0 / k)
+        phi = K0_WEIGHT * f0 / (K0_WEIGHT * f0 + beta)
+    else:
+        phi = f0 * (f0**k + beta) ** (-1.0 / k)
+    return _outside_free_space(beta, phi, 1.0)
+
+
+def _outside_free_space(beta, value, boundary_value):
+    """``value`` on the free space (beta > 0), ``boundary_value`` outside it, as the log domain does for
+    floats: for Expression an if_then_else (so a compiled loop whose probe leaves the free space reads a
+    saturated measurement, never the NaN of a negative base to a fractional power), for AutoDiffXd a
+    branch on the value."""
+    if isinstance(beta, Expression):
+        return if_then_else(beta > 0.0, value, Expression(boundary_value))
+    if isinstance(beta, AutoDiffXd) and not beta.value() > 0.0:
+        return AutoDiffXd(boundary_value, np.zeros(beta.derivatives().size))
+    return value
 
 
 def _log_domain(obstacle_map: ObstacleMap, f0, grad_f0, x, y, with_gradient: bool):
@@ -192,13 +208,15 @@ def phi_and_gradient(obstacle_map: ObstacleMap, f0, grad_f0, x, y):
     if k == 0:
         d = K0_WEIGHT * f0 + beta
         scale = K0_WEIGHT / (d * d)
-        return K0_WEIGHT * f0 / d, (scale * (beta * grad_f0[0] - f0 * bx), scale * (beta * grad_f0[1] - f0 * by))
-    d = f0**k + beta
-    phi = f0 * d ** (-1.0 / k)
-    scale = d ** (-1.0 - 1.0 / k)
-    gx = scale * (beta * grad_f0[0] - f0 * bx / k)
-    gy = scale * (beta * grad_f0[1] - f0 * by / k)
-    return phi, (gx, gy)
+        phi = K0_WEIGHT * f0 / d
+        gx, gy = scale * (beta * grad_f0[0] - f0 * bx), scale * (beta * grad_f0[1] - f0 * by)
+    else:
+        d = f0**k + beta
+        phi = f0 * d ** (-1.0 / k)
+        scale = d ** (-1.0 - 1.0 / k)
+        gx = scale * (beta * grad_f0[0] - f0 * bx / k)
+        gy = scale * (beta * grad_f0[1] - f0 * by / k)
+    return _outside_free_space(beta, phi, 1.0), (_outside_free_space(beta, gx, 0.0), _outside_free_space(beta, gy, 0.0))
 
 
 def phi_at(obstacle_map: ObstacleMap, field, x, y, t=0.0):

@@ -97,6 +97,9 @@ def plot_trajectory(result, path=None, show_robot: bool = True):
     ax.plot(*src[0], "o", color="red", mfc="none", ms=10, mew=2, zorder=6, label="source")
     s = result.summary
     status = "reached" if s.get("reached") else "not reached"
+    if s.get("stop_time_s") is not None:  # ended by the CollisionMonitor
+        status = f"{s['status'].replace('_', ' ')} at t = {s['stop_time_s']:.4g} s"
+        ax.plot(*s["stop_position"], "*", color="red", ms=16, mec="k", zorder=7, label="stop (contact)")
     ax.set_title(
         f"{sc.name}: {status}, final error {s['final_error_m']:.3f} m, "
         f"min clearance {s['min_clearance_m']:.3f} m",

@@ -1,0 +1,126 @@
+"""The random-world generator and ``navesc sweep``: local processes, a Dask LocalCluster, bad specs."""
+
+import csv
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from navesc_drake.random_worlds import RandomWorldConfig, random_world
+from navesc_drake.scenario import load_scenario
+from navesc_drake.simulation import simulate
+from navesc_drake.sweep import execute, load_sweep
+
+SPEC = """
+name: tiny
+base: particle_static
+duration: 40.0
+worlds: {first_seed: 3, count: 2}
+grid:
+  loop: [paper, normalized]
+workers: 2
+"""
+
+
+def test_generator_is_seeded_and_meets_its_constraints():
+    cfg = RandomWorldConfig()
+    base = load_scenario("particle_static")
+    assert random_world(base, cfg, 7) == random_world(base, cfg, 7)
+    assert random_world(base, cfg, 7).world != random_world(base, cfg, 8).world
+    for seed in range(200):
+        sc = random_world(base, cfg, seed)
+        sc.validate()
+        obs = sc.world.obstacles
+        src, start = np.array(sc.source.position), np.array(sc.start)
+        assert len(obs) == cfg.obstacles
+        assert np.all(np.abs(src) <= cfg.source_half_width)
+        assert math.isclose(np.linalg.norm(start), cfg.start_radius)
+        for i, o in enumerate(obs):
+            c = np.array(o.center)
+            assert cfg.radius_min <= o.radius <= cfg.radius_max
+            assert np.linalg.norm(c) + o.radius <= cfg.workspace_radius - cfg.gap + 1e-12
+            assert np.linalg.norm(c - src) >= o.radius + cfg.point_clearance
+            assert np.linalg.norm(c - start) >= o.radius + cfg.point_clearance
+            for o2 in obs[:i]:
+                assert np.linalg.norm(c - np.array(o2.center)) >= o.radius + o2.radius + cfg.gap
+
+
+def _cli(*args, cwd):
+    return subprocess.run([sys.executable, "-m", "navesc_drake", *args], cwd=cwd, capture_output=True, text=True)
+
+
+@pytest.fixture(scope="module")
+def local_sweep(tmp_path_factory):
+    d = tmp_path_factory.mktemp("sweep")
+    (d / "tiny.yaml").write_text(SPEC)
+    proc = _cli("sweep", "tiny.yaml", "--out", "out", cwd=d)
+    assert proc.returncode == 0, proc.stderr
+    return d, proc
+
+
+def test_sweep_writes_rows_summary_and_plots(local_sweep):
+    d, proc = local_sweep
+    rows = list(csv.DictReader(open(d / "out" / "results.csv")))
+    assert [(r["loop"], r["seed"]) for r in rows] == [("paper", "3"), ("paper", "4"), ("normalized", "3"), ("normalized", "4")]
+    assert {"seed", "alpha", "omega", "C", "h", "k", "noise", "reached", "time_to_reach_s", "min_clearance_m",
+            "collided"} <= set(rows[0])
+    doc = json.loads((d / "out" / "summary.json").read_text())
+    assert [p["runs"] for p in doc["points"]] == [2, 2]
+    assert [p["label"] for p in doc["points"]] == ["loop = paper", "loop = normalized"]
+    for name in ("success_rate.png", "clearance_histogram.png"):
+        assert (d / "out" / name).stat().st_size > 10_000
+    assert "loop = normalized" in proc.stdout
+
+
+def test_sweep_row_is_the_run_of_that_world(local_sweep):
+    """A row holds what simulating that world directly gives (the sweep adds nothing of its own)."""
+    d, _ = local_sweep
+    row = list(csv.DictReader(open(d / "out" / "results.csv")))[3]
+    base = load_scenario("particle_static")
+    base.esc.loop = "normalized"
+    sc = random_world(base, RandomWorldConfig(), 4)
+    s = simulate(sc, duration=40.0).summary
+    assert float(row["min_clearance_m"]) == pytest.approx(s["min_clearance_m"], abs=1e-12)
+    assert float(row["final_error_m"]) == pytest.approx(s["final_error_m"], abs=1e-12)
+    assert row["reached"] == str(s["reached"])
+
+
+def test_sweep_on_a_dask_cluster_gives_the_same_rows(local_sweep, tmp_path):
+    distributed = pytest.importorskip("dask.distributed")
+    d, _ = local_sweep
+    sweep = load_sweep(d / "tiny.yaml")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        rows = execute(sweep, scheduler=cluster.scheduler_address, progress=False)
+    local = list(csv.DictReader(open(d / "out" / "results.csv")))
+    assert len(rows) == len(local)
+    for r, l in zip(rows, local):
+        assert (r["loop"], str(r["seed"])) == (l["loop"], l["seed"])
+        assert r["final_error_m"] == pytest.approx(float(l["final_error_m"]), abs=1e-12)
+        assert r["min_clearance_m"] == pytest.approx(float(l["min_clearance_m"]), abs=1e-12)
+
+
+@pytest.mark.parametrize(
+    "text, field",
+    [
+        ("worlds: {count: 0}", "worlds.count"),
+        ("grid: {loop: [paper, fast]}", "grid.loop[1]"),
+        ("grid: {alpha: [0.07, -1.0]}", "grid.alpha[1]"),
+        ("grid: {omega: [40, 40]}", "grid.omega"),
+        ("grid: {gains: [1]}", "grid.gains"),
+        ("worlds: {generator: {radius_max: 0.1}}", "worlds.generator.radius_max"),
+        ("base: nowhere.yaml", "base"),
+        ("duration: -5", "duration"),
+        ("grid: {alpha: fast}", "grid.alpha"),
+    ],
+)
+def test_bad_spec_is_one_line_exit_2_nothing_written(tmp_path, text, field):
+    (tmp_path / "bad.yaml").write_text(text + "\n")
+    proc = _cli("sweep", "bad.yaml", "--out", "out", cwd=tmp_path)
+    assert proc.returncode == 2
+    assert proc.stdout == ""
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"navesc: error: bad.yaml: {field}:"), proc.stderr
+    assert not (tmp_path / "out").exists()
