@@ -19,7 +19,8 @@ import math
 
 import numpy as np
 from pydrake.autodiffutils import AutoDiffXd
-from pydrake.symbolic import Expression, if_then_else
+import pydrake.math as dmath
+from pydrake.symbolic import Expression
 
 from .world import DiscWorkspace, product_and_gradient
 
@@ -58,20 +59,26 @@ def _is_numeric(v) -> bool:
 def phi_from_f0(f0, beta, k):
     """phi = f0 / (f0^k + beta)^(1/k), from the measured f0 and the map's beta (k = 0: phi_0); the plain
     formula (for AutoDiffXd and Expression; floats go through ``phi_and_gradient``'s log domain)."""
+    b = _free(beta)
     if k == 0:
-        phi = K0_WEIGHT * f0 / (K0_WEIGHT * f0 + beta)
+        phi = K0_WEIGHT * f0 / (K0_WEIGHT * f0 + b)
     else:
-        phi = f0 * (f0**k + beta) ** (-1.0 / k)
+        phi = f0 * (f0**k + b) ** (-1.0 / k)
     return _outside_free_space(beta, phi, 1.0)
+
+
+def _free(beta):
+    """beta, clipped at 0 for Expression: outside the free space f0^k + max(beta, 0) = f0^k > 0, so phi reads
+    its boundary value f0 / (f0^k)^(1/k) = 1 and the gradient stays finite, where the plain formula would take
+    a negative base to a fractional power (NaN)."""
+    return dmath.max(beta, 0.0) if isinstance(beta, Expression) else beta
 
 
 def _outside_free_space(beta, value, boundary_value):
     """``value`` on the free space (beta > 0), ``boundary_value`` outside it, as the log domain does for
-    floats: for Expression an if_then_else (so a compiled loop whose probe leaves the free space reads a
-    saturated measurement, never the NaN of a negative base to a fractional power), for AutoDiffXd a
-    branch on the value."""
+    floats (for AutoDiffXd a branch on the value; Expression keeps the formula, made finite by ``_free``)."""
     if isinstance(beta, Expression):
-        return if_then_else(beta > 0.0, value, Expression(boundary_value))
+        return value  # the formula is given max(beta, 0) instead (see ``_free``): cheaper than a branch
     if isinstance(beta, AutoDiffXd) and not beta.value() > 0.0:
         return AutoDiffXd(boundary_value, np.zeros(beta.derivatives().size))
     return value
@@ -205,6 +212,7 @@ def phi_and_gradient(obstacle_map: ObstacleMap, f0, grad_f0, x, y):
         return _log_domain(obstacle_map, f0, grad_f0, x, y, with_gradient=True)
     k = obstacle_map.k
     beta, (bx, by) = obstacle_map.beta_and_gradient(x, y)
+    beta_true, beta = beta, _free(beta)
     if k == 0:
         d = K0_WEIGHT * f0 + beta
         scale = K0_WEIGHT / (d * d)
@@ -216,7 +224,8 @@ def phi_and_gradient(obstacle_map: ObstacleMap, f0, grad_f0, x, y):
         scale = d ** (-1.0 - 1.0 / k)
         gx = scale * (beta * grad_f0[0] - f0 * bx / k)
         gy = scale * (beta * grad_f0[1] - f0 * by / k)
-    return _outside_free_space(beta, phi, 1.0), (_outside_free_space(beta, gx, 0.0), _outside_free_space(beta, gy, 0.0))
+    return (_outside_free_space(beta_true, phi, 1.0),
+            (_outside_free_space(beta_true, gx, 0.0), _outside_free_space(beta_true, gy, 0.0)))
 
 
 def phi_at(obstacle_map: ObstacleMap, field, x, y, t=0.0):
