@@ -80,7 +80,7 @@ def _parser() -> argparse.ArgumentParser:
     sw = sub.add_parser(
         "sweep", help="a scenario over seeded random worlds and a parameter grid, in parallel; CSV and plots"
     )
-    sw.add_argument("spec", help="the sweep spec (YAML; see navesc_drake/sweeps/)")
+    sw.add_argument("spec", help="a sweep spec (YAML), or a bundled one by name (random_worlds)")
     sw.add_argument("--out", type=Path, required=True, help="folder for results.csv, summary.json and the plots")
     sw.add_argument("--scheduler", default="", help="a Dask scheduler address (default: local processes)")
     sw.add_argument("--workers", type=int, default=0, help="local processes (default: the spec's, 0 = one per core)")

@@ -295,3 +295,39 @@ def plot_sweep(doc: dict, rows: list[dict], success_path=None, clearance_path=No
     ax3.legend(fontsize=8)
     _finish(fig2, clearance_path)
     return fig, fig2
+
+
+def plot_loops(results: dict, path=None):
+    """Several runs in the same world on the level sets of phi (left) and their errors |p_hat - p_s|(t)
+    (right); ``results`` maps a label to a Result (with p_av when the averaged model ran beside it)."""
+    first = next(iter(results.values()))
+    sc = first.scenario
+    world, nav_map, field = sc.make_world(), sc.make_obstacle_map(), sc.make_source_field()
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(12.5, 5.6), dpi=110, gridspec_kw={"width_ratios": [1.15, 1]})
+    X, Y, Z = phi_grid(nav_map, field, world)
+    levels = np.linspace(0.0, 1.0, 41)[1:-1] ** 1.5
+    ax.contour(X, Y, Z, levels=levels, cmap="viridis", linewidths=0.6, zorder=1)
+    draw_world(ax, world)
+    colors = ("k", "tab:blue", "tab:red", "tab:green")
+    for (label, r), c in zip(results.items(), colors):
+        s = r.summary
+        tag = f"reached in {s['time_to_reach_s']:.0f} s" if s["reached"] else "not reached"
+        ax.plot(r.p_hat[:, 0], r.p_hat[:, 1], color=c, lw=1.5, zorder=5, label=f"{label}: {tag}")
+        ax2.semilogy(r.t, np.maximum(r.error, 1e-5), color=c, lw=1.3, label=label)
+        if r.p_av is not None:
+            ax.plot(r.p_av[:, 0], r.p_av[:, 1], "--", color="darkorange", lw=1.4, zorder=6, label=f"{label}: averaged model")
+            err_av = np.hypot(r.p_av[:, 0] - r.source[:, 0], r.p_av[:, 1] - r.source[:, 1])
+            ax2.semilogy(r.t, np.maximum(err_av, 1e-5), "--", color="darkorange", lw=1.2, label=f"{label}: averaged")
+    ax.plot(*sc.start, "x", color="k", ms=10, mew=2.5, zorder=7, label="start")
+    ax.plot(*first.source[0], "o", color="red", mfc="none", ms=10, mew=2, zorder=7, label="source")
+    ax.legend(loc="lower left", fontsize=8, framealpha=0.9)
+    ax.set_title(f"{sc.name}: paths of the ESC centre on the level sets of $\\varphi$", fontsize=10)
+    ax2.axhline(sc.goal_tolerance, color="0.5", lw=0.8, ls=":")
+    ax2.set_xlabel("t [s]")
+    ax2.set_ylabel(r"$|\hat p - p^*|$ [m]")
+    ax2.set_xlim(0, first.t[-1])
+    ax2.grid(alpha=0.3, which="both")
+    ax2.legend(fontsize=8)
+    ax2.set_title("distance to the source (dotted: goal tolerance)", fontsize=10)
+    fig.tight_layout()
+    return _finish(fig, path)

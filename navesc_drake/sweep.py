@@ -118,10 +118,20 @@ class Sweep:
         return [k for k in GRID_FIELDS if len(getattr(self.spec.grid, k)) > 1]
 
 
+SWEEP_DIR = Path(__file__).parent / "sweeps"
+
+
+def bundled_sweeps() -> list[str]:
+    """Names of the sweep specs shipped with the package."""
+    return sorted(q.stem for q in SWEEP_DIR.glob("*.yaml"))
+
+
 def load_sweep(path: typing.Union[str, Path]) -> Sweep:
-    """Read and check a spec; every problem is a one-line ScenarioError naming the file and the field."""
+    """Read and check a spec (a path, or a bundled name: ``bundled_sweeps()``); every problem is a one-line ScenarioError naming the file and the field."""
     source = str(path)
     p = Path(path)
+    if not p.exists() and (SWEEP_DIR / f"{source}.yaml").is_file():
+        p = SWEEP_DIR / f"{source}.yaml"  # a bundled spec by name
     if not p.is_file():
         raise ScenarioError("no such file" if not p.exists() else "not a file", "", source)
     try:

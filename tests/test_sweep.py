@@ -48,6 +48,14 @@ def test_generator_is_seeded_and_meets_its_constraints():
                 assert np.linalg.norm(c - np.array(o2.center)) >= o.radius + o2.radius + cfg.gap
 
 
+def test_bundled_spec_is_issue_7s_experiment():
+    sweep = load_sweep("random_worlds")
+    assert sweep.spec.worlds.count == 100 and sweep.spec.duration == 200.0
+    assert [p["loop"] for p in sweep.points] == ["paper", "normalized"]
+    assert sweep.spec.worlds.generator == RandomWorldConfig()
+    assert len(sweep.runs()) == 200
+
+
 def _cli(*args, cwd):
     return subprocess.run([sys.executable, "-m", "navesc_drake", *args], cwd=cwd, capture_output=True, text=True)
 

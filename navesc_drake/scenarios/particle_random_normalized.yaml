@@ -6,8 +6,8 @@ name: particle_random_normalized
 description: The same random world with the non-stalling loop (LogBarrier + speed-normalised ESC).
 world:
   workspace:
-    center: [0.0, 0.0]      # issue 7's generator (the paper's particle workspace)
-    radius: 3.0             # issue 7's generator (the paper's particle workspace) [m]
+    center: [0.0, 0.0]      # paper: the particle workspace, centred at the origin
+    radius: 3.0             # paper: radius 3 m (also issue 7's generator)
   obstacles:                # our choice: seed 5 of the random-world generator, rounded to 1 mm
     - {center: [-0.465, 0.418], radius: 0.207, known: true}
     - {center: [0.200, 2.050], radius: 0.350, known: true}

@@ -6,12 +6,12 @@ worlds:
   first_seed: 0  # our choice
   count: 100  # our choice
   generator:
-    workspace_radius: 3.0  # issue 7 (the paper's particle workspace) [m]
-    obstacles: 5  # issue 7
-    radius_min: 0.15  # issue 7 [m]
-    radius_max: 0.35  # issue 7 [m]
-    start_radius: 2.3  # issue 7: the start on this circle [m]
-    source_half_width: 1.0  # issue 7: the source in the central 2 m square [m]
+    workspace_radius: 3.0  # our choice (issue 7): the paper's particle workspace radius [m]
+    obstacles: 5  # our choice (issue 7)
+    radius_min: 0.15  # our choice (issue 7) [m]
+    radius_max: 0.35  # our choice (issue 7) [m]
+    start_radius: 2.3  # our choice (issue 7): the start on this circle [m]
+    source_half_width: 1.0  # our choice (issue 7): the source in the central 2 m square [m]
     gap: 0.1  # our choice: between obstacles, and obstacle to wall [m]
     point_clearance: 0.3  # our choice: obstacle to start and to source [m]
 grid:
