@@ -8,9 +8,12 @@ from .builder import EscLoop, add_esc_loop, build_diagram
 from .demodulator_integrator import DemodulatorIntegrator, DemodulatorIntegrator_
 from .errors import ScenarioError
 from .high_pass_filter import HighPassFilter, HighPassFilter_
+from .log_barrier import LogBarrier, LogBarrier_
 from .navigation import ObstacleMap, phi_and_gradient, phi_from_f0
 from .navigation_function import NavigationFunction, NavigationFunction_
+from .normalized_demodulator_integrator import NormalizedDemodulatorIntegrator, NormalizedDemodulatorIntegrator_
 from .particle_plant import ParticlePlant, ParticlePlant_
+from .random_worlds import RandomWorldConfig, random_world
 from .scenario import Scenario, bundled_scenarios, load_scenario, parse_scenario
 from .simulation import Result, simulate
 from .source_field import SourceField
@@ -25,11 +28,16 @@ __all__ = [
     "EscLoop",
     "HighPassFilter",
     "HighPassFilter_",
+    "LogBarrier",
+    "LogBarrier_",
     "NavigationFunction",
     "NavigationFunction_",
+    "NormalizedDemodulatorIntegrator",
+    "NormalizedDemodulatorIntegrator_",
     "ObstacleMap",
     "ParticlePlant",
     "ParticlePlant_",
+    "RandomWorldConfig",
     "Result",
     "Scenario",
     "ScenarioError",
@@ -38,6 +46,7 @@ __all__ = [
     "SourceSensor_",
     "World",
     "add_esc_loop",
+    "random_world",
     "build_diagram",
     "bundled_scenarios",
     "load_scenario",

@@ -43,6 +43,30 @@ def test_normalized_loop_reaches_in_the_same_world(stall_runs):
     assert step.max() <= 0.1 * 1.1
 
 
+def test_new_systems_are_scalar_generic():
+    """LogBarrier and NormalizedDemodulatorIntegrator convert to AutoDiffXd and Expression; the AutoDiffXd
+    derivative of psi is 1 / (1 - y + delta), and the integrator's s' = omega_l (e^2 - s)."""
+    from pydrake.autodiffutils import AutoDiffXd
+    from pydrake.symbolic import Variable, Expression
+
+    from navesc_drake.log_barrier import DELTA, LogBarrier
+    from navesc_drake.normalized_demodulator_integrator import NormalizedDemodulatorIntegrator
+
+    lb = LogBarrier().ToAutoDiffXd()
+    ctx = lb.CreateDefaultContext()
+    lb.GetInputPort("y").FixValue(ctx, [AutoDiffXd(0.9, [1.0])])
+    lb.GetInputPort("grad_phi").FixValue(ctx, [AutoDiffXd(0.3, [0.0]), AutoDiffXd(-0.1, [0.0])])
+    psi = lb.GetOutputPort("psi").Eval(ctx)[0]
+    assert psi.value() == pytest.approx(-math.log(0.1 + DELTA))
+    assert psi.derivatives()[0] == pytest.approx(1.0 / (0.1 + DELTA))
+    nd = NormalizedDemodulatorIntegrator(40.0, 0.07, -10.0, 0.1, 4.0, (0.0, 2.5), s0=0.2).ToSymbolic()
+    ctx = nd.CreateDefaultContext()
+    e = Variable("e")
+    nd.GetInputPort("e").FixValue(ctx, [Expression(e)])
+    sdot = nd.EvalTimeDerivatives(ctx).CopyToVector()[2]
+    assert sdot.Evaluate({e: 0.5}) == pytest.approx(4.0 * (0.25 - 0.2))
+
+
 def _averaged_derivative(model, g, s=None):
     builder = DiagramBuilder()
     m = builder.AddSystem(model)
