@@ -7,6 +7,7 @@ numerical implementation of it must keep.
 """
 
 import math
+import os
 
 import numpy as np
 from hypothesis import HealthCheck, assume, given, settings, strategies as st
@@ -17,7 +18,16 @@ from navesc_drake.navigation import ObstacleMap, grad_phi_at, phi_at, phi_from_f
 from navesc_drake.source_field import SourceField
 from navesc_drake.world import DiscObstacle, DiscWorkspace, EllipseObstacle
 
-SETTINGS = settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
+# Derandomized, so CI sees the same 150 examples every run; NAVESC_HYPOTHESIS_EXAMPLES=5000 explores
+# further with random seeds (how the tolerances below were checked).
+_EXPLORE = int(os.environ.get("NAVESC_HYPOTHESIS_EXAMPLES", "0"))
+SETTINGS = settings(
+    max_examples=_EXPLORE or 150,
+    derandomize=not _EXPLORE,
+    database=None,
+    deadline=None,
+    suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow],
+)
 
 
 def _disjoint(a, b) -> bool:
@@ -96,8 +106,12 @@ def test_gradient_equals_autodiff(world):
     phi = phi_from_f0(field.f0(ax, ay), m.beta(ax, ay), m.k)  # the plain formula, differentiated
     g = np.array(grad_phi_at(m, field, x, y))  # the closed form, in the log domain
     ad = phi.derivatives()
-    scale = max(np.linalg.norm(ad), 1e-300)
-    assert np.linalg.norm(g - ad) <= 1e-7 * scale + 1e-14
+    # Far from the source the plain formula's derivative is the difference of two nearly equal terms of
+    # size |grad f0| phi / f0 (grad phi ~ 1 - phi): AutoDiffXd is then only good to a few ulps of them,
+    # while the closed form, in the log domain, has no cancellation.
+    f0 = field.f0(x, y)
+    terms = np.linalg.norm(field.grad_f0(x, y)) * phi.value() / f0 if f0 > 0 else 0.0
+    assert np.linalg.norm(g - ad) <= 1e-7 * np.linalg.norm(ad) + 1e-13 * terms + 1e-300
     assert abs(phi.value() - phi_at(m, field, x, y)) <= 1e-12
 
 
