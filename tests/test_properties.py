@@ -95,7 +95,8 @@ def test_phi_is_one_on_the_boundary(world, theta):
         if b <= 0:
             assert phi == 1.0
         else:
-            assert 0.0 <= 1.0 - phi <= b / (m.k * f0**m.k) * (1 + 1e-6) + 1e-15
+            # (+ 1e-14: phi = exp(log f0 - log D / k) itself rounds at eps |log f0|)
+            assert 0.0 <= 1.0 - phi <= b / (m.k * f0**m.k) * (1 + 1e-6) + 1e-14
 
 
 @SETTINGS
