@@ -229,8 +229,10 @@ class _Bar:
         sys.stderr.flush()
 
 
-def execute(sweep: Sweep, scheduler: str = "", workers: int = 0, progress: bool = True) -> list[dict]:
-    """Run every (grid point, seed); rows in grid-point then seed order."""
+def execute(sweep: Sweep, scheduler: str = "", workers: int = 0, progress: bool = True,
+            connect_timeout: str = "20s") -> list[dict]:
+    """Run every (grid point, seed); rows in grid-point then seed order. With a Dask ``scheduler`` address
+    the runs go to its workers (which need navesc-drake installed, as ``run_one`` is sent by reference)."""
     runs = sweep.runs()
     base_yaml = sweep.base.to_yaml()
     generator = dataclasses.asdict(sweep.spec.worlds.generator)
@@ -238,9 +240,16 @@ def execute(sweep: Sweep, scheduler: str = "", workers: int = 0, progress: bool 
     results: list = [None] * len(runs)
     scheduler = scheduler or sweep.spec.scheduler
     if scheduler:
-        from dask.distributed import Client, as_completed as dask_completed
-
-        with Client(scheduler, timeout="20s") as client:
+        try:
+            from dask.distributed import Client, as_completed as dask_completed
+        except ImportError:
+            raise ScenarioError("needs Dask: python -m pip install '.[dask]'", "--scheduler", sweep.source) from None
+        try:
+            client = Client(scheduler, timeout=connect_timeout)
+        except (OSError, TimeoutError, ValueError) as err:
+            problem = str(err).splitlines()[0] if str(err) else type(err).__name__
+            raise ScenarioError(f"cannot connect to {scheduler}: {problem}", "--scheduler", sweep.source) from None
+        with client:
             n = len(client.scheduler_info().get("workers", {}))
             bar = _Bar(len(runs), f"Dask {scheduler} ({n} workers)", progress)
             futures = [client.submit(run_one, *a, pure=False) for a in args]

@@ -132,3 +132,12 @@ def test_bad_spec_is_one_line_exit_2_nothing_written(tmp_path, text, field):
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith(f"navesc: error: bad.yaml: {field}:"), proc.stderr
     assert not (tmp_path / "out").exists()
+
+
+def test_unreachable_scheduler_is_one_line(tmp_path):
+    from navesc_drake.errors import ScenarioError
+
+    (tmp_path / "tiny.yaml").write_text(SPEC)
+    sweep = load_sweep(tmp_path / "tiny.yaml")
+    with pytest.raises(ScenarioError, match="--scheduler: cannot connect to tcp://127.0.0.1:9"):
+        execute(sweep, scheduler="tcp://127.0.0.1:9", progress=False, connect_timeout="1s")
