@@ -186,9 +186,9 @@ def phi_value(obstacle_map: ObstacleMap, f0, x, y):
 
 
 def phi_gap(obstacle_map: ObstacleMap, f0, x, y) -> float:
-    """1 - phi at one point, in floats without cancellation: -expm1(log f0 - log D / k) with log D from the
-    log domain. Positive on the free space even where phi itself rounds to 1 (1 - phi < 1.1e-16, e.g.
-    far from the source for large k), 0 on the boundary and inside obstacles."""
+    """1 - phi at one point, in floats without cancellation: 1 - phi = -expm1(-softplus(L) / k) with
+    L = log beta - k log f0. Positive on the free space even where phi itself rounds to 1
+    (1 - phi < 1.1e-16, e.g. far from the source for large k), 0 on the boundary and inside obstacles."""
     k = obstacle_map.k
     x, y, f0 = float(x), float(y), float(f0)
     betas = [float(sh.beta(x, y)) for sh in obstacle_map.shapes()]
