@@ -24,7 +24,7 @@ import math
 
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.common import RandomDistribution
-from pydrake.systems.primitives import Adder, Gain, LogVectorOutput, RandomSource, VectorLogSink
+from pydrake.systems.primitives import Adder, Demultiplexer, Gain, LogVectorOutput, RandomSource, VectorLogSink
 
 from .averaged_model import AveragedModel
 from .collision_monitor import CollisionMonitor
@@ -85,10 +85,20 @@ class AveragedLoop:
         return {"p_av": self.model.GetOutputPort("p_av")}
 
 
-def add_measurement(builder: DiagramBuilder, scenario: Scenario, prefix: str = ""):
+def add_noise_source(builder: DiagramBuilder, scenario: Scenario, prefix: str = ""):
+    """The unit Gaussian samples of the measurement noise, held for ``source.noise_period`` (a
+    RandomSource, seeded through the Context: ``Diagram.SetRandomContext``)."""
+    src = scenario.source
+    noise = builder.AddNamedSystem(
+        prefix + "measurement_noise", RandomSource(RandomDistribution.kGaussian, 1, src.noise_period)
+    )
+    return noise.get_output_port(0)
+
+
+def add_measurement(builder: DiagramBuilder, scenario: Scenario, prefix: str = "", noise=None):
     """SourceSensor -> NavigationFunction (f0 and grad f0 connected); their ``q`` inputs left open. With
-    ``source.noise_std`` > 0 the measured f0 is the sensor's plus held Gaussian noise (a RandomSource, a
-    Gain and an Adder, seeded through the Context: ``Diagram.SetRandomContext``)."""
+    ``source.noise_std`` > 0 the measured f0 is the sensor's plus noise_std times unit Gaussian samples
+    (a Gain and an Adder) from ``noise``, an output port, or by default a new ``add_noise_source``."""
     sensor = builder.AddNamedSystem(prefix + "source_sensor", SourceSensor(scenario.make_source_field()))
     nav = builder.AddNamedSystem(
         prefix + "navigation_function", NavigationFunction(scenario.make_obstacle_map())
@@ -96,12 +106,10 @@ def add_measurement(builder: DiagramBuilder, scenario: Scenario, prefix: str = "
     f0 = sensor.GetOutputPort("f0")
     src = scenario.source
     if src.noise_std > 0:
-        noise = builder.AddNamedSystem(
-            prefix + "measurement_noise", RandomSource(RandomDistribution.kGaussian, 1, src.noise_period)
-        )
+        noise = add_noise_source(builder, scenario, prefix) if noise is None else noise
         gain = builder.AddNamedSystem(prefix + "noise_std", Gain(src.noise_std, 1))
         adder = builder.AddNamedSystem(prefix + "noisy_f0", Adder(2, 1))
-        builder.Connect(noise.get_output_port(0), gain.get_input_port(0))
+        builder.Connect(noise, gain.get_input_port(0))
         builder.Connect(f0, adder.get_input_port(0))
         builder.Connect(gain.get_output_port(0), adder.get_input_port(1))
         f0 = adder.get_output_port(0)
@@ -217,9 +225,18 @@ def build_stages(scenario: Scenario):
     output y: phi, or psi for the normalized loop) and the controller (input y, outputs
     q = p_hat + alpha z, p_hat and eta)."""
     builder = DiagramBuilder()
-    sensor, nav, _ = add_measurement(builder, scenario)
-    q = builder.ExportInput(sensor.GetInputPort("q"), "q")
-    builder.ConnectInput(q, nav.GetInputPort("q"))
+    if scenario.source.noise_std > 0:
+        # one vector input [q (2), p_hat (2), eta (1), unit noise (1)]: the controller's output with the
+        # noise samples appended (a compiled stage has one input port)
+        split = builder.AddNamedSystem("split", Demultiplexer([2, 3, 1]))
+        builder.ExportInput(split.get_input_port(0), "q_and_noise")
+        sensor, nav, _ = add_measurement(builder, scenario, noise=split.get_output_port(2))
+        builder.Connect(split.get_output_port(0), sensor.GetInputPort("q"))
+        builder.Connect(split.get_output_port(0), nav.GetInputPort("q"))
+    else:
+        sensor, nav, _ = add_measurement(builder, scenario)
+        q = builder.ExportInput(sensor.GetInputPort("q"), "q")
+        builder.ConnectInput(q, nav.GetInputPort("q"))
     y, _ = add_filter_input(builder, scenario, nav)
     builder.ExportOutput(y, "y")
     measurement = builder.Build()

@@ -27,9 +27,10 @@ import numpy as np
 from pydrake.common import RandomGenerator
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorStatus
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import LogVectorOutput
+from pydrake.systems.primitives import LogVectorOutput, Multiplexer
 
 from .builder import (
+    add_noise_source,
     build_diagram,
     build_probe_loop,
     build_side_by_side,
@@ -127,9 +128,11 @@ def run_diagram(
         raise ValueError(f"implementation must be one of {IMPLEMENTATIONS}, got {implementation!r}")
     if not duration > 0:
         raise ValueError(f"duration must be positive, got {duration}")
-    if (scenario.has_online_map or scenario.is_wheeled or scenario.source.noise_std > 0) and implementation != "modular":
+    if (scenario.has_online_map or scenario.is_wheeled) and implementation != "modular":
         # the online map is abstract state (no symbolic form); the fast path is the particle's probe loop
         implementation = "modular"
+    if scenario.source.noise_std > 0 and implementation == "compiled":
+        implementation = "modular"  # the noise's RandomSource has no symbolic form (the fast path keeps it aside)
     wall0 = time.perf_counter()
     map_state = None
     stop = None
@@ -196,8 +199,11 @@ def fast_diagram(scenario: Scenario):
     """The fast path's Diagram, its initial state set in a Context, and its loggers
     (controller output [q, p_hat, eta] and measurement output [phi]; e = phi - eta)."""
     e = scenario.esc
+    noisy = scenario.source.noise_std > 0
     probe = build_probe_loop(scenario)
     probe_context = probe.CreateDefaultContext()
+    if noisy:  # the same seeded noise as the modular path, so that eta(0) = y(0) is its y(0)
+        probe.SetRandomContext(probe_context, RandomGenerator(scenario.source.noise_seed))
     Simulator(probe, probe_context).Initialize()  # eta(0) = y(0)
     builder = DiagramBuilder()
     ports = [("demodulator_integrator", "reference"), ("demodulator_integrator", "p_hat"),
@@ -217,13 +223,21 @@ def fast_diagram(scenario: Scenario):
     )
     ctrl = builder.AddSystem(ctrl)
     meas = builder.AddSystem(meas)
-    builder.Connect(ctrl.get_output_port(), meas.get_input_port())
+    if noisy:  # the noise stays Drake's RandomSource; its samples join the controller's output
+        mux = builder.AddNamedSystem("q_and_noise", Multiplexer([5, 1]))
+        builder.Connect(ctrl.get_output_port(), mux.get_input_port(0))
+        builder.Connect(add_noise_source(builder, scenario), mux.get_input_port(1))
+        builder.Connect(mux.get_output_port(0), meas.get_input_port())
+    else:
+        builder.Connect(ctrl.get_output_port(), meas.get_input_port())
     builder.Connect(meas.get_output_port(), ctrl.get_input_port())
     controller_log = LogVectorOutput(ctrl.get_output_port(), builder, scenario.log_period)
     phi_log = LogVectorOutput(meas.get_output_port(), builder, scenario.log_period)
     diagram = builder.Build()
     diagram.set_name(f"navesc_{scenario.name}_fast")
     context = diagram.CreateDefaultContext()
+    if noisy:
+        diagram.SetRandomContext(context, RandomGenerator(scenario.source.noise_seed))
     if e.is_discrete:
         ctrl.GetMyContextFromRoot(context).SetDiscreteState(x0)
     else:
@@ -297,7 +311,7 @@ def _simulate_with_fallback(build, scenario, duration, implementation, progress)
     workspace or fails, it is run again on the modular path, whose CollisionMonitor stops it at the
     crossing time."""
     reason = None
-    if implementation != "modular" and not (scenario.has_online_map or scenario.is_wheeled or scenario.source.noise_std > 0):
+    if implementation != "modular" and not (scenario.has_online_map or scenario.is_wheeled):
         try:
             t, signals, stats = run_diagram(build, scenario, duration, implementation, progress)
             reason = _unsafe(scenario, signals)

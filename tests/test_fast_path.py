@@ -27,6 +27,19 @@ def test_fast_path_matches_the_modular_diagram_to_1e6(static_scenario):
     assert np.hypot(*(fast.p_hat[-1] - fast.p_hat[0])) > 0.3  # it went somewhere
 
 
+def test_noisy_fast_path_matches_the_modular_diagram(static_scenario):
+    """With measurement noise the fast path keeps Drake's RandomSource (seeded through the Context) beside
+    the compiled stages: the same samples as the modular Diagram, the same trajectory to 1e-6 m."""
+    sc = tight(static_scenario)
+    sc = dataclasses.replace(sc, source=dataclasses.replace(sc.source, noise_std=1e-3))
+    a = simulate(sc, duration=10.0, implementation="fast")
+    b = simulate(sc, duration=10.0, implementation="modular")
+    assert a.summary["run"]["implementation"] == "fast" and b.summary["run"]["implementation"] == "modular"
+    n = min(len(a.t), len(b.t))
+    assert np.max(np.abs(a.p_hat[:n] - b.p_hat[:n])) < 1e-6
+    assert np.max(np.abs(a.phi[:n] - b.phi[:n])) < 1e-6
+
+
 def test_fast_path_is_the_default(static_scenario):
     r = simulate(static_scenario, duration=1.0)
     assert r.summary["run"]["implementation"] == "fast"

@@ -92,7 +92,7 @@ def test_measurement_noise_seeded_and_still_reaching(static_scenario):
 
     noisy = dataclasses.replace(static_scenario, source=dataclasses.replace(static_scenario.source, noise_std=1e-3))
     a = simulate(noisy)
-    assert a.summary["run"]["implementation"] == "modular"
+    assert a.summary["run"]["implementation"] == "fast"  # Drake's RandomSource beside the compiled stages
     assert a.summary["final_error_m"] < 0.1 and not a.summary["collided"]
     b = simulate(noisy, duration=5.0)
     np.testing.assert_array_equal(a.p_hat[: len(b.t)], b.p_hat)
