@@ -10,6 +10,8 @@ Three implementations of the same model, all built from the same LeafSystems:
 * ``"fast"`` (default): the probe loop (for the velocity-actuated particle, q = p_hat + alpha z exactly)
   compiled in two C++ SymbolicVectorSystems, the measurement (phi, evaluated once per step) and the
   controller (filter and integrator); the discretised ESC compiles to one discrete SymbolicVectorSystem;
+  measurement noise stays Drake's RandomSource beside them (its samples appended to the measurement's input);
+  online maps and wheeled robots run modular;
 * ``"compiled"``: the whole modular Diagram, plant included, compiled into one SymbolicVectorSystem;
 * ``"modular"``: the Diagram of five Python LeafSystems with loggers (``builder.build_diagram``).
 
