@@ -298,7 +298,7 @@ def _cmd_diagram(args) -> int:
 def _cmd_sweep(args) -> int:
     import time
 
-    from .sweep import execute, load_sweep, summarize_rows, write
+    from .sweep import execute, label, load_sweep, summarize_rows, write
 
     sweep = load_sweep(args.spec)
     _check_out_dir(args.out, args.spec)
@@ -316,11 +316,11 @@ def _cmd_sweep(args) -> int:
           f"({sweep.spec.duration:g} s each) in {wall:.1f} s wall")
     print(f"{'grid point':<36} {'reached':>9} {'rate':>6} {'collided':>8} {'median t':>9} {'min clear':>9}")
     for p in summary:
-        from .sweep import label
-
         med = "-" if p["median_time_to_reach_s"] is None else f"{p['median_time_to_reach_s']:.1f} s"
         print(f"{label(sweep, p['params']):<36} {p['reached']:>4}/{p['runs']:<4} {100 * p['success_rate']:>5.0f}% "
               f"{p['collisions']:>8} {med:>9} {p['min_clearance_m']:>7.3f} m")
+        if p["errors"]:
+            print(f"  {p['errors']} run(s) failed; see the status column of results.csv")
     print(f"-> {args.out}")
     return 0
 

@@ -283,10 +283,10 @@ def plot_sweep(doc: dict, rows: list[dict], success_path=None, clearance_path=No
     ax2.legend(fontsize=8, loc="lower right")
     _finish(fig, success_path)
     fig2, ax3 = plt.subplots(figsize=(6.5, 4.2), constrained_layout=True)
-    clear = [r["min_clearance_m"] for r in rows]
-    bins = np.linspace(min(0.0, min(clear)), max(clear) * 1.02, 30)
+    clear = [r["min_clearance_m"] for r in rows if r["min_clearance_m"] is not None] or [0.0]
+    bins = np.linspace(min(0.0, min(clear)), max(max(clear) * 1.02, 1e-3), 30)
     for i, p in enumerate(points):
-        c = [r["min_clearance_m"] for r in rows if r["point"] == p["point"]]
+        c = [r["min_clearance_m"] for r in rows if r["point"] == p["point"] and r["min_clearance_m"] is not None]
         ax3.hist(c, bins=bins, histtype="step", lw=1.6, color=colors[i % len(colors)], label=p["label"])
     ax3.axvline(0.0, color="k", lw=1)
     ax3.set_xlabel("minimum clearance to obstacles and wall over the run [m]")

@@ -192,7 +192,12 @@ def run_one(base_yaml: str, generator: dict, params: dict, seed: int, duration: 
     sc = random_world(apply(base, params), RandomWorldConfig(**generator), seed)
     sc = dataclasses.replace(sc, duration=duration)
     t0 = time.perf_counter()
-    s = simulate(sc).summary
+    try:
+        s = simulate(sc).summary
+    except Exception as err:  # one failed world is a row, not the end of the sweep
+        return {"reached": False, "time_to_reach_s": None, "final_error_m": None, "min_clearance_m": None,
+                "collided": False, "status": "error: " + (str(err).splitlines() or [type(err).__name__])[0][:200],
+                "implementation": "", "wall_time_s": round(time.perf_counter() - t0, 3)}
     return {
         "reached": s["reached"],
         "time_to_reach_s": s["time_to_reach_s"],
@@ -286,7 +291,7 @@ def summarize_rows(sweep: Sweep, rows: list[dict]) -> list[dict]:
     for i, params in enumerate(sweep.points or [{}]):
         mine = [r for r in rows if r["point"] == i]
         times = sorted(r["time_to_reach_s"] for r in mine if r["reached"] and r["time_to_reach_s"] is not None)
-        clear = [r["min_clearance_m"] for r in mine]
+        clear = [r["min_clearance_m"] for r in mine if r["min_clearance_m"] is not None]
         out.append({
             "point": i,
             "params": {k: params.get(k, _base_value(sweep.base, k)) for k in GRID_FIELDS},
@@ -296,7 +301,8 @@ def summarize_rows(sweep: Sweep, rows: list[dict]) -> list[dict]:
             "collisions": sum(r["collided"] for r in mine),
             "median_time_to_reach_s": times[len(times) // 2] if times else None,
             "max_time_to_reach_s": times[-1] if times else None,
-            "min_clearance_m": min(clear),
+            "min_clearance_m": min(clear) if clear else float("nan"),
+            "errors": sum(str(r["status"]).startswith("error") for r in mine),
             "wall_time_s": round(sum(r["wall_time_s"] for r in mine), 2),
         })
     return out

@@ -141,3 +141,21 @@ def test_unreachable_scheduler_is_one_line(tmp_path):
     sweep = load_sweep(tmp_path / "tiny.yaml")
     with pytest.raises(ScenarioError, match="--scheduler: cannot connect to tcp://127.0.0.1:9"):
         execute(sweep, scheduler="tcp://127.0.0.1:9", progress=False, connect_timeout="1s")
+
+
+def test_a_failing_run_is_a_row_not_a_crash(monkeypatch, tmp_path):
+    """A world whose simulation raises is recorded with status "error: ..." and the sweep goes on."""
+    import navesc_drake.simulation as simulation
+    from navesc_drake.sweep import run_one, summarize_rows
+
+    def broken(scenario, *a, **k):
+        raise RuntimeError("integrator gave up\nmore detail")
+
+    monkeypatch.setattr(simulation, "simulate", broken)
+    (tmp_path / "tiny.yaml").write_text(SPEC)
+    sweep = load_sweep(tmp_path / "tiny.yaml")
+    row = run_one(sweep.base.to_yaml(), {}, {"loop": "paper"}, 3, 5.0)
+    assert row["status"] == "error: integrator gave up" and row["reached"] is False
+    rows = [{"point": 0, "seed": 3, **row}, {"point": 1, "seed": 3, **row}]
+    summary = summarize_rows(sweep, rows)
+    assert summary[0]["errors"] == 1 and summary[0]["reached"] == 0
