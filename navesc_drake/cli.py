@@ -10,15 +10,13 @@ import argparse
 import csv
 import json
 import math
-import os
-import shutil
 import sys
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from .errors import ScenarioError
+from .output_folder import output_folder
 
 EXIT_BAD_INPUT = 2
 
@@ -125,10 +123,7 @@ def write_outputs(result, out: Path) -> None:
     matplotlib.use("Agg")  # files only; no window
     from .plotting import plot_discoveries, plot_trajectory, plot_wheel_speeds
 
-    out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
-    try:
+    with output_folder(out) as tmp:
         cols = result.columns()
         with open(tmp / "trajectory.csv", "w", newline="") as f:
             w = csv.writer(f)
@@ -141,15 +136,6 @@ def write_outputs(result, out: Path) -> None:
             plot_discoveries(result, tmp / "discoveries.png")
         if result.wheel_speeds is not None:
             plot_wheel_speeds(result, tmp / "wheel_speeds.png")
-        if out.exists():
-            for item in tmp.iterdir():
-                os.replace(item, out / item.name)
-            tmp.rmdir()
-        else:
-            os.replace(tmp, out)
-    finally:
-        if tmp.exists():
-            shutil.rmtree(tmp, ignore_errors=True)
 
 
 def _cmd_list(args) -> int:

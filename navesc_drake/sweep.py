@@ -30,6 +30,7 @@ from pathlib import Path
 from pydrake.common.yaml import yaml_load_data, yaml_load_typed
 
 from .errors import ScenarioError
+from .output_folder import output_folder
 from .random_worlds import RandomWorldConfig, random_world
 from .scenario import Scenario, _check_node, _yaml_problem, bundled_scenarios, load_scenario, parse_scenario
 
@@ -316,18 +317,12 @@ def label(sweep: Sweep, params: dict) -> str:
 
 def write(sweep: Sweep, rows: list[dict], summary: list[dict], out: Path, wall_time: float) -> None:
     """results.csv, summary.json, success_rate.png and clearance_histogram.png, all or nothing."""
-    import shutil
-    import tempfile
-
     import matplotlib
 
     matplotlib.use("Agg")
     from .plotting import plot_sweep
 
-    out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
-    try:
+    with output_folder(out) as tmp:
         columns = ["point", "seed", *GRID_FIELDS, *RESULT_FIELDS]
         with open(tmp / "results.csv", "w", newline="") as f:
             w = csv.DictWriter(f, fieldnames=columns)
@@ -345,12 +340,3 @@ def write(sweep: Sweep, rows: list[dict], summary: list[dict], out: Path, wall_t
         }
         (tmp / "summary.json").write_text(json.dumps(doc, indent=2) + "\n")
         plot_sweep(doc, rows, tmp / "success_rate.png", tmp / "clearance_histogram.png")
-        if out.exists():
-            for item in tmp.iterdir():
-                os.replace(item, out / item.name)
-            tmp.rmdir()
-        else:
-            os.replace(tmp, out)
-    finally:
-        if tmp.exists():
-            shutil.rmtree(tmp, ignore_errors=True)
