@@ -88,16 +88,15 @@ def NormalizedDemodulatorIntegrator_(T):
             s = context.get_continuous_state_vector().GetAtIndex(2)
             return 1.0 / dmath.sqrt(1.0 + self._C * self._C * dmath.max(s, 0.0) / (2.0 * self._V * self._V))
 
-        def _p_hat_dot(self, context):
-            s_, c_ = dmath.sin(self._omega * context.get_time()), dmath.cos(self._omega * context.get_time())
-            e = self.get_input_port(0).Eval(context)[0]
+        def _p_hat_dot(self, context, e):
+            tau = self._omega * context.get_time()
             g = self._C * e * self._gain(context)
-            return g * s_, -g * c_
+            return g * dmath.sin(tau), -g * dmath.cos(tau)
 
         def DoCalcTimeDerivatives(self, context, derivatives):
             e = self.get_input_port(0).Eval(context)[0]
             s = context.get_continuous_state_vector().GetAtIndex(2)
-            vx, vy = self._p_hat_dot(context)
+            vx, vy = self._p_hat_dot(context, e)
             set_vector(derivatives.get_mutable_vector(), (vx, vy, self._omega_l * (e * e - s)))
 
         def _calc_p_hat(self, context, output):
@@ -111,7 +110,7 @@ def NormalizedDemodulatorIntegrator_(T):
 
         def _calc_reference_velocity(self, context, output):
             tau = self._omega * context.get_time()
-            vx, vy = self._p_hat_dot(context)
+            vx, vy = self._p_hat_dot(context, self.get_input_port(0).Eval(context)[0])
             aw = self._alpha * self._omega
             set_vector(output, (vx + aw * dmath.cos(tau), vy + aw * dmath.sin(tau)))
 

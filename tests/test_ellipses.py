@@ -1,7 +1,6 @@
 """Ellipse obstacles through the same small beta interface: geometry, phi, and the known-ellipse run."""
 
 import numpy as np
-import pytest
 from pydrake.autodiffutils import AutoDiffXd, ExtractGradient, InitializeAutoDiff
 
 from navesc_drake import NavigationFunction_, load_scenario, simulate
@@ -11,7 +10,6 @@ from navesc_drake.world import EllipseObstacle
 
 def test_ellipse_beta_gradient_and_distance():
     e = EllipseObstacle((1.0, -0.5), (0.5, 0.2), 0.4)
-    th = np.linspace(0, 2 * np.pi, 64)
     pts = e.outline(64)
     assert np.abs(e.beta(*pts.T)).max() < 1e-12
     g = np.array(e.grad_beta(*pts.T)).T

@@ -10,7 +10,6 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
 from navesc_drake.averaged_model import AveragedModel, averaged_matrix
-from navesc_drake.gradient_flow import gradient_flow_path
 from navesc_drake.navigation import grad_phi_at
 from navesc_drake.normalized_demodulator_integrator import default_s0
 from navesc_drake.scenario import load_scenario

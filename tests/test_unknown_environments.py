@@ -1,6 +1,5 @@
 """Unknown environments: the online map, discovery by proximity and lidar, k policies, bumpless updates."""
 
-import dataclasses
 import json
 
 import numpy as np

@@ -8,7 +8,6 @@ import pytest
 from navesc_drake import load_scenario, simulate
 from navesc_drake.mecanum_plant import MecanumPlant, mecanum_geometry
 from navesc_drake.omni_plant import omni_geometry
-from navesc_drake.scenario import parse_scenario
 
 
 @pytest.mark.parametrize("make", [mecanum_geometry, omni_geometry])
@@ -125,8 +124,6 @@ def test_anti_windup_is_what_keeps_mecanum_partial_inside(partial_run):
 def test_sensor_reads_at_the_robot_not_at_the_reference(partial_run):
     """phi logged is phi at the robot's actual position, which lags the reference (the dither alone is
     alpha omega = 1.18 m/s, above the 0.8 m/s limit)."""
-    from navesc_drake.navigation import phi_at
-
     r = partial_run
     i = slice(len(r.t) // 2, None)
     assert np.all(np.isfinite(r.phi))
