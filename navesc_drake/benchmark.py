@@ -5,7 +5,9 @@ coded directly; ``scipy_problem`` is exactly that (plain Python floats, no packa
 integrates particle_static over the same span from the same initial state; the error is the distance of the
 final ESC centre p_hat(T) to a tight reference (scipy DOP853 at rtol 1e-11). Times are integration wall
 times, the best of ``repeats`` runs in this process; the one-off cost of building and compiling a Diagram
-is reported separately ("setup").
+is reported separately ("setup"). The fast path is timed as ``fast_diagram(logged=False)``: its two
+compiled stages and nothing else, the final p_hat read from the Context (scipy, likewise, returns only its
+steps; Drake's loggers cost about 20 % even when they never fire).
 
 The headline is the ratio of scipy's best time to the project's best time at equal error: for each method,
 the shortest time among its runs whose error is <= 1e-4 m.
@@ -93,9 +95,8 @@ def _build(scenario: Scenario, implementation: str):
     """(diagram, context, read p_hat from a context) with no per-step logging."""
     quiet = dataclasses.replace(scenario, log_period=1e6)
     if implementation == "fast":
-        diagram, context, controller_log, _ = fast_diagram(quiet)
-        ctrl = diagram.GetSubsystemByName("controller_compiled")
-        return diagram, context, lambda c: ctrl.get_output_port().Eval(ctrl.GetMyContextFromRoot(c))[2:4]
+        loop = fast_diagram(quiet, logged=False)
+        return loop.diagram, loop.context, loop.p_hat
     builder = DiagramBuilder()
     add_esc_loop(builder, quiet)
     loop = builder.Build()
@@ -132,15 +133,17 @@ def run_drake(scenario: Scenario, duration: float, implementation: str, config: 
 
 
 def plan(quick: bool, omega: float):
-    """(family, label, runner) triples: which methods at which tolerances."""
+    """(family, label, runner) triples: which methods at which tolerances. The grids are about equally
+    dense on both sides near the 1e-4 m target (steps of about 1.5x in tolerance, 5 % in step size), so
+    that neither side's time at the target depends on where its grid happens to fall."""
     T = 2 * math.pi / omega
     rk5 = (3e-6, 1e-6, 3e-7) if quick else (1e-5, 3e-6, 1e-6, 3e-7, 1e-7)
-    fixed = (5, 6) if quick else (5, 6, 8)
+    fixed = (5.25, 6) if quick else (5, 5.25, 5.5, 6, 7, 8)
     rows = []
     for acc in rk5:
         rows.append(("drake fast RK5", f"accuracy {acc:g}", ("fast", _config("runge_kutta5", acc, 0.05))))
     for n in fixed:
-        rows.append(("drake fast RK5 fixed", f"step T/{n}", ("fast", _config("runge_kutta5", None, T / n))))
+        rows.append(("drake fast RK5 fixed", f"step T/{n:g}", ("fast", _config("runge_kutta5", None, T / n))))
     for acc in (1e-6,) if quick else (3e-6, 1e-6, 3e-7):
         rows.append(("drake fast RK3", f"accuracy {acc:g}", ("fast", _config("runge_kutta3", acc, 0.05))))
     for acc in (1e-6,) if quick else (3e-6, 1e-6, 3e-7):
@@ -148,9 +151,9 @@ def plan(quick: bool, omega: float):
     for acc in () if quick else (1e-7,):
         rows.append(("drake modular RK5", f"accuracy {acc:g}, max step 0.02", ("modular", _config("runge_kutta5", acc, 0.02))))
     scipy_rtols = {
-        "RK45": (1e-6,) if quick else (1e-5, 3e-6, 1e-6, 3e-7, 1e-7),
-        "DOP853": (1e-5,) if quick else (3e-5, 1e-5, 3e-6, 1e-6),
-        "LSODA": (1e-6,) if quick else (1e-5, 3e-6, 1e-6, 3e-7),
+        "RK45": (1e-6,) if quick else (1e-5, 5e-6, 3e-6, 2e-6, 1.5e-6, 1e-6, 7e-7, 5e-7, 3e-7, 1e-7),
+        "DOP853": (1e-5,) if quick else (3e-5, 2e-5, 1.5e-5, 1e-5, 7e-6, 5e-6, 3e-6, 1e-6),
+        "LSODA": (2e-6,) if quick else (1e-5, 5e-6, 4e-6, 3e-6, 2.5e-6, 2e-6, 1.5e-6, 1e-6, 5e-7, 3e-7),
     }
     for method, rtols in scipy_rtols.items():
         for rtol in rtols:

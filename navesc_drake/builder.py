@@ -220,17 +220,20 @@ def build_probe_loop(scenario: Scenario, with_loggers: bool = False) -> Diagram:
     return diagram
 
 
-def build_stages(scenario: Scenario):
+def build_stages(scenario: Scenario, logged: bool = True):
     """The probe loop cut in two Diagrams, for the fast path: the memoryless measurement (input q,
     output y: phi, or psi for the normalized loop) and the controller (input y, outputs
-    q = p_hat + alpha z, p_hat and eta)."""
+    q = p_hat + alpha z, and with ``logged`` also p_hat and eta, for the loggers).
+
+    With measurement noise the measurement's one vector input is the controller's output with the unit
+    noise sample appended, [q (2), (p_hat (2), eta (1),) noise (1)]: a compiled stage has one input port.
+    """
     builder = DiagramBuilder()
     if scenario.source.noise_std > 0:
-        # one vector input [q (2), p_hat (2), eta (1), unit noise (1)]: the controller's output with the
-        # noise samples appended (a compiled stage has one input port)
-        split = builder.AddNamedSystem("split", Demultiplexer([2, 3, 1]))
+        split = builder.AddNamedSystem("split", Demultiplexer([2, 3, 1] if logged else [2, 1]))
         builder.ExportInput(split.get_input_port(0), "q_and_noise")
-        sensor, nav, _ = add_measurement(builder, scenario, noise=split.get_output_port(2))
+        noise = split.get_output_port(split.num_output_ports() - 1)
+        sensor, nav, _ = add_measurement(builder, scenario, noise=noise)
         builder.Connect(split.get_output_port(0), sensor.GetInputPort("q"))
         builder.Connect(split.get_output_port(0), nav.GetInputPort("q"))
     else:
@@ -245,8 +248,9 @@ def build_stages(scenario: Scenario):
     hpf, esc = add_controller(builder, scenario)
     builder.ExportInput(hpf.GetInputPort("y"), "y")
     builder.ExportOutput(esc.GetOutputPort("reference"), "q")
-    builder.ExportOutput(esc.GetOutputPort("p_hat"), "p_hat")
-    builder.ExportOutput(hpf.GetOutputPort("eta"), "eta")
+    if logged:
+        builder.ExportOutput(esc.GetOutputPort("p_hat"), "p_hat")
+        builder.ExportOutput(hpf.GetOutputPort("eta"), "eta")
     controller = builder.Build()
     controller.set_name("controller")
     return measurement, controller

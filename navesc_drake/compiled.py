@@ -107,8 +107,12 @@ def symbolic_system(
         for system_name, port_name in outputs:
             sub = symbolic.GetSubsystemByName(system_name)
             values.extend(sub.GetOutputPort(port_name).Eval(sub.GetMyContextFromRoot(sym_context)))
+    # A SymbolicVectorSystem copies its symbolic Environment (one entry per variable) at every
+    # evaluation: a stage that does not read time (a static source's measurement) does without it.
+    reads_time = any(_as_expression(v).GetVariables().include(t) for v in list(dynamics) + list(values))
     system = SymbolicVectorSystem(
-        time=t, state=x, input=u, dynamics=dynamics, output=values, time_period=period
+        time=t if reads_time else None, state=x, input=u, dynamics=dynamics, output=values,
+        time_period=period,
     )
     system.set_name(name or f"{diagram.get_name()}_compiled")
     return system, x0
@@ -117,3 +121,8 @@ def symbolic_system(
 def compile_diagram(diagram: Diagram, outputs: Sequence[tuple[str, str]], context: Context | None = None):
     """``symbolic_system`` of a closed Diagram (no inputs): the monolithic compiled loop."""
     return symbolic_system(diagram, outputs, context)
+
+
+def _as_expression(value) -> Expression:
+    """An Expression from an Expression, a Variable or a float (what a symbolic port may hold)."""
+    return value if isinstance(value, Expression) else Expression(value)

@@ -28,8 +28,8 @@ from typing import Callable
 import numpy as np
 from pydrake.common import RandomGenerator
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorStatus
-from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import LogVectorOutput, Multiplexer
+from pydrake.systems.framework import Context, Diagram, DiagramBuilder
+from pydrake.systems.primitives import LogVectorOutput, Multiplexer, VectorLogSink
 
 from .builder import (
     add_noise_source,
@@ -197,9 +197,41 @@ def run_diagram(
     return np.asarray(t), signals, stats
 
 
-def fast_diagram(scenario: Scenario):
-    """The fast path's Diagram, its initial state set in a Context, and its loggers
-    (controller output [q, p_hat, eta] and measurement output [phi]; e = phi - eta)."""
+@dataclasses.dataclass
+class FastLoop:
+    """The fast path's Diagram, a Context with its initial state, and its loggers (None when built
+    without): the controller's output [q, p_hat, eta] and the measurement's output y (phi, or psi for
+    the normalized loop; e = y - eta)."""
+
+    diagram: Diagram
+    context: Context
+    controller_log: VectorLogSink | None
+    measurement_log: VectorLogSink | None
+    controller: Diagram  # the controller stage's LeafSystems, which define the compiled equations
+
+    def p_hat(self, context: Context) -> np.ndarray:
+        """p_hat read from a Context of ``diagram``: the compiled state put back into the controller
+        stage's own Diagram, whose DemodulatorIntegrator reads it out."""
+        compiled = self.diagram.GetSubsystemByName("controller_compiled").GetMyContextFromRoot(context)
+        stage = self.controller.CreateDefaultContext()
+        if compiled.num_discrete_state_groups():  # one group compiled, one group per LeafSystem here
+            x, i = compiled.get_discrete_state_vector().CopyToVector(), 0
+            for g in range(stage.num_discrete_state_groups()):
+                n = stage.get_discrete_state(g).size()
+                stage.SetDiscreteState(g, x[i : i + n])
+                i += n
+        else:
+            stage.SetContinuousState(compiled.get_continuous_state_vector().CopyToVector())
+        stage.SetTime(context.get_time())
+        esc = self.controller.GetSubsystemByName("demodulator_integrator")
+        return esc.GetOutputPort("p_hat").Eval(esc.GetMyContextFromRoot(stage)).copy()
+
+
+def fast_diagram(scenario: Scenario, logged: bool = True) -> FastLoop:
+    """The fast path: the measurement and the controller stages (``build_stages``), each compiled into a
+    SymbolicVectorSystem, in a loop. With ``logged`` the controller also outputs p_hat and eta and both
+    stages' outputs are logged every ``scenario.log_period``; without, the Diagram holds only the two
+    compiled stages (and the noise source), for runs that need only the final state (the benchmark)."""
     e = scenario.esc
     noisy = scenario.source.noise_std > 0
     probe = build_probe_loop(scenario)
@@ -208,9 +240,10 @@ def fast_diagram(scenario: Scenario):
         probe.SetRandomContext(probe_context, RandomGenerator(scenario.source.noise_seed))
     Simulator(probe, probe_context).Initialize()  # eta(0) = y(0)
     builder = DiagramBuilder()
-    ports = [("demodulator_integrator", "reference"), ("demodulator_integrator", "p_hat"),
-             ("high_pass_filter", "eta")]
-    measurement, controller = build_stages(scenario)
+    ports = [("demodulator_integrator", "reference")]
+    if logged:
+        ports += [("demodulator_integrator", "p_hat"), ("high_pass_filter", "eta")]
+    measurement, controller = build_stages(scenario, logged=logged)
     controller_context = controller.CreateDefaultContext()
     for name in ("high_pass_filter", "demodulator_integrator"):
         source = probe.GetSubsystemByName(name).GetMyContextFromRoot(probe_context)
@@ -220,21 +253,24 @@ def fast_diagram(scenario: Scenario):
         else:
             target.SetContinuousState(source.get_continuous_state_vector().CopyToVector())
     ctrl, x0 = symbolic_system(controller, ports, controller_context, name="controller_compiled")
+    width = ctrl.get_output_port().size()
     meas, _ = symbolic_system(
-        measurement, name="measurement_compiled", input_size=5, stateless_period=e.sample_period
+        measurement, name="measurement_compiled", input_size=width, stateless_period=e.sample_period
     )
     ctrl = builder.AddSystem(ctrl)
     meas = builder.AddSystem(meas)
     if noisy:  # the noise stays Drake's RandomSource; its samples join the controller's output
-        mux = builder.AddNamedSystem("q_and_noise", Multiplexer([5, 1]))
+        mux = builder.AddNamedSystem("q_and_noise", Multiplexer([width, 1]))
         builder.Connect(ctrl.get_output_port(), mux.get_input_port(0))
         builder.Connect(add_noise_source(builder, scenario), mux.get_input_port(1))
         builder.Connect(mux.get_output_port(0), meas.get_input_port())
     else:
         builder.Connect(ctrl.get_output_port(), meas.get_input_port())
     builder.Connect(meas.get_output_port(), ctrl.get_input_port())
-    controller_log = LogVectorOutput(ctrl.get_output_port(), builder, scenario.log_period)
-    phi_log = LogVectorOutput(meas.get_output_port(), builder, scenario.log_period)
+    controller_log = measurement_log = None
+    if logged:
+        controller_log = LogVectorOutput(ctrl.get_output_port(), builder, scenario.log_period)
+        measurement_log = LogVectorOutput(meas.get_output_port(), builder, scenario.log_period)
     diagram = builder.Build()
     diagram.set_name(f"navesc_{scenario.name}_fast")
     context = diagram.CreateDefaultContext()
@@ -244,17 +280,17 @@ def fast_diagram(scenario: Scenario):
         ctrl.GetMyContextFromRoot(context).SetDiscreteState(x0)
     else:
         ctrl.GetMyContextFromRoot(context).SetContinuousState(x0)
-    return diagram, context, controller_log, phi_log
+    return FastLoop(diagram, context, controller_log, measurement_log, controller)
 
 
 def _run_fast(scenario: Scenario, duration: float, progress):
-    diagram, context, controller_log, phi_log = fast_diagram(scenario)
-    simulator = Simulator(diagram, context)
+    loop = fast_diagram(scenario)
+    simulator = Simulator(loop.diagram, loop.context)
     ApplySimulatorConfig(scenario.simulator, simulator)
     _run(simulator, duration, progress)
-    log = controller_log.FindLog(simulator.get_context())
+    log = loop.controller_log.FindLog(simulator.get_context())
     data = log.data().T
-    y = phi_log.FindLog(simulator.get_context()).data().T
+    y = loop.measurement_log.FindLog(simulator.get_context()).data().T
     # phi from the filter's input: y itself, or phi = 1 + delta - exp(-psi) for the normalized loop
     phi = 1.0 + DELTA - np.exp(-y) if scenario.esc.is_normalized else y
     signals = {"q": data[:, 0:2], "p_hat": data[:, 2:4], "phi": phi, "e": y - data[:, 4:5]}

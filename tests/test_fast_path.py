@@ -53,3 +53,42 @@ def test_discrete_fast_path_matches_the_modular_diagram(static_scenario):
     assert np.abs(fast.q - ref.q).max() < 1e-9
     with pytest.raises(ValueError, match="continuous"):
         simulate(sc, duration=1.0, implementation="compiled")
+
+
+def test_moving_source_fast_path_matches_the_modular_diagram():
+    """A moving source's measurement reads time (the compiled stage keeps its time variable; a static
+    source's does without it): the fast path follows the modular Diagram to 1e-6 m."""
+    from navesc_drake import load_scenario
+
+    sc = tight(load_scenario("particle_moving"))
+    fast = simulate(sc, duration=14.0, implementation="fast")  # the source starts moving at 10 s
+    ref = simulate(sc, duration=14.0, implementation="modular")
+    assert np.abs(fast.source[-1] - fast.source[0]).max() > 0.1  # the source did move
+    assert np.abs(fast.p_hat - ref.p_hat).max() < 1e-6
+    assert np.abs(fast.phi - ref.phi).max() < 1e-6
+
+
+@pytest.mark.parametrize("sample_ratio", [0.0, 10.0])
+def test_unlogged_fast_diagram_integrates_the_same_state(static_scenario, sample_ratio):
+    """The benchmark's Diagram (no loggers, the controller exporting q alone) steps the same equations:
+    its final p_hat, read back through the controller stage's own DemodulatorIntegrator, is the logged
+    run's to rounding."""
+    from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
+
+    from navesc_drake.simulation import fast_diagram
+
+    sc = dataclasses.replace(static_scenario, esc=dataclasses.replace(static_scenario.esc, sample_ratio=sample_ratio))
+    config = SimulatorConfig(integration_scheme="runge_kutta5", max_step_size=0.005, use_error_control=False)
+    final = {}
+    for logged in (True, False):
+        loop = fast_diagram(sc, logged=logged)
+        assert (loop.controller_log is None) == (not logged)
+        simulator = Simulator(loop.diagram, loop.context)
+        ApplySimulatorConfig(config, simulator)
+        simulator.AdvanceTo(5.0)
+        final[logged] = loop.p_hat(simulator.get_context())
+        if logged:
+            logged_p_hat = loop.controller_log.FindLog(simulator.get_context()).data()[2:4, -1]
+            assert np.abs(final[logged] - logged_p_hat).max() < 1e-12
+    assert np.hypot(*(final[True] - np.array(sc.start))) > 0.01
+    assert np.abs(final[True] - final[False]).max() < 1e-12
