@@ -200,8 +200,8 @@ def run_diagram(
 @dataclasses.dataclass
 class FastLoop:
     """The fast path's Diagram, a Context with its initial state, and its loggers (None when built
-    without): the controller's output [q, p_hat, eta] and the measurement's output y (phi, or psi for
-    the normalized loop; e = y - eta)."""
+    without; the controller then outputs q alone): the controller's output [q, p_hat, eta] and the
+    measurement's output y (phi, or psi for the normalized loop; e = y - eta)."""
 
     diagram: Diagram
     context: Context

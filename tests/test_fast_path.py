@@ -68,16 +68,17 @@ def test_moving_source_fast_path_matches_the_modular_diagram():
     assert np.abs(fast.phi - ref.phi).max() < 1e-6
 
 
-@pytest.mark.parametrize("sample_ratio", [0.0, 10.0])
-def test_unlogged_fast_diagram_integrates_the_same_state(static_scenario, sample_ratio):
-    """The benchmark's Diagram (no loggers, the controller exporting q alone) steps the same equations:
-    its final p_hat, read back through the controller stage's own DemodulatorIntegrator, is the logged
+@pytest.mark.parametrize("sample_ratio,noise_std", [(0.0, 0.0), (10.0, 0.0), (0.0, 1e-3)])
+def test_unlogged_fast_diagram_integrates_the_same_state(static_scenario, sample_ratio, noise_std):
+    """The benchmark's Diagram (no loggers, the controller exporting q alone, with noise the measurement
+    reading [q, noise]) steps the same equations: its final p_hat, read back through the controller stage's own DemodulatorIntegrator, is the logged
     run's to rounding."""
     from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 
     from navesc_drake.simulation import fast_diagram
 
-    sc = dataclasses.replace(static_scenario, esc=dataclasses.replace(static_scenario.esc, sample_ratio=sample_ratio))
+    sc = dataclasses.replace(static_scenario, esc=dataclasses.replace(static_scenario.esc, sample_ratio=sample_ratio),
+                             source=dataclasses.replace(static_scenario.source, noise_std=noise_std))
     config = SimulatorConfig(integration_scheme="runge_kutta5", max_step_size=0.005, use_error_control=False)
     final = {}
     for logged in (True, False):
