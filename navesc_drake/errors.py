@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+__all__ = ["ScenarioError"]
+
 
 class ScenarioError(ValueError):
     """Bad scenario input. ``str(err)`` is ``FILE: FIELD: problem``."""

@@ -4,10 +4,11 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from navesc_drake.averaged_model import AveragedModel, averaged_gain
-from navesc_drake.linearization import linearize_averaged
-from navesc_drake.navigation import grad_phi_at
-from navesc_drake.simulation import simulate_side_by_side
+from navesc_drake.model.averaging import averaged_gain
+from navesc_drake.systems import AveragedModel
+from navesc_drake.analysis.linearization import linearize_averaged
+from navesc_drake.model.navigation import grad_phi_at
+from navesc_drake.sim.simulation import simulate_side_by_side
 
 
 @pytest.fixture(scope="module")

@@ -8,7 +8,7 @@ import sys
 import numpy as np
 import pytest
 
-from navesc_drake.cli import main
+from navesc_drake.app.cli import main
 
 GOOD = (
     "world:\n"
@@ -39,6 +39,21 @@ BAD = {
     "h": ("esc: {h: 0}\n", "esc.h: must be positive"),
     "duration in file": ("duration: -5\n", "duration: must be positive"),
     "integrator": ("simulator: {integration_scheme: rk99}\n", "simulator.integration_scheme: unknown scheme"),
+    "unknown robot type": ("robot: !Tank {}\n", "robot: unknown type !Tank; one of !Particle, !Mecanum, !Omni"),
+    "unknown loop type": ("esc: {loop: !Fast {}}\n", "esc.loop: unknown type !Fast"),
+    "unknown k policy": ("navigation: {k_policy: !Random {}}\n", "navigation.k_policy: unknown type !Random"),
+    "variant given as a string": ("detection: proximity\n", "detection: expected one of !NoDetection, !Proximity, !Lidar"),
+    "field of another variant": ("esc: {loop: !Paper {speed: 0.1}}\n", "esc.loop.speed: unknown key"),
+    "bad variant field": ("esc: {loop: !Normalized {speed: -1}}\n", "esc.loop.speed: must be positive"),
+    "bad footprint": ("robot: !Omni {footprint: !Circle {radius: 0}}\n", "robot.footprint.radius: must be positive"),
+    # the forms of files written before variants were tags: one line that says how to write the new form
+    "old robot model": ("robot: {model: mecanum}\n", "robot.model: the old form; write robot as !Particle {}, !Mecanum"),
+    "old sample ratio": ("esc: {sample_ratio: 10}\n", "esc.sample_ratio: the old form; write the sampled ESC as esc.loop: !Sampled"),
+    "old loop string": ("esc: {loop: normalized}\n", "esc.loop: the old form; write esc.loop as !Paper {}"),
+    "old k policy string": ("navigation: {k_policy: adaptive}\n", "navigation.k_policy: the old form; write navigation.k_policy as"),
+    "old detection model": ("detection: {model: lidar}\n", "detection.model: the old form; write detection as"),
+    "old footprint shape": ("robot: {footprint: {shape: circle}}\n", "robot.footprint.shape: the old form"),
+    "old ellipse": ("world: {obstacles: [{center: [1, 1], semi_axes: [0.3, 0.2]}]}\n", "world.obstacles[0]: the old form; write an ellipse as !Ellipse"),
 }
 
 

@@ -9,12 +9,13 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
 
+from navesc_drake.config.esc import Paper, Sampled
 from navesc_drake import simulate
-from navesc_drake.discrete_high_pass_filter import DiscreteHighPassFilter
+from navesc_drake.systems import DiscreteHighPassFilter
 
 
 def with_ratio(scenario, ratio):
-    return dataclasses.replace(scenario, esc=dataclasses.replace(scenario.esc, sample_ratio=float(ratio)))
+    return dataclasses.replace(scenario, esc=dataclasses.replace(scenario.esc, loop=Sampled(float(ratio)) if ratio else Paper()))
 
 
 def test_discrete_filter_is_the_exact_zoh_discretisation():
@@ -46,7 +47,7 @@ def test_particle_follows_the_held_reference(static_scenario):
     sc = with_ratio(static_scenario, 10)
     builder = DiagramBuilder()
     loop = add_esc_loop(builder, sc)
-    q_log = LogVectorOutput(loop.plant.GetOutputPort("q"), builder, 0.003)
+    q_log = LogVectorOutput(loop.plant.q, builder, 0.003)
     r_log = LogVectorOutput(loop.esc.GetOutputPort("reference"), builder, 0.003)
     sim = Simulator(builder.Build())
     sim.AdvanceTo(5.0)
@@ -71,10 +72,10 @@ def test_discrete_path_approaches_the_continuous_one_as_the_ratio_grows(static_s
 
 def test_continuous_and_discrete_side_by_side_in_one_diagram(static_scenario):
     """Both loops in one Diagram give the same trajectories as each run alone."""
-    from navesc_drake.builder import build_continuous_and_discrete
-    from navesc_drake.simulation import simulate_continuous_and_discrete
+    from navesc_drake.wiring.diagrams import build_continuous_and_discrete
+    from navesc_drake.sim.simulation import simulate_continuous_and_discrete
 
-    d = build_continuous_and_discrete(static_scenario)
+    d = build_continuous_and_discrete(static_scenario).diagram
     names = {s.get_name() for s in d.GetSystems()}
     assert {"continuous_high_pass_filter", "discrete_high_pass_filter", "continuous_particle", "discrete_particle"} <= names
     cont, disc = simulate_continuous_and_discrete(static_scenario, 10.0, duration=10.0)

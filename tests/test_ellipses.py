@@ -4,8 +4,8 @@ import numpy as np
 from pydrake.autodiffutils import AutoDiffXd, ExtractGradient, InitializeAutoDiff
 
 from navesc_drake import NavigationFunction_, load_scenario, simulate
-from navesc_drake.navigation import grad_phi_at, phi_at
-from navesc_drake.world import EllipseObstacle
+from navesc_drake.model.navigation import grad_phi_at, phi_at
+from navesc_drake.model.ellipse import EllipseObstacle
 
 
 def test_ellipse_beta_gradient_and_distance():

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from pydrake.systems.analysis import SimulatorConfig
 
+from navesc_drake.config.esc import Paper, Sampled
 from navesc_drake import simulate
 
 
@@ -46,7 +47,7 @@ def test_fast_path_is_the_default(static_scenario):
 
 
 def test_discrete_fast_path_matches_the_modular_diagram(static_scenario):
-    sc = dataclasses.replace(static_scenario, esc=dataclasses.replace(static_scenario.esc, sample_ratio=10.0))
+    sc = dataclasses.replace(static_scenario, esc=dataclasses.replace(static_scenario.esc, loop=Sampled(10.0)))
     fast = simulate(sc, duration=10.0, implementation="fast")
     ref = simulate(sc, duration=10.0, implementation="modular")
     assert np.abs(fast.p_hat - ref.p_hat).max() < 1e-9
@@ -75,9 +76,9 @@ def test_unlogged_fast_diagram_integrates_the_same_state(static_scenario, sample
     run's to rounding."""
     from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 
-    from navesc_drake.simulation import fast_diagram
+    from navesc_drake.sim.fast_path import fast_diagram
 
-    sc = dataclasses.replace(static_scenario, esc=dataclasses.replace(static_scenario.esc, sample_ratio=sample_ratio),
+    sc = dataclasses.replace(static_scenario, esc=dataclasses.replace(static_scenario.esc, loop=Sampled(sample_ratio) if sample_ratio else Paper()),
                              source=dataclasses.replace(static_scenario.source, noise_std=noise_std))
     config = SimulatorConfig(integration_scheme="runge_kutta5", max_step_size=0.005, use_error_control=False)
     final = {}
@@ -89,7 +90,7 @@ def test_unlogged_fast_diagram_integrates_the_same_state(static_scenario, sample
         simulator.AdvanceTo(5.0)
         final[logged] = loop.p_hat(simulator.get_context())
         if logged:
-            logged_p_hat = loop.controller_log.FindLog(simulator.get_context()).data()[2:4, -1]
+            logged_p_hat = loop.controller_log.FindLog(simulator.get_context()).data()[loop.layout.slice("p_hat"), -1]
             assert np.abs(final[logged] - logged_p_hat).max() < 1e-12
     assert np.hypot(*(final[True] - np.array(sc.start))) > 0.01
     assert np.abs(final[True] - final[False]).max() < 1e-12

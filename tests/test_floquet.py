@@ -7,7 +7,8 @@ import sys
 import numpy as np
 import pytest
 
-from navesc_drake.linearization import PeriodMap, floquet_analysis, linearize_averaged
+from navesc_drake.analysis.floquet import PeriodMap, floquet_analysis
+from navesc_drake.analysis.linearization import linearize_averaged
 
 
 @pytest.fixture(scope="module")

@@ -6,7 +6,7 @@ from pydrake.autodiffutils import AutoDiffXd, InitializeAutoDiff, ExtractGradien
 from pydrake.symbolic import Expression, Variable
 
 from navesc_drake import NavigationFunction_, SourceSensor_
-from navesc_drake.navigation import grad_phi_at, phi_and_gradient, phi_at
+from navesc_drake.model.navigation import grad_phi_at, phi_and_gradient, phi_at
 
 from conftest import independent_phi
 

@@ -9,11 +9,13 @@ import pytest
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
-from navesc_drake.averaged_model import AveragedModel, averaged_matrix
-from navesc_drake.navigation import grad_phi_at
-from navesc_drake.normalized_demodulator_integrator import default_s0
-from navesc_drake.scenario import load_scenario
-from navesc_drake.simulation import simulate, simulate_side_by_side
+from navesc_drake.config.esc import Normalized
+from navesc_drake.model.averaging import averaged_matrix
+from navesc_drake.systems import AveragedModel
+from navesc_drake.model.navigation import grad_phi_at
+from navesc_drake.model.averaging import default_s0
+from navesc_drake.config.loading import load_scenario
+from navesc_drake.sim.simulation import simulate, simulate_side_by_side
 
 
 @pytest.fixture(scope="module")
@@ -48,8 +50,9 @@ def test_new_systems_are_scalar_generic():
     from pydrake.autodiffutils import AutoDiffXd
     from pydrake.symbolic import Variable, Expression
 
-    from navesc_drake.log_barrier import DELTA, LogBarrier
-    from navesc_drake.normalized_demodulator_integrator import NormalizedDemodulatorIntegrator
+    from navesc_drake.model.log_barrier import DELTA
+    from navesc_drake.systems import LogBarrier
+    from navesc_drake.systems import NormalizedDemodulatorIntegrator
 
     lb = LogBarrier().ToAutoDiffXd()
     ctx = lb.CreateDefaultContext()
@@ -106,7 +109,7 @@ def test_normalized_loop_follows_its_averaged_model():
     not shrink with omega is of order alpha^2: the Hessian term of e enters the e^2 estimate s, which the
     first-order averaged model leaves out."""
     sc = load_scenario("particle_static")
-    sc.esc = dataclasses.replace(sc.esc, loop="normalized")
+    sc.esc = dataclasses.replace(sc.esc, loop=Normalized())
     devs = []
     for factor in (1.0, 2.0):
         s2 = dataclasses.replace(sc, esc=dataclasses.replace(sc.esc, omega=40.0 * factor, h=20.0 * factor))
@@ -131,7 +134,7 @@ def _averaged_path(sc, duration):
     from pydrake.systems.analysis import Simulator
     from pydrake.systems.primitives import LogVectorOutput
 
-    from navesc_drake.builder import add_averaged_model
+    from navesc_drake.wiring.averaged import add_averaged_model
 
     builder = DiagramBuilder()
     loop = add_averaged_model(builder, sc)
@@ -148,7 +151,7 @@ def test_normalized_path_is_the_papers_averaged_path_reparametrised():
     integral curves of the same direction field): same end, every point of one within 2 mm of the other."""
     sc = load_scenario("particle_static")
     a = _averaged_path(sc, 150.0)
-    sc.esc = dataclasses.replace(sc.esc, loop="normalized")
+    sc.esc = dataclasses.replace(sc.esc, loop=Normalized())
     b = _averaged_path(sc, 150.0)
     p, s0, s1 = a[::5, None, :], b[None, :-1, :], b[None, 1:, :]  # points of a, segments of b
     seg = s1 - s0
@@ -159,7 +162,7 @@ def test_normalized_path_is_the_papers_averaged_path_reparametrised():
 
 
 def test_collision_scenario_stops_at_the_contact(tmp_path):
-    from navesc_drake.cli import main
+    from navesc_drake.app.cli import main
 
     assert main(["run", "particle_collision", "--out", str(tmp_path / "c"), "--quiet"]) == 0
     s = json.loads((tmp_path / "c" / "summary.json").read_text())

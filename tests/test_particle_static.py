@@ -71,7 +71,7 @@ def test_probe_sits_on_the_dither_circle(static_run, static_scenario):
 
 def test_logged_phi_and_e_are_consistent(static_run, static_scenario):
     """phi logged is phi at the robot; e = phi - eta starts at 0 (eta(0) = y(0)) and averages to ~0."""
-    from navesc_drake.navigation import phi_at
+    from navesc_drake.model.navigation import phi_at
 
     m, f = static_scenario.make_obstacle_map(), static_scenario.make_source_field()
     np.testing.assert_allclose(static_run.phi, phi_at(m, f, static_run.q[:, 0], static_run.q[:, 1]), atol=1e-12)

@@ -13,10 +13,11 @@ import numpy as np
 from hypothesis import HealthCheck, assume, given, settings, strategies as st
 from pydrake.autodiffutils import AutoDiffXd
 
-from navesc_drake.log_barrier import DELTA
-from navesc_drake.navigation import ObstacleMap, grad_phi_at, phi_at, phi_from_f0, phi_gap
-from navesc_drake.source_field import SourceField
-from navesc_drake.world import DiscObstacle, DiscWorkspace, EllipseObstacle
+from navesc_drake.model.log_barrier import DELTA
+from navesc_drake.model.navigation import ObstacleMap, grad_phi_at, phi_at, phi_from_f0, phi_gap
+from navesc_drake.model.source_field import SourceField
+from navesc_drake.model.disc import DiscObstacle, DiscWorkspace
+from navesc_drake.model.ellipse import EllipseObstacle
 
 # Derandomized, so CI sees the same 150 examples every run; NAVESC_HYPOTHESIS_EXAMPLES=5000 explores
 # further with random seeds (how the tolerances below were checked).

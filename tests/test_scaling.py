@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from navesc_drake.scaling import deviation_scaling, fit_loglog_slope, residual_neighbourhood
+from navesc_drake.analysis.averaging_error import deviation_scaling, fit_loglog_slope, residual_neighbourhood
 
 
 def test_fit_loglog_slope_recovers_a_power_law():

@@ -5,7 +5,8 @@ import dataclasses
 import pytest
 
 from navesc_drake import Scenario, ScenarioError, bundled_scenarios, load_scenario, parse_scenario
-from navesc_drake.scenario import ObstacleConfig, SCENARIO_DIR
+from navesc_drake.config.loading import SCENARIO_DIR
+from navesc_drake.config.obstacles import Disc as ObstacleConfig
 
 
 def test_bundled_scenarios_match_the_paper():
@@ -61,3 +62,24 @@ def test_assumption_warnings():
     s.esc.omega, s.esc.h = 2.5 * 3.14159, 2.5 * 3.14159 / 2
     w = s.warnings()
     assert any("|C| = 200" in x for x in w)
+
+
+def test_validation_runs_once_per_load(monkeypatch):
+    """Loading validates; simulating a loaded, unchanged scenario does not validate again; a change does."""
+    import navesc_drake.config.validation as validation
+
+    calls = []
+    real = validation.validate
+    monkeypatch.setattr(validation, "validate", lambda sc, source="<scenario>": calls.append(source) or real(sc, source))
+    from navesc_drake.config import loading
+
+    monkeypatch.setattr(loading, "validate", validation.validate)
+    s = load_scenario("particle_static")
+    assert len(calls) == 1
+    from navesc_drake import simulate
+
+    simulate(s, duration=0.5)
+    assert len(calls) == 1
+    s.esc.alpha = 0.08
+    simulate(s, duration=0.5)
+    assert len(calls) == 2

@@ -9,10 +9,12 @@ import sys
 import numpy as np
 import pytest
 
-from navesc_drake.random_worlds import RandomWorldConfig, random_world
-from navesc_drake.scenario import load_scenario
-from navesc_drake.simulation import simulate
-from navesc_drake.sweep import execute, load_sweep
+from navesc_drake.config.esc import Normalized, Paper
+from navesc_drake.config.random_worlds import RandomWorldConfig, random_world
+from navesc_drake.config.loading import load_scenario
+from navesc_drake.sim.simulation import simulate
+from navesc_drake.app.sweep import execute
+from navesc_drake.config.sweep_spec import load_sweep
 
 SPEC = """
 name: tiny
@@ -20,7 +22,7 @@ base: particle_static
 duration: 40.0
 worlds: {first_seed: 3, count: 2}
 grid:
-  loop: [paper, normalized]
+  loop: [!Paper {}, !Normalized {}]
 workers: 2
 """
 
@@ -48,10 +50,10 @@ def test_generator_is_seeded_and_meets_its_constraints():
                 assert np.linalg.norm(c - np.array(o2.center)) >= o.radius + o2.radius + cfg.gap
 
 
-def test_bundled_spec_is_issue_7s_experiment():
+def test_bundled_spec_compares_the_two_loops_on_100_worlds():
     sweep = load_sweep("random_worlds")
     assert sweep.spec.worlds.count == 100 and sweep.spec.duration == 200.0
-    assert [p["loop"] for p in sweep.points] == ["paper", "normalized"]
+    assert [p["loop"].name for p in sweep.points] == ["paper", "normalized"]
     assert sweep.spec.worlds.generator == RandomWorldConfig()
     assert len(sweep.runs()) == 200
 
@@ -88,7 +90,7 @@ def test_sweep_row_is_the_run_of_that_world(local_sweep):
     d, _ = local_sweep
     row = list(csv.DictReader(open(d / "out" / "results.csv")))[3]
     base = load_scenario("particle_static")
-    base.esc.loop = "normalized"
+    base.esc.loop = Normalized()
     sc = random_world(base, RandomWorldConfig(), 4)
     s = simulate(sc, duration=40.0).summary
     assert float(row["min_clearance_m"]) == pytest.approx(s["min_clearance_m"], abs=1e-12)
@@ -114,7 +116,9 @@ def test_sweep_on_a_dask_cluster_gives_the_same_rows(local_sweep, tmp_path):
     "text, field",
     [
         ("worlds: {count: 0}", "worlds.count"),
-        ("grid: {loop: [paper, fast]}", "grid.loop[1]"),
+        ("grid: {loop: [!Paper {}, !Fast {}]}", "grid.loop[1]"),
+        ("grid: {loop: [paper]}", "grid.loop[0]"),
+        ("grid: {speed: [0.1, 0.2]}", "grid.speed"),
         ("grid: {alpha: [0.07, -1.0]}", "grid.alpha[1]"),
         ("grid: {omega: [40, 40]}", "grid.omega"),
         ("grid: {gains: [1]}", "grid.gains"),
@@ -145,8 +149,8 @@ def test_unreachable_scheduler_is_one_line(tmp_path):
 
 def test_a_failing_run_is_a_row_not_a_crash(monkeypatch, tmp_path):
     """A world whose simulation raises is recorded with status "error: ..." and the sweep goes on."""
-    import navesc_drake.simulation as simulation
-    from navesc_drake.sweep import run_one, summarize_rows
+    import navesc_drake.sim.simulation as simulation
+    from navesc_drake.app.sweep import run_one, summarize_rows
 
     def broken(scenario, *a, **k):
         raise RuntimeError("integrator gave up\nmore detail")
@@ -154,7 +158,7 @@ def test_a_failing_run_is_a_row_not_a_crash(monkeypatch, tmp_path):
     monkeypatch.setattr(simulation, "simulate", broken)
     (tmp_path / "tiny.yaml").write_text(SPEC)
     sweep = load_sweep(tmp_path / "tiny.yaml")
-    row = run_one(sweep.base.to_yaml(), {}, {"loop": "paper"}, 3, 5.0)
+    row = run_one(sweep.base.to_yaml(), {}, {"loop": Paper()}, 3, 5.0)
     assert row["status"] == "error: integrator gave up" and row["reached"] is False
     rows = [{"point": 0, "seed": 3, **row}, {"point": 1, "seed": 3, **row}]
     summary = summarize_rows(sweep, rows)

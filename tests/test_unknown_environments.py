@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 from navesc_drake import load_scenario, simulate
-from navesc_drake.k_policy import adaptive_k, local_minima
-from navesc_drake.navigation import ObstacleMap
-from navesc_drake.source_field import SourceField
-from navesc_drake.world import DiscObstacle, DiscWorkspace
+from navesc_drake.model.k_policy import adaptive_k, local_minima
+from navesc_drake.model.navigation import ObstacleMap
+from navesc_drake.model.source_field import SourceField
+from navesc_drake.model.disc import DiscObstacle, DiscWorkspace
 
 
 @pytest.fixture(scope="module")
@@ -114,7 +114,7 @@ def test_without_the_reset_a_large_gain_throws_the_robot_out():
 @pytest.mark.parametrize("shape", ["disc", "ellipse"])
 def test_lidar_estimates_noise_free(shape):
     """Scans from a few poses around each obstacle, clustered and fitted: discs within 2 cm, ellipses 5 cm."""
-    from navesc_drake.lidar import HitClusters, estimate, scan
+    from navesc_drake.model.lidar import HitClusters, estimate, scan
 
     name = "particle_lidar" if shape == "disc" else "particle_lidar_ellipses"
     world = load_scenario(name).make_world()
@@ -145,7 +145,7 @@ def test_lidar_estimates_noise_free(shape):
 def test_lidar_run_maps_every_obstacle_and_reaches(tmp_path, capsys):
     """particle_lidar through `navesc run`: the final map has each obstacle once, within 2 cm (after the
     5 cm inflation is taken off), and the summary and the discovery figure are written."""
-    from navesc_drake.cli import main
+    from navesc_drake.app.cli import main
 
     out = tmp_path / "lidar"
     assert main(["run", "particle_lidar", "--out", str(out), "--quiet"]) == 0
@@ -164,7 +164,7 @@ def test_lidar_run_maps_every_obstacle_and_reaches(tmp_path, capsys):
 
 def test_unknown_world_rule_phi0():
     """k = 0: phi_0 = 0.1 f0 / (0.1 f0 + beta_0), and its closed-form gradient."""
-    from navesc_drake.navigation import grad_phi_at, phi_at
+    from navesc_drake.model.navigation import grad_phi_at, phi_at
 
     ws = DiscWorkspace((0.0, 0.0), 3.0)
     m = ObstacleMap(ws, (), 0.0)

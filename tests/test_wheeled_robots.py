@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 
 from navesc_drake import load_scenario, simulate
-from navesc_drake.mecanum_plant import MecanumPlant, mecanum_geometry
-from navesc_drake.omni_plant import omni_geometry
+from navesc_drake.model.mecanum import mecanum_geometry
+from navesc_drake.systems import WheeledPlant
+from navesc_drake.model.omni import omni_geometry
 
 
 @pytest.mark.parametrize("make", [mecanum_geometry, omni_geometry])
@@ -45,7 +46,7 @@ def test_plant_saturates_and_holds_heading(heading):
     from pydrake.systems.analysis import Simulator
 
     g = mecanum_geometry()
-    p = MecanumPlant((0.0, 0.0, heading))
+    p = WheeledPlant(mecanum_geometry(), (0.0, 0.0, heading))
     ctx = p.CreateDefaultContext()
     p.get_input_port(0).FixValue(ctx, [2.0, 0.0])
     sim = Simulator(p, ctx)

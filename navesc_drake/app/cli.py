@@ -1,0 +1,326 @@
+"""The ``navesc`` command line: list, show, run and diagram the scenarios.
+
+Bad input gets one line on stderr naming the file, the field and the problem, exit status 2, and nothing
+written under --out. Warnings (the theorem's assumptions not holding) are printed, and the run goes on.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import ScenarioError
+from .output_folder import output_folder
+from .progress import Progress
+
+__all__ = ["EXIT_BAD_INPUT", "main", "write_outputs"]
+
+EXIT_BAD_INPUT = 2
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse, with its errors on one line."""
+
+    def error(self, message):
+        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
+def _positive_float(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not (math.isfinite(v) and v > 0):
+        raise argparse.ArgumentTypeError(f"must be a positive number of seconds, got {text}")
+    return v
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="navesc", description=__doc__.splitlines()[0])
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    sub.add_parser("list", help="the bundled scenarios")
+    show = sub.add_parser("show", help="print a scenario's resolved YAML (copy it to start your own)")
+    show.add_argument("scenario", help="a bundled name (navesc list) or a YAML file")
+    run = sub.add_parser("run", help="simulate a scenario; write trajectory.csv, summary.json, trajectory.png")
+    run.add_argument("scenario", help="a bundled name (navesc list) or a YAML file")
+    run.add_argument("--duration", type=_positive_float, help="simulated seconds (default: the scenario's)")
+    run.add_argument("--out", type=Path, help="output folder (default: out/SCENARIO_NAME)")
+    run.add_argument(
+        "--implementation",
+        choices=("fast", "compiled", "modular"),
+        default="fast",
+        help="fast (default): the loop compiled in two C++ SymbolicVectorSystems; compiled: the whole "
+        "Diagram in one; modular: the Python LeafSystems themselves",
+    )
+    run.add_argument(
+        "--with-averaged",
+        action="store_true",
+        help="simulate the averaged model beside the loop: px_av, py_av in the CSV, its path in the figure",
+    )
+    run.add_argument("--quiet", action="store_true", help="no progress bar")
+    lin = sub.add_parser(
+        "linearize",
+        help="averaged-model eigenvalues at the source (Linearize) and the true loop's Floquet exponents",
+    )
+    lin.add_argument("scenario", help="a bundled name (navesc list) or a YAML file")
+    lin.add_argument("--json", action="store_true", help="print one JSON object")
+    bench = sub.add_parser(
+        "bench", help="work-precision benchmark on particle_static against scipy.integrate.solve_ivp"
+    )
+    bench.add_argument("--quick", action="store_true", help="fewer tolerances, one repeat, short scaling")
+    bench.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
+    bench.add_argument("--out", type=Path, default=Path("out") / "bench",
+                       help="folder for work_precision.png and bench.json (default out/bench)")
+    bench.add_argument("--no-scaling", action="store_true", help="skip the obstacle and duration scaling")
+    sw = sub.add_parser(
+        "sweep", help="a scenario over seeded random worlds and a parameter grid, in parallel; CSV and plots"
+    )
+    sw.add_argument("spec", help="a sweep spec (YAML), or a bundled one by name (random_worlds)")
+    sw.add_argument("--out", type=Path, required=True, help="folder for results.csv, summary.json and the plots")
+    sw.add_argument("--scheduler", default="", help="a Dask scheduler address (default: local processes)")
+    sw.add_argument("--workers", type=int, default=0, help="local processes (default: the spec's, 0 = one per core)")
+    sw.add_argument("--quiet", action="store_true", help="no progress bar")
+    dia = sub.add_parser("diagram", help="render the scenario's Diagram graph to SVG or PNG")
+    dia.add_argument("scenario", help="a bundled name (navesc list) or a YAML file")
+    dia.add_argument("--out", type=Path, required=True, help="FILE.svg or FILE.png")
+    dia.add_argument("--depth", type=int, default=1, help="levels of subdiagrams to expand (default 1)")
+    dia.add_argument("--with-averaged", action="store_true", help="the side-by-side Diagram (loop + averaged model)")
+    return p
+
+
+def _warn(source: str, scenario) -> None:
+    for w in scenario.warnings():
+        print(f"navesc: warning: {source}: {w}", file=sys.stderr)
+
+
+def write_outputs(result, out: Path) -> None:
+    """Write trajectory.csv, summary.json and trajectory.png (and discoveries.png for an online map,
+    wheel_speeds.png for a wheeled robot) to ``out``, all or nothing."""
+    import matplotlib
+
+    matplotlib.use("Agg")  # files only; no window
+    from .plotting import plot_discoveries, plot_trajectory, plot_wheel_speeds
+
+    with output_folder(out) as tmp:
+        cols = result.columns()
+        with open(tmp / "trajectory.csv", "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(list(cols))
+            rows = zip(*[c.tolist() for c in cols.values()])
+            w.writerows([f"{v:.9g}" for v in row] for row in rows)
+        (tmp / "summary.json").write_text(json.dumps(result.summary, indent=2) + "\n")
+        plot_trajectory(result, tmp / "trajectory.png")
+        if result.map_state is not None:
+            plot_discoveries(result, tmp / "discoveries.png")
+        if result.wheel_speeds is not None:
+            plot_wheel_speeds(result, tmp / "wheel_speeds.png")
+
+
+def _cmd_list(args) -> int:
+    from ..config.loading import bundled_scenarios, load_scenario
+
+    for name in bundled_scenarios():
+        print(f"{name:26s} {load_scenario(name).description}")
+    return 0
+
+
+def _cmd_show(args) -> int:
+    from ..config.loading import load_scenario, scenario_path
+
+    scenario = load_scenario(args.scenario)
+    print(f"# navesc show {args.scenario}: resolved from {scenario_path(args.scenario)}")
+    print(scenario.to_yaml(), end="")
+    return 0
+
+
+def _check_out_dir(out: Path, source: str) -> None:
+    if out.exists() and not out.is_dir():
+        raise ScenarioError("exists and is not a folder", "--out", str(out))
+
+
+def _cmd_run(args) -> int:
+    from ..config.loading import load_scenario
+    from ..sim.simulation import simulate, simulate_side_by_side
+
+    scenario = load_scenario(args.scenario)
+    out = args.out if args.out is not None else Path("out") / scenario.name
+    _check_out_dir(out, args.scenario)
+    _warn(args.scenario, scenario)
+    duration = args.duration if args.duration is not None else scenario.duration
+    # the run advances in 50 chunks for the progress report, shown or not, so results do not depend on it
+    bar = Progress(duration, "s", f"{scenario.name} (simulated time)", not args.quiet)
+    result = (simulate_side_by_side if args.with_averaged else simulate)(
+        scenario, duration=duration, implementation=args.implementation, progress=bar)
+    bar.close()
+    try:
+        write_outputs(result, out)
+    except OSError as err:
+        raise ScenarioError(f"cannot write: {err.strerror or err}", "--out", str(out)) from None
+    s = result.summary
+    ttr = "-" if s["time_to_reach_s"] is None else f"{s['time_to_reach_s']:.1f} s"
+    print(
+        f"{scenario.name}: reached={s['reached']} final_error={s['final_error_m']:.4f} m "
+        f"time_to_reach={ttr} min_clearance={s['min_clearance_m']:.3f} m collided={s['collided']} "
+        f"({s['run']['wall_time_s']:.2f} s wall) -> {out}"
+    )
+    return 0
+
+
+def _pairs(values) -> list:
+    return [[float(np.real(v)), float(np.imag(v))] for v in values]
+
+
+def _fmt(values) -> str:
+    return ", ".join(f"{np.real(v):.6g}{np.imag(v):+.6g}i" if np.imag(v) else f"{np.real(v):.6g}" for v in values)
+
+
+def _cmd_linearize(args) -> int:
+    from ..analysis.floquet import floquet_analysis
+    from ..analysis.linearization import linearize_averaged
+    from ..config.loading import load_scenario
+
+    scenario = load_scenario(args.scenario)
+    if not args.json:
+        _warn(args.scenario, scenario)
+    lin = linearize_averaged(scenario)
+    fl = floquet_analysis(scenario)
+    h = scenario.esc.h
+    data = {
+        "scenario": scenario.name,
+        "source": lin.source.tolist(),
+        "A": lin.A.tolist(),
+        "A_closed_form": lin.A_closed_form.tolist(),
+        "A_relative_difference": lin.relative_error,
+        "averaged_eigenvalues": _pairs(lin.eigenvalues),
+        "averaged_eigenvalues_closed_form": _pairs(lin.eigenvalues_closed_form),
+        "period_s": fl.period,
+        "state_names": fl.state_names,
+        "orbit_initial_state": fl.orbit_initial_state.tolist(),
+        "shooting_residuals": fl.newton_residuals,
+        "monodromy": fl.monodromy.tolist(),
+        "floquet_multipliers": _pairs(fl.multipliers),
+        "floquet_exponents": _pairs(fl.exponents),
+        "minus_h": -h,
+    }
+    if args.json:
+        print(json.dumps(data, indent=2))
+        return 0
+    np.set_printoptions(precision=6, suppress=False)
+    print(f"{scenario.name}: averaged model p_av' = K [I + (h/omega) J] grad phi, linearised at p* = {lin.source.tolist()}")
+    print(f"  A (Drake Linearize) = {lin.A.tolist()}")
+    print(f"  A (closed form)     = {lin.A_closed_form.tolist()}   relative difference {lin.relative_error:.2e}")
+    print(f"  eigenvalues: {_fmt(lin.eigenvalues)}   closed form: {_fmt(lin.eigenvalues_closed_form)}")
+    print(f"true loop, state ({', '.join(fl.state_names)}), periodic orbit by shooting over T = 2 pi / omega = {fl.period:.6g} s")
+    print(f"  orbit x(t0) = {fl.orbit_initial_state.tolist()}   Newton residuals {', '.join(f'{r:.1e}' for r in fl.newton_residuals)}")
+    print(f"  monodromy M = {fl.monodromy.tolist()}")
+    print(f"  Floquet multipliers: {_fmt(fl.multipliers)}")
+    print(f"  Floquet exponents log(mu)/T: {_fmt(fl.exponents)}   (compare -h = {-h:g} and the averaged eigenvalues)")
+    return 0
+
+
+def _cmd_bench(args) -> int:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from ..analysis.benchmark import run_benchmark
+    from .bench_report import format_table
+    from .plotting import plot_work_precision
+
+    _check_out_dir(args.out, "--out")
+    progress = None if args.json else (lambda line: print(line, file=sys.stderr))
+    result = run_benchmark(quick=args.quick, with_scaling=not args.no_scaling, progress=progress)
+    try:
+        args.out.mkdir(parents=True, exist_ok=True)
+        (args.out / "bench.json").write_text(json.dumps(result, indent=2, default=float) + "\n")
+        plot_work_precision(result, args.out / "work_precision.png")
+    except OSError as err:
+        raise ScenarioError(f"cannot write: {err.strerror or err}", "--out", str(args.out)) from None
+    if args.json:
+        print(json.dumps(result, indent=2, default=float))
+    else:
+        print(format_table(result))
+        print(f"-> {args.out / 'bench.json'}, {args.out / 'work_precision.png'}")
+    return 0
+
+
+def _cmd_diagram(args) -> int:
+    from ..config.loading import load_scenario
+    from ..wiring.diagrams import build_diagram, build_side_by_side
+    from .rendering import FORMATS, render_diagram
+
+    if args.out.suffix not in FORMATS:
+        raise ScenarioError("the file name must end in .svg or .png", "--out", str(args.out))
+    if args.depth < 0:
+        raise ScenarioError(f"must be >= 0, got {args.depth}", "--depth", "<command line>")
+    scenario = load_scenario(args.scenario)
+    diagram = (build_side_by_side if args.with_averaged else build_diagram)(scenario).diagram
+    try:
+        if args.out.parent and not args.out.parent.exists():
+            args.out.parent.mkdir(parents=True)
+        render_diagram(diagram, args.out, max_depth=args.depth)
+    except OSError as err:
+        raise ScenarioError(f"cannot write: {err.strerror or err}", "--out", str(args.out)) from None
+    print(f"{scenario.name}: diagram -> {args.out}")
+    return 0
+
+
+def _cmd_sweep(args) -> int:
+    import time
+
+    from ..config.sweep_spec import load_sweep
+    from .sweep import execute, label, summarize_rows, write
+
+    sweep = load_sweep(args.spec)
+    _check_out_dir(args.out, args.spec)
+    if args.workers < 0:
+        raise ScenarioError(f"must be >= 0, got {args.workers}", "--workers", args.spec)
+    t0 = time.perf_counter()
+    rows = execute(sweep, scheduler=args.scheduler, workers=args.workers, progress=not args.quiet)
+    summary = summarize_rows(sweep, rows)
+    wall = time.perf_counter() - t0
+    try:
+        write(sweep, rows, summary, args.out, wall)
+    except OSError as err:
+        raise ScenarioError(f"cannot write: {err.strerror or err}", "--out", str(args.out)) from None
+    print(f"{sweep.spec.name}: {len(rows)} runs of {sweep.base.name} on {sweep.spec.worlds.count} random worlds "
+          f"({sweep.spec.duration:g} s each) in {wall:.1f} s wall")
+    print(f"{'grid point':<36} {'reached':>9} {'rate':>6} {'collided':>8} {'median t':>9} {'min clear':>9}")
+    for p in summary:
+        med = "-" if p["median_time_to_reach_s"] is None else f"{p['median_time_to_reach_s']:.1f} s"
+        print(f"{label(sweep, p['params']):<36} {p['reached']:>4}/{p['runs']:<4} {100 * p['success_rate']:>5.0f}% "
+              f"{p['collisions']:>8} {med:>9} {p['min_clearance_m']:>7.3f} m")
+        if p["errors"]:
+            print(f"  {p['errors']} run(s) failed; see the status column of results.csv")
+    print(f"-> {args.out}")
+    return 0
+
+
+def main(argv=None) -> int:
+    args = _parser().parse_args(argv)
+    command = {
+        "list": _cmd_list,
+        "show": _cmd_show,
+        "run": _cmd_run,
+        "linearize": _cmd_linearize,
+        "bench": _cmd_bench,
+        "diagram": _cmd_diagram,
+        "sweep": _cmd_sweep,
+    }
+    try:
+        return command[args.command](args)
+    except ScenarioError as err:
+        print(f"navesc: error: {err}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("navesc: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,360 @@
+"""Figures: the run drawn as the paper draws it (Fig. SIM_01): level sets of phi, the true gradient-flow path
+of phi from the start in magenta, the ESC path in black, start 'x', source 'o', obstacles and the wall; and,
+for side-by-side runs, the averaged model's path and the deviation |p_hat - p_av|(t)."""
+
+from __future__ import annotations
+
+import matplotlib
+import matplotlib.pyplot as plt
+import matplotlib.ticker
+import numpy as np
+
+from ..analysis.gradient_flow import gradient_flow_path
+from ..model.navigation import phi_at
+
+__all__ = [
+    "draw_world", "phi_grid", "plot_continuous_vs_discrete", "plot_deviation", "plot_deviation_scaling",
+    "plot_discoveries", "plot_loops", "plot_sweep", "plot_trajectory", "plot_wheel_speeds", "plot_work_precision",
+]
+
+
+def _finish(fig, path):
+    """Save to ``path`` (and close) if given; return the Figure."""
+    if path is not None:
+        fig.savefig(path)
+        plt.close(fig)
+    return fig
+
+
+def phi_grid(obstacle_map, field, world, n: int = 300, t: float = 0.0, mask=None):
+    """phi on an n x n grid over the workspace, NaN outside the wall and the ``mask`` shapes (default:
+    every real obstacle of ``world``)."""
+    ws = world.workspace
+    xs = np.linspace(ws.center[0] - ws.radius, ws.center[0] + ws.radius, n)
+    ys = np.linspace(ws.center[1] - ws.radius, ws.center[1] + ws.radius, n)
+    X, Y = np.meshgrid(xs, ys)
+    free = ws.beta(X, Y) > 0
+    for o in world.obstacles if mask is None else mask:
+        free &= o.beta(X, Y) > 0
+    with np.errstate(invalid="ignore", divide="ignore"):
+        Z = np.where(free, phi_at(obstacle_map, field, X, Y, t), np.nan)
+    return X, Y, Z
+
+
+def draw_world(ax, world, obstacle_map=None):
+    """The wall and the obstacles (known ones filled dark, unknown ones hatched)."""
+    wall = world.workspace.outline()
+    ax.plot(wall[:, 0], wall[:, 1], color="k", lw=1.5)
+    for o in world.obstacles:
+        pts = o.outline()
+        if o.known:
+            ax.fill(pts[:, 0], pts[:, 1], color="0.35", zorder=3)
+        else:
+            ax.fill(pts[:, 0], pts[:, 1], facecolor="none", edgecolor="0.35", hatch="///", zorder=3)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+
+
+def plot_trajectory(result, path=None, show_robot: bool = True):
+    """The paper's figure for one run; saved to ``path`` if given. Returns the Figure."""
+    sc = result.scenario
+    world = sc.make_world()
+    nav_map = sc.make_obstacle_map()
+    field = sc.make_source_field()
+    fig, ax = plt.subplots(figsize=(7.2, 6.6), dpi=110)
+    X, Y, Z = phi_grid(nav_map, field, world)
+    levels = np.linspace(0.0, 1.0, 41)[1:-1] ** 1.5
+    norm = matplotlib.colors.Normalize(0.0, 1.0)
+    ax.contour(X, Y, Z, levels=levels, cmap="viridis", norm=norm, linewidths=0.7, zorder=1)
+    fig.colorbar(
+        matplotlib.cm.ScalarMappable(norm=norm, cmap="viridis"),
+        ax=ax,
+        shrink=0.8,
+        label=r"$\varphi$ (level sets, source at $t = 0$)",
+    )
+    draw_world(ax, world)
+    flow = gradient_flow_path(nav_map, field, sc.start)
+    ax.plot(flow[:, 0], flow[:, 1], color="magenta", lw=2.0, label=r"gradient flow $-\nabla\varphi$", zorder=4)
+    if result.pose is not None:  # a wheeled robot: its trail and footprint, as the paper's Gazebo figures
+        fp = sc.make_footprint()
+        every = max(1, int(round(4.0 / sc.log_period)))
+        for x, y, th in result.pose[::every]:
+            pts = fp.outline(x, y, th)
+            ax.plot(pts[:, 0], pts[:, 1], color="tab:blue", lw=0.6, alpha=0.5, zorder=4)
+        for o in nav_map.obstacles:  # the agent's inflated obstacles
+            pts = o.outline()
+            ax.plot(pts[:, 0], pts[:, 1], "--", color="0.4", lw=0.8, zorder=3)
+        ax.plot(result.q[:, 0], result.q[:, 1], color="k", lw=1.0, label="robot trail", zorder=5)
+        ax.plot(result.p_hat[:, 0], result.p_hat[:, 1], color="tab:blue", lw=0.8, label=r"ESC centre $\hat p$", zorder=5)
+    else:
+        if show_robot:
+            ax.plot(result.q[:, 0], result.q[:, 1], color="0.6", lw=0.3, alpha=0.6, label="robot q", zorder=4)
+        ax.plot(result.p_hat[:, 0], result.p_hat[:, 1], color="k", lw=1.4, label=r"ESC centre $\hat p$", zorder=5)
+    if result.p_av is not None:
+        ax.plot(result.p_av[:, 0], result.p_av[:, 1], "--", color="darkorange", lw=1.6,
+                label=r"averaged model $p_{av}$", zorder=5)
+    ax.plot(*sc.start, "x", color="k", ms=10, mew=2.5, zorder=6, label="start")
+    src = result.source
+    if not field.is_static:
+        ax.plot(src[:, 0], src[:, 1], "--", color="red", lw=1.5, zorder=6, label="source path")
+        ax.plot(*src[-1], "o", color="red", mfc="none", ms=10, mew=2, zorder=6)
+    ax.plot(*src[0], "o", color="red", mfc="none", ms=10, mew=2, zorder=6, label="source")
+    s = result.summary
+    status = "reached" if s.get("reached") else "not reached"
+    if s.get("stop_time_s") is not None:  # ended by the CollisionMonitor
+        status = f"{s['status'].replace('_', ' ')} at t = {s['stop_time_s']:.4g} s"
+        ax.plot(*s["stop_position"], "*", color="red", ms=16, mec="k", zorder=7, label="stop (contact)")
+    ax.set_title(
+        f"{sc.name}: {status}, final error {s['final_error_m']:.3f} m, "
+        f"min clearance {s['min_clearance_m']:.3f} m",
+        fontsize=10,
+    )
+    ax.legend(loc="lower left", fontsize=8, framealpha=0.9)
+    fig.tight_layout()
+    return _finish(fig, path)
+
+
+def plot_deviation(result, path=None):
+    """|p_hat - p_av|(t) beside epsilon = alpha |C| / omega, the order the proof predicts."""
+    fig, ax = plt.subplots(figsize=(7.0, 3.2), dpi=110)
+    ax.plot(result.t, 1e3 * result.deviation, color="k", lw=0.8, label=r"$|\hat p - p_{av}|$")
+    eps = result.scenario.epsilon
+    ax.axhline(1e3 * eps, color="tab:red", ls="--", lw=1, label=rf"$\varepsilon = \alpha|C|/\omega$ = {eps:.4f} m")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("deviation [mm]")
+    ax.set_yscale("log")
+    ax.legend(fontsize=8)
+    ax.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    return _finish(fig, path)
+
+
+def plot_deviation_scaling(scaling: dict, path=None):
+    """Log-log deviation against epsilon for the omega and alpha sweeps of
+    ``analysis.averaging_error.deviation_scaling``."""
+    fig, ax = plt.subplots(figsize=(5.6, 4.2), dpi=110)
+    for name, marker in (("omega", "o"), ("alpha", "s")):
+        sweep = scaling[f"{name}_sweep"]
+        eps = np.array([r["epsilon"] for r in sweep["rows"]])
+        dev = np.array([r["sup_deviation_m"] for r in sweep["rows"]])
+        ax.loglog(eps, dev, marker, ls="-", label=f"{name} sweep, slope {sweep['slope']:.2f}")
+    e0 = scaling["alpha_sweep"]["rows"][0]
+    guide = np.array([1e-3, 5e-2])
+    ax.loglog(guide, e0["sup_deviation_m"] * guide / e0["epsilon"], ":", color="0.5", label="slope 1")
+    ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+    ax.yaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+    ax.set_xlabel(r"$\varepsilon = \alpha |C| / \omega$")
+    ax.set_ylabel(rf"sup $|\hat p - p_{{av}}|$ on [0, {scaling['window_s']:g}] s [m]")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    return _finish(fig, path)
+
+
+def _panel(ax, world, obstacle_map, field, path, title, marker=None, n: int = 160):
+    X, Y, Z = phi_grid(obstacle_map, field, world, n=n, mask=obstacle_map.obstacles)
+    norm = matplotlib.colors.Normalize(0.0, 1.0)
+    ax.contour(X, Y, Z, levels=np.linspace(0.0, 1.0, 31)[1:-1] ** 1.5, cmap="viridis", norm=norm,
+               linewidths=0.6, zorder=1)
+    wall = world.workspace.outline()
+    ax.plot(wall[:, 0], wall[:, 1], color="k", lw=1.2)
+    for o in world.obstacles:  # the real obstacles, as outlines
+        pts = o.outline()
+        ax.plot(pts[:, 0], pts[:, 1], color="0.3", lw=0.8, zorder=3)
+    for o in obstacle_map.obstacles:  # what the agent knows, filled
+        pts = o.outline()
+        ax.fill(pts[:, 0], pts[:, 1], color="0.35", alpha=0.8, zorder=3)
+    ax.plot(path[:, 0], path[:, 1], color="k", lw=1.2, zorder=5)
+    if marker is not None:
+        ax.plot(*marker, "o", color="tab:orange", ms=6, zorder=6)
+    ax.plot(*field.source_position(0.0), "o", color="red", mfc="none", ms=8, mew=1.5, zorder=6)
+    ax.set_aspect("equal")
+    ax.set_title(title, fontsize=8)
+    ax.tick_params(labelsize=7)
+
+
+def plot_discoveries(result, path=None, max_panels: int = 8):
+    """The paper's multi-panel figure (Fig. KNOWNOT_LS): the path on the level sets of phi right before
+    each map update (with the map the agent had then), and the final map and path."""
+    sc = result.scenario
+    world, field = sc.make_world(), sc.make_source_field()
+    state = result.map_state
+    log = list(state.log) if state is not None else []
+    maps = [sc.make_obstacle_map()] + (list(state.history) if state is not None else [])
+    events = [(j, r) for j, r in enumerate(log) if r["event"] == "discovered"]
+    if len(events) > max_panels - 1:
+        events = events[: max_panels - 1]
+    n = len(events) + 1
+    cols = min(4, n)
+    rows = int(np.ceil(n / cols))
+    fig, axes = plt.subplots(rows, cols, figsize=(3.3 * cols, 3.3 * rows), dpi=110, squeeze=False)
+    for ax in axes.ravel()[n:]:
+        ax.set_visible(False)
+    for panel, (j, r) in enumerate(events):
+        before = maps[j]
+        keep = result.t <= r["time_s"]
+        title = (f"t = {r['time_s']:.2f} s, before obstacle {r['obstacle']}\n"
+                 f"k = {before.k:g} -> {r['k_after']:g}")
+        _panel(axes.ravel()[panel], world, before, field, result.p_hat[keep], title, r["q"])
+    final = result.final_map
+    s = result.summary
+    _panel(axes.ravel()[n - 1], world, final, field, result.p_hat,
+           f"final: k = {final.k:g}, {'reached' if s.get('reached') else 'not reached'}\n"
+           f"min clearance {s['min_clearance_m']:.3f} m")
+    fig.suptitle(f"{sc.name}: the path on the level sets of phi before each map update", fontsize=10)
+    fig.tight_layout()
+    return _finish(fig, path)
+
+
+def plot_wheel_speeds(result, path=None):
+    """Wheel speeds and the robot's speed over time, with their limits."""
+    sc = result.scenario
+    g = sc.make_geometry()
+    fig, ax = plt.subplots(2, 1, figsize=(7.5, 5.0), dpi=110, sharex=True)
+    for i in range(result.wheel_speeds.shape[1]):
+        ax[0].plot(result.t, result.wheel_speeds[:, i], lw=0.6, label=f"wheel {i + 1}")
+    for sign in (1, -1):
+        ax[0].axhline(sign * g.max_wheel_speed, color="tab:red", ls="--", lw=1)
+    ax[0].set_ylabel("wheel speed [rad/s]")
+    ax[0].legend(fontsize=7, ncol=4, loc="upper right")
+    vx, vy = g.world_velocity(result.wheel_speeds, result.pose[:, 2])
+    if g.limit_kind == "norm":
+        ax[1].plot(result.t, np.hypot(vx, vy), color="k", lw=0.6, label="|v|")
+    else:
+        ax[1].plot(result.t, vx, lw=0.6, label="$v_x$")
+        ax[1].plot(result.t, vy, lw=0.6, label="$v_y$")
+        ax[1].axhline(-g.linear_limit, color="tab:red", ls="--", lw=1)
+    ax[1].axhline(g.linear_limit, color="tab:red", ls="--", lw=1, label="limit")
+    ax[1].set_ylabel("speed [m/s]")
+    ax[1].set_xlabel("t [s]")
+    ax[1].legend(fontsize=7, loc="upper right")
+    fig.suptitle(f"{sc.name}: wheel speeds and speed against the limits", fontsize=10)
+    fig.tight_layout()
+    return _finish(fig, path)
+
+
+def plot_continuous_vs_discrete(continuous, discrete, path=None):
+    """The ESC centre of the continuous loop and of the discretised one on the level sets of phi, and
+    their distance over time."""
+    sc = continuous.scenario
+    world, nav_map, field = sc.make_world(), sc.make_obstacle_map(), sc.make_source_field()
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4.8), dpi=110, gridspec_kw={"width_ratios": [1.1, 1]})
+    X, Y, Z = phi_grid(nav_map, field, world, n=200)
+    ax[0].contour(X, Y, Z, levels=np.linspace(0, 1, 31)[1:-1] ** 1.5, cmap="viridis", linewidths=0.6)
+    draw_world(ax[0], world)
+    ax[0].plot(*continuous.p_hat.T, color="k", lw=1.3, label="continuous ESC")
+    ratio = discrete.scenario.esc.loop.sample_ratio
+    ax[0].plot(*discrete.p_hat.T, color="tab:orange", lw=1.3, label=rf"discretised, $\omega_s = {ratio:g}\,\omega$")
+    ax[0].plot(*sc.start, "x", color="k", ms=9, mew=2)
+    ax[0].plot(*field.source_position(0.0), "o", color="red", mfc="none", ms=9, mew=2)
+    ax[0].legend(fontsize=8, loc="lower left")
+    n = min(len(continuous.t), len(discrete.t))
+    ax[1].plot(continuous.t[:n], np.hypot(*(continuous.p_hat[:n] - discrete.p_hat[:n]).T), color="k", lw=0.8)
+    ax[1].set_xlabel("t [s]")
+    ax[1].set_ylabel(r"$|\hat p_{cont} - \hat p_{disc}|$ [m]")
+    ax[1].grid(alpha=0.3)
+    fig.suptitle(f"{sc.name}: continuous against discretised ESC", fontsize=10)
+    fig.tight_layout()
+    return _finish(fig, path)
+
+
+def plot_sweep(doc: dict, rows: list[dict], success_path=None, clearance_path=None):
+    """The sweep's summary plots: success rate per grid point (with collisions) and the fraction of
+    worlds reached by time t; the histogram of the minimum clearance per grid point."""
+    points = doc["points"]
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11, 4.2), constrained_layout=True)
+    x = np.arange(len(points))
+    rates = [100 * p["success_rate"] for p in points]
+    ax.bar(x, rates, color=[colors[i % len(colors)] for i in x])
+    for i, p in enumerate(points):
+        ax.text(i, rates[i] + 1.5, f"{p['reached']}/{p['runs']}\n{p['collisions']} collided", ha="center", fontsize=8)
+    ax.set_xticks(x, [p["label"].replace(", ", "\n") for p in points], fontsize=8)
+    ax.set_ylim(0, 118)
+    ax.set_ylabel("reached the source [%]")
+    ax.set_title(f"{doc['name']}: {points[0]['runs']} random worlds per point")
+    horizon = doc["duration_s"]
+    for i, p in enumerate(points):
+        times = np.sort([r["time_to_reach_s"] for r in rows if r["point"] == p["point"] and r["reached"]])
+        t = np.concatenate([[0.0], times, [horizon]])
+        frac = 100 * np.concatenate([[0.0], np.arange(1, len(times) + 1), [len(times)]]) / p["runs"]
+        ax2.step(t, frac, where="post", color=colors[i % len(colors)], label=p["label"])
+    ax2.set_xlim(0, horizon)
+    ax2.set_ylim(0, 102)
+    ax2.set_xlabel("t [s]")
+    ax2.set_ylabel("reached by t [%]")
+    ax2.set_title("time to reach (within the goal tolerance, staying)")
+    ax2.grid(alpha=0.3)
+    ax2.legend(fontsize=8, loc="lower right")
+    _finish(fig, success_path)
+    fig2, ax3 = plt.subplots(figsize=(6.5, 4.2), constrained_layout=True)
+    clear = [r["min_clearance_m"] for r in rows if r["min_clearance_m"] is not None] or [0.0]
+    bins = np.linspace(min(0.0, min(clear)), max(max(clear) * 1.02, 1e-3), 30)
+    for i, p in enumerate(points):
+        c = [r["min_clearance_m"] for r in rows if r["point"] == p["point"] and r["min_clearance_m"] is not None]
+        ax3.hist(c, bins=bins, histtype="step", lw=1.6, color=colors[i % len(colors)], label=p["label"])
+    ax3.axvline(0.0, color="k", lw=1)
+    ax3.set_xlabel("minimum clearance to obstacles and wall over the run [m]")
+    ax3.set_ylabel("worlds")
+    ax3.set_title("clearance (0 = contact)")
+    ax3.legend(fontsize=8)
+    _finish(fig2, clearance_path)
+    return fig, fig2
+
+
+def plot_loops(results: dict, path=None):
+    """Several runs in the same world on the level sets of phi (left) and their errors |p_hat - p_s|(t)
+    (right); ``results`` maps a label to a Result (with p_av when the averaged model ran beside it)."""
+    first = next(iter(results.values()))
+    sc = first.scenario
+    world, nav_map, field = sc.make_world(), sc.make_obstacle_map(), sc.make_source_field()
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(12.5, 5.6), dpi=110, gridspec_kw={"width_ratios": [1.15, 1]})
+    X, Y, Z = phi_grid(nav_map, field, world)
+    levels = np.linspace(0.0, 1.0, 41)[1:-1] ** 1.5
+    ax.contour(X, Y, Z, levels=levels, cmap="viridis", linewidths=0.6, zorder=1)
+    draw_world(ax, world)
+    colors = ("k", "tab:blue", "tab:red", "tab:green")
+    for (label, r), c in zip(results.items(), colors):
+        s = r.summary
+        tag = f"reached in {s['time_to_reach_s']:.0f} s" if s["reached"] else "not reached"
+        ax.plot(r.p_hat[:, 0], r.p_hat[:, 1], color=c, lw=1.5, zorder=5, label=f"{label}: {tag}")
+        ax2.semilogy(r.t, np.maximum(r.error, 1e-5), color=c, lw=1.3, label=label)
+        if r.p_av is not None:
+            ax.plot(r.p_av[:, 0], r.p_av[:, 1], "--", color="darkorange", lw=1.4, zorder=6, label=f"{label}: averaged model")
+            err_av = np.hypot(r.p_av[:, 0] - r.source[:, 0], r.p_av[:, 1] - r.source[:, 1])
+            ax2.semilogy(r.t, np.maximum(err_av, 1e-5), "--", color="darkorange", lw=1.2, label=f"{label}: averaged")
+    ax.plot(*sc.start, "x", color="k", ms=10, mew=2.5, zorder=7, label="start")
+    ax.plot(*first.source[0], "o", color="red", mfc="none", ms=10, mew=2, zorder=7, label="source")
+    ax.legend(loc="lower left", fontsize=8, framealpha=0.9)
+    ax.set_title(f"{sc.name}: paths of the ESC centre on the level sets of $\\varphi$", fontsize=10)
+    ax2.axhline(sc.goal_tolerance, color="0.5", lw=0.8, ls=":")
+    ax2.set_xlabel("t [s]")
+    ax2.set_ylabel(r"$|\hat p - p^*|$ [m]")
+    ax2.set_xlim(0, first.t[-1])
+    ax2.grid(alpha=0.3, which="both")
+    ax2.legend(fontsize=8)
+    ax2.set_title("distance to the source (dotted: goal tolerance)", fontsize=10)
+    fig.tight_layout()
+    return _finish(fig, path)
+
+
+def plot_work_precision(result: dict, path) -> None:
+    """The benchmark's work-precision plot: final error against integration wall time per method."""
+    fig, ax = plt.subplots(figsize=(7.5, 5.0), dpi=110)
+    families = [f for f in dict.fromkeys(r["family"] for r in result["rows"])]
+    for f in families:
+        rows = sorted((r for r in result["rows"] if r["family"] == f), key=lambda r: r["wall_s"])
+        style = "o-" if f.startswith("drake") else "s--"
+        ax.loglog([r["wall_s"] for r in rows], [max(r["error_m"], 1e-12) for r in rows], style, label=f, ms=5)
+    ax.axhline(result["target_error_m"], color="0.4", ls=":", lw=1)
+    ax.set_xlabel("integration wall time [s] (best of repeats)")
+    ax.set_ylabel(r"final $|\hat p - \hat p_{ref}|$ [m]")
+    sp = result["speedup"]
+    ax.set_title(f"particle_static, {result['duration_s']:g} s: scipy best / project best at 1e-4 m = "
+                 + (f"{sp:.2f}" if sp else "n/a"), fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)

@@ -1,0 +1,177 @@
+"""Running a sweep: each (grid point, seed) simulated in its own process (``simulate``, the fast path where
+it applies), on all local cores by default, or on a Dask cluster given its scheduler address; one CSV row
+per run, a summary per grid point, and two plots."""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import json
+import os
+import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from multiprocessing import get_context
+from pathlib import Path
+
+from ..config.loading import parse_scenario
+from ..config.random_worlds import RandomWorldConfig, random_world
+from ..config.sweep_spec import GRID_FIELDS, Sweep, apply, grid_value
+from ..errors import ScenarioError
+from .output_folder import output_folder
+from .progress import Progress
+
+__all__ = ["RESULT_FIELDS", "execute", "label", "run_one", "summarize_rows", "write"]
+
+RESULT_FIELDS = (
+    "reached", "time_to_reach_s", "final_error_m", "min_clearance_m", "collided", "status",
+    "implementation", "wall_time_s",
+)
+
+
+def run_one(base_yaml: str, generator: dict, params: dict, seed: int, duration: float) -> dict:
+    """Simulate one world (in a worker process): the CSV row's results."""
+    from ..sim.simulation import simulate
+
+    base = parse_scenario(base_yaml)
+    sc = random_world(apply(base, params), RandomWorldConfig(**generator), seed)
+    sc = dataclasses.replace(sc, duration=duration)
+    t0 = time.perf_counter()
+    try:
+        s = simulate(sc).summary
+    except Exception as err:  # one failed world is a row, not the end of the sweep
+        return {"reached": False, "time_to_reach_s": None, "final_error_m": None, "min_clearance_m": None,
+                "collided": False, "status": "error: " + (str(err).splitlines() or [type(err).__name__])[0][:200],
+                "implementation": "", "wall_time_s": round(time.perf_counter() - t0, 3)}
+    return {
+        "reached": s["reached"],
+        "time_to_reach_s": s["time_to_reach_s"],
+        "final_error_m": s["final_error_m"],
+        "min_clearance_m": s["min_clearance_m"],
+        "collided": s["collided"],
+        "status": s["status"],
+        "implementation": s["run"]["implementation"],
+        "wall_time_s": round(time.perf_counter() - t0, 3),
+    }
+
+
+def _run_on_dask(sweep: Sweep, args: list, scheduler: str, progress: bool, connect_timeout: str) -> list:
+    try:
+        from dask.distributed import Client, as_completed as dask_completed
+    except ImportError:
+        raise ScenarioError("needs Dask: python -m pip install '.[dask]'", "--scheduler", sweep.source) from None
+    try:
+        client = Client(scheduler, timeout=connect_timeout)
+    except (OSError, TimeoutError, ValueError) as err:
+        problem = str(err).splitlines()[0] if str(err) else type(err).__name__
+        raise ScenarioError(f"cannot connect to {scheduler}: {problem}", "--scheduler", sweep.source) from None
+    results: list = [None] * len(args)
+    with client:
+        n = len(client.scheduler_info().get("workers", {}))
+        bar = Progress(len(args), "runs", f"sweep on Dask {scheduler} ({n} workers)", progress)
+        futures = [client.submit(run_one, *a, pure=False) for a in args]
+        index = {f.key: i for i, f in enumerate(futures)}
+        for done, future in enumerate(dask_completed(futures), 1):
+            results[index[future.key]] = future.result()
+            bar.update_to(done)
+        bar.close()
+    return results
+
+
+def _run_locally(args: list, workers: int, progress: bool) -> list:
+    results: list = [None] * len(args)
+    bar = Progress(len(args), "runs", f"sweep on {workers} local processes", progress)
+    with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
+        futures = {pool.submit(run_one, *a): i for i, a in enumerate(args)}
+        for done, future in enumerate(as_completed(futures), 1):
+            results[futures[future]] = future.result()
+            bar.update_to(done)
+    bar.close()
+    return results
+
+
+def execute(sweep: Sweep, scheduler: str = "", workers: int = 0, progress: bool = True,
+            connect_timeout: str = "20s") -> list[dict]:
+    """Run every (grid point, seed).
+
+    Args:
+        sweep: a loaded Sweep.
+        scheduler: a Dask scheduler address (default: the spec's; empty: local processes). Its workers need
+            navesc-drake installed, as ``run_one`` is sent by reference.
+        workers: local processes (0: the spec's, or one per core).
+        progress: show a progress bar on stderr.
+    Returns:
+        One row (a dict) per run, in grid-point then seed order.
+    """
+    runs = sweep.runs()
+    base_yaml = sweep.base.to_yaml()
+    generator = dataclasses.asdict(sweep.spec.worlds.generator)
+    args = [(base_yaml, generator, params, seed, sweep.spec.duration) for _, params, seed in runs]
+    scheduler = scheduler or sweep.spec.scheduler
+    if scheduler:
+        results = _run_on_dask(sweep, args, scheduler, progress, connect_timeout)
+    else:
+        results = _run_locally(args, workers or sweep.spec.workers or os.cpu_count() or 1, progress)
+    rows = []
+    for (point, params, seed), res in zip(runs, results):
+        row = {"point": point, "seed": seed}
+        for key in GRID_FIELDS:
+            row[key] = grid_value(params, sweep.base, key)
+        row.update(res)
+        rows.append(row)
+    return rows
+
+
+def summarize_rows(sweep: Sweep, rows: list[dict]) -> list[dict]:
+    """Per grid point: runs, reached, success rate, collisions, time-to-reach and clearance statistics."""
+    out = []
+    for i, params in enumerate(sweep.points or [{}]):
+        mine = [r for r in rows if r["point"] == i]
+        times = sorted(r["time_to_reach_s"] for r in mine if r["reached"] and r["time_to_reach_s"] is not None)
+        clear = [r["min_clearance_m"] for r in mine if r["min_clearance_m"] is not None]
+        out.append({
+            "point": i,
+            "params": {k: grid_value(params, sweep.base, k) for k in GRID_FIELDS},
+            "runs": len(mine),
+            "reached": sum(r["reached"] for r in mine),
+            "success_rate": sum(r["reached"] for r in mine) / len(mine),
+            "collisions": sum(r["collided"] for r in mine),
+            "median_time_to_reach_s": times[len(times) // 2] if times else None,
+            "max_time_to_reach_s": times[-1] if times else None,
+            "min_clearance_m": min(clear) if clear else float("nan"),
+            "errors": sum(str(r["status"]).startswith("error") for r in mine),
+            "wall_time_s": round(sum(r["wall_time_s"] for r in mine), 2),
+        })
+    return out
+
+
+def label(sweep: Sweep, params: dict) -> str:
+    """A grid point's name from the fields that vary ("base" when none does); ``params`` as plain data."""
+    keys = sweep.varied or [k for k in GRID_FIELDS if getattr(sweep.spec.grid, k)]
+    return ", ".join(f"{k} = {params[k]}" for k in keys) or "base"
+
+
+def write(sweep: Sweep, rows: list[dict], summary: list[dict], out: Path, wall_time: float) -> None:
+    """results.csv, summary.json, success_rate.png and clearance_histogram.png, all or nothing."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from .plotting import plot_sweep
+
+    with output_folder(out) as tmp:
+        columns = ["point", "seed", *GRID_FIELDS, *RESULT_FIELDS]
+        with open(tmp / "results.csv", "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=columns)
+            w.writeheader()
+            for r in rows:
+                w.writerow({k: ("" if r[k] is None else r[k]) for k in columns})
+        doc = {
+            "name": sweep.spec.name,
+            "base": sweep.base.name,
+            "spec": sweep.source,
+            "duration_s": sweep.spec.duration,
+            "worlds": dataclasses.asdict(sweep.spec.worlds),
+            "wall_time_s": round(wall_time, 2),
+            "points": [{**s, "label": label(sweep, s["params"])} for s in summary],
+        }
+        (tmp / "summary.json").write_text(json.dumps(doc, indent=2) + "\n")
+        plot_sweep(doc, rows, tmp / "success_rate.png", tmp / "clearance_histogram.png")

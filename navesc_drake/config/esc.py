@@ -1,0 +1,76 @@
+"""The ESC loop's gains and its variant, ``esc.loop``: ``!Paper {}`` (the paper's continuous loop),
+``!Sampled {sample_ratio}`` (the same loop sampled at omega_s = sample_ratio omega, as in the paper's robot
+runs) or ``!Normalized {speed, speed_filter}`` (the non-stalling loop: a LogBarrier before the filter and a
+speed-normalised integrator). A new loop is a spec here, its systems, and one entry in ``LoopSpec`` and in
+``wiring.loops``."""
+
+
+import dataclasses
+import math
+import typing
+
+__all__ = ["EscConfig", "LoopSpec", "Normalized", "Paper", "Sampled"]
+
+
+@dataclasses.dataclass
+class Paper:
+    """The paper's continuous loop: HighPassFilter and DemodulatorIntegrator."""
+
+    name = "paper"
+
+    def problems(self) -> list[tuple[str, str]]:
+        return []
+
+
+@dataclasses.dataclass
+class Sampled:
+    """The paper's loop sampled at omega_s = sample_ratio * omega (zero-order hold on the command)."""
+
+    name = "sampled"
+    sample_ratio: float = 10.0
+
+    def problems(self) -> list[tuple[str, str]]:
+        r = self.sample_ratio
+        return [] if math.isfinite(r) and r > 0 else [("sample_ratio", f"must be positive, got {r:g}")]
+
+
+@dataclasses.dataclass
+class Normalized:
+    """The non-stalling loop: psi = -log(1 - phi) before the filter, the integrator's speed capped near
+    ``speed`` [m/s] by the low-passed (``speed_filter`` [rad/s]) mean square of e."""
+
+    name = "normalized"
+    speed: float = 0.1
+    speed_filter: float = 4.0
+
+    def problems(self) -> list[tuple[str, str]]:
+        return [(n, f"must be positive, got {getattr(self, n):g}") for n in ("speed", "speed_filter")
+                if not (math.isfinite(getattr(self, n)) and getattr(self, n) > 0)]
+
+
+LoopSpec = typing.Union[Paper, Sampled, Normalized]
+LOOPS = {cls.name: cls for cls in typing.get_args(LoopSpec)}
+
+
+@dataclasses.dataclass
+class EscConfig:
+    """Dither frequency omega [rad/s], amplitude alpha [m], gain C (< 0 descends), HPF cut-off h [rad/s]."""
+
+    omega: float = 40.0
+    alpha: float = 0.07
+    C: float = -10.0
+    h: float = 20.0
+    loop: LoopSpec = dataclasses.field(default_factory=Paper)
+
+    @property
+    def is_normalized(self) -> bool:
+        return isinstance(self.loop, Normalized)
+
+    @property
+    def is_discrete(self) -> bool:
+        return isinstance(self.loop, Sampled)
+
+    @property
+    def sample_period(self) -> float:
+        """T_s = 2 pi / omega_s (0 for a continuous loop)."""
+        return 2.0 * math.pi / (self.loop.sample_ratio * self.omega) if self.is_discrete else 0.0

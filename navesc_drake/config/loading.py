@@ -1,0 +1,219 @@
+"""Reading scenario files: the raw YAML is checked against the schema (unknown or misspelt keys, wrong
+types, unknown ``!Type`` tags, the pre-tag forms of older files, with the path of the offending field)
+before pydrake's ``yaml_load_typed`` reads it, and the result is validated once. Every problem is a
+one-line ``ScenarioError``: ``FILE: FIELD: problem``."""
+
+from __future__ import annotations
+
+import dataclasses
+import types
+import typing
+from pathlib import Path
+
+from pydrake.common.yaml import yaml_load_data, yaml_load_typed
+
+from ..errors import ScenarioError
+from .scenario import Scenario
+from .validation import validate
+
+__all__ = ["SCENARIO_DIR", "bundled_scenarios", "check_node", "load_scenario", "parse_scenario",
+           "read_yaml", "scenario_path"]
+
+SCENARIO_DIR = Path(__file__).parent / "scenarios"
+
+# The forms of files written before variants were tags: (path, old key, how to write it now).
+LEGACY_FORMS = (
+    ("esc", "sample_ratio", "write the sampled ESC as esc.loop: !Sampled {sample_ratio: 10.0}"),
+    ("esc", "speed", "write the normalized loop's speed as esc.loop: !Normalized {speed: 0.1, speed_filter: 4.0}"),
+    ("esc", "speed_filter", "write it as esc.loop: !Normalized {speed: 0.1, speed_filter: 4.0}"),
+    ("navigation", "adaptive_k_max", "write it as navigation.k_policy: !Adaptive {k_max: 30}"),
+    ("detection", "model", "write detection as !NoDetection {}, !Proximity {range: 0.5} or !Lidar {beams: 180, ...}"),
+    ("detection", "lidar", "write the lidar's fields in detection: !Lidar {beams: 180, max_range: 1.5, ...}"),
+    ("robot", "model", "write robot as !Particle {}, !Mecanum {...} or !Omni {...}"),
+)
+LEGACY_STRINGS = {
+    ("esc", "loop"): "write esc.loop as !Paper {}, !Sampled {sample_ratio: 10.0} or !Normalized {speed: 0.1}",
+    ("navigation", "k_policy"): "write navigation.k_policy as !Fixed {}, !Increment {} or !Adaptive {k_max: 30}",
+}
+
+
+def _legacy_form(raw: dict, source: str) -> None:
+    """A one-line error, saying how to write the new form, for a key of the pre-tag file format."""
+    for section, key, hint in LEGACY_FORMS:
+        part = raw.get(section)
+        if isinstance(part, dict) and key in part:
+            raise ScenarioError(f"the old form; {hint}", f"{section}.{key}", source)
+    for (section, key), hint in LEGACY_STRINGS.items():
+        part = raw.get(section)
+        if isinstance(part, dict) and isinstance(part.get(key), str):
+            raise ScenarioError(f"the old form; {hint}", f"{section}.{key}", source)
+    robot = raw.get("robot")
+    fp = robot.get("footprint") if isinstance(robot, dict) else None
+    if isinstance(fp, dict) and "shape" in fp:
+        raise ScenarioError("the old form; write the footprint as !Point {}, !Circle {radius: 0.2} or "
+                            "!Rectangle {length: 0.986, width: 0.662}", "robot.footprint.shape", source)
+    world = raw.get("world")
+    obstacles = world.get("obstacles") if isinstance(world, dict) else None
+    for i, o in enumerate(obstacles if isinstance(obstacles, list) else []):
+        if isinstance(o, dict) and "semi_axes" in o and "_tag" not in o:
+            raise ScenarioError("the old form; write an ellipse as !Ellipse {center: [x, y], semi_axes: [a, b], "
+                                "angle_deg: 0.0}", f"world.obstacles[{i}]", source)
+
+
+def _type_name(tp) -> str:
+    origin = typing.get_origin(tp)
+    if origin in (list, typing.List):
+        return "a list"
+    if dataclasses.is_dataclass(tp) or hasattr(tp, "__fields__"):
+        return "a mapping"
+    return {float: "a number", int: "an integer", bool: "true or false", str: "a string"}.get(tp, str(tp))
+
+
+def _fields_of(tp) -> dict[str, typing.Any]:
+    if dataclasses.is_dataclass(tp):
+        return typing.get_type_hints(tp)
+    return {f.name: f.type for f in tp.__fields__}  # pydrake-bound structs such as SimulatorConfig
+
+
+def _is_union(tp) -> bool:
+    return typing.get_origin(tp) in (typing.Union, types.UnionType)
+
+
+def _variant(node, tp, path: str, source: str):
+    """The variant of union ``tp`` that the node's ``!Tag`` names (untagged: the first)."""
+    options = typing.get_args(tp)
+    if not isinstance(node, dict):
+        raise ScenarioError(f"expected one of {_tags(options)}, got {node!r}", path or "<top level>", source)
+    tag = node.get("_tag")
+    if tag is None:
+        return options[0]
+    for option in options:
+        if tag.lstrip("!") == option.__name__:
+            return option
+    raise ScenarioError(f"unknown type {tag}; one of {_tags(options)}", path or "<top level>", source)
+
+
+def _tags(options) -> str:
+    return ", ".join(f"!{o.__name__}" for o in options)
+
+
+def _check_scalar(node, tp, fail) -> None:
+    if tp is bool and not isinstance(node, bool):
+        fail(f"expected true or false, got {node!r}")
+    elif tp is float and (isinstance(node, bool) or not isinstance(node, (int, float))):
+        fail(f"expected a number, got {node!r}")
+    elif tp is int and (isinstance(node, bool) or not isinstance(node, int)):
+        fail(f"expected an integer, got {node!r}")
+    elif tp is str and not isinstance(node, str):
+        fail(f"expected a string, got {node!r}")
+
+
+def check_node(node, tp, path: str, source: str) -> None:
+    """Walk raw YAML data against the schema type, naming the first offending field."""
+
+    def fail(problem):
+        raise ScenarioError(problem, path or "<top level>", source)
+
+    if _is_union(tp):
+        tp = _variant(node, tp, path, source)
+    if typing.get_origin(tp) in (list, typing.List):
+        if not isinstance(node, list):
+            fail(f"expected {_type_name(tp)}, got {node!r}")
+        (item,) = typing.get_args(tp)
+        for i, v in enumerate(node):
+            check_node(v, item, f"{path}[{i}]", source)
+        return
+    if dataclasses.is_dataclass(tp) or hasattr(tp, "__fields__"):
+        if not isinstance(node, dict):
+            fail(f"expected a mapping, got {node!r}")
+        fields = _fields_of(tp)
+        for key, value in node.items():
+            if key == "_tag":
+                continue
+            sub = f"{path}.{key}" if path else str(key)
+            if key not in fields:
+                raise ScenarioError("unknown key; expected one of " + ", ".join(fields) if fields
+                                    else "unknown key; this type has no fields", sub, source)
+            check_node(value, fields[key], sub, source)
+        return
+    _check_scalar(node, tp, fail)
+
+
+def _yaml_problem(err: Exception) -> str:
+    mark = getattr(err, "problem_mark", None)
+    problem = getattr(err, "problem", None) or str(err).splitlines()[0]
+    if mark is not None:
+        return f"YAML syntax error at line {mark.line + 1}, column {mark.column + 1}: {problem}"
+    return f"YAML syntax error: {problem}"
+
+
+def read_yaml(text: str, schema, source: str, legacy=None):
+    """``schema`` read from YAML ``text`` (empty text: the defaults), after checking the raw data."""
+    try:
+        raw = yaml_load_data(data=text) if text.strip() else {}
+    except Exception as err:  # PyYAML's scanner/parser errors, as raised by pydrake's loader
+        raise ScenarioError(_yaml_problem(err), "", source) from None
+    raw = {} if raw is None else raw
+    if legacy is not None and isinstance(raw, dict):
+        legacy(raw, source)
+    check_node(raw, schema, "", source)
+    if not text.strip():
+        return schema()
+    try:
+        return yaml_load_typed(schema=schema, data=text)
+    except Exception as err:  # the walk above should have caught it; keep the one-line promise anyway
+        raise ScenarioError(str(err).splitlines()[0], "", source) from None
+
+
+def parse_scenario(text: str, source: str = "<scenario>") -> Scenario:
+    """A validated Scenario from YAML text.
+
+    Args:
+        text: the YAML document.
+        source: the name used in error messages (a file name).
+    Returns:
+        The Scenario, validated once.
+    Raises:
+        ScenarioError: one line naming the source, the field and the problem.
+    """
+    return validate(read_yaml(text, Scenario, source, legacy=_legacy_form), source)
+
+
+def bundled_scenarios() -> list[str]:
+    """Names of the scenarios shipped with the package."""
+    return sorted(p.stem for p in SCENARIO_DIR.glob("*.yaml"))
+
+
+def scenario_path(name_or_path: typing.Union[str, Path]) -> Path:
+    """The YAML file for a bundled name or a path; ScenarioError if there is none."""
+    text = str(name_or_path)
+    if text in bundled_scenarios():
+        return SCENARIO_DIR / f"{text}.yaml"
+    path = Path(text)
+    if path.is_file():
+        return path
+    if path.suffix in (".yaml", ".yml") or "/" in text or path.exists():
+        raise ScenarioError("no such file" if not path.exists() else "not a file", "", text)
+    raise ScenarioError("not a bundled scenario (" + ", ".join(bundled_scenarios()) + ") nor a YAML file", "", text)
+
+
+def read_text(path: Path, source: str) -> str:
+    """The file's text, or a one-line ScenarioError."""
+    try:
+        return path.read_text()
+    except (OSError, UnicodeDecodeError) as err:
+        raise ScenarioError(f"cannot read: {getattr(err, 'strerror', None) or err}", "", source) from None
+
+
+def load_scenario(name_or_path: typing.Union[str, Path]) -> Scenario:
+    """A bundled scenario by name (``navesc list``) or a YAML file, validated.
+
+    Args:
+        name_or_path: a bundled scenario's name or the path of a YAML file.
+    Returns:
+        The validated Scenario.
+    Raises:
+        ScenarioError: one line naming the file, the field and the problem.
+    """
+    path = scenario_path(name_or_path)
+    return parse_scenario(read_text(path, str(name_or_path)), str(name_or_path))

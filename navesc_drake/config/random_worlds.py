@@ -1,0 +1,107 @@
+"""Seeded random disc worlds: the generator behind ``navesc sweep``.
+
+One world per seed (numpy's PCG64 from ``seed``), by rejection sampling, in this order:
+
+1. the source, uniform in the central square |x|, |y| <= ``source_half_width``;
+2. the start, uniform on the circle of radius ``start_radius`` about the centre;
+3. ``obstacles`` discs, radius uniform in [``radius_min``, ``radius_max``], centre uniform in the disc of
+   radius ``workspace_radius - radius - gap``; a candidate is kept if it stays ``gap`` away from the wall
+   and from the discs kept so far, and ``point_clearance`` away from the source and the start.
+
+A candidate is redrawn until it fits (at most 10,000 tries per disc, then the whole world is redrawn from
+the next draws of the same generator), so a seed always gives the same world. All obstacles are known.
+The defaults: radius 3 m, five obstacles of radius 0.15 to 0.35 m, start on the
+circle of radius 2.3 m, source in the central 2 m square; the gaps are our choice.
+"""
+
+
+
+import dataclasses
+import math
+
+import numpy as np
+
+from .obstacles import Disc
+from .scenario import Scenario, WorkspaceConfig
+
+__all__ = ["RandomWorldConfig", "random_world"]
+
+
+@dataclasses.dataclass
+class RandomWorldConfig:
+    """The generator's parameters (see the module docstring)."""
+
+    workspace_radius: float = 3.0
+    obstacles: int = 5
+    radius_min: float = 0.15
+    radius_max: float = 0.35
+    start_radius: float = 2.3
+    source_half_width: float = 1.0
+    gap: float = 0.1  # our choice: between two obstacles, and between an obstacle and the wall [m]
+    point_clearance: float = 0.3  # our choice: between an obstacle and the start or the source [m]
+
+    def check(self) -> list[tuple[str, str]]:
+        """(field, problem) for every parameter that cannot make a world."""
+        out = []
+        for name in ("workspace_radius", "radius_min", "radius_max", "start_radius"):
+            if not getattr(self, name) > 0:
+                out.append((name, f"must be positive, got {getattr(self, name):g}"))
+        for name in ("source_half_width", "gap", "point_clearance"):
+            if not getattr(self, name) >= 0:
+                out.append((name, f"must be >= 0, got {getattr(self, name):g}"))
+        if self.obstacles < 0:
+            out.append(("obstacles", f"must be >= 0, got {self.obstacles}"))
+        if self.radius_max < self.radius_min:
+            out.append(("radius_max", f"must be >= radius_min = {self.radius_min:g}"))
+        if self.start_radius >= self.workspace_radius:
+            out.append(("start_radius", f"must be < workspace_radius = {self.workspace_radius:g}"))
+        if self.source_half_width * math.sqrt(2) >= self.workspace_radius:
+            out.append(("source_half_width", "the source square must lie inside the workspace"))
+        return out
+
+
+def _draw(cfg: RandomWorldConfig, rng: np.random.Generator):
+    source = rng.uniform(-cfg.source_half_width, cfg.source_half_width, 2)
+    angle = rng.uniform(0.0, 2.0 * math.pi)
+    start = cfg.start_radius * np.array([math.cos(angle), math.sin(angle)])
+    discs: list[tuple[np.ndarray, float]] = []
+    for _ in range(cfg.obstacles):
+        for _ in range(10_000):
+            r = rng.uniform(cfg.radius_min, cfg.radius_max)
+            reach = cfg.workspace_radius - r - cfg.gap
+            if reach <= 0:
+                continue
+            rho, th = reach * math.sqrt(rng.uniform()), rng.uniform(0.0, 2.0 * math.pi)
+            c = np.array([rho * math.cos(th), rho * math.sin(th)])
+            if np.linalg.norm(c - source) < r + cfg.point_clearance:
+                continue
+            if np.linalg.norm(c - start) < r + cfg.point_clearance:
+                continue
+            if any(np.linalg.norm(c - c2) < r + r2 + cfg.gap for c2, r2 in discs):
+                continue
+            discs.append((c, r))
+            break
+        else:
+            return None
+    return source, start, discs
+
+
+def random_world(base: Scenario, cfg: RandomWorldConfig, seed: int) -> Scenario:
+    """``base`` with the workspace, obstacles, source and start of world ``seed`` (name ``world_<seed>``)."""
+    rng = np.random.default_rng(seed)
+    for _ in range(100):
+        drawn = _draw(cfg, rng)
+        if drawn is not None:
+            break
+    else:
+        raise ValueError(f"random world {seed}: no layout found; fewer or smaller obstacles needed")
+    source, start, discs = drawn
+    sc = dataclasses.replace(base, name=f"world_{seed}")
+    sc.world = dataclasses.replace(
+        base.world,
+        workspace=WorkspaceConfig(center=[0.0, 0.0], radius=cfg.workspace_radius),
+        obstacles=[Disc(center=[float(c[0]), float(c[1])], radius=float(r)) for c, r in discs],
+    )
+    sc.source = dataclasses.replace(base.source, position=[float(v) for v in source], waypoints=[])
+    sc.start = [float(v) for v in start]
+    return sc

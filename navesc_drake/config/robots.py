@@ -1,0 +1,95 @@
+"""Robot models as YAML variants of ``robot``: ``!Particle {}`` (the velocity-actuated probe itself),
+``!Mecanum {...}`` (the MPO-500) and ``!Omni {...}`` (the triple-omniwheel robot). A wheeled robot follows
+the probe reference with v = v_ref + tracking_gain (q_ref - q) within its limits; ``geometry()`` gives its
+kinematics. A new robot is a spec here (and its geometry in ``model``) and one entry in ``RobotSpec``."""
+
+
+import dataclasses
+import math
+import typing
+
+from ..model.footprint import Circle, Point, Rectangle
+from ..model.mecanum import LENGTH, WIDTH, mecanum_geometry
+from ..model.omni import RADIUS, omni_geometry
+from ..model.wheel_geometry import WheelGeometry
+
+__all__ = ["FootprintSpec", "Mecanum", "Omni", "Particle", "RobotSpec"]
+
+FootprintSpec = typing.Union[Point, Circle, Rectangle]
+
+
+@dataclasses.dataclass
+class Particle:
+    """The velocity-actuated point of the paper's Section IV: q' = u, so q = p_hat + alpha z exactly."""
+
+    name = "particle"
+    footprint = Point()
+    anti_windup = False
+
+    def geometry(self) -> None:
+        return None
+
+
+@dataclasses.dataclass
+class _Wheeled:
+    """What the wheeled specs share (a base, not a variant: no variant inherits from another, since the
+    YAML union matches variants by type). A wheeled robot follows the probe reference with
+    v = v_ref + tracking_gain (q_ref - q); ``linear_limit`` [m/s] is the model's own (norm or per axis);
+    ``time_constant`` [s] the wheels' first-order lag; ``heading_deg`` the heading held. ``anti_windup``:
+    cap the ESC centre's speed |p_hat'| at the linear limit, so the integrator does not run away from a
+    robot that cannot follow."""
+
+    tracking_gain: float = 4.0
+    linear_limit: float = 0.8
+    time_constant: float = 0.05
+    heading_deg: float = 0.0
+    anti_windup: bool = True
+    footprint: FootprintSpec = dataclasses.field(default_factory=Point)
+
+    def geometry(self) -> WheelGeometry:
+        raise NotImplementedError
+
+    def problems(self) -> list[tuple[str, str]]:
+        """(field, problem) for every value that cannot make this robot."""
+        out = []
+        for name in ("tracking_gain", "linear_limit", "time_constant"):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v > 0):
+                out.append((name, f"must be positive, got {v:g}"))
+        if not math.isfinite(self.heading_deg):
+            out.append(("heading_deg", "must be finite"))
+        for field, problem in _footprint_problems(self.footprint):
+            out.append((f"footprint.{field}", problem))
+        return out
+
+
+def _footprint_problems(fp) -> list[tuple[str, str]]:
+    names = {Circle: ("radius",), Rectangle: ("length", "width")}.get(type(fp), ())
+    return [(n, f"must be positive, got {getattr(fp, n):g}") for n in names
+            if not (math.isfinite(getattr(fp, n)) and getattr(fp, n) > 0)]
+
+
+@dataclasses.dataclass
+class Mecanum(_Wheeled):
+    """The Neobotix MPO-500: four mecanum wheels, its linear limit (0.8 m/s) on the norm of the velocity."""
+
+    name = "mecanum"
+    footprint: FootprintSpec = dataclasses.field(default_factory=lambda: Rectangle(LENGTH, WIDTH))
+
+    def geometry(self) -> WheelGeometry:
+        return mecanum_geometry(linear_limit=self.linear_limit, time_constant=self.time_constant)
+
+
+@dataclasses.dataclass
+class Omni(_Wheeled):
+    """The triple-omniwheel robot: its linear limit (0.6 m/s) on each axis."""
+
+    name = "omni"
+    linear_limit: float = 0.6
+    footprint: FootprintSpec = dataclasses.field(default_factory=lambda: Circle(RADIUS))
+
+    def geometry(self) -> WheelGeometry:
+        return omni_geometry(linear_limit=self.linear_limit, time_constant=self.time_constant)
+
+
+RobotSpec = typing.Union[Particle, Mecanum, Omni]

@@ -1,0 +1,194 @@
+"""Scenarios are data: YAML files loaded into these dataclasses with pydrake's ``yaml_load_typed``
+# no "from __future__ import annotations": pydrake's yaml_load_typed reads the field types at run time
+(``config.loading``); every variant (obstacle shape, robot, ESC loop, k policy, detection model) is a
+tagged union, written ``!Type {...}`` in YAML.
+
+The bundled scenarios live in ``navesc_drake/config/scenarios/``; every number from the paper carries a
+comment there, and every number the paper does not give says that it is our choice. A Scenario is also
+constructible in Python; the defaults are the paper's particle settings (Section V-A) with no obstacles.
+"""
+
+
+import dataclasses
+
+from pydrake.common.yaml import yaml_dump_typed
+from pydrake.systems.analysis import SimulatorConfig
+
+from ..model.detection import Detection, NoDetection
+from ..model.disc import DiscWorkspace
+from ..model.footprint import Point
+from ..model.k_policy import Fixed, KPolicy
+from ..model.navigation import ObstacleMap
+from ..model.source_field import SourceField
+from ..model.world import World
+from .esc import EscConfig
+from .obstacles import ObstacleSpec
+from .robots import Particle, RobotSpec
+
+__all__ = [
+    "NavigationConfig", "Scenario", "SourceConfig", "WorkspaceConfig", "WorldConfig",
+]
+
+Vec2 = list[float]
+
+
+def _vec(*v):
+    return dataclasses.field(default_factory=lambda: list(v))
+
+
+@dataclasses.dataclass
+class WorkspaceConfig:
+    """The disc workspace: beta_0 = radius^2 - |p - center|^2."""
+
+    center: Vec2 = _vec(0.0, 0.0)
+    radius: float = 3.0
+
+
+@dataclasses.dataclass
+class WorldConfig:
+    workspace: WorkspaceConfig = dataclasses.field(default_factory=WorkspaceConfig)
+    obstacles: list[ObstacleSpec] = dataclasses.field(default_factory=list)
+
+
+@dataclasses.dataclass
+class SourceConfig:
+    """f0 = q_x (x - x_s)^2 + q_y (y - y_s)^2; the source starts at ``position`` and, if ``waypoints`` are
+    given, moves through them at ``speed`` from ``start_time`` on, stopping at the last one."""
+
+    q: Vec2 = _vec(1.0, 1.0)
+    position: Vec2 = _vec(0.0, 0.0)
+    waypoints: list[Vec2] = dataclasses.field(default_factory=list)
+    speed: float = 0.0
+    start_time: float = 0.0
+    # measurement noise: additive Gaussian on the sensed f0, std ``noise_std``, a new sample every
+    # ``noise_period`` seconds (held in between), seeded by ``noise_seed``
+    noise_std: float = 0.0
+    noise_period: float = 0.005
+    noise_seed: int = 0
+
+
+@dataclasses.dataclass
+class NavigationConfig:
+    """The navigation function's order k and how k changes at a discovery (``k_policy``: ``!Fixed {}``,
+    ``!Increment {}`` the paper's +1 per discovery, ``!Adaptive {k_max}``). ``inflation``: margin added to
+    every obstacle in the agent's map (robot radius plus a guard). ``bumpless``: keep the measurement fed
+    to the filter continuous at a map update (the filter reset)."""
+
+    k: float = 6.0
+    k_policy: KPolicy = dataclasses.field(default_factory=Fixed)
+    inflation: float = 0.0
+    bumpless: bool = True
+
+
+def _default_simulator() -> SimulatorConfig:
+    # Our choice, measured (see README, "Integrator and accuracy"): RK5 with error control.
+    return SimulatorConfig(integration_scheme="runge_kutta5", accuracy=1e-7, max_step_size=0.02)
+
+
+@dataclasses.dataclass
+class Scenario:
+    """One run of the ESC + navigation-function loop."""
+
+    name: str = "custom"
+    description: str = ""
+    world: WorldConfig = dataclasses.field(default_factory=WorldConfig)
+    source: SourceConfig = dataclasses.field(default_factory=SourceConfig)
+    esc: EscConfig = dataclasses.field(default_factory=EscConfig)
+    navigation: NavigationConfig = dataclasses.field(default_factory=NavigationConfig)
+    detection: Detection = dataclasses.field(default_factory=NoDetection)
+    robot: RobotSpec = dataclasses.field(default_factory=Particle)
+    start: Vec2 = _vec(0.0, 2.5)
+    duration: float = 150.0
+    goal_tolerance: float = 0.05
+    log_period: float = 0.005
+    simulator: SimulatorConfig = dataclasses.field(default_factory=_default_simulator)
+
+    # -- the model objects this data describes ------------------------------------------------------
+    def make_world(self) -> World:
+        ws = DiscWorkspace(tuple(self.world.workspace.center), self.world.workspace.radius)
+        return World(ws, tuple(o.build() for o in self.world.obstacles))
+
+    def make_obstacle_map(self) -> ObstacleMap:
+        """The agent's map at the start: the known obstacles, inflated by ``navigation.inflation``."""
+        world = self.make_world()
+        known = tuple(o.inflated(self.navigation.inflation) for o in world.known_obstacles())
+        return ObstacleMap(world.workspace, known, float(self.navigation.k))
+
+    def make_footprint(self):
+        """The robot's real outline (a ``model.footprint`` variant; a Point for the particle)."""
+        return getattr(self.robot, "footprint", Point())
+
+    def make_geometry(self):
+        """The WheelGeometry of a wheeled robot (None for the particle)."""
+        return self.robot.geometry()
+
+    @property
+    def is_wheeled(self) -> bool:
+        return self.make_geometry() is not None
+
+    @property
+    def has_online_map(self) -> bool:
+        """Whether the map changes during the run (some obstacle unknown and a detection model set)."""
+        return not isinstance(self.detection, NoDetection) and any(not o.known for o in self.world.obstacles)
+
+    def make_source_field(self) -> SourceField:
+        s = self.source
+        return SourceField(
+            q=tuple(s.q),
+            position=tuple(s.position),
+            waypoints=tuple(tuple(w) for w in s.waypoints),
+            speed=s.speed,
+            start_time=s.start_time,
+        )
+
+    @property
+    def epsilon(self) -> float:
+        """alpha |C| / omega: the order of Theorem 1's safety guard sigma and of |p_hat - p_av|."""
+        return self.esc.alpha * abs(self.esc.C) / self.esc.omega
+
+    def assumption_report(self) -> dict[str, bool]:
+        """Theorem 1's assumptions |C| << h << omega, alpha << 1, with our thresholds for '<<'
+        (a factor of 2 for the gains, alpha <= 0.2 m): the paper's particle runs meet them,
+        its robot runs (C = -200 against h = 3.9) do not."""
+        e = self.esc
+        return {
+            "C_much_less_than_h": abs(e.C) <= 0.5 * e.h,
+            "h_much_less_than_omega": e.h <= 0.5 * e.omega,
+            "alpha_much_less_than_1": e.alpha <= 0.2,
+        }
+
+    def warnings(self) -> list[str]:
+        e = self.esc
+        text = {
+            "C_much_less_than_h": f"|C| = {abs(e.C):g} is not << h = {e.h:g}",
+            "h_much_less_than_omega": f"h = {e.h:g} is not << omega = {e.omega:g}",
+            "alpha_much_less_than_1": f"alpha = {e.alpha:g} is not << 1",
+        }
+        out = [
+            f"Theorem 1's assumption does not hold: {text[key]}; running anyway"
+            for key, ok in self.assumption_report().items()
+            if not ok
+        ]
+        if e.C > 0:
+            out.append(f"C = {e.C:g} > 0 climbs phi (C < 0 descends); running anyway")
+        if isinstance(self.detection, NoDetection) and any(not o.known for o in self.world.obstacles):
+            out.append("some obstacles are unknown and detection is !NoDetection: they are never discovered")
+        return out
+
+    def to_yaml(self) -> str:
+        """The scenario as YAML (``navesc show``), every field written out; a field-less variant that
+        Drake's dumper would write as ``{}`` (the first type of its union) keeps its ``!Type`` tag."""
+        variants = {"loop": self.esc.loop, "k_policy": self.navigation.k_policy, "detection": self.detection,
+                    "robot": self.robot, "footprint": getattr(self.robot, "footprint", None)}
+        lines = yaml_dump_typed(self).splitlines()
+        for i, line in enumerate(lines):
+            key, _, value = line.strip().partition(": ")
+            if value == "{}" and variants.get(key) is not None:
+                lines[i] = line.replace(": {}", f": !{type(variants[key]).__name__} {{}}")
+        return "\n".join(lines) + "\n"
+
+    def validate(self, source: str = "<scenario>") -> "Scenario":
+        """Raise ScenarioError (one line: source, field, problem) for anything that cannot run."""
+        from .validation import validate
+
+        return validate(self, source)

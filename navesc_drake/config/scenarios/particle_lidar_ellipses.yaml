@@ -1,0 +1,51 @@
+# particle_ellipses with every obstacle unknown and mapped from a simulated 2-D lidar (direct
+# least-squares ellipse fit from the hits, refined as hits arrive).
+# Every value carries its origin: "paper" or "our choice" (the paper does not give it).
+name: particle_lidar_ellipses
+description: Velocity-actuated particle, five unknown ellipse obstacles mapped by a simulated lidar.
+world:
+  workspace:
+    center: [0.0, 0.0]      # paper: the particle world
+    radius: 3.0             # paper: radius 3 m
+  obstacles:                # our choice: ellipses at the paper's five obstacle centres, semi-axes [a, b]
+                            # rotated by angle_deg (the paper's world has discs; its theory convex shapes)
+    - !Ellipse {center: [-1.0, 0.0], semi_axes: [0.35, 0.18], angle_deg: 30.0, known: false}
+    - !Ellipse {center: [-0.2, 1.2], semi_axes: [0.40, 0.20], angle_deg: 75.0, known: false}
+    - !Ellipse {center: [1.0, 0.7], semi_axes: [0.30, 0.18], angle_deg: 60.0, known: false}
+    - !Ellipse {center: [1.0, -1.0], semi_axes: [0.35, 0.20], angle_deg: -30.0, known: false}
+    - !Ellipse {center: [-0.5, -1.0], semi_axes: [0.30, 0.15], angle_deg: 90.0, known: false}
+source:
+  q: [1.0, 1.0]             # paper: q_x = q_y = 1.0
+  position: [0.0, 0.0]      # paper: source at (0, 0)
+  waypoints: []             # paper: static source
+  speed: 0.0                # paper: static source
+  start_time: 0.0           # our choice (unused for a static source)
+esc:
+  omega: 40.0               # paper: omega = 40 rad/s
+  alpha: 0.07               # paper: alpha = 0.07
+  C: -50.0                  # our choice: as particle_unknown
+  h: 20.0                   # paper: h = 20 rad/s
+navigation:
+  k: 0.0                    # paper (mecanum run): k = 0 while no obstacle is known
+  k_policy: !Adaptive       # our choice: the smallest k whose phi has no spurious minimum (k_policy.py)
+    k_max: 30               # our choice
+  inflation: 0.05           # our choice: a 5 cm guard around every fitted obstacle
+  bumpless: true            # our choice: the filter does not see the jump of phi at a map update
+detection: !Lidar           # our choice
+  beams: 180                # our choice: 2 degrees between beams
+  max_range: 1.5            # our choice
+  rate: 10.0                # our choice: scans per second
+  noise_std: 0.0            # our choice: noise-free ranges
+  seed: 0                   # our choice
+  min_hits: 8               # our choice: hits on an obstacle before it enters the map
+  fit: ellipse              # our choice: the world's obstacles are ellipses
+
+start: [0.0, 2.5]           # paper: starting point (0, 2.5); the ESC centre p_hat(0)
+duration: 150.0             # our choice: long enough to settle
+goal_tolerance: 0.05        # our choice: "reached" means |p_hat - p*| <= 5 cm at the end
+log_period: 0.01            # our choice: 16 samples per dither period (2 pi / 40 s)
+simulator:                  # our choice: measured so that the path agrees with a tight scipy solve to < 1 cm
+  integration_scheme: runge_kutta5   # our choice: 5th-order explicit RK with error control
+  accuracy: 1.0e-07               # our choice
+  max_step_size: 0.02             # our choice: 1/8 of a dither period
+  use_error_control: true         # our choice

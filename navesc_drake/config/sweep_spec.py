@@ -1,0 +1,210 @@
+"""Sweep specs: one scenario over seeded random worlds and a grid of parameters.
+
+A spec (YAML, read like a scenario: checked against ``SweepSpec``, then pydrake's ``yaml_load_typed``)
+names a base scenario, the random-world generator (``random_worlds``) and its seeds, and a grid: for each
+grid field a list of values (empty: the base scenario's value). The runs are the Cartesian product of the
+grid times the seeds.
+
+    grid field   scenario field
+    alpha        esc.alpha          omega   esc.omega       C      esc.C         h   esc.h
+    k            navigation.k       noise   source.noise_std
+    loop         esc.loop (!Paper {}, !Normalized {...}, ...)   speed  esc.loop.speed (normalized loops)
+"""
+
+
+import dataclasses
+import itertools
+import math
+import typing
+from pathlib import Path
+
+from ..errors import ScenarioError
+from .esc import LoopSpec, Normalized
+from .loading import bundled_scenarios, load_scenario, read_text, read_yaml
+from .random_worlds import RandomWorldConfig, random_world
+from .scenario import Scenario
+from .validation import validate
+
+__all__ = ["GRID_FIELDS", "GridConfig", "Sweep", "SweepSpec", "WorldsConfig", "apply", "bundled_sweeps",
+           "load_sweep"]
+
+
+@dataclasses.dataclass
+class WorldsConfig:
+    """Seeds ``first_seed`` .. ``first_seed + count - 1`` of the generator."""
+
+    first_seed: int = 0
+    count: int = 100
+    generator: RandomWorldConfig = dataclasses.field(default_factory=RandomWorldConfig)
+
+
+@dataclasses.dataclass
+class GridConfig:
+    alpha: list[float] = dataclasses.field(default_factory=list)
+    omega: list[float] = dataclasses.field(default_factory=list)
+    C: list[float] = dataclasses.field(default_factory=list)
+    h: list[float] = dataclasses.field(default_factory=list)
+    k: list[float] = dataclasses.field(default_factory=list)
+    noise: list[float] = dataclasses.field(default_factory=list)
+    loop: list[LoopSpec] = dataclasses.field(default_factory=list)
+    speed: list[float] = dataclasses.field(default_factory=list)
+
+
+@dataclasses.dataclass
+class SweepSpec:
+    name: str = "sweep"
+    base: str = "particle_static"  # a bundled scenario, or a YAML path relative to the spec
+    duration: float = 200.0  # simulated seconds per run
+    worlds: WorldsConfig = dataclasses.field(default_factory=WorldsConfig)
+    grid: GridConfig = dataclasses.field(default_factory=GridConfig)
+    workers: int = 0  # local processes; 0: one per core
+    scheduler: str = ""  # a Dask scheduler address (tcp://host:port); empty: local processes
+
+
+def _set_speed(sc: Scenario, v: float) -> None:
+    if isinstance(sc.esc.loop, Normalized):  # the speed cap exists only in a normalized loop
+        sc.esc = dataclasses.replace(sc.esc, loop=dataclasses.replace(sc.esc.loop, speed=v))
+
+
+def _setter(section: str, field: str):
+    def set_value(sc: Scenario, v) -> None:
+        setattr(sc, section, dataclasses.replace(getattr(sc, section), **{field: v}))
+    return set_value
+
+
+# grid field -> (how it reads the base scenario, how it sets a value); ``loop`` is applied before ``speed``
+GRID_FIELDS = {
+    "alpha": (lambda sc: sc.esc.alpha, _setter("esc", "alpha")),
+    "omega": (lambda sc: sc.esc.omega, _setter("esc", "omega")),
+    "C": (lambda sc: sc.esc.C, _setter("esc", "C")),
+    "h": (lambda sc: sc.esc.h, _setter("esc", "h")),
+    "k": (lambda sc: sc.navigation.k, _setter("navigation", "k")),
+    "noise": (lambda sc: sc.source.noise_std, _setter("source", "noise_std")),
+    "loop": (lambda sc: sc.esc.loop.name, lambda sc, v: _setter("esc", "loop")(sc, v)),
+    "speed": (lambda sc: getattr(sc.esc.loop, "speed", None), _set_speed),
+}
+
+
+def grid_value(params: dict, base: Scenario, key: str):
+    """The value of grid field ``key`` at a grid point, as plain data (a loop by its name)."""
+    if key in params:
+        v = params[key]
+        return v.name if key == "loop" else v
+    return GRID_FIELDS[key][0](base)
+
+
+def apply(base: Scenario, params: dict) -> Scenario:
+    """``base`` with the grid values ``params`` ({grid field: value}) set."""
+    sc = dataclasses.replace(base)
+    for key in GRID_FIELDS:
+        if key in params:
+            GRID_FIELDS[key][1](sc, params[key])
+    return sc
+
+
+@dataclasses.dataclass
+class Sweep:
+    """A loaded spec: the base scenario and the list of runs (grid point index, params, seed)."""
+
+    spec: SweepSpec
+    base: Scenario
+    source: str
+    points: list[dict]
+
+    @property
+    def seeds(self) -> list[int]:
+        w = self.spec.worlds
+        return list(range(w.first_seed, w.first_seed + w.count))
+
+    def runs(self) -> list[tuple[int, dict, int]]:
+        return [(i, p, s) for i, p in enumerate(self.points) for s in self.seeds]
+
+    def scenario(self, params: dict, seed: int) -> Scenario:
+        sc = random_world(apply(self.base, params), self.spec.worlds.generator, seed)
+        return dataclasses.replace(sc, duration=self.spec.duration)
+
+    @property
+    def varied(self) -> list[str]:
+        """The grid fields with more than one value."""
+        return [k for k in GRID_FIELDS if len(getattr(self.spec.grid, k)) > 1]
+
+
+SWEEP_DIR = Path(__file__).parent / "sweeps"
+
+
+def bundled_sweeps() -> list[str]:
+    """Names of the sweep specs shipped with the package."""
+    return sorted(q.stem for q in SWEEP_DIR.glob("*.yaml"))
+
+
+def _spec_path(path, source: str) -> Path:
+    p = Path(path)
+    if not p.exists() and (SWEEP_DIR / f"{source}.yaml").is_file():
+        p = SWEEP_DIR / f"{source}.yaml"  # a bundled spec by name
+    if not p.is_file():
+        raise ScenarioError("no such file" if not p.exists() else "not a file", "", source)
+    return p
+
+
+def _check_spec(spec: SweepSpec, fail) -> None:
+    if not (math.isfinite(spec.duration) and spec.duration > 0):
+        fail("duration", f"must be positive, got {spec.duration:g}")
+    if spec.worlds.count < 1:
+        fail("worlds.count", f"must be at least 1, got {spec.worlds.count}")
+    if spec.workers < 0:
+        fail("workers", f"must be >= 0 (0: one per core), got {spec.workers}")
+    for field, problem in spec.worlds.generator.check():
+        fail(f"worlds.generator.{field}", problem)
+
+
+def _grid_points(spec: SweepSpec, fail) -> list[dict]:
+    axes = []
+    for key in GRID_FIELDS:
+        values = getattr(spec.grid, key)
+        if len(set(map(repr, values))) != len(values):
+            fail(f"grid.{key}", "repeated value")
+        axes.append([(key, v) for v in values])
+    return [dict(combo) for combo in itertools.product(*[a for a in axes if a])]
+
+
+def _check_grid_values(sweep: Sweep, fail) -> None:
+    """Every grid value must make a valid scenario (checked on the first world)."""
+    for key in GRID_FIELDS:
+        for j, value in enumerate(getattr(sweep.spec.grid, key)):
+            try:
+                validate(sweep.scenario({key: value}, sweep.seeds[0]))
+            except ScenarioError as err:
+                fail(f"grid.{key}[{j}]", err.problem)
+            except ValueError as err:
+                fail("worlds.generator", str(err))
+    loops = sweep.spec.grid.loop or [sweep.base.esc.loop]
+    if sweep.spec.grid.speed and not any(isinstance(loop, Normalized) for loop in loops):
+        fail("grid.speed", "a speed applies to a normalized loop (esc.loop: !Normalized) only")
+
+
+def load_sweep(path: typing.Union[str, Path]) -> Sweep:
+    """Read and check a spec (a path, or a bundled name: ``bundled_sweeps()``).
+
+    Args:
+        path: a YAML file, or the name of a bundled spec.
+    Returns:
+        The Sweep: the spec, its base scenario and its grid points.
+    Raises:
+        ScenarioError: one line naming the file and the field.
+    """
+    source = str(path)
+    p = _spec_path(path, source)
+    spec = read_yaml(read_text(p, source), SweepSpec, source)
+
+    def fail(field, problem):
+        raise ScenarioError(problem, field, source)
+
+    candidate = spec.base if spec.base in bundled_scenarios() else str(p.parent / spec.base)
+    try:
+        base = load_scenario(candidate)
+    except ScenarioError as err:
+        fail("base", str(err))
+    _check_spec(spec, fail)
+    sweep = Sweep(spec, base, source, _grid_points(spec, fail))
+    _check_grid_values(sweep, fail)
+    return sweep

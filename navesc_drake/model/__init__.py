@@ -1,0 +1,3 @@
+"""Pure maths, scalar-generic where the model needs it: shapes and worlds, the navigation function, the
+source field, footprints, k policies, the lidar's geometry, wheel kinematics, the dither and the averaged
+model's closed forms. No Drake systems here."""

@@ -1,0 +1,50 @@
+"""Closed forms of the averaged ESC loop (the paper's appendix, in real time t).
+
+    p_av' = K [I + (h/omega) J] grad phi(p_av),   K = C alpha omega^2 / (2 (omega^2 + h^2)),   J = [[0, 1], [-1, 0]]
+
+(the appendix writes it in tau = omega t, which divides the right-hand side by omega, and with -C, C > 0).
+At the source p*, grad^2 phi(p*) = beta(p*)^(-1/k) diag(2 q_x, 2 q_y), so the linearisation is
+A = K [I + (h/omega) J] grad^2 phi(p*).
+
+The non-stalling loop's speed normalisation estimates the mean square of the high-passed measurement,
+(alpha |H|)^2 |g|^2 / 2 with |H|^2 = omega^2 / (omega^2 + h^2), starting from the prior s(0) of a gradient of
+``PRIOR_GRADIENT``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = [
+    "PRIOR_GRADIENT", "averaged_gain", "averaged_jacobian_at_source", "averaged_matrix", "default_s0",
+    "mean_square_of_e",
+]
+
+PRIOR_GRADIENT = 50.0  # our choice: |grad psi| assumed at the start, before s has measured it
+
+
+def averaged_gain(omega: float, alpha: float, C: float, h: float) -> float:
+    """K = C alpha omega^2 / (2 (omega^2 + h^2)), the averaged loop gain in real time."""
+    return C * alpha * omega**2 / (2.0 * (omega**2 + h**2))
+
+
+def averaged_matrix(omega: float, alpha: float, C: float, h: float) -> np.ndarray:
+    """K [I + (h/omega) J]."""
+    J = np.array([[0.0, 1.0], [-1.0, 0.0]])
+    return averaged_gain(omega, alpha, C, h) * (np.eye(2) + (h / omega) * J)
+
+
+def averaged_jacobian_at_source(omega, alpha, C, h, q, beta_at_source, k) -> np.ndarray:
+    """The closed form A = K [I + (h/omega) J] beta(p*)^(-1/k) diag(2 q_x, 2 q_y)."""
+    hessian = beta_at_source ** (-1.0 / k) * np.diag([2.0 * q[0], 2.0 * q[1]])
+    return averaged_matrix(omega, alpha, C, h) @ hessian
+
+
+def default_s0(alpha: float) -> float:
+    """s(0) = (alpha * 50)^2 / 2, the mean square of e for |grad psi| = 50."""
+    return 0.5 * (alpha * PRIOR_GRADIENT) ** 2
+
+
+def mean_square_of_e(omega: float, alpha: float, h: float, gx, gy):
+    """(alpha |H|)^2 |g|^2 / 2: the mean of e^2 for the dither on a gradient g, scalar-generic."""
+    return 0.5 * alpha**2 * omega**2 / (omega**2 + h**2) * (gx * gx + gy * gy)

@@ -1,0 +1,149 @@
+"""Disc shapes: the disc workspace and disc obstacles.
+
+* workspace, centre c and radius R:  beta_0(p) = R^2 - |p - c|^2   (positive inside)
+* obstacle (c_i, r_i):               beta_i(p) = |p - c_i|^2 - r_i^2 (positive outside)
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from .shapes import ray_quadratic_roots
+
+__all__ = ["DiscObstacle", "DiscWorkspace"]
+
+
+def _circle(center, radius, n: int) -> np.ndarray:
+    s = np.linspace(0.0, 2.0 * np.pi, n)
+    return np.column_stack([center[0] + radius * np.cos(s), center[1] + radius * np.sin(s)])
+
+
+def _disc_rays(center, radius, origin, directions) -> np.ndarray:
+    o = np.asarray(origin, dtype=float) - np.asarray(center, dtype=float)
+    d = np.asarray(directions, dtype=float)
+    return ray_quadratic_roots(np.ones(len(d)), d @ o, np.full(len(d), o @ o - radius * radius))
+
+
+@dataclasses.dataclass(frozen=True)
+class DiscWorkspace:
+    """The workspace X = {p : |p - c| <= R}; beta_0(p) = R^2 - |p - c|^2."""
+
+    center: tuple[float, float]
+    radius: float
+
+    def beta(self, x, y):
+        dx = x - self.center[0]
+        dy = y - self.center[1]
+        return self.radius**2 - (dx * dx + dy * dy)
+
+    def grad_beta(self, x, y):
+        return (-2.0 * (x - self.center[0]), -2.0 * (y - self.center[1]))
+
+    def signed_distance(self, x, y):
+        return self.radius - np.hypot(np.asarray(x) - self.center[0], np.asarray(y) - self.center[1])
+
+    def outline(self, n: int = 400) -> np.ndarray:
+        return _circle(self.center, self.radius, n)
+
+    def ray_distances(self, origin, directions) -> np.ndarray:
+        """Distance from ``origin`` (inside) along each unit direction to the wall."""
+        return _disc_rays(self.center, self.radius, origin, directions)
+
+    def rectangle_clearance(self, x, y, theta, half_length: float, half_width: float) -> np.ndarray:
+        """R minus the farthest corner's distance to the centre: exact for a rectangle inside a disc."""
+        c, s = np.cos(theta), np.sin(theta)
+        far = np.zeros_like(np.asarray(x, dtype=float))
+        for sx, sy in ((1, 1), (1, -1), (-1, 1), (-1, -1)):
+            px = x + c * sx * half_length - s * sy * half_width - self.center[0]
+            py = y + s * sx * half_length + c * sy * half_width - self.center[1]
+            far = np.maximum(far, np.hypot(px, py))
+        return self.radius - far
+
+    def rectangle_clearance_at(self, x: float, y: float, theta: float, half_length: float,
+                               half_width: float) -> float:
+        """``rectangle_clearance`` for one pose in plain floats (a witness function's per-step call)."""
+        c, s = math.cos(theta), math.sin(theta)
+        far = 0.0
+        for sx, sy in ((1, 1), (1, -1), (-1, 1), (-1, -1)):
+            far = max(far, math.hypot(x + c * sx * half_length - s * sy * half_width - self.center[0],
+                                      y + s * sx * half_length + c * sy * half_width - self.center[1]))
+        return self.radius - far
+
+    def distance_at(self, x: float, y: float) -> float:
+        """``signed_distance`` for one point in plain floats."""
+        return self.radius - math.hypot(x - self.center[0], y - self.center[1])
+
+
+@dataclasses.dataclass(frozen=True)
+class DiscObstacle:
+    """The open disc O_i = {p : |p - c_i| < r_i}; beta_i(p) = |p - c_i|^2 - r_i^2.
+
+    ``known`` says whether the agent knows the obstacle from the start (the paper's set K).
+    """
+
+    center: tuple[float, float]
+    radius: float
+    known: bool = True
+
+    def beta(self, x, y):
+        dx = x - self.center[0]
+        dy = y - self.center[1]
+        return dx * dx + dy * dy - self.radius**2
+
+    def grad_beta(self, x, y):
+        return (2.0 * (x - self.center[0]), 2.0 * (y - self.center[1]))
+
+    @property
+    def bounding_radius(self) -> float:
+        return self.radius
+
+    @property
+    def inradius(self) -> float:
+        return self.radius
+
+    def signed_distance(self, x, y):
+        return np.hypot(np.asarray(x) - self.center[0], np.asarray(y) - self.center[1]) - self.radius
+
+    def distance_at(self, x: float, y: float) -> float:
+        """``signed_distance`` for one point in plain floats."""
+        return math.hypot(x - self.center[0], y - self.center[1]) - self.radius
+
+    def outline(self, n: int = 200) -> np.ndarray:
+        return _circle(self.center, self.radius, n)
+
+    def inflated(self, margin: float) -> "DiscObstacle":
+        """The disc of radius r + margin (exact)."""
+        return self if margin == 0.0 else dataclasses.replace(self, radius=self.radius + margin)
+
+    def ray_distances(self, origin, directions) -> np.ndarray:
+        return _disc_rays(self.center, self.radius, origin, directions)
+
+    def rectangle_clearance(self, x, y, theta, half_length: float, half_width: float) -> np.ndarray:
+        """Distance from the disc's centre to the rectangle, minus the radius (exact)."""
+        c, s = np.cos(theta), np.sin(theta)
+        dx, dy = self.center[0] - x, self.center[1] - y
+        u, v = c * dx + s * dy, -s * dx + c * dy  # the disc centre in the body frame
+        qx, qy = np.abs(u) - half_length, np.abs(v) - half_width
+        outside = np.hypot(np.maximum(qx, 0), np.maximum(qy, 0))
+        inside = np.minimum(np.maximum(qx, qy), 0)
+        return outside + inside - self.radius
+
+    def rectangle_clearance_at(self, x: float, y: float, theta: float, half_length: float,
+                               half_width: float) -> float:
+        """``rectangle_clearance`` for one pose in plain floats."""
+        c, s = math.cos(theta), math.sin(theta)
+        dx, dy = self.center[0] - x, self.center[1] - y
+        qx, qy = abs(c * dx + s * dy) - half_length, abs(-s * dx + c * dy) - half_width
+        return math.hypot(max(qx, 0.0), max(qy, 0.0)) + min(max(qx, qy), 0.0) - self.radius
+
+    def same_as(self, other, tolerance: float) -> bool:
+        if type(other) is not type(self):
+            return False
+        moved = math.hypot(self.center[0] - other.center[0], self.center[1] - other.center[1])
+        return moved <= tolerance and abs(self.radius - other.radius) <= tolerance
+
+    def describe(self) -> dict:
+        return {"center": list(self.center), "radius": self.radius}

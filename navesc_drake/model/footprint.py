@@ -1,0 +1,103 @@
+"""The robot's real footprint, for clearance and collision checks against the real obstacles.
+
+Three variants, each a YAML type of its own (``!Point {}``, ``!Circle {radius}``, ``!Rectangle {length,
+width}``), all offering ``clearance_to`` (poses as arrays), ``clearance_at`` (one pose in floats, for a
+witness function), ``outline`` and ``describe``:
+
+* Point (the particle): the signed distance of q itself;
+* Circle of radius r: signed distance of the centre minus r;
+* Rectangle length x width, centred on the robot and turned by its heading: each shape's own
+  ``rectangle_clearance`` (exact for discs and the wall, sampled for ellipses).
+"""
+
+
+import dataclasses
+
+import numpy as np
+
+__all__ = ["Circle", "Footprint", "Point", "Rectangle"]
+
+
+def _place(points: np.ndarray, x, y, theta) -> np.ndarray:
+    c, s = np.cos(theta), np.sin(theta)
+    return np.column_stack([x + c * points[:, 0] - s * points[:, 1], y + s * points[:, 0] + c * points[:, 1]])
+
+
+def _arrays(*values):
+    return tuple(np.atleast_1d(np.asarray(v, dtype=float)) for v in values)
+
+
+class _Clearances:
+    """What every footprint computes from its ``clearance_to`` (a mixin, not a variant: the YAML union
+    matches variants by type, so they must not inherit from each other)."""
+
+    radius = 0.0
+
+    def clearance_to(self, shape, x, y, theta) -> np.ndarray:
+        x, y, theta = _arrays(x, y, theta)
+        return np.asarray(shape.signed_distance(x, y)) - self.radius
+
+    def clearance_at(self, shape, x: float, y: float, theta: float) -> float:
+        return shape.distance_at(x, y) - self.radius
+
+    def clearances(self, world, x, y, theta) -> dict[str, np.ndarray]:
+        """The clearance to the wall and to each obstacle of ``world``, at each pose."""
+        out = {"wall": self.clearance_to(world.workspace, x, y, theta)}
+        for i, o in enumerate(world.obstacles):
+            out[f"obstacle_{i}"] = self.clearance_to(o, x, y, theta)
+        return out
+
+    def clearance(self, world, x, y, theta) -> np.ndarray:
+        return np.min(np.vstack(list(self.clearances(world, x, y, theta).values())), axis=0)
+
+
+@dataclasses.dataclass
+class Point(_Clearances):
+    """No extent: the clearance is the position's own signed distance."""
+
+    radius = 0.0  # a point is a circle of radius 0 for every clearance
+
+    def outline(self, x, y, theta, n: int = 60) -> np.ndarray:
+        return _place(np.zeros((1, 2)), x, y, theta)
+
+    def describe(self) -> dict:
+        return {"shape": "point"}
+
+
+@dataclasses.dataclass
+class Circle(_Clearances):
+    """A disc of ``radius`` [m] about the robot's centre."""
+
+    radius: float = 0.2
+
+    def outline(self, x, y, theta, n: int = 60) -> np.ndarray:
+        s = np.linspace(0, 2 * np.pi, n)
+        return _place(self.radius * np.column_stack([np.cos(s), np.sin(s)]), x, y, theta)
+
+    def describe(self) -> dict:
+        return {"shape": "circle", "radius": self.radius}
+
+
+@dataclasses.dataclass
+class Rectangle(_Clearances):
+    """A ``length`` x ``width`` [m] rectangle about the robot's centre, its length along the heading."""
+
+    length: float = 1.0
+    width: float = 0.5
+
+    def outline(self, x, y, theta, n: int = 60) -> np.ndarray:
+        hl, hw = self.length / 2, self.width / 2
+        return _place(np.array([[hl, hw], [-hl, hw], [-hl, -hw], [hl, -hw], [hl, hw]]), x, y, theta)
+
+    def clearance_to(self, shape, x, y, theta) -> np.ndarray:
+        x, y, theta = _arrays(x, y, theta)
+        return shape.rectangle_clearance(x, y, theta, self.length / 2, self.width / 2)
+
+    def clearance_at(self, shape, x: float, y: float, theta: float) -> float:
+        return shape.rectangle_clearance_at(x, y, theta, self.length / 2, self.width / 2)
+
+    def describe(self) -> dict:
+        return {"shape": "rectangle", "length": self.length, "width": self.width}
+
+
+Footprint = Point | Circle | Rectangle

@@ -1,0 +1,126 @@
+"""How the order k of the navigation function changes when the map grows: one type per policy, each a
+YAML variant of ``navigation.k_policy`` (``!Fixed {}``, ``!Increment {}``, ``!Adaptive {k_max: 30}``)
+with one method, ``next_k(new_map, field, t)``.
+
+* ``Fixed``: k stays.
+* ``Increment``: the paper's rule, k + 1 at every discovery (from k = 0 in an unknown world).
+* ``Adaptive``: the smallest k, not below the current one, for which phi on the current map has no local
+  minimum other than the source. A Rimon-Koditschek function is a navigation function for k large enough,
+  but "large enough" depends on the map; the paper's +1 rule can fall short (in the bundled omni world,
+  k = 3 after three discoveries leaves a spurious minimum that k = 4 removes). Its check uses the true
+  source potential, which the agent itself would not have.
+
+The check (``local_minima``) is numerical: descent from a grid of starts over the free space, with
+backtracking on phi itself, then the Hessian (central differences of the closed-form gradient) at every
+end point that is not the source: positive definite means a spurious minimum. Saddles, which every obstacle
+brings (Morse theory), are unstable for descent and are not reported.
+"""
+
+
+import dataclasses
+
+import numpy as np
+
+from .navigation import ObstacleMap, grad_phi_at, phi_at
+
+__all__ = ["Adaptive", "Fixed", "Increment", "KPolicy", "adaptive_k", "local_minima"]
+
+
+def _free(obstacle_map: ObstacleMap, x, y, margin: float = 0.0):
+    ok = obstacle_map.workspace.beta(x, y) > 0
+    for o in obstacle_map.obstacles:
+        ok &= o.beta(x, y) > margin
+    return ok
+
+
+def local_minima(obstacle_map: ObstacleMap, field, t: float = 0.0, grid: int = 30,
+                 iterations: int = 4000, source_tolerance: float = 1e-3) -> list[tuple[float, float]]:
+    """Local minima of phi on the free space of ``obstacle_map`` other than the source."""
+    ws = obstacle_map.workspace
+    g = np.linspace(-1.0, 1.0, grid) * ws.radius * 0.98
+    X, Y = np.meshgrid(ws.center[0] + g, ws.center[1] + g)
+    p = np.column_stack([X.ravel(), Y.ravel()])
+    p = p[_free(obstacle_map, p[:, 0], p[:, 1], margin=1e-3)]
+    step = np.full(len(p), 0.05 * ws.radius)
+    with np.errstate(all="ignore"):
+        val = phi_at(obstacle_map, field, p[:, 0], p[:, 1], t)
+        for _ in range(iterations):
+            active = step > 1e-10
+            if not active.any():
+                break
+            gx, gy = grad_phi_at(obstacle_map, field, p[:, 0], p[:, 1], t)
+            n = np.hypot(gx, gy)
+            n = np.where(n > 0, n, 1.0)
+            cand = p - (step / n)[:, None] * np.column_stack([gx, gy])
+            cv = phi_at(obstacle_map, field, cand[:, 0], cand[:, 1], t)
+            better = active & _free(obstacle_map, cand[:, 0], cand[:, 1]) & (cv < val)
+            p = np.where(better[:, None], cand, p)
+            val = np.where(better, cv, val)
+            step = np.where(better, step * 1.5, step * 0.5)
+    source = np.array(field.source_position(t), dtype=float)
+    ends = p[np.hypot(*(p - source).T) > source_tolerance]
+    found: list[np.ndarray] = []
+    for q in ends:
+        if any(np.hypot(*(q - f)) < 1e-2 for f in found):
+            continue
+        if _is_minimum(obstacle_map, field, q, t):
+            found.append(q)
+    return [tuple(map(float, f)) for f in found]
+
+
+def _is_minimum(obstacle_map, field, q, t, d: float = 1e-6) -> bool:
+    H = np.zeros((2, 2))
+    for j, e in enumerate(np.eye(2)):
+        gp = np.array(grad_phi_at(obstacle_map, field, *(q + d * e), t))
+        gm = np.array(grad_phi_at(obstacle_map, field, *(q - d * e), t))
+        H[:, j] = (gp - gm) / (2 * d)
+    H = 0.5 * (H + H.T)
+    grad = np.array(grad_phi_at(obstacle_map, field, *q, t))
+    scale = np.abs(H).max()
+    return bool(scale > 0 and np.all(np.linalg.eigvalsh(H) > 1e-9 * scale)
+                and np.hypot(*grad) < 1e-6 * max(scale, 1e-300) ** 0.5 + 1e-9)
+
+
+def adaptive_k(obstacle_map: ObstacleMap, field, k_min: float, k_max: int = 30, t: float = 0.0) -> float:
+    """The smallest integer k >= max(k_min, 1) whose phi has no spurious local minimum on this map."""
+    k = max(int(np.ceil(k_min)), 1)
+    while k <= k_max:
+        if not local_minima(dataclasses.replace(obstacle_map, k=float(k)), field, t):
+            return float(k)
+        k += 1
+    return float(k_max)
+
+
+@dataclasses.dataclass
+class Fixed:
+    """k stays what the scenario sets. Every policy has ``next_k(new_map, field, t)``: k after a map
+    update (``new_map`` is the new map, still with the old k)."""
+
+    name = "fixed"
+
+    def next_k(self, obstacle_map: ObstacleMap, field, t: float = 0.0) -> float:
+        return obstacle_map.k
+
+
+@dataclasses.dataclass
+class Increment:
+    """The paper's rule: k + 1 at every discovery."""
+
+    name = "increment"
+
+    def next_k(self, obstacle_map: ObstacleMap, field, t: float = 0.0) -> float:
+        return obstacle_map.k + 1.0
+
+
+@dataclasses.dataclass
+class Adaptive:
+    """The smallest k >= the current one whose phi has no spurious local minimum (at most ``k_max``)."""
+
+    name = "adaptive"
+    k_max: int = 30
+
+    def next_k(self, obstacle_map: ObstacleMap, field, t: float = 0.0) -> float:
+        return adaptive_k(obstacle_map, field, obstacle_map.k, self.k_max, t)
+
+
+KPolicy = Fixed | Increment | Adaptive

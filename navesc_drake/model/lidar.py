@@ -1,0 +1,155 @@
+"""A simulated 2-D range scanner and the estimation of obstacles from its hits.
+
+``scan`` ray-casts ``beams`` rays over 360 degrees from the robot against the true obstacles and the wall
+(each shape's own closed-form ray intersection), with optional Gaussian range noise. Hits on
+obstacles (not on the wall) are returned as points; ``HitClusters`` groups them by proximity (a new hit
+joins a cluster if it lies within ``join_distance`` of one of its points), and each cluster is fitted:
+
+* circle: the algebraic (Kasa) fit, least squares on x^2 + y^2 + D x + E y + F = 0;
+* ellipse: the direct least-squares ellipse fit (Fitzgibbon, Pilu & Fisher 1999, in the numerically
+  stable form of Halir & Flusser 1998), converted to centre, semi-axes and rotation;
+* auto: the ellipse fit, replaced by the circle fit when its semi-axes differ by less than 5 %.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .disc import DiscObstacle
+from .ellipse import EllipseObstacle
+
+__all__ = ["HitClusters", "estimate", "fit_circle", "fit_ellipse", "scan"]
+
+
+def scan(world, origin, beams: int, max_range: float, noise_std: float = 0.0, rng=None):
+    """One 360-degree scan: (hit points (N x 2), index of the obstacle each hit, ranges of all beams)."""
+    ang = np.linspace(0.0, 2.0 * np.pi, beams, endpoint=False)
+    d = np.column_stack([np.cos(ang), np.sin(ang)])
+    best = world.workspace.ray_distances(origin, d)
+    which = np.full(beams, -1)
+    for i, o in enumerate(world.obstacles):
+        r = o.ray_distances(origin, d)
+        closer = r < best
+        best = np.where(closer, r, best)
+        which = np.where(closer, i, which)
+    ranges = best.copy()
+    if noise_std > 0:
+        ranges = ranges + (rng if rng is not None else np.random.default_rng()).normal(0.0, noise_std, beams)
+    keep = (which >= 0) & (best <= max_range)
+    pts = np.asarray(origin, dtype=float) + ranges[keep, None] * d[keep]
+    return pts, which[keep], ranges
+
+
+def fit_circle(points) -> tuple[tuple[float, float], float]:
+    """Algebraic (Kasa) circle fit: centre and radius."""
+    x, y = points[:, 0], points[:, 1]
+    A = np.column_stack([x, y, np.ones(len(x))])
+    (D, E, F), *_ = np.linalg.lstsq(A, -(x * x + y * y), rcond=None)
+    cx, cy = -D / 2.0, -E / 2.0
+    return (float(cx), float(cy)), float(math.sqrt(max(cx * cx + cy * cy - F, 0.0)))
+
+
+def fit_ellipse(points):
+    """Direct least-squares ellipse fit: (centre, (a, b), angle) or None if the conic is not an ellipse."""
+    x, y = points[:, 0], points[:, 1]
+    mx, my = x.mean(), y.mean()
+    sx = max(np.ptp(x), np.ptp(y), 1e-12)
+    u, v = (x - mx) / sx, (y - my) / sx  # normalise for conditioning
+    D1 = np.column_stack([u * u, u * v, v * v])
+    D2 = np.column_stack([u, v, np.ones(len(u))])
+    S1, S2, S3 = D1.T @ D1, D1.T @ D2, D2.T @ D2
+    try:
+        T = -np.linalg.solve(S3, S2.T)
+    except np.linalg.LinAlgError:
+        return None
+    M = S1 + S2 @ T
+    M = np.array([M[2] / 2.0, -M[1], M[0] / 2.0])
+    w, vecs = np.linalg.eig(M)
+    vecs = np.real(vecs)
+    cond = 4 * vecs[0] * vecs[2] - vecs[1] ** 2
+    idx = np.nonzero(cond > 0)[0]
+    if len(idx) == 0:
+        return None
+    a1 = vecs[:, idx[0]]
+    a2 = T @ a1
+    A, B, C, Dc, Ec, Fc = *a1, *a2
+    # back to the original coordinates: u = (x - mx)/sx
+    den = B * B - 4 * A * C
+    if den >= 0:
+        return None
+    uc = (2 * C * Dc - B * Ec) / den
+    vc = (2 * A * Ec - B * Dc) / den
+    F0 = A * uc * uc + B * uc * vc + C * vc * vc + Dc * uc + Ec * vc + Fc
+    Q = np.array([[A, B / 2.0], [B / 2.0, C]]) / (-F0)
+    evals, evecs = np.linalg.eigh(Q)
+    if np.any(evals <= 0):
+        return None
+    axes = sx / np.sqrt(evals)
+    angle = math.atan2(evecs[1, 0], evecs[0, 0])
+    center = (float(mx + sx * uc), float(my + sx * vc))
+    return center, (float(axes[0]), float(axes[1])), float(angle)
+
+
+def estimate(points, fit: str = "auto"):
+    """The obstacle (DiscObstacle or EllipseObstacle, known=True) fitted to a cluster of hits."""
+    if fit in ("ellipse", "auto") and len(points) >= 6:
+        e = fit_ellipse(points)
+        if e is not None:
+            center, axes, angle = e
+            if fit == "ellipse" or max(axes) / min(axes) > 1.05:
+                return EllipseObstacle(center, axes, angle)
+    center, radius = fit_circle(points)
+    return DiscObstacle(center, radius)
+
+
+def _near_boundary(shape, p, margin: float) -> bool:
+    """Whether p lies in the band between the shape shrunk and grown by ``margin`` (cheap, no distance)."""
+    if shape.beta(p[0], p[1]) > 0 and shape.inflated(margin).beta(p[0], p[1]) > 0:
+        return False
+    return shape.inradius <= margin or shape.inflated(-margin).beta(p[0], p[1]) >= 0
+
+
+def _from_largest_gap(points: np.ndarray) -> np.ndarray:
+    """A scan's hits (in beam order, around the circle) starting after the largest jump between
+    consecutive hits, the last to the first included: an obstacle seen across the beam at angle 0 is then
+    one contiguous run of hits, not two runs that would start two clusters."""
+    if len(points) < 3:
+        return points
+    jumps = np.hypot(*(np.roll(points, -1, axis=0) - points).T)
+    return np.roll(points, -(int(np.argmax(jumps)) + 1), axis=0)
+
+
+class HitClusters:
+    """Lidar hits grouped by proximity; immutable (``add`` returns a new object). A hit within
+    ``resolution`` of a point already in its cluster adds nothing (the same surface seen again), which
+    bounds a cluster by its perimeter / resolution."""
+
+    def __init__(self, clusters: tuple = (), join_distance: float = 0.15, resolution: float = 0.01):
+        self.clusters = clusters  # tuple of (N_i x 2) arrays
+        self.join_distance = join_distance
+        self.resolution = resolution
+
+    def add(self, points, fits=()) -> tuple["HitClusters", set[int]]:
+        """The clusters with ``points`` added, and the indices of the clusters that changed. ``fits``
+        gives, per cluster, its fitted shape (or None): a hit within ``join_distance`` of that shape's
+        boundary joins the cluster too, so the far side of an obstacle seen later is not a new one."""
+        clusters = [c for c in self.clusters]
+        changed: set[int] = set()
+        for p in _from_largest_gap(np.asarray(points, dtype=float)):
+            best, best_d = None, self.join_distance
+            for i, c in enumerate(clusters):
+                d = np.min(np.hypot(*(c - p).T))
+                shape = fits[i] if i < len(fits) else None
+                if shape is not None and _near_boundary(shape, p, self.join_distance):
+                    d = min(d, self.resolution * 1.0001)  # on the fitted obstacle: joins, and counts as new
+                if d < best_d:
+                    best, best_d = i, d
+            if best is None:
+                clusters.append(p[None, :])
+                changed.add(len(clusters) - 1)
+            elif np.min(np.hypot(*(clusters[best] - p).T)) > self.resolution:
+                clusters[best] = np.vstack([clusters[best], p])
+                changed.add(best)
+        return HitClusters(tuple(clusters), self.join_distance, self.resolution), changed

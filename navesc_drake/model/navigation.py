@@ -1,0 +1,243 @@
+"""The Rimon-Koditschek navigation function (the paper's Eq. (NV) and its gradient (gradphi)).
+
+phi(p)      = f0 / (f0^k + beta)^(1/k),
+grad phi(p) = (f0^k + beta)^(-1-1/k) (beta grad f0 - f0 grad beta / k),
+
+with beta = beta_0 prod_{i in K} beta_i over the obstacles K known to the agent. phi is 0 at the source, in
+[0, 1) on the free space and 1 on its boundary. The functions here are plain arithmetic, so one code path
+serves the LeafSystems (float, AutoDiffXd, Expression), the figures (numpy grids) and the tests.
+
+Unknown worlds (the paper's mecanum run): with no obstacle known the agent starts from k = 0 and
+phi_0 = 0.1 f0 / (0.1 f0 + beta_0), grad phi_0 = 0.1 (beta_0 grad f0 - f0 grad beta_0) / (0.1 f0 + beta_0)^2;
+k grows at discoveries (see ``k_policy``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+from pydrake.autodiffutils import AutoDiffXd
+import pydrake.math as dmath
+from pydrake.symbolic import Expression
+
+from .disc import DiscWorkspace
+from .shapes import product_and_gradient
+
+__all__ = [
+    "K0_WEIGHT", "ObstacleMap", "grad_phi_at", "phi_and_gradient", "phi_at", "phi_from_f0", "phi_gap", "phi_value",
+]
+
+
+@dataclasses.dataclass(frozen=True)
+class ObstacleMap:
+    """What the agent knows: the workspace, the obstacles in K, and the order k > 0.
+
+    Immutable; a NavigationFunction holds one in its Context and a map update replaces it whole.
+    """
+
+    workspace: DiscWorkspace
+    obstacles: tuple  # DiscObstacle | EllipseObstacle, the set K
+    k: float
+    # Bumpless transfer: the measurement fed to the high-pass filter is phi - offset, where the offset
+    # accumulates the jump of phi at the robot at each map update (0 for a map that never changes).
+    offset: float = 0.0
+
+    def shapes(self):
+        return (self.workspace,) + tuple(self.obstacles)
+
+    def beta(self, x, y):
+        return product_and_gradient(self.shapes(), x, y)[0]
+
+    def beta_and_gradient(self, x, y):
+        return product_and_gradient(self.shapes(), x, y)
+
+
+K0_WEIGHT = 0.1  # the paper's phi_0 = 0.1 f0 / (0.1 f0 + beta_0)
+
+
+def _is_numeric(v) -> bool:
+    return isinstance(v, (float, int, np.floating, np.ndarray))
+
+
+def phi_from_f0(f0, beta, k):
+    """phi = f0 / (f0^k + beta)^(1/k), from the measured f0 and the map's beta (k = 0: phi_0); the plain
+    formula (for AutoDiffXd and Expression; floats go through ``phi_and_gradient``'s log domain)."""
+    b = _free(beta)
+    if k == 0:
+        phi = K0_WEIGHT * f0 / (K0_WEIGHT * f0 + b)
+    else:
+        phi = f0 * (f0**k + b) ** (-1.0 / k)
+    return _outside_free_space(beta, phi, 1.0)
+
+
+def _free(beta):
+    """beta, clipped at 0 for Expression: outside the free space f0^k + max(beta, 0) = f0^k > 0, so phi reads
+    its boundary value f0 / (f0^k)^(1/k) = 1 and the gradient stays finite, where the plain formula would take
+    a negative base to a fractional power (NaN)."""
+    return dmath.max(beta, 0.0) if isinstance(beta, Expression) else beta
+
+
+def _outside_free_space(beta, value, boundary_value):
+    """``value`` on the free space (beta > 0), ``boundary_value`` outside it, as the log domain does for
+    floats (for AutoDiffXd a branch on the value; Expression keeps the formula, made finite by ``_free``)."""
+    if isinstance(beta, Expression):
+        return value  # the formula is given max(beta, 0) instead (see ``_free``): cheaper than a branch
+    if isinstance(beta, AutoDiffXd) and not beta.value() > 0.0:
+        return AutoDiffXd(boundary_value, np.zeros(beta.derivatives().size))
+    return value
+
+
+def _log_domain(obstacle_map: ObstacleMap, f0, grad_f0, x, y, with_gradient: bool):
+    """phi (and grad phi) in floats without over- or underflow, for any k and any number of obstacles.
+
+    With D = f0^k + beta, log D = logaddexp(k log f0, log beta), log beta = sum_i log beta_i, and
+        phi      = exp(log f0 - log D / k)
+        grad phi = exp(log beta - (1 + 1/k) log D) grad f0
+                   - (1/k) sum_i exp(log f0 + log beta - log beta_i - (1 + 1/k) log D) grad beta_i,
+    every exponent finite in the free space, up to its boundary (beta_i -> 0 keeps beta / beta_i finite).
+    For k = 0 the same with D = 0.1 f0 + beta and the exponent 2. Inside an obstacle of the map (some
+    beta_i <= 0) phi is undefined; we return its boundary value 1 and a zero gradient, so that a robot
+    cutting into an inflated obstacle reads a saturated measurement, never NaN."""
+    k = obstacle_map.k
+    shapes = obstacle_map.shapes()
+    betas = [np.asarray(sh.beta(x, y), dtype=float) for sh in shapes]
+    inside = np.zeros(np.broadcast(*betas, np.asarray(f0)).shape, dtype=bool)
+    for b in betas:
+        inside |= b <= 0
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore", under="ignore"):
+        logs = [np.log(np.where(b > 0, b, 1.0)) for b in betas]
+        log_beta = sum(logs)
+        f0a = np.asarray(f0, dtype=float)
+        log_f0 = np.log(f0a)  # -inf at the source
+        if k == 0:
+            log_d = np.logaddexp(np.log(K0_WEIGHT) + log_f0, log_beta)
+            phi = np.exp(np.log(K0_WEIGHT) + log_f0 - log_d)
+            power = 2.0
+            c1, c2 = K0_WEIGHT, K0_WEIGHT
+        else:
+            log_d = np.logaddexp(k * log_f0, log_beta)
+            phi = np.exp(log_f0 - log_d / k)
+            power = 1.0 + 1.0 / k
+            c1, c2 = 1.0, 1.0 / k
+        phi = np.where(inside, 1.0, np.minimum(phi, 1.0))  # phi <= 1 exactly (rounding can give 1 + 1e-16)
+        if not with_gradient:
+            return phi, None
+        a = c1 * np.exp(log_beta - power * log_d)
+        gx = a * grad_f0[0]
+        gy = a * grad_f0[1]
+        for sh, lb in zip(shapes, logs):
+            bx, by = sh.grad_beta(x, y)
+            w = c2 * np.exp(log_f0 + log_beta - lb - power * log_d)
+            gx = gx - w * bx
+            gy = gy - w * by
+        gx = np.where(inside, 0.0, gx)
+        gy = np.where(inside, 0.0, gy)
+    if np.ndim(phi) == 0:
+        return float(phi), (float(gx), float(gy))
+    return phi, (gx, gy)
+
+
+def _logaddexp(a: float, b: float) -> float:
+    if a == -math.inf:
+        return b
+    if b == -math.inf:
+        return a
+    m = max(a, b)
+    return m + math.log1p(math.exp(-abs(a - b)))
+
+
+def _log_domain_scalar(obstacle_map: ObstacleMap, f0, grad_f0, x, y, with_gradient: bool):
+    """``_log_domain`` for one point, in plain floats (the modular path's per-step call)."""
+    k = obstacle_map.k
+    x, y, f0 = float(x), float(y), float(f0)
+    shapes = obstacle_map.shapes()
+    betas = [float(sh.beta(x, y)) for sh in shapes]
+    if min(betas) <= 0.0:
+        return 1.0, (0.0, 0.0)
+    logs = [math.log(b) for b in betas]
+    log_beta = math.fsum(logs)
+    log_f0 = math.log(f0) if f0 > 0.0 else -math.inf
+    if k == 0:
+        log_d = _logaddexp(math.log(K0_WEIGHT) + log_f0, log_beta)
+        phi = math.exp(math.log(K0_WEIGHT) + log_f0 - log_d)
+        power, c1, c2 = 2.0, K0_WEIGHT, K0_WEIGHT
+    else:
+        log_d = _logaddexp(k * log_f0 if log_f0 > -math.inf else -math.inf, log_beta)
+        phi = math.exp(log_f0 - log_d / k) if log_f0 > -math.inf else 0.0
+        power, c1, c2 = 1.0 + 1.0 / k, 1.0, 1.0 / k
+    phi = min(phi, 1.0)
+    if not with_gradient:
+        return phi, None
+    a = c1 * math.exp(log_beta - power * log_d)
+    gx, gy = a * float(grad_f0[0]), a * float(grad_f0[1])
+    if log_f0 > -math.inf:
+        for sh, lb in zip(shapes, logs):
+            bx, by = sh.grad_beta(x, y)
+            w = c2 * math.exp(log_f0 + log_beta - lb - power * log_d)
+            gx -= w * float(bx)
+            gy -= w * float(by)
+    return phi, (gx, gy)
+
+
+def phi_value(obstacle_map: ObstacleMap, f0, x, y):
+    """phi at (x, y) given the measured f0 there: the log domain for floats, the formula otherwise."""
+    if _is_numeric(f0) and _is_numeric(x):
+        if np.ndim(f0) == 0 and np.ndim(x) == 0 and np.ndim(y) == 0:
+            return _log_domain_scalar(obstacle_map, f0, None, x, y, with_gradient=False)[0]
+        return _log_domain(obstacle_map, f0, None, x, y, with_gradient=False)[0]
+    return phi_from_f0(f0, obstacle_map.beta(x, y), obstacle_map.k)
+
+
+def phi_gap(obstacle_map: ObstacleMap, f0, x, y) -> float:
+    """1 - phi at one point, in floats without cancellation: 1 - phi = -expm1(-softplus(L) / k) with
+    L = log beta - k log f0. Positive on the free space even where phi itself rounds to 1
+    (1 - phi < 1.1e-16, e.g. far from the source for large k), 0 on the boundary and inside obstacles."""
+    k = obstacle_map.k
+    x, y, f0 = float(x), float(y), float(f0)
+    betas = [float(sh.beta(x, y)) for sh in obstacle_map.shapes()]
+    if min(betas) <= 0.0:
+        return 0.0
+    if f0 <= 0.0:
+        return 1.0
+    # log phi = -softplus(L) / k with L = log beta - k log f0 (phi = (1 + beta / f0^k)^(-1/k)),
+    # or -softplus(log beta - log(0.1 f0)) for k = 0: no difference of two large logs
+    log_beta = math.fsum(math.log(b) for b in betas)
+    L = log_beta - (math.log(K0_WEIGHT * f0) if k == 0 else k * math.log(f0))
+    softplus = L + math.log1p(math.exp(-L)) if L > 0 else math.log1p(math.exp(L))
+    return -math.expm1(-softplus / (1.0 if k == 0 else k))
+
+
+def phi_and_gradient(obstacle_map: ObstacleMap, f0, grad_f0, x, y):
+    """phi and its closed-form gradient at (x, y), given f0 and grad f0 there."""
+    if _is_numeric(f0) and _is_numeric(x):
+        if np.ndim(f0) == 0 and np.ndim(x) == 0 and np.ndim(y) == 0 and np.ndim(grad_f0[0]) == 0:
+            return _log_domain_scalar(obstacle_map, f0, grad_f0, x, y, with_gradient=True)
+        return _log_domain(obstacle_map, f0, grad_f0, x, y, with_gradient=True)
+    k = obstacle_map.k
+    beta, (bx, by) = obstacle_map.beta_and_gradient(x, y)
+    beta_true, beta = beta, _free(beta)
+    if k == 0:
+        d = K0_WEIGHT * f0 + beta
+        scale = K0_WEIGHT / (d * d)
+        phi = K0_WEIGHT * f0 / d
+        gx, gy = scale * (beta * grad_f0[0] - f0 * bx), scale * (beta * grad_f0[1] - f0 * by)
+    else:
+        d = f0**k + beta
+        phi = f0 * d ** (-1.0 / k)
+        scale = d ** (-1.0 - 1.0 / k)
+        gx = scale * (beta * grad_f0[0] - f0 * bx / k)
+        gy = scale * (beta * grad_f0[1] - f0 * by / k)
+    return (_outside_free_space(beta_true, phi, 1.0),
+            (_outside_free_space(beta_true, gx, 0.0), _outside_free_space(beta_true, gy, 0.0)))
+
+
+def phi_at(obstacle_map: ObstacleMap, field, x, y, t=0.0):
+    """phi(p) for a source field (float or numpy arrays): the value the agent would compute at p."""
+    return phi_value(obstacle_map, field.f0(x, y, t), x, y)
+
+
+def grad_phi_at(obstacle_map: ObstacleMap, field, x, y, t=0.0):
+    """grad phi(p) for a source field: the true gradient that the ESC loop never measures."""
+    return phi_and_gradient(obstacle_map, field.f0(x, y, t), field.grad_f0(x, y, t), x, y)[1]

@@ -1,0 +1,89 @@
+"""The source and the scalar potential it induces (the paper's Eq. (J)).
+
+f0(p, t) = q_x (x - x_s(t))^2 + q_y (y - y_s(t))^2,   grad f0 = (2 q_x (x - x_s), 2 q_y (y - y_s)).
+
+The source p_s(t) stays at ``position`` until ``start_time``, then moves along the polyline through
+``waypoints`` at constant ``speed`` and stops at the last waypoint (the paper's moving run: static for 10 s,
+then 0.2 m/s, stopping at (-0.47, 0.38)). With no waypoints the source is static.
+
+The position is a closed form in the arc length s(t) = clamp(speed (t - start_time), 0, L) built from
+min/max only, so it is scalar-generic (float, numpy arrays, AutoDiffXd, Expression).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pydrake.math as dmath
+
+__all__ = ["SourceField"]
+
+
+def _clamp(v, lo, hi):
+    if isinstance(v, np.ndarray):
+        return np.clip(v, lo, hi)
+    return dmath.min(dmath.max(v, lo), hi)
+
+
+@dataclasses.dataclass(frozen=True)
+class SourceField:
+    """A quadratic potential centred on a static or moving source."""
+
+    q: tuple[float, float]
+    position: tuple[float, float]
+    waypoints: tuple[tuple[float, float], ...] = ()
+    speed: float = 0.0
+    start_time: float = 0.0
+
+    @property
+    def is_static(self) -> bool:
+        return not self.waypoints or self.speed == 0.0
+
+    @property
+    def final_position(self) -> tuple[float, float]:
+        return tuple(self.waypoints[-1]) if not self.is_static else tuple(self.position)
+
+    def _segments(self):
+        pts = [tuple(self.position)] + [tuple(w) for w in self.waypoints]
+        segs = []
+        s0 = 0.0
+        for a, b in zip(pts[:-1], pts[1:]):
+            length = float(np.hypot(b[0] - a[0], b[1] - a[1]))
+            if length > 0.0:
+                segs.append((s0, length, a, b))
+                s0 += length
+        return segs
+
+    @property
+    def path_length(self) -> float:
+        return sum(seg[1] for seg in self._segments())
+
+    def arrival_time(self) -> float:
+        """Time at which the source reaches its last waypoint (start_time for a static source)."""
+        if self.is_static:
+            return self.start_time
+        return self.start_time + self.path_length / self.speed
+
+    def source_position(self, t):
+        """p_s(t), scalar-generic in t."""
+        if self.is_static:
+            return (self.position[0], self.position[1])
+        s = self.speed * (t - self.start_time)
+        xs = self.position[0]
+        ys = self.position[1]
+        for s0, length, a, b in self._segments():
+            frac = _clamp((s - s0) / length, 0.0, 1.0)
+            xs = xs + (b[0] - a[0]) * frac
+            ys = ys + (b[1] - a[1]) * frac
+        return (xs, ys)
+
+    def f0(self, x, y, t=0.0):
+        xs, ys = self.source_position(t)
+        dx = x - xs
+        dy = y - ys
+        return self.q[0] * dx * dx + self.q[1] * dy * dy
+
+    def grad_f0(self, x, y, t=0.0):
+        xs, ys = self.source_position(t)
+        return (2.0 * self.q[0] * (x - xs), 2.0 * self.q[1] * (y - ys))

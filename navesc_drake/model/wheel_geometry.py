@@ -1,0 +1,54 @@
+"""The kinematics and limits of a holonomic wheeled base (mecanum or omniwheel).
+
+Wheel speeds w = W (v_bx, v_by, Omega) for the body twist, and the twist of given wheel speeds by the
+pseudo-inverse W^+. The linear limit is either on the norm of the velocity (``limit_kind`` "norm") or on
+each world axis ("axes").
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+__all__ = ["WheelGeometry"]
+
+
+@dataclasses.dataclass(frozen=True)
+class WheelGeometry:
+    """Kinematics and limits of a holonomic base: wheel speeds = ``inverse`` @ (v_bx, v_by, Omega)."""
+
+    name: str
+    wheel_radius: float
+    inverse: tuple  # n x 3, as nested tuples
+    max_wheel_speed: float  # rad/s
+    linear_limit: float  # m/s
+    limit_kind: str  # "norm" or "axes"
+    time_constant: float  # s, first-order wheel-speed response
+    heading_gain: float  # 1/s
+
+    @property
+    def n_wheels(self) -> int:
+        return len(self.inverse)
+
+    @property
+    def W(self) -> np.ndarray:
+        return np.array(self.inverse, dtype=float)
+
+    @property
+    def W_plus(self) -> np.ndarray:
+        return np.linalg.pinv(self.W)
+
+    def wheel_speeds(self, twist) -> np.ndarray:
+        """Inverse kinematics: wheel speeds for a body twist (v_bx, v_by, Omega)."""
+        return self.W @ np.asarray(twist, dtype=float)
+
+    def twist(self, wheel_speeds) -> np.ndarray:
+        """Forward kinematics: the body twist of the given wheel speeds."""
+        return self.W_plus @ np.asarray(wheel_speeds, dtype=float)
+
+    def world_velocity(self, wheel_speeds, heading):
+        """(v_x, v_y) in the world frame for wheel speeds (N x n) at headings (N,)."""
+        tw = np.asarray(wheel_speeds, dtype=float) @ self.W_plus.T
+        c, s = np.cos(heading), np.sin(heading)
+        return c * tw[:, 0] - s * tw[:, 1], s * tw[:, 0] + c * tw[:, 1]

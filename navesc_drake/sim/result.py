@@ -1,0 +1,163 @@
+"""One run's arrays and its summary (what ``summary.json`` holds)."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+__all__ = ["Result", "summarize", "time_to_reach"]
+
+
+@dataclasses.dataclass
+class Result:
+    """One run: arrays sampled every ``scenario.log_period`` seconds, and the summary."""
+
+    scenario: object  # the Scenario
+    t: np.ndarray  # (N,)
+    q: np.ndarray  # (N, 2) robot (probe) position
+    p_hat: np.ndarray  # (N, 2) ESC centre
+    phi: np.ndarray  # (N,) measured navigation function
+    e: np.ndarray  # (N,) high-passed measurement
+    source: np.ndarray  # (N, 2) source position p_s(t)
+    summary: dict
+    p_av: np.ndarray | None = None  # (N, 2) averaged model, from simulate_side_by_side
+    pose: np.ndarray | None = None  # (N, 3) a wheeled robot's pose (x, y, theta)
+    wheel_speeds: np.ndarray | None = None  # (N, n) its wheel speeds [rad/s]
+    map_state: object = None  # the ObstacleDetector's final MapState, for runs with an online map
+    stop: dict | None = None  # set when the CollisionMonitor ended the run early
+
+    @property
+    def final_map(self):
+        """The agent's obstacle map at the end of the run."""
+        return self.map_state.map if self.map_state is not None else self.scenario.make_obstacle_map()
+
+    @property
+    def error(self) -> np.ndarray:
+        """|p_hat - p_s(t)|, the distance from the ESC centre to the (current) source."""
+        return np.hypot(*(self.p_hat - self.source).T)
+
+    @property
+    def deviation(self) -> np.ndarray | None:
+        """|p_hat - p_av|(t), the distance between the ESC centre and the averaged model."""
+        return None if self.p_av is None else np.hypot(*(self.p_hat - self.p_av).T)
+
+    def columns(self) -> dict[str, np.ndarray]:
+        """The CSV columns, in order."""
+        cols = {
+            "t": self.t, "x": self.q[:, 0], "y": self.q[:, 1], "px": self.p_hat[:, 0], "py": self.p_hat[:, 1],
+            "phi": self.phi, "e": self.e, "sx": self.source[:, 0], "sy": self.source[:, 1], "error": self.error,
+        }
+        if self.p_av is not None:
+            cols.update(px_av=self.p_av[:, 0], py_av=self.p_av[:, 1], deviation=self.deviation)
+        if self.pose is not None:
+            cols["heading"] = self.pose[:, 2]
+            for i in range(self.wheel_speeds.shape[1]):
+                cols[f"wheel_{i + 1}"] = self.wheel_speeds[:, i]
+        return cols
+
+
+def time_to_reach(t: np.ndarray, error: np.ndarray, tolerance: float) -> float | None:
+    """The first time after which the error stays within ``tolerance`` until the end (None if it does not end there)."""
+    outside = np.nonzero(error > tolerance)[0]
+    if len(outside) == 0:
+        return float(t[0])
+    last = outside[-1]
+    return None if last == len(t) - 1 else float(t[last + 1])
+
+
+def _map_summary(result: Result) -> dict:
+    m = result.final_map
+    out = {"k": float(m.k), "obstacles": [o.describe() for o in m.obstacles]}
+    if result.map_state is not None:
+        out["discoveries"] = [dict(r) for r in result.map_state.log]
+        out["discovered_obstacles"] = [int(i) for i in result.map_state.discovered]
+    return out
+
+
+def _clearance(result: Result):
+    """(clearance at each sample, its minimum per shape): the footprint's for a wheeled robot, else q's."""
+    world = result.scenario.make_world()
+    if result.pose is not None:  # a wheeled robot: its real footprint against the real obstacles
+        x, y, th = result.pose.T
+        shapes = result.scenario.make_footprint().clearances(world, x, y, th)
+        return np.min(np.vstack(list(shapes.values())), axis=0), {k: float(np.min(v)) for k, v in shapes.items()}
+    return world.clearance(result.q[:, 0], result.q[:, 1]), world.clearances(result.q[:, 0], result.q[:, 1])
+
+
+def _robot_summary(result: Result) -> dict:
+    sc = result.scenario
+    g = sc.make_geometry()
+    vx, vy = g.world_velocity(result.wheel_speeds, result.pose[:, 2])
+    w_max = float(np.max(np.abs(result.wheel_speeds)))
+    v_norm = float(np.max(np.hypot(vx, vy)))
+    v_axes = float(max(np.max(np.abs(vx)), np.max(np.abs(vy))))
+    v_peak = v_norm if g.limit_kind == "norm" else v_axes
+    return {
+        "model": sc.robot.name,
+        "footprint": sc.make_footprint().describe(),
+        "max_wheel_speed_rad_s": w_max,
+        "wheel_speed_limit_rad_s": g.max_wheel_speed,
+        "max_speed_m_s": v_norm,
+        "max_axis_speed_m_s": v_axes,
+        "linear_limit_m_s": g.linear_limit,
+        "linear_limit_kind": g.limit_kind,
+        "limits_respected": bool(w_max <= g.max_wheel_speed * (1 + 1e-9) and v_peak <= g.linear_limit * (1 + 1e-6)),
+        "anti_windup": sc.robot.anti_windup,
+    }
+
+
+def _averaged_summary(result: Result) -> dict:
+    dev = result.deviation
+    j = int(np.argmax(dev))
+    return {"max_deviation_m": float(dev[j]), "max_deviation_time_s": float(result.t[j]),
+            "final_p_av": [float(v) for v in result.p_av[-1]], "epsilon": result.scenario.epsilon}
+
+
+def _tracking_summary(result: Result) -> dict:
+    every = max(1, int(round(1.0 / result.scenario.log_period)))
+    return {"t_s": [float(v) for v in result.t[::every]], "error_m": [float(v) for v in result.error[::every]]}
+
+
+def summarize(result: Result) -> dict:
+    """The run's summary (what ``summary.json`` holds).
+
+    Args:
+        result: a Result with its arrays filled in.
+    Returns:
+        A dict of plain data: status, reached, errors, clearances, the map, and sections for wheeled
+        robots, the averaged model and a moving source.
+    """
+    sc = result.scenario
+    err = result.error
+    clearance, per_shape = _clearance(result)
+    i_min = int(np.argmin(clearance))
+    stop = result.stop
+    status = "completed" if stop is None else ("left_workspace" if "wall" in stop["message"] else "collided")
+    summary = {
+        "scenario": sc.name,
+        "status": status,
+        "stop_time_s": None if stop is None else stop["time_s"],
+        "stop_position": None if stop is None else [float(v) for v in result.q[-1]],
+        "reached": bool(stop is None and err[-1] <= sc.goal_tolerance),
+        "goal_tolerance_m": sc.goal_tolerance,
+        "final_error_m": float(err[-1]),
+        "time_to_reach_s": time_to_reach(result.t, err, sc.goal_tolerance),
+        "min_clearance_m": float(clearance[i_min]),
+        "min_clearance_time_s": float(result.t[i_min]),
+        "min_clearance_by_shape_m": per_shape,
+        "collided": bool(stop is not None or clearance[i_min] <= 0.0),
+        "final_p_hat": [float(v) for v in result.p_hat[-1]],
+        "final_q": [float(v) for v in result.q[-1]],
+        "final_source": [float(v) for v in result.source[-1]],
+        "epsilon": sc.epsilon,
+        "theorem_assumptions": sc.assumption_report(),
+        "map": _map_summary(result),
+    }
+    if result.wheel_speeds is not None:
+        summary["robot"] = _robot_summary(result)
+    if result.p_av is not None:
+        summary["averaged_model"] = _averaged_summary(result)
+    if not sc.make_source_field().is_static:
+        summary["tracking_error"] = _tracking_summary(result)
+    return summary

@@ -1,0 +1,30 @@
+"""The paper's blocks as Drake LeafSystems, one per module, each with named ports and its equation in its
+docstring: ``sensing`` (source sensor, navigation function, log barrier, obstacle detector, collision
+monitor), ``esc`` (high-pass filters, demodulator-integrators, averaged model) and ``plants`` (particle,
+wheeled base, tracking controller). The model systems are scalar-generic (float, AutoDiffXd, Expression);
+the event-driven detector and monitor are float only. The systems know nothing of each other: the builders
+in ``navesc_drake.wiring`` connect them."""
+
+from .esc.averaged_model import AveragedModel, AveragedModel_
+from .esc.demodulator_integrator import DemodulatorIntegrator, DemodulatorIntegrator_
+from .esc.discrete_demodulator_integrator import DiscreteDemodulatorIntegrator, DiscreteDemodulatorIntegrator_
+from .esc.discrete_high_pass_filter import DiscreteHighPassFilter, DiscreteHighPassFilter_
+from .esc.high_pass_filter import HighPassFilter, HighPassFilter_
+from .esc.normalized_demodulator_integrator import NormalizedDemodulatorIntegrator, NormalizedDemodulatorIntegrator_
+from .plants.particle_plant import ParticlePlant, ParticlePlant_
+from .plants.tracking_controller import TrackingController, TrackingController_
+from .plants.wheeled_plant import WheeledPlant, WheeledPlant_
+from .sensing.collision_monitor import CollisionMonitor
+from .sensing.log_barrier import LogBarrier, LogBarrier_
+from .sensing.navigation_function import NavigationFunction, NavigationFunction_
+from .sensing.obstacle_detector import MapState, ObstacleDetector
+from .sensing.source_sensor import SourceSensor, SourceSensor_
+
+__all__ = [
+    "AveragedModel", "AveragedModel_", "CollisionMonitor", "DemodulatorIntegrator", "DemodulatorIntegrator_",
+    "DiscreteDemodulatorIntegrator", "DiscreteDemodulatorIntegrator_", "DiscreteHighPassFilter",
+    "DiscreteHighPassFilter_", "HighPassFilter", "HighPassFilter_", "LogBarrier", "LogBarrier_", "MapState",
+    "NavigationFunction", "NavigationFunction_", "NormalizedDemodulatorIntegrator",
+    "NormalizedDemodulatorIntegrator_", "ObstacleDetector", "ParticlePlant", "ParticlePlant_", "SourceSensor",
+    "SourceSensor_", "TrackingController", "TrackingController_", "WheeledPlant", "WheeledPlant_",
+]

@@ -1,0 +1,99 @@
+"""DemodulatorIntegrator: the dither, the demodulation and the integrator of the 2-D ESC loop.
+
+With the dither phase tau = omega t and dither direction z(tau) = (sin tau, -cos tau):
+
+    p_hat' = C z(omega t) e                              (demodulate by z, integrate into the ESC centre)
+    q_ref  = p_hat + alpha z(omega t)                    (the probe reference)
+    v_ref  = p_hat' + alpha omega (cos omega t, sin omega t)   (its velocity, d q_ref / dt)
+
+C < 0 descends (the paper's experiments use C = -10, -200, -20; its appendix writes the loop with -C, C > 0).
+Anti-windup (``max_speed``, for a robot that cannot follow a fast centre): p_hat' = C z e / max(1, |C z e| / v_max).
+
+Ports: input ``e`` (1, the high-passed measurement); outputs ``p_hat`` (2, state only), ``reference`` (2,
+state and time) and ``reference_velocity`` (2, feedthrough from e).
+"""
+
+from __future__ import annotations
+
+from pydrake.systems.framework import LeafSystem_
+from pydrake.systems.scalar_conversion import TemplateSystem
+
+from ...model.dither import capped, dither, reference, reference_velocity
+from .._scalar import basic_vector, set_vector
+
+__all__ = ["DemodulatorIntegrator", "DemodulatorIntegrator_"]
+
+
+@TemplateSystem.define("DemodulatorIntegrator_")
+def DemodulatorIntegrator_(T):
+    class Impl(LeafSystem_[T]):
+        """p_hat' = C z(omega t) e; outputs p_hat, q_ref = p_hat + alpha z and v_ref = d q_ref / dt.
+
+        Args:
+            omega: dither frequency [rad/s].
+            alpha: dither amplitude [m].
+            C: integrator gain (< 0 descends).
+            p_hat0: p_hat(0), the start.
+            max_speed: anti-windup cap on |p_hat'| [m/s] (None: no cap).
+        Ports:
+            input ``e`` (1); outputs ``p_hat`` (2), ``reference`` (2), ``reference_velocity`` (2).
+        """
+
+        def _construct(self, omega, alpha, C, p_hat0=(0.0, 0.0), max_speed=None, converter=None):
+            LeafSystem_[T].__init__(self, converter)
+            self._omega = float(omega)
+            self._alpha = float(alpha)
+            self._C = float(C)
+            self._max_speed = None if max_speed is None else float(max_speed)
+            self._p_hat0 = (float(p_hat0[0]), float(p_hat0[1]))
+            self.DeclareContinuousState(basic_vector(T, self._p_hat0))
+            e = self.DeclareVectorInputPort("e", 1)
+            state = {self.all_state_ticket()}
+            self.DeclareVectorOutputPort(
+                "p_hat", 2, self._calc_p_hat, prerequisites_of_calc=state
+            )
+            self.DeclareVectorOutputPort(
+                "reference",
+                2,
+                self._calc_reference,
+                prerequisites_of_calc=state | {self.time_ticket()},
+            )
+            self.DeclareVectorOutputPort(
+                "reference_velocity",
+                2,
+                self._calc_reference_velocity,
+                prerequisites_of_calc={self.time_ticket(), e.ticket()} | state,
+            )
+
+        def _construct_copy(self, other, converter=None):
+            Impl._construct(
+                self, other._omega, other._alpha, other._C, other._p_hat0, other._max_speed, converter=converter
+            )
+
+        omega = property(lambda self: self._omega)
+        alpha = property(lambda self: self._alpha)
+        C = property(lambda self: self._C)
+
+        def _p_hat_dot(self, context):
+            zx, zy = dither(self._omega, context.get_time())
+            e = self.get_input_port(0).Eval(context)[0]
+            return capped(self._C * zx * e, self._C * zy * e, self._max_speed)
+
+        def DoCalcTimeDerivatives(self, context, derivatives):
+            set_vector(derivatives.get_mutable_vector(), self._p_hat_dot(context))
+
+        def _calc_p_hat(self, context, output):
+            output.SetFromVector(context.get_continuous_state_vector().CopyToVector())
+
+        def _calc_reference(self, context, output):
+            p = context.get_continuous_state_vector().CopyToVector()
+            set_vector(output, reference(p, self._omega, self._alpha, context.get_time()))
+
+        def _calc_reference_velocity(self, context, output):
+            v = self._p_hat_dot(context)
+            set_vector(output, reference_velocity(v, self._omega, self._alpha, context.get_time()))
+
+    return Impl
+
+
+DemodulatorIntegrator = DemodulatorIntegrator_[None]

@@ -1,0 +1,1 @@
+"""Plants: the velocity-actuated particle, the holonomic wheeled base and its tracking controller."""

@@ -1,0 +1,52 @@
+"""ParticlePlant: the velocity-actuated point mass of the paper's Section IV.
+
+    q' = u
+
+Ports: input ``velocity`` (2, the command u); output ``q`` (2, the position, state only). Commanded with
+the ESC reference velocity u = p_hat' + alpha omega (cos omega t, sin omega t) from q(0) = p_hat(0) + alpha z(0),
+it sits exactly at q = p_hat + alpha z(omega t).
+"""
+
+from __future__ import annotations
+
+from pydrake.systems.framework import LeafSystem_
+from pydrake.systems.scalar_conversion import TemplateSystem
+
+from .._scalar import basic_vector
+
+__all__ = ["ParticlePlant", "ParticlePlant_"]
+
+
+@TemplateSystem.define("ParticlePlant_")
+def ParticlePlant_(T):
+    class Impl(LeafSystem_[T]):
+        """q' = u.
+
+        Args:
+            q0: q(0).
+        Ports:
+            input ``velocity`` (2); output ``q`` (2).
+        """
+
+        def _construct(self, q0=(0.0, 0.0), converter=None):
+            LeafSystem_[T].__init__(self, converter)
+            self._q0 = (float(q0[0]), float(q0[1]))
+            self.DeclareContinuousState(basic_vector(T, self._q0))
+            self.DeclareVectorInputPort("velocity", 2)
+            self.DeclareVectorOutputPort(
+                "q", 2, self._calc_q, prerequisites_of_calc={self.all_state_ticket()}
+            )
+
+        def _construct_copy(self, other, converter=None):
+            Impl._construct(self, other._q0, converter=converter)
+
+        def DoCalcTimeDerivatives(self, context, derivatives):
+            derivatives.get_mutable_vector().SetFromVector(self.get_input_port(0).Eval(context))
+
+        def _calc_q(self, context, output):
+            output.SetFromVector(context.get_continuous_state_vector().CopyToVector())
+
+    return Impl
+
+
+ParticlePlant = ParticlePlant_[None]

@@ -1,0 +1,70 @@
+"""LogBarrier: an increasing transform of the measured navigation function, for the non-stalling ESC.
+
+    psi = -log(1 - y + delta),      grad psi = grad phi / (1 - y + delta),      delta = 1e-12 (our choice)
+
+Why. Far from the source f0^k >> beta, and phi = (1 + beta / f0^k)^(-1/k) ~ 1 - beta / (k f0^k): the
+navigation function is flat there, |grad phi| ~ (1 - phi), and the paper's ESC, whose speed is proportional
+to |grad phi|, stalls (|grad phi| ~ 1e-3 in random worlds). In that region
+psi ~ k log f0 - log beta + log k, the classical log-barrier potential, whose gradient is of order one;
+near the source phi -> 0 and psi = phi + phi^2 / 2 + ..., so the loop there is the paper's.
+
+Why it keeps the paper's safety argument. psi is a strictly increasing function of phi, so the ESC on psi
+has the averaged flow  p' = K [I + (h/omega) J] grad psi = (1 / (1 - phi + delta)) K [I + (h/omega) J] grad phi:
+the paper's averaged vector field times a positive scalar, the same paths traversed at another speed. Along
+it d phi / dt = K |grad phi|^2 / (1 - phi + delta) <= 0 (K < 0; the skew term J drops out), so the
+sublevel set {phi <= phi(p(0))} < 1 is invariant and the averaged path never reaches an obstacle. Near the
+boundary grad psi grows like 1 / distance; the NormalizedDemodulatorIntegrator caps the speed.
+
+The transform acts on the measurement the filter sees (y = phi - offset, see NavigationFunction), clipped
+at 1 - y >= 0, so a probe that samples inside an obstacle of the map reads the finite psi = -log(delta).
+
+Ports: inputs ``y`` (1) and ``grad_phi`` (2, needed only by ``grad_psi``); outputs ``psi`` (1) and
+``grad_psi`` (2).
+"""
+
+from __future__ import annotations
+
+from pydrake.systems.framework import LeafSystem_
+from pydrake.systems.scalar_conversion import TemplateSystem
+
+from ...model.log_barrier import barrier_gap, psi
+from .._scalar import set_vector
+
+__all__ = ["LogBarrier", "LogBarrier_"]
+
+
+@TemplateSystem.define("LogBarrier_")
+def LogBarrier_(T):
+    class Impl(LeafSystem_[T]):
+        """psi = -log(1 - y + delta), grad psi = grad phi / (1 - y + delta). No parameters.
+
+        Ports:
+            inputs ``y`` (1), ``grad_phi`` (2); outputs ``psi`` (1), ``grad_psi`` (2).
+        """
+
+        def _construct(self, converter=None):
+            LeafSystem_[T].__init__(self, converter)
+            y = self.DeclareVectorInputPort("y", 1)
+            g = self.DeclareVectorInputPort("grad_phi", 2)
+            self.DeclareVectorOutputPort("psi", 1, self._calc_psi, prerequisites_of_calc={y.ticket()})
+            self.DeclareVectorOutputPort(
+                "grad_psi", 2, self._calc_grad_psi, prerequisites_of_calc={y.ticket(), g.ticket()}
+            )
+
+        def _construct_copy(self, other, converter=None):
+            Impl._construct(self, converter=converter)
+
+        def _calc_psi(self, context, output):
+            y = self.get_input_port(0).Eval(context)[0]
+            output.SetAtIndex(0, psi(y))
+
+        def _calc_grad_psi(self, context, output):
+            y = self.get_input_port(0).Eval(context)[0]
+            g = self.get_input_port(1).Eval(context)
+            gap = barrier_gap(y)
+            set_vector(output, (g[0] / gap, g[1] / gap))
+
+    return Impl
+
+
+LogBarrier = LogBarrier_[None]

@@ -1,0 +1,97 @@
+"""NavigationFunction: the Rimon-Koditschek potential evaluated from the measured f0.
+
+    phi(q)      = f0 / (f0^k + beta(q))^(1/k),       beta = beta_0 prod_{i in K} beta_i
+    grad phi(q) = (f0^k + beta)^(-1-1/k) (beta grad f0 - f0 grad beta / k)
+
+The obstacle map (workspace, the known obstacles K) and the order k are an ObstacleMap held in the system's
+Context (an abstract parameter), never on ``self``: ``set_obstacle_map(context, new_map)`` replaces it whole.
+When the optional abstract input ``obstacle_map`` is connected (an ObstacleDetector's online map), that map
+is used instead.
+
+Ports: inputs ``q`` (2), ``f0`` (1), ``grad_f0`` (2, needed only by ``grad_phi``) and ``obstacle_map``
+(abstract, optional); outputs ``phi`` (1), ``grad_phi`` (2) and ``y`` (1): the measurement fed to the
+high-pass filter, phi - offset, where the map's offset keeps it continuous at map updates (0 for a fixed map).
+"""
+
+from __future__ import annotations
+
+from pydrake.common.value import Value
+from pydrake.systems.framework import AbstractParameterIndex, LeafSystem_
+from pydrake.systems.scalar_conversion import TemplateSystem
+
+from ...model.navigation import ObstacleMap, phi_and_gradient, phi_value
+from .._scalar import set_vector
+
+__all__ = ["NavigationFunction", "NavigationFunction_"]
+
+
+@TemplateSystem.define("NavigationFunction_")
+def NavigationFunction_(T):
+    class Impl(LeafSystem_[T]):
+        """phi(q) = f0 / (f0^k + beta(q))^(1/k) and its closed-form gradient.
+
+        Args:
+            obstacle_map: the default ObstacleMap (workspace, known obstacles, k), held in the Context.
+        Ports:
+            inputs ``q`` (2), ``f0`` (1), ``grad_f0`` (2), ``obstacle_map`` (abstract, optional);
+            outputs ``phi`` (1), ``grad_phi`` (2), ``y`` (1, phi - the map's offset).
+        """
+
+        def _construct(self, obstacle_map: ObstacleMap, converter=None):
+            LeafSystem_[T].__init__(self, converter)
+            self._default_map = obstacle_map
+            self._map_index = self.DeclareAbstractParameter(Value[object](obstacle_map))
+            q = self.DeclareVectorInputPort("q", 2)
+            f0 = self.DeclareVectorInputPort("f0", 1)
+            g = self.DeclareVectorInputPort("grad_f0", 2)
+            self._map_port = self.DeclareAbstractInputPort("obstacle_map", Value[object](obstacle_map))
+            base = {
+                q.ticket(),
+                f0.ticket(),
+                self._map_port.ticket(),
+                self.abstract_parameter_ticket(AbstractParameterIndex(self._map_index)),
+            }
+            self.DeclareVectorOutputPort("phi", 1, self._calc_phi, prerequisites_of_calc=base)
+            self.DeclareVectorOutputPort(
+                "grad_phi",
+                2,
+                self._calc_grad_phi,
+                prerequisites_of_calc=base | {g.ticket()},
+            )
+            self.DeclareVectorOutputPort("y", 1, self._calc_y, prerequisites_of_calc=base)
+
+        def _construct_copy(self, other, converter=None):
+            Impl._construct(self, other._default_map, converter=converter)
+
+        def get_obstacle_map(self, context) -> ObstacleMap:
+            """The map in use: the ``obstacle_map`` input if connected, else the parameter."""
+            if self._map_port.HasValue(context):
+                return self._map_port.Eval(context)
+            return context.get_abstract_parameter(self._map_index).get_value()
+
+        def set_obstacle_map(self, context, obstacle_map: ObstacleMap) -> None:
+            context.get_mutable_abstract_parameter(self._map_index).set_value(obstacle_map)
+
+        def _calc_phi(self, context, output):
+            m = self.get_obstacle_map(context)
+            q = self.get_input_port(0).Eval(context)
+            f0 = self.get_input_port(1).Eval(context)[0]
+            output.SetAtIndex(0, phi_value(m, f0, q[0], q[1]))
+
+        def _calc_y(self, context, output):
+            m = self.get_obstacle_map(context)
+            q = self.get_input_port(0).Eval(context)
+            f0 = self.get_input_port(1).Eval(context)[0]
+            output.SetAtIndex(0, phi_value(m, f0, q[0], q[1]) - m.offset)
+
+        def _calc_grad_phi(self, context, output):
+            m = self.get_obstacle_map(context)
+            q = self.get_input_port(0).Eval(context)
+            f0 = self.get_input_port(1).Eval(context)[0]
+            g = self.get_input_port(2).Eval(context)
+            set_vector(output, phi_and_gradient(m, f0, (g[0], g[1]), q[0], q[1])[1])
+
+    return Impl
+
+
+NavigationFunction = NavigationFunction_[None]

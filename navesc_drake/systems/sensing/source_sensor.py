@@ -1,0 +1,60 @@
+"""SourceSensor: the scalar measurement of the source potential at the robot.
+
+    f0(q, t) = q_x (x - x_s(t))^2 + q_y (y - y_s(t))^2        (the paper's Eq. (J))
+
+Ports: input ``q`` (robot position, 2); outputs ``f0`` (1), the only thing the agent measures, and
+``grad_f0`` (2), the true gradient, which the ESC loop never uses; it serves the averaged model, the true
+gradient flow and the analysis.
+"""
+
+from __future__ import annotations
+
+from pydrake.systems.framework import LeafSystem_
+from pydrake.systems.scalar_conversion import TemplateSystem
+
+from ...model.source_field import SourceField
+from .._scalar import set_vector
+
+__all__ = ["SourceSensor", "SourceSensor_"]
+
+
+@TemplateSystem.define("SourceSensor_")
+def SourceSensor_(T):
+    class Impl(LeafSystem_[T]):
+        """Measures f0(q, t) = q_x (x - x_s(t))^2 + q_y (y - y_s(t))^2 of a static or moving source.
+
+        Args:
+            field: the SourceField.
+        Ports:
+            input ``q`` (2); outputs ``f0`` (1), ``grad_f0`` (2, the truth, for analysis only).
+        """
+
+        def _construct(self, field: SourceField, converter=None):
+            LeafSystem_[T].__init__(self, converter)
+            self._field = field
+            q = self.DeclareVectorInputPort("q", 2)
+            q_ticket = {q.ticket(), self.time_ticket()}
+            self.DeclareVectorOutputPort("f0", 1, self._calc_f0, prerequisites_of_calc=q_ticket)
+            self.DeclareVectorOutputPort(
+                "grad_f0", 2, self._calc_grad_f0, prerequisites_of_calc=q_ticket
+            )
+
+        def _construct_copy(self, other, converter=None):
+            Impl._construct(self, other._field, converter=converter)
+
+        @property
+        def field(self) -> SourceField:
+            return self._field
+
+        def _calc_f0(self, context, output):
+            q = self.get_input_port(0).Eval(context)
+            output.SetAtIndex(0, self._field.f0(q[0], q[1], context.get_time()))
+
+        def _calc_grad_f0(self, context, output):
+            q = self.get_input_port(0).Eval(context)
+            set_vector(output, self._field.grad_f0(q[0], q[1], context.get_time()))
+
+    return Impl
+
+
+SourceSensor = SourceSensor_[None]

@@ -1,0 +1,97 @@
+"""The ESC loop variants' builders: for each ``config.esc`` loop type, what feeds the high-pass filter and
+which filter and integrator systems it uses. One registration per loop in ``LOOP_BUILDERS``; an
+unregistered loop type is an error."""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Callable
+
+from pydrake.systems.framework import DiagramBuilder
+
+from ..config.esc import Normalized, Paper, Sampled
+from ..systems.esc.demodulator_integrator import DemodulatorIntegrator
+from ..systems.esc.discrete_demodulator_integrator import DiscreteDemodulatorIntegrator
+from ..systems.esc.discrete_high_pass_filter import DiscreteHighPassFilter
+from ..systems.esc.high_pass_filter import HighPassFilter
+from ..systems.esc.normalized_demodulator_integrator import NormalizedDemodulatorIntegrator
+from ..systems.sensing.log_barrier import LogBarrier
+from .names import Port, System
+
+__all__ = ["LOOP_BUILDERS", "LoopBuilder", "loop_builder"]
+
+
+@dataclasses.dataclass(frozen=True)
+class LoopBuilder:
+    """How one loop variant is built.
+
+    ``systems(esc, start, max_speed)`` returns the (filter, integrator) pair for the EscConfig ``esc``, the
+    centre's start and the anti-windup cap (None: no cap); ``uses_barrier``: the filter reads a LogBarrier's
+    psi of the measurement instead of the measurement itself.
+    """
+
+    systems: Callable
+    uses_barrier: bool = False
+
+
+def _paper(esc, start, max_speed):
+    return HighPassFilter(esc.h), DemodulatorIntegrator(esc.omega, esc.alpha, esc.C, tuple(start), max_speed)
+
+
+def _sampled(esc, start, max_speed):
+    T = esc.sample_period
+    return (DiscreteHighPassFilter(esc.h, T),
+            DiscreteDemodulatorIntegrator(esc.omega, esc.alpha, esc.C, T, tuple(start), max_speed))
+
+
+def _normalized(esc, start, max_speed):
+    loop = esc.loop
+    speed = loop.speed if max_speed is None else min(loop.speed, max_speed)
+    return HighPassFilter(esc.h), NormalizedDemodulatorIntegrator(
+        esc.omega, esc.alpha, esc.C, speed, loop.speed_filter, tuple(start))
+
+
+LOOP_BUILDERS: dict[type, LoopBuilder] = {
+    Paper: LoopBuilder(_paper),
+    Sampled: LoopBuilder(_sampled),
+    Normalized: LoopBuilder(_normalized, uses_barrier=True),
+}
+
+
+def loop_builder(loop) -> LoopBuilder:
+    """The registered builder of a loop spec; TypeError for an unregistered type."""
+    try:
+        return LOOP_BUILDERS[type(loop)]
+    except KeyError:
+        raise TypeError(f"no builder for ESC loop {loop!r}; registered: "
+                        + ", ".join(t.__name__ for t in LOOP_BUILDERS)) from None
+
+
+def add_filter_input(builder: DiagramBuilder, loop, nav, prefix: str = ""):
+    """The measurement the high-pass filter reads: the NavigationFunction's ``y``, or for a loop that uses
+    the barrier a LogBarrier's psi of it. Returns (output port, LogBarrier or None)."""
+    if not loop_builder(loop).uses_barrier:
+        return nav.GetOutputPort(Port.Y), None
+    barrier = builder.AddNamedSystem(prefix + System.LOG_BARRIER, LogBarrier())
+    builder.Connect(nav.GetOutputPort(Port.Y), barrier.GetInputPort(Port.Y))
+    builder.Connect(nav.GetOutputPort(Port.GRAD_PHI), barrier.GetInputPort(Port.GRAD_PHI))
+    return barrier.GetOutputPort(Port.PSI), barrier
+
+
+def add_controller(builder: DiagramBuilder, esc, start, max_speed=None, prefix: str = ""):
+    """HighPassFilter -> DemodulatorIntegrator of the loop variant ``esc.loop``, the filter's ``y`` open.
+
+    Args:
+        builder: the DiagramBuilder.
+        esc: the EscConfig (gains and loop variant).
+        start: p_hat(0).
+        max_speed: the anti-windup cap of |p_hat'| [m/s], or None.
+        prefix: prepended to the system names.
+    Returns:
+        (filter, integrator), both added and connected e -> e.
+    """
+    hpf, integrator = loop_builder(esc.loop).systems(esc, start, max_speed)
+    hpf = builder.AddNamedSystem(prefix + System.HIGH_PASS_FILTER, hpf)
+    integrator = builder.AddNamedSystem(prefix + System.DEMODULATOR_INTEGRATOR, integrator)
+    builder.Connect(hpf.GetOutputPort(Port.E), integrator.GetInputPort(Port.E))
+    return hpf, integrator

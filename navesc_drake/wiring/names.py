@@ -1,0 +1,58 @@
+"""The one table of system and port names. Builders name every system from here, and code that looks a
+system or a port up by name (the compiled paths, the analysis) reads the same constants."""
+
+from __future__ import annotations
+
+__all__ = ["Port", "System", "logger_name"]
+
+
+class System:
+    """Names of the systems in a built Diagram (a wheeled plant is named by its robot model)."""
+
+    SOURCE_SENSOR = "source_sensor"
+    NAVIGATION_FUNCTION = "navigation_function"
+    LOG_BARRIER = "log_barrier"
+    HIGH_PASS_FILTER = "high_pass_filter"
+    DEMODULATOR_INTEGRATOR = "demodulator_integrator"
+    PARTICLE = "particle"
+    TRACKING_CONTROLLER = "tracking_controller"
+    OBSTACLE_DETECTOR = "obstacle_detector"
+    COLLISION_MONITOR = "collision_monitor"
+    MEASUREMENT_NOISE = "measurement_noise"
+    NOISE_GAIN = "noise_std"
+    NOISY_F0 = "noisy_f0"
+    AVERAGED_PREFIX = "averaged_"
+    AVERAGED_MODEL = "model"  # under AVERAGED_PREFIX: "averaged_model"
+    MEASUREMENT_STAGE = "measurement"
+    CONTROLLER_STAGE = "controller"
+    COMPILED_CONTROLLER = "controller_compiled"
+    COMPILED_MEASUREMENT = "measurement_compiled"
+
+
+class Port:
+    """Names of the ports the builders connect and export."""
+
+    Q = "q"
+    POSE = "pose"
+    WHEEL_SPEEDS = "wheel_speeds"
+    VELOCITY = "velocity"
+    F0 = "f0"
+    GRAD_F0 = "grad_f0"
+    OBSTACLE_MAP = "obstacle_map"
+    PHI = "phi"
+    GRAD_PHI = "grad_phi"
+    Y = "y"
+    PSI = "psi"
+    GRAD_PSI = "grad_psi"
+    E = "e"
+    ETA = "eta"
+    P_HAT = "p_hat"
+    REFERENCE = "reference"
+    REFERENCE_VELOCITY = "reference_velocity"
+    P_AV = "p_av"
+    Q_AND_NOISE = "q_and_noise"
+
+
+def logger_name(signal: str, prefix: str = "") -> str:
+    """The name of the VectorLogSink that logs ``signal``."""
+    return f"{prefix}{signal}_logger"

@@ -1,0 +1,70 @@
+"""The robot variants' builders: for each ``config.robots`` type, the plant (and its controller) that
+follows the ESC's probe reference. One registration per robot in ``ROBOT_BUILDERS``; an unregistered
+robot type is an error, never a silent fallback."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+from pydrake.systems.framework import DiagramBuilder
+
+from ..config.robots import Mecanum, Omni, Particle
+from ..systems.plants.particle_plant import ParticlePlant
+from ..systems.plants.tracking_controller import TrackingController
+from ..systems.plants.wheeled_plant import WheeledPlant
+from .names import Port, System
+
+__all__ = ["Plant", "ROBOT_BUILDERS", "add_plant"]
+
+
+@dataclasses.dataclass
+class Plant:
+    """Handles of an added plant: its systems and the ports the loop and the loggers read."""
+
+    plant: object
+    q: object  # OutputPort: the robot's position
+    tracker: object = None  # the TrackingController of a wheeled robot
+    pose: object = None  # OutputPort (x, y, theta), wheeled robots only
+    wheel_speeds: object = None  # OutputPort, wheeled robots only
+
+
+def _add_particle(builder: DiagramBuilder, robot, integrator, q0, prefix: str) -> Plant:
+    plant = builder.AddNamedSystem(prefix + System.PARTICLE, ParticlePlant(q0))
+    builder.Connect(integrator.GetOutputPort(Port.REFERENCE_VELOCITY), plant.GetInputPort(Port.VELOCITY))
+    return Plant(plant, plant.GetOutputPort(Port.Q))
+
+
+def _add_wheeled(builder: DiagramBuilder, robot, integrator, q0, prefix: str) -> Plant:
+    pose0 = tuple(q0) + (math.radians(robot.heading_deg),)
+    plant = builder.AddNamedSystem(prefix + robot.name, WheeledPlant(robot.geometry(), pose0))
+    tracker = builder.AddNamedSystem(prefix + System.TRACKING_CONTROLLER, TrackingController(robot.tracking_gain))
+    builder.Connect(integrator.GetOutputPort(Port.REFERENCE), tracker.GetInputPort(Port.REFERENCE))
+    builder.Connect(integrator.GetOutputPort(Port.REFERENCE_VELOCITY), tracker.GetInputPort(Port.REFERENCE_VELOCITY))
+    builder.Connect(plant.GetOutputPort(Port.Q), tracker.GetInputPort(Port.Q))
+    builder.Connect(tracker.GetOutputPort(Port.VELOCITY), plant.GetInputPort(Port.VELOCITY))
+    return Plant(plant, plant.GetOutputPort(Port.Q), tracker, plant.GetOutputPort(Port.POSE),
+                 plant.GetOutputPort(Port.WHEEL_SPEEDS))
+
+
+ROBOT_BUILDERS = {Particle: _add_particle, Mecanum: _add_wheeled, Omni: _add_wheeled}
+
+
+def add_plant(builder: DiagramBuilder, robot, integrator, q0, prefix: str = "") -> Plant:
+    """Add the plant of ``robot`` (a ``config.robots`` spec), driven by the integrator's reference.
+
+    Args:
+        builder: the DiagramBuilder.
+        robot: Particle, Mecanum or Omni.
+        integrator: the ESC's demodulator-integrator (its ``reference`` and ``reference_velocity``).
+        q0: the robot's initial position.
+        prefix: prepended to the system names.
+    Returns:
+        The Plant handles.
+    """
+    try:
+        add = ROBOT_BUILDERS[type(robot)]
+    except KeyError:
+        raise TypeError(f"no builder for robot {robot!r}; registered: "
+                        + ", ".join(t.__name__ for t in ROBOT_BUILDERS)) from None
+    return add(builder, robot, integrator, q0, prefix)
