@@ -45,7 +45,35 @@ BAD = {
     "variant given as a string": ("detection: proximity\n", "detection: expected one of !NoDetection, !Proximity, !Lidar"),
     "field of another variant": ("esc: {loop: !Paper {speed: 0.1}}\n", "esc.loop.speed: unknown key"),
     "bad variant field": ("esc: {loop: !Normalized {speed: -1}}\n", "esc.loop.speed: must be positive"),
-    "bad footprint": ("robot: !Omni {footprint: !Circle {radius: 0}}\n", "robot.footprint.radius: must be positive"),
+    "bad footprint": ("robot: !Omni {footprint: !Circle {radius: 0}}\n", "robot.footprint.radius: must be from 1e-6 to 1e2 m"),
+    # non-finite, overflowing and meaningless values, alone and together
+    "nan ellipse angle": ("world: {obstacles: [!Ellipse {center: [1, 1], semi_axes: [0.3, 0.2], angle_deg: .nan}]}\n",
+                          "world.obstacles[0].angle_deg: must be finite"),
+    "nan heading": ("robot: !Mecanum {heading_deg: .nan}\n", "robot.heading_deg: must be finite"),
+    "nan accuracy": ("simulator: {accuracy: .nan}\n", "simulator.accuracy: must be in (0, 1)"),
+    "negative accuracy": ("simulator: {accuracy: -1}\n", "simulator.accuracy: must be in (0, 1)"),
+    "zero accuracy": ("simulator: {accuracy: 0}\n", "simulator.accuracy: must be in (0, 1)"),
+    "huge workspace": ("world: {workspace: {radius: 1.0e+308}}\n", "world.workspace.radius: must be at most"),
+    "huge omega": ("esc: {omega: 1.0e+308}\n", "esc.omega: must be at most"),
+    "huge alpha": ("esc: {alpha: 1.0e+308}\n", "esc.alpha: must be at most"),
+    "huge C": ("esc: {C: -1.0e+308}\n", "esc.C: |C| must be at most"),
+    "huge h": ("esc: {h: 1.0e+308}\n", "esc.h: must be at most"),
+    "huge q": ("source: {q: [1.0e+308, 1]}\n", "source.q[0]: must be at most"),
+    "log period longer than a dither period": ("log_period: 100\n", "log_period: must be at most the dither period"),
+    "aliasing sample ratio": ("esc: {loop: !Sampled {sample_ratio: 0.5}}\n", "esc.loop.sample_ratio: must be at least 2"),
+    "shifted start time": ("simulator: {start_time: -5}\n", "simulator.start_time: runs start at t = 0"),
+    "footprint touches at t = 0": ("world: {obstacles: [{center: [0.6, 2.4], radius: 0.2}]}\nrobot: !Mecanum {}\n",
+                                   "start: the robot at t = 0"),
+    "inflated map overlaps": ("world: {obstacles: [{center: [1, 0], radius: 0.3}, {center: [1.8, 0], radius: 0.3}]}\n"
+                              "navigation: {inflation: 0.15}\n", "inflated by navigation.inflation overlaps"),
+    "k too large": ("navigation: {k: 400}\n", "navigation.k: at most 100"),
+    "duplicate key": ("esc: {alpha: 0.1}\nesc: {alpha: 0.2}\n", "esc: duplicate key (at line 1 and line 2)"),
+    "alias bomb": ("".join(f"l{i}: &l{i} [" + ", ".join([f"*l{i - 1}"] * 9 if i else ["1"] * 9) + "]\n" for i in range(7))
+                   + "description: *l6\n", "expands to more than"),
+    "empty file": ("", "the file is empty"),
+    "comment-only file": ("# nothing here\n", "the file is empty"),
+    "not a mapping": ("- 1\n- 2\n", "<top level>: expected a mapping of fields"),
+    "obstacle without centre": ("world: {obstacles: [{radius: 0.3}]}\n", "world.obstacles[0].center: missing"),
     # the forms of files written before variants were tags: one line that says how to write the new form
     "old robot model": ("robot: {model: mecanum}\n", "robot.model: the old form; write robot as !Particle {}, !Mecanum"),
     "old sample ratio": ("esc: {sample_ratio: 10}\n", "esc.sample_ratio: the old form; write the sampled ESC as esc.loop: !Sampled"),
@@ -192,3 +220,39 @@ def test_bench_quick(tmp_path, capsys):
     assert data["speedup"] > 0
     assert (tmp_path / "b" / "work_precision.png").stat().st_size > 10000
     assert json.loads((tmp_path / "b" / "bench.json").read_text())["rows"]
+
+
+def test_binary_file_is_one_line(tmp_path, capsys):
+    path = tmp_path / "scenario.yaml"
+    path.write_bytes(bytes(range(256)) * 8)
+    code, _, err = run_cli(capsys, "run", path, "--out", tmp_path / "out")
+    assert code == 2 and len(err.strip().splitlines()) == 1 and "cannot read" in err
+    assert not (tmp_path / "out").exists()
+
+
+def test_too_many_obstacles_is_one_line(tmp_path, capsys):
+    xs = np.arange(-2.4, 2.41, 0.1)
+    discs = [f"{{center: [{x:.2f}, {y:.2f}], radius: 0.01}}" for x in xs for y in xs if np.hypot(x, y) < 2.0][:501]
+    path = tmp_path / "scenario.yaml"
+    path.write_text("world:\n  obstacles: [" + ", ".join(discs) + "]\nstart: [0.0, 2.5]\n")
+    code, _, err = run_cli(capsys, "run", path, "--out", tmp_path / "out")
+    assert code == 2 and "world.obstacles: at most 500 obstacles, got 501" in err
+
+
+def test_a_name_never_leaves_out(tmp_path):
+    (tmp_path / "evil.yaml").write_text("name: ../../../evil/x\n")
+    p = subprocess.run([sys.executable, "-m", "navesc_drake", "run", "evil.yaml", "--duration", "1", "--quiet"],
+                       cwd=tmp_path, capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    written = [q for q in tmp_path.rglob("summary.json")]
+    assert len(written) == 1 and written[0].parent.parent == tmp_path / "out"
+
+
+def test_out_must_name_a_folder(tmp_path, capsys):
+    code, _, err = run_cli(capsys, "run", "particle_static", "--out", "")
+    assert code == 2 and "--out: must name a folder" in err
+
+
+def test_a_closed_pipe_is_no_traceback():
+    p = subprocess.run(f"{sys.executable} -m navesc_drake list | head -1", shell=True, capture_output=True, text=True)
+    assert p.stdout.count("\n") == 1 and "Traceback" not in p.stderr and "Error" not in p.stderr

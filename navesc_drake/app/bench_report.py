@@ -7,9 +7,10 @@ __all__ = ["format_table"]
 
 def format_table(result: dict) -> str:
     """The rows, the time at the target error per method, the headline ratio and the scaling fits."""
-    lines = [f"{'method':22s} {'settings':34s} {'wall [s]':>9s} {'setup [s]':>9s} {'evals':>7s} {'error [m]':>10s}"]
+    width = max([len("settings")] + [len(r["label"]) for r in result["rows"]])  # never cut a setting off
+    lines = [f"{'method':22s} {'settings':{width}s} {'wall [s]':>9s} {'setup [s]':>9s} {'evals':>7s} {'error [m]':>10s}"]
     for r in result["rows"]:
-        lines.append(f"{r['family']:22s} {r['label'][:34]:34s} {r['wall_s']:9.4f} {r['setup_s']:9.3f} "
+        lines.append(f"{r['family']:22s} {r['label']:{width}s} {r['wall_s']:9.4f} {r['setup_s']:9.3f} "
                      f"{r['evaluations']:7d} {r['error_m']:10.2e}")
     lines.append("")
     for f, v in result["time_at_target_s"].items():

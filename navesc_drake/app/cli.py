@@ -1,4 +1,4 @@
-"""The ``navesc`` command line: list, show, run and diagram the scenarios.
+"""The navesc command line: list, show, run, linearize, diagram, sweep and benchmark the scenarios.
 
 Bad input gets one line on stderr naming the file, the field and the problem, exit status 2, and nothing
 written under --out. Warnings (the theorem's assumptions not holding) are printed, and the run goes on.
@@ -10,6 +10,8 @@ import argparse
 import csv
 import json
 import math
+import os
+import re
 import sys
 from pathlib import Path
 
@@ -22,6 +24,17 @@ from .progress import Progress
 __all__ = ["EXIT_BAD_INPUT", "main", "write_outputs"]
 
 EXIT_BAD_INPUT = 2
+DESCRIPTION = ("Source seeking with scalar measurements among convex obstacles: navigation functions and "
+               "extremum seeking as Drake systems. Commands: list, show, run, linearize, diagram, sweep, bench.")
+
+
+def _version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("navesc-drake")
+    except PackageNotFoundError:
+        return "unknown"
 
 
 class _Parser(argparse.ArgumentParser):
@@ -42,7 +55,8 @@ def _positive_float(text: str) -> float:
 
 
 def _parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="navesc", description=__doc__.splitlines()[0])
+    p = _Parser(prog="navesc", description=DESCRIPTION)
+    p.add_argument("--version", action="version", version=f"navesc {_version()}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
     sub.add_parser("list", help="the bundled scenarios")
     show = sub.add_parser("show", help="print a scenario's resolved YAML (copy it to start your own)")
@@ -50,7 +64,7 @@ def _parser() -> argparse.ArgumentParser:
     run = sub.add_parser("run", help="simulate a scenario; write trajectory.csv, summary.json, trajectory.png")
     run.add_argument("scenario", help="a bundled name (navesc list) or a YAML file")
     run.add_argument("--duration", type=_positive_float, help="simulated seconds (default: the scenario's)")
-    run.add_argument("--out", type=Path, help="output folder (default: out/SCENARIO_NAME)")
+    run.add_argument("--out", type=str, help="output folder (default: out/SCENARIO_NAME)")
     run.add_argument(
         "--implementation",
         choices=("fast", "compiled", "modular"),
@@ -64,6 +78,10 @@ def _parser() -> argparse.ArgumentParser:
         help="simulate the averaged model beside the loop: px_av, py_av in the CSV, its path in the figure",
     )
     run.add_argument("--quiet", action="store_true", help="no progress bar")
+    run.add_argument("--html", nargs="?", const="", type=str, metavar="PATH",
+                     help="also write a Meshcat replay as one offline HTML file (default: DIR/replay.html)")
+    run.add_argument("--animate", type=Path, metavar="PATH.gif|.mp4",
+                     help="also write an animation of the run (GIF always; MP4 needs ffmpeg)")
     lin = sub.add_parser(
         "linearize",
         help="averaged-model eigenvalues at the source (Linearize) and the true loop's Floquet exponents",
@@ -96,17 +114,24 @@ def _parser() -> argparse.ArgumentParser:
 
 def _warn(source: str, scenario) -> None:
     for w in scenario.warnings():
-        print(f"navesc: warning: {source}: {w}", file=sys.stderr)
+        kind = "" if w.startswith("note: ") else "warning: "
+        print(f"navesc: {kind}{source}: {w}", file=sys.stderr)
 
 
-def write_outputs(result, out: Path) -> None:
+def write_outputs(result, out: Path, html: Path | None = None, animation: Path | None = None) -> list[Path]:
     """Write trajectory.csv, summary.json and trajectory.png (and discoveries.png for an online map,
-    wheel_speeds.png for a wheeled robot) to ``out``, all or nothing."""
+    wheel_speeds.png for a wheeled robot) to ``out``, all or nothing; with ``html`` a Meshcat replay and
+    with ``animation`` a GIF or MP4, each at its own path (in ``out`` or elsewhere).
+
+    Returns:
+        The extra files written (the replay and the animation).
+    """
     import matplotlib
 
     matplotlib.use("Agg")  # files only; no window
     from .plotting import plot_discoveries, plot_trajectory, plot_wheel_speeds
 
+    extras = [(p, kind) for p, kind in ((html, "html"), (animation, "animation")) if p is not None]
     with output_folder(out) as tmp:
         cols = result.columns()
         with open(tmp / "trajectory.csv", "w", newline="") as f:
@@ -120,6 +145,51 @@ def write_outputs(result, out: Path) -> None:
             plot_discoveries(result, tmp / "discoveries.png")
         if result.wheel_speeds is not None:
             plot_wheel_speeds(result, tmp / "wheel_speeds.png")
+        staged = [(_write_extra(result, kind, tmp / f".extra_{i}{p.suffix}"), p) for i, (p, kind) in enumerate(extras)]
+        for staged_file, final in staged:  # every file is written before any is moved into place
+            if final.parent.resolve() == out.resolve():
+                os.replace(staged_file, tmp / final.name)
+            else:
+                final.parent.mkdir(parents=True, exist_ok=True)
+                os.replace(staged_file, final)
+    return [p for p, _ in extras]
+
+
+def _write_extra(result, kind: str, path: Path) -> Path:
+    if kind == "html":
+        from .replay import replay_html
+
+        path.write_text(replay_html(result))
+    else:
+        from .animation import animate
+
+        animate(result, path)
+    return path
+
+
+def _extra_paths(args, out: Path):
+    """(replay path or None, animation path or None), checked before the run."""
+    html = None
+    if args.html is not None:
+        html = Path(args.html) if args.html else out / "replay.html"
+        if html.suffix != ".html":
+            raise ScenarioError("the file name must end in .html", "--html", str(html))
+    animation = args.animate
+    if animation is not None:
+        from .animation import FORMATS, ffmpeg_path
+
+        if animation.suffix not in FORMATS:
+            raise ScenarioError("the file name must end in .gif or .mp4", "--animate", str(animation))
+        if animation.suffix == ".mp4" and ffmpeg_path() is None:
+            raise ScenarioError("MP4 needs ffmpeg: install it (apt-get install ffmpeg) or python -m pip install "
+                                "imageio-ffmpeg; or write a .gif", "--animate", str(animation))
+    return html, animation
+
+
+def safe_name(name: str) -> str:
+    """A scenario name made safe as one folder name (no separators, no leading dots)."""
+    cleaned = re.sub(r"[^A-Za-z0-9._-]+", "_", name).lstrip(".")
+    return cleaned or "scenario"
 
 
 def _cmd_list(args) -> int:
@@ -147,29 +217,34 @@ def _check_out_dir(out: Path, source: str) -> None:
 def _cmd_run(args) -> int:
     from ..config.loading import load_scenario
     from ..sim.simulation import simulate, simulate_side_by_side
+    from .text import run_line
 
     scenario = load_scenario(args.scenario)
-    out = args.out if args.out is not None else Path("out") / scenario.name
+    out = _out_dir(args.out, Path("out") / safe_name(scenario.name))
     _check_out_dir(out, args.scenario)
+    html, animation = _extra_paths(args, out)
     _warn(args.scenario, scenario)
     duration = args.duration if args.duration is not None else scenario.duration
-    # the run advances in 50 chunks for the progress report, shown or not, so results do not depend on it
     bar = Progress(duration, "s", f"{scenario.name} (simulated time)", not args.quiet)
     result = (simulate_side_by_side if args.with_averaged else simulate)(
         scenario, duration=duration, implementation=args.implementation, progress=bar)
     bar.close()
     try:
-        write_outputs(result, out)
+        extras = write_outputs(result, out, html, animation)
     except OSError as err:
         raise ScenarioError(f"cannot write: {err.strerror or err}", "--out", str(out)) from None
-    s = result.summary
-    ttr = "-" if s["time_to_reach_s"] is None else f"{s['time_to_reach_s']:.1f} s"
-    print(
-        f"{scenario.name}: reached={s['reached']} final_error={s['final_error_m']:.4f} m "
-        f"time_to_reach={ttr} min_clearance={s['min_clearance_m']:.3f} m collided={s['collided']} "
-        f"({s['run']['wall_time_s']:.2f} s wall) -> {out}"
-    )
+    print(f"{run_line(scenario.name, result.summary)} ({result.summary['run']['wall_time_s']:.2f} s wall) -> {out}"
+          + "".join(f", {p}" for p in extras))
     return 0
+
+
+def _out_dir(given, default: Path) -> Path:
+    """--out as given (it must name a folder), or the default."""
+    if given is None:
+        return default
+    if str(given).strip() in ("", "."):
+        raise ScenarioError("must name a folder (got an empty path or the current folder)", "--out", repr(str(given)))
+    return Path(given)
 
 
 def _pairs(values) -> list:
@@ -188,8 +263,13 @@ def _cmd_linearize(args) -> int:
     scenario = load_scenario(args.scenario)
     if not args.json:
         _warn(args.scenario, scenario)
-    lin = linearize_averaged(scenario)
-    fl = floquet_analysis(scenario)
+    _check_linearizable(scenario, args.scenario)
+    try:
+        lin = linearize_averaged(scenario)
+        fl = floquet_analysis(scenario)
+    except (RuntimeError, ValueError, ArithmeticError, np.linalg.LinAlgError) as err:
+        problem = (str(err).splitlines() or [type(err).__name__])[0][:200]
+        raise ScenarioError(f"cannot linearise this scenario: {problem}", "", args.scenario) from None
     h = scenario.esc.h
     data = {
         "scenario": scenario.name,
@@ -222,6 +302,20 @@ def _cmd_linearize(args) -> int:
     print(f"  Floquet multipliers: {_fmt(fl.multipliers)}")
     print(f"  Floquet exponents log(mu)/T: {_fmt(fl.exponents)}   (compare -h = {-h:g} and the averaged eigenvalues)")
     return 0
+
+
+def _check_linearizable(scenario, source: str) -> None:
+    """One line for what the linearisation does not cover yet (it is the averaged model of the continuous
+    paper's loop on a fixed map at k > 0, and the Floquet analysis of the probe loop without a plant)."""
+    if scenario.navigation.k == 0:
+        raise ScenarioError("cannot linearise: k = 0 (an unknown world's phi_0); the averaged model is "
+                            "linearised on a map with k > 0", "navigation.k", source)
+    if scenario.esc.is_discrete or scenario.esc.is_normalized:
+        raise ScenarioError(f"cannot linearise the {scenario.esc.loop.name} loop yet; only the paper's continuous "
+                            "loop (esc.loop: !Paper {})", "esc.loop", source)
+    if scenario.has_online_map:
+        raise ScenarioError("cannot linearise a run whose map changes (its ObstacleDetector is float only); "
+                            "set detection: !NoDetection {} to linearise on the known map", "detection", source)
 
 
 def _cmd_bench(args) -> int:
@@ -314,6 +408,10 @@ def main(argv=None) -> int:
     }
     try:
         return command[args.command](args)
+    except BrokenPipeError:  # e.g. `navesc list | head -1`: the reader left; no traceback
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 0
     except ScenarioError as err:
         print(f"navesc: error: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT

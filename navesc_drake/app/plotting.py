@@ -11,6 +11,7 @@ import numpy as np
 
 from ..analysis.gradient_flow import gradient_flow_path
 from ..model.navigation import phi_at
+from .text import length
 
 __all__ = [
     "draw_world", "phi_grid", "plot_continuous_vs_discrete", "plot_deviation", "plot_deviation_scaling",
@@ -106,8 +107,8 @@ def plot_trajectory(result, path=None, show_robot: bool = True):
         status = f"{s['status'].replace('_', ' ')} at t = {s['stop_time_s']:.4g} s"
         ax.plot(*s["stop_position"], "*", color="red", ms=16, mec="k", zorder=7, label="stop (contact)")
     ax.set_title(
-        f"{sc.name}: {status}, final error {s['final_error_m']:.3f} m, "
-        f"min clearance {s['min_clearance_m']:.3f} m",
+        f"{sc.name}: {status}, final error {length(s['final_error_m'])}, "
+        f"min clearance {length(s['min_clearance_m'])}",
         fontsize=10,
     )
     ax.legend(loc="lower left", fontsize=8, framealpha=0.9)
@@ -201,34 +202,58 @@ def plot_discoveries(result, path=None, max_panels: int = 8):
     s = result.summary
     _panel(axes.ravel()[n - 1], world, final, field, result.p_hat,
            f"final: k = {final.k:g}, {'reached' if s.get('reached') else 'not reached'}\n"
-           f"min clearance {s['min_clearance_m']:.3f} m")
+           f"min clearance {length(s['min_clearance_m'])}")
     fig.suptitle(f"{sc.name}: the path on the level sets of phi before each map update", fontsize=10)
     fig.tight_layout()
     return _finish(fig, path)
 
 
-def plot_wheel_speeds(result, path=None):
-    """Wheel speeds and the robot's speed over time, with their limits."""
-    sc = result.scenario
-    g = sc.make_geometry()
-    fig, ax = plt.subplots(2, 1, figsize=(7.5, 5.0), dpi=110, sharex=True)
-    for i in range(result.wheel_speeds.shape[1]):
-        ax[0].plot(result.t, result.wheel_speeds[:, i], lw=0.6, label=f"wheel {i + 1}")
-    for sign in (1, -1):
-        ax[0].axhline(sign * g.max_wheel_speed, color="tab:red", ls="--", lw=1)
-    ax[0].set_ylabel("wheel speed [rad/s]")
-    ax[0].legend(fontsize=7, ncol=4, loc="upper right")
+def _envelope(t, values, bins: int):
+    """(bin centres, min, max) of ``values`` over ``bins`` equal time bins: the band the dither fills."""
+    edges = np.linspace(t[0], t[-1], bins + 1)
+    which = np.clip(np.searchsorted(edges, t, side="right") - 1, 0, bins - 1)
+    lo = np.full(bins, np.nan)
+    hi = np.full(bins, np.nan)
+    np.fmin.at(lo, which, values)
+    np.fmax.at(hi, which, values)
+    return 0.5 * (edges[:-1] + edges[1:]), lo, hi
+
+
+def _speeds(result, g):
     vx, vy = g.world_velocity(result.wheel_speeds, result.pose[:, 2])
     if g.limit_kind == "norm":
-        ax[1].plot(result.t, np.hypot(vx, vy), color="k", lw=0.6, label="|v|")
-    else:
-        ax[1].plot(result.t, vx, lw=0.6, label="$v_x$")
-        ax[1].plot(result.t, vy, lw=0.6, label="$v_y$")
-        ax[1].axhline(-g.linear_limit, color="tab:red", ls="--", lw=1)
-    ax[1].axhline(g.linear_limit, color="tab:red", ls="--", lw=1, label="limit")
-    ax[1].set_ylabel("speed [m/s]")
-    ax[1].set_xlabel("t [s]")
-    ax[1].legend(fontsize=7, loc="upper right")
+        return {"|v|": np.hypot(vx, vy)}
+    return {"$v_x$": vx, "$v_y$": vy}
+
+
+def plot_wheel_speeds(result, path=None, window: float = 3.0):
+    """Wheel speeds and the robot's speed against their limits: over the whole run as envelopes (the band
+    each signal fills over a dither period; a plain trace would be a solid block), and in a zoomed window
+    of ``window`` seconds at the end of the run as traces, legends outside the data."""
+    sc = result.scenario
+    g = sc.make_geometry()
+    fig, ax = plt.subplots(2, 2, figsize=(10.5, 5.4), dpi=110, gridspec_kw={"width_ratios": [3, 1.3]})
+    zoom = result.t >= result.t[-1] - window
+    period = 2 * np.pi / sc.esc.omega  # a band per two dither periods: no aliasing of the dither
+    bins = max(1, int((result.t[-1] - result.t[0]) / (2 * period)))
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    wheels = {f"wheel {i + 1}": result.wheel_speeds[:, i] for i in range(result.wheel_speeds.shape[1])}
+    for row, (signals, limit, symmetric, label) in enumerate((
+            (wheels, g.max_wheel_speed, True, "wheel speed [rad/s]"),
+            (_speeds(result, g), g.linear_limit, g.limit_kind != "norm", "speed [m/s]"))):
+        for k, (name, v) in enumerate(signals.items()):
+            tc, lo, hi = _envelope(result.t, v, bins)
+            ax[row, 0].fill_between(tc, lo, hi, color=colors[k % len(colors)], alpha=0.35, lw=0, label=name)
+            ax[row, 1].plot(result.t[zoom], v[zoom], color=colors[k % len(colors)], lw=0.9)
+        for a in ax[row]:
+            for sign in ((1, -1) if symmetric else (1,)):
+                a.axhline(sign * limit, color="tab:red", ls="--", lw=1)
+            a.grid(alpha=0.3)
+        ax[row, 0].set_ylabel(label)
+        ax[row, 0].legend(fontsize=7, ncol=4, loc="lower left", bbox_to_anchor=(0.0, 1.0), frameon=False)
+    ax[0, 1].set_title(f"the last {window:g} s", fontsize=9)
+    ax[1, 0].set_xlabel("t [s] (band: min to max over two dither periods; dashed: the limits)")
+    ax[1, 1].set_xlabel("t [s]")
     fig.suptitle(f"{sc.name}: wheel speeds and speed against the limits", fontsize=10)
     fig.tight_layout()
     return _finish(fig, path)

@@ -24,24 +24,25 @@ __all__ = ["RESULT_FIELDS", "execute", "label", "run_one", "summarize_rows", "wr
 
 RESULT_FIELDS = (
     "reached", "time_to_reach_s", "final_error_m", "min_clearance_m", "collided", "status",
-    "implementation", "wall_time_s",
+    "implementation", "wall_time_s", "simulated_s",
 )
 
 
-def run_one(base_yaml: str, generator: dict, params: dict, seed: int, duration: float) -> dict:
+def run_one(base_yaml: str, generator: dict, params: dict, seed: int, duration: float,
+            stop_when_reached: bool = False) -> dict:
     """Simulate one world (in a worker process): the CSV row's results."""
     from ..sim.simulation import simulate
 
-    base = parse_scenario(base_yaml)
-    sc = random_world(apply(base, params), RandomWorldConfig(**generator), seed)
-    sc = dataclasses.replace(sc, duration=duration)
     t0 = time.perf_counter()
     try:
+        base = parse_scenario(base_yaml)
+        sc = random_world(apply(base, params), RandomWorldConfig(**generator), seed)
+        sc = dataclasses.replace(sc, duration=duration, stop_when_reached=sc.stop_when_reached or stop_when_reached)
         s = simulate(sc).summary
     except Exception as err:  # one failed world is a row, not the end of the sweep
         return {"reached": False, "time_to_reach_s": None, "final_error_m": None, "min_clearance_m": None,
                 "collided": False, "status": "error: " + (str(err).splitlines() or [type(err).__name__])[0][:200],
-                "implementation": "", "wall_time_s": round(time.perf_counter() - t0, 3)}
+                "implementation": "", "wall_time_s": round(time.perf_counter() - t0, 3), "simulated_s": None}
     return {
         "reached": s["reached"],
         "time_to_reach_s": s["time_to_reach_s"],
@@ -51,6 +52,7 @@ def run_one(base_yaml: str, generator: dict, params: dict, seed: int, duration: 
         "status": s["status"],
         "implementation": s["run"]["implementation"],
         "wall_time_s": round(time.perf_counter() - t0, 3),
+        "simulated_s": float(s["run"]["duration_s"] if s["stopped_when_reached_s"] is None else s["stopped_when_reached_s"]),
     }
 
 
@@ -105,7 +107,8 @@ def execute(sweep: Sweep, scheduler: str = "", workers: int = 0, progress: bool 
     runs = sweep.runs()
     base_yaml = sweep.base.to_yaml()
     generator = dataclasses.asdict(sweep.spec.worlds.generator)
-    args = [(base_yaml, generator, params, seed, sweep.spec.duration) for _, params, seed in runs]
+    args = [(base_yaml, generator, params, seed, sweep.spec.duration, sweep.spec.stop_when_reached)
+            for _, params, seed in runs]
     scheduler = scheduler or sweep.spec.scheduler
     if scheduler:
         results = _run_on_dask(sweep, args, scheduler, progress, connect_timeout)
@@ -140,6 +143,7 @@ def summarize_rows(sweep: Sweep, rows: list[dict]) -> list[dict]:
             "min_clearance_m": min(clear) if clear else float("nan"),
             "errors": sum(str(r["status"]).startswith("error") for r in mine),
             "wall_time_s": round(sum(r["wall_time_s"] for r in mine), 2),
+            "simulated_s": round(sum(r.get("simulated_s") or 0.0 for r in mine), 2),
         })
     return out
 

@@ -15,6 +15,7 @@ from pydrake.common.yaml import yaml_load_data, yaml_load_typed
 from ..errors import ScenarioError
 from .scenario import Scenario
 from .validation import validate
+from .yaml_guard import check_document
 
 __all__ = ["SCENARIO_DIR", "bundled_scenarios", "check_node", "load_scenario", "parse_scenario",
            "read_yaml", "scenario_path"]
@@ -73,6 +74,12 @@ def _fields_of(tp) -> dict[str, typing.Any]:
     if dataclasses.is_dataclass(tp):
         return typing.get_type_hints(tp)
     return {f.name: f.type for f in tp.__fields__}  # pydrake-bound structs such as SimulatorConfig
+
+
+def _required(tp) -> tuple[str, ...]:
+    """The fields a YAML mapping of this type must give (a type's ``REQUIRED``; the dataclass keeps
+    defaults for Python and for pydrake's loader, which builds every value from its default first)."""
+    return tuple(getattr(tp, "REQUIRED", ()))
 
 
 def _is_union(tp) -> bool:
@@ -135,6 +142,9 @@ def check_node(node, tp, path: str, source: str) -> None:
                 raise ScenarioError("unknown key; expected one of " + ", ".join(fields) if fields
                                     else "unknown key; this type has no fields", sub, source)
             check_node(value, fields[key], sub, source)
+        for name in _required(tp):
+            if name not in node:
+                raise ScenarioError(f"missing; {tp.__name__} requires it", f"{path}.{name}" if path else name, source)
         return
     _check_scalar(node, tp, fail)
 
@@ -148,17 +158,23 @@ def _yaml_problem(err: Exception) -> str:
 
 
 def read_yaml(text: str, schema, source: str, legacy=None):
-    """``schema`` read from YAML ``text`` (empty text: the defaults), after checking the raw data."""
+    """``schema`` read from YAML ``text``, after checking the document and the raw data against it.
+
+    An empty document (nothing, or comments only) is an error, as is a document that is not a mapping.
+    """
+    check_document(text, source)
     try:
-        raw = yaml_load_data(data=text) if text.strip() else {}
+        raw = yaml_load_data(data=text) if text.strip() else None
     except Exception as err:  # PyYAML's scanner/parser errors, as raised by pydrake's loader
         raise ScenarioError(_yaml_problem(err), "", source) from None
-    raw = {} if raw is None else raw
-    if legacy is not None and isinstance(raw, dict):
+    if raw is None:
+        raise ScenarioError("the file is empty (no fields); `navesc show particle_static` prints a whole one",
+                            "", source)
+    if not isinstance(raw, dict):
+        raise ScenarioError(f"expected a mapping of fields, got {type(raw).__name__}", "<top level>", source)
+    if legacy is not None:
         legacy(raw, source)
     check_node(raw, schema, "", source)
-    if not text.strip():
-        return schema()
     try:
         return yaml_load_typed(schema=schema, data=text)
     except Exception as err:  # the walk above should have caught it; keep the one-line promise anyway

@@ -1,5 +1,6 @@
 """Obstacle shapes as YAML variants: ``!Disc {center, radius, known}`` and ``!Ellipse {center, semi_axes,
-angle_deg, known}`` (an untagged entry is a Disc). Each spec builds its ``model`` shape; a new shape is a
+angle_deg, known}`` (an untagged entry is a Disc). The centre and the size are required; a shape is
+known to the agent unless ``known: false``. Each spec builds its ``model`` shape; a new shape is a
 model module, a spec here and one entry in ``ObstacleSpec``."""
 
 
@@ -13,15 +14,12 @@ from ..model.ellipse import EllipseObstacle
 __all__ = ["Disc", "Ellipse", "ObstacleSpec"]
 
 
-def _vec(*v):
-    return dataclasses.field(default_factory=lambda: list(v))
-
-
 @dataclasses.dataclass
 class Disc:
     """A disc obstacle, beta_i = |p - center|^2 - radius^2. ``known``: in the agent's map from the start."""
 
-    center: list[float] = _vec(0.0, 0.0)
+    REQUIRED = ("center", "radius")  # a YAML entry must give them (the defaults serve Python only)
+    center: list[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0])
     radius: float = 0.25
     known: bool = True
 
@@ -30,15 +28,17 @@ class Disc:
 
     def problems(self) -> list[tuple[str, str]]:
         """(field, problem) for what cannot make this shape (the centre is checked by the caller)."""
-        return [] if math.isfinite(self.radius) and self.radius > 0 else [("radius", f"must be positive, got {self.radius:g}")]
+        return [] if math.isfinite(self.radius) and 1e-6 <= self.radius <= 1e4 else [
+            ("radius", f"must be from 1e-6 to 1e4 m, got {self.radius:g}")]
 
 
 @dataclasses.dataclass
 class Ellipse:
     """An ellipse obstacle, beta_i = (p - c)^T A (p - c) - 1, semi-axes [a, b] rotated by ``angle_deg``."""
 
-    center: list[float] = _vec(0.0, 0.0)
-    semi_axes: list[float] = _vec(0.3, 0.2)
+    REQUIRED = ("center", "semi_axes")
+    center: list[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0])
+    semi_axes: list[float] = dataclasses.field(default_factory=lambda: [0.3, 0.2])
     angle_deg: float = 0.0
     known: bool = True
 
@@ -48,8 +48,8 @@ class Ellipse:
     def problems(self) -> list[tuple[str, str]]:
         if len(self.semi_axes) != 2:
             return [("semi_axes", f"expected 2 numbers [a, b], got {len(self.semi_axes)}")]
-        out = [(f"semi_axes[{i}]", f"must be positive, got {a:g}")
-               for i, a in enumerate(self.semi_axes) if not (math.isfinite(a) and a > 0)]
+        out = [(f"semi_axes[{i}]", f"must be from 1e-6 to 1e4 m, got {a:g}")
+               for i, a in enumerate(self.semi_axes) if not (math.isfinite(a) and 1e-6 <= a <= 1e4)]
         if not math.isfinite(self.angle_deg):
             out.append(("angle_deg", "must be finite"))
         return out

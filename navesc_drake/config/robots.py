@@ -65,8 +65,8 @@ class _Wheeled:
 
 def _footprint_problems(fp) -> list[tuple[str, str]]:
     names = {Circle: ("radius",), Rectangle: ("length", "width")}.get(type(fp), ())
-    return [(n, f"must be positive, got {getattr(fp, n):g}") for n in names
-            if not (math.isfinite(getattr(fp, n)) and getattr(fp, n) > 0)]
+    return [(n, f"must be from 1e-6 to 1e2 m, got {getattr(fp, n):g}") for n in names
+            if not (math.isfinite(getattr(fp, n)) and 1e-6 <= getattr(fp, n) <= 1e2)]
 
 
 @dataclasses.dataclass

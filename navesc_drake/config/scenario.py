@@ -100,6 +100,11 @@ class Scenario:
     start: Vec2 = _vec(0.0, 2.5)
     duration: float = 150.0
     goal_tolerance: float = 0.05
+    # end the run once p_hat has stayed within goal_tolerance of the (resting) source for reach_hold_s
+    stop_when_reached: bool = False
+    reach_hold_s: float = 5.0
+    # the scenario breaks Theorem 1's assumptions on purpose (the paper's robot gains): one note, not warnings
+    waive_theorem_assumptions: bool = False
     log_period: float = 0.005
     simulator: SimulatorConfig = dataclasses.field(default_factory=_default_simulator)
 
@@ -164,13 +169,16 @@ class Scenario:
             "h_much_less_than_omega": f"h = {e.h:g} is not << omega = {e.omega:g}",
             "alpha_much_less_than_1": f"alpha = {e.alpha:g} is not << 1",
         }
-        out = [
-            f"Theorem 1's assumption does not hold: {text[key]}; running anyway"
-            for key, ok in self.assumption_report().items()
-            if not ok
-        ]
+        broken = [text[key] for key, ok in self.assumption_report().items() if not ok]
+        if broken and self.waive_theorem_assumptions:
+            out = ["note: this scenario breaks Theorem 1's assumptions on purpose (" + "; ".join(broken) + ")"]
+        else:
+            out = [f"Theorem 1's assumption does not hold: {b}; running anyway" for b in broken]
         if e.C > 0:
             out.append(f"C = {e.C:g} > 0 climbs phi (C < 0 descends); running anyway")
+        if self.esc.is_discrete and self.esc.loop.sample_ratio < 5:
+            out.append(f"esc.loop.sample_ratio = {self.esc.loop.sample_ratio:g} samples the dither coarsely "
+                       "(fewer than 5 samples a period); running anyway")
         if isinstance(self.detection, NoDetection) and any(not o.known for o in self.world.obstacles):
             out.append("some obstacles are unknown and detection is !NoDetection: they are never discovered")
         return out
@@ -180,7 +188,10 @@ class Scenario:
         Drake's dumper would write as ``{}`` (the first type of its union) keeps its ``!Type`` tag."""
         variants = {"loop": self.esc.loop, "k_policy": self.navigation.k_policy, "detection": self.detection,
                     "robot": self.robot, "footprint": getattr(self.robot, "footprint", None)}
-        lines = yaml_dump_typed(self).splitlines()
+        lines = [
+            "# A file may leave out any field: it then takes the default of Scenario() (the paper's particle run,",
+            "# no obstacles), except each obstacle's centre and size: !Disc {center, radius}, !Ellipse {center, semi_axes}.",
+        ] + yaml_dump_typed(self).splitlines()
         for i, line in enumerate(lines):
             key, _, value = line.strip().partition(": ")
             if value == "{}" and variants.get(key) is not None:

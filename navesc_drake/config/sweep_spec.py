@@ -23,9 +23,11 @@ from .esc import LoopSpec, Normalized
 from .loading import bundled_scenarios, load_scenario, read_text, read_yaml
 from .random_worlds import RandomWorldConfig, random_world
 from .scenario import Scenario
-from .validation import validate
+from .validation import MAX_OBSTACLES, validate
 
-__all__ = ["GRID_FIELDS", "GridConfig", "Sweep", "SweepSpec", "WorldsConfig", "apply", "bundled_sweeps",
+MAX_RUNS = 100_000  # our choice: runs in one sweep (the run list and the rows stay a few MB)
+
+__all__ = ["GRID_FIELDS", "MAX_RUNS", "GridConfig", "Sweep", "SweepSpec", "WorldsConfig", "apply", "bundled_sweeps",
            "load_sweep"]
 
 
@@ -57,6 +59,7 @@ class SweepSpec:
     duration: float = 200.0  # simulated seconds per run
     worlds: WorldsConfig = dataclasses.field(default_factory=WorldsConfig)
     grid: GridConfig = dataclasses.field(default_factory=GridConfig)
+    stop_when_reached: bool = False  # end each run once p_hat has stayed at the source (the base's reach_hold_s)
     workers: int = 0  # local processes; 0: one per core
     scheduler: str = ""  # a Dask scheduler address (tcp://host:port); empty: local processes
 
@@ -121,7 +124,8 @@ class Sweep:
 
     def scenario(self, params: dict, seed: int) -> Scenario:
         sc = random_world(apply(self.base, params), self.spec.worlds.generator, seed)
-        return dataclasses.replace(sc, duration=self.spec.duration)
+        return dataclasses.replace(sc, duration=self.spec.duration,
+                                   stop_when_reached=sc.stop_when_reached or self.spec.stop_when_reached)
 
     @property
     def varied(self) -> list[str]:
@@ -151,6 +155,12 @@ def _check_spec(spec: SweepSpec, fail) -> None:
         fail("duration", f"must be positive, got {spec.duration:g}")
     if spec.worlds.count < 1:
         fail("worlds.count", f"must be at least 1, got {spec.worlds.count}")
+    if spec.worlds.count > MAX_RUNS:
+        fail("worlds.count", f"at most {MAX_RUNS:,} worlds, got {spec.worlds.count:,}")
+    if not 0 <= spec.worlds.first_seed <= 2**32 - spec.worlds.count:
+        fail("worlds.first_seed", f"seeds run from 0 to 2^32 - 1, got first_seed {spec.worlds.first_seed}")
+    if spec.worlds.generator.obstacles > MAX_OBSTACLES:
+        fail("worlds.generator.obstacles", f"at most {MAX_OBSTACLES}, got {spec.worlds.generator.obstacles}")
     if spec.workers < 0:
         fail("workers", f"must be >= 0 (0: one per core), got {spec.workers}")
     for field, problem in spec.worlds.generator.check():
@@ -158,6 +168,9 @@ def _check_spec(spec: SweepSpec, fail) -> None:
 
 
 def _grid_points(spec: SweepSpec, fail) -> list[dict]:
+    sizes = [len(getattr(spec.grid, key)) or 1 for key in GRID_FIELDS]
+    if math.prod(sizes) * spec.worlds.count > MAX_RUNS:
+        fail("grid", f"{math.prod(sizes):,} grid points x {spec.worlds.count:,} worlds; at most {MAX_RUNS:,} runs")
     axes = []
     for key in GRID_FIELDS:
         values = getattr(spec.grid, key)

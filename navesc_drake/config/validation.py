@@ -1,6 +1,12 @@
 """One validation pass over a Scenario: every problem is a ScenarioError whose text is one line,
-``FILE: FIELD: problem``. ``validate`` runs the checks in order (world, source, ESC, navigation, robot,
-detection, run settings, points); ``ensure_valid`` skips a scenario already validated unchanged."""
+``FILE: FIELD: problem``. ``validate`` runs the checks in order (world, source, ESC, navigation, detection,
+robot and run settings, points); ``ensure_valid`` skips a scenario already validated unchanged.
+
+Every number must be finite and in range, and the numbers must make sense together. The ranges are our
+choice, wide enough for any physical run and narrow enough that nothing overflows, hangs or fills the
+memory: lengths within ``MAX_LENGTH``, at most ``MAX_OBSTACLES`` obstacles, at most ``MAX_PERIODS`` dither
+periods and ``MAX_SAMPLES`` logged samples a run, k at most ``K_MAX`` (beyond it the compiled path's
+f0^k underflows and phi reads 0 far from the source)."""
 
 from __future__ import annotations
 
@@ -12,7 +18,20 @@ from pydrake.systems.analysis import GetIntegrationSchemes
 from ..errors import ScenarioError
 from ..model.detection import LIDAR_FITS, Lidar, Proximity
 
-__all__ = ["ensure_valid", "validate"]
+__all__ = ["K_MAX", "MAX_LENGTH", "MIN_POSITIVE", "MAX_OBSTACLES", "MAX_PERIODS", "MAX_SAMPLES", "ensure_valid", "validate"]
+
+MAX_LENGTH = 1e4  # m: coordinates, radii, ranges, tolerances
+MAX_OBSTACLES = 500
+MAX_PERIODS = 1e6  # dither periods a run (the fast path takes about 8 steps a period)
+MAX_SAMPLES = 2e6  # logged samples a run (a few hundred MB of arrays)
+K_MAX = 100.0
+MIN_POSITIVE = 1e-6  # the smallest positive length, time, gain or weight (below it squares and inverses overflow)
+MAX_STEPS = 1e7  # the integrator's steps a run can be forced to take (duration / max_step_size, / noise_period)
+LIMITS = {  # field: (lowest, highest), for positive quantities with no natural length scale
+    "esc.omega": 1e4, "esc.h": 1e5, "esc.C": 1e6, "source.q": 1e6, "source.speed": 1e3, "source.noise_std": 1e3,
+    "esc.loop.speed": 1e3, "esc.loop.speed_filter": 1e5, "detection.beams": 1e4, "detection.rate": 1e3,
+    "robot.tracking_gain": 1e4, "robot.linear_limit": 1e2, "duration": 1e6,
+}
 
 
 class _Checker:
@@ -29,14 +48,23 @@ class _Checker:
             self.fail(field, f"expected 2 numbers [x, y], got {len(v)}")
         if not all(math.isfinite(c) for c in v):
             self.fail(field, "must be finite")
+        if max(abs(c) for c in v) > MAX_LENGTH:
+            self.fail(field, f"coordinates must be within {MAX_LENGTH:g} m")
 
-    def positive(self, field: str, v) -> None:
+    def positive(self, field: str, v, high: float | None = None) -> None:
         if not (math.isfinite(v) and v > 0):
             self.fail(field, f"must be positive, got {v:g}")
+        if v < MIN_POSITIVE:
+            self.fail(field, f"must be at least {MIN_POSITIVE:g}, got {v:g}")
+        high = LIMITS.get(field.split("[")[0], MAX_LENGTH) if high is None else high
+        if v > high:
+            self.fail(field, f"must be at most {high:g}, got {v:g}")
 
     def non_negative(self, field: str, v, note: str = "") -> None:
         if not (math.isfinite(v) and v >= 0):
             self.fail(field, f"must be >= 0{note}, got {v:g}")
+        if v > LIMITS.get(field, MAX_LENGTH):
+            self.fail(field, f"must be at most {LIMITS.get(field, MAX_LENGTH):g}, got {v:g}")
 
     def problems(self, prefix: str, problems) -> None:
         for field, problem in problems:
@@ -55,32 +83,52 @@ def _check_world(c: _Checker, sc) -> None:
     ws = sc.world.workspace
     c.vec2("world.workspace.center", ws.center)
     c.positive("world.workspace.radius", ws.radius)
+    if len(sc.world.obstacles) > MAX_OBSTACLES:
+        c.fail("world.obstacles", f"at most {MAX_OBSTACLES} obstacles, got {len(sc.world.obstacles)}")
     for i, o in enumerate(sc.world.obstacles):
         c.vec2(f"world.obstacles[{i}].center", o.center)
         c.problems(f"world.obstacles[{i}]", o.problems())
     world = sc.make_world()
-    for i, o in enumerate(world.obstacles):
-        f = f"world.obstacles[{i}]"
-        if np.min(world.workspace.beta(*o.outline(360).T)) <= 0:
-            c.fail(f, f"obstacle at {list(o.center)} leaves the workspace")
-        for j in range(i):
-            if _overlap(o, world.obstacles[j]):
-                c.fail(f, f"obstacle overlaps world.obstacles[{j}]")
+    _check_disjoint(c, world.workspace, world.obstacles, "")
+    inflation = sc.navigation.inflation
+    if inflation > 0:  # the agent's map holds every obstacle inflated, once discovered
+        c.non_negative("navigation.inflation", inflation)
+        _check_disjoint(c, world.workspace, tuple(o.inflated(inflation) for o in world.obstacles),
+                        " inflated by navigation.inflation")
+
+
+def _check_disjoint(c: _Checker, workspace, obstacles, how: str) -> None:
+    """Each obstacle inside the workspace, no two intersecting (bounding discs sorted along x first)."""
+    for i, o in enumerate(obstacles):
+        if np.min(workspace.beta(*o.outline(360).T)) <= 0:
+            c.fail(f"world.obstacles[{i}]", f"obstacle at {list(o.center)}{how} leaves the workspace")
+    order = sorted(range(len(obstacles)), key=lambda i: obstacles[i].center[0] - obstacles[i].bounding_radius)
+    active: list[int] = []
+    for i in order:
+        o = obstacles[i]
+        left = o.center[0] - o.bounding_radius
+        active = [j for j in active if obstacles[j].center[0] + obstacles[j].bounding_radius >= left]
+        for j in active:
+            if _overlap(o, obstacles[j]):
+                a, b = sorted((i, j))
+                c.fail(f"world.obstacles[{b}]", f"obstacle{how} overlaps world.obstacles[{a}]{how}")
+        active.append(i)
 
 
 def _check_source(c: _Checker, sc) -> None:
     s = sc.source
-    c.vec2("source.q", s.q)
-    c.positive("source.q[0]", s.q[0])
-    c.positive("source.q[1]", s.q[1])
+    if len(s.q) != 2:
+        c.fail("source.q", f"expected 2 numbers [q_x, q_y], got {len(s.q)}")
     c.vec2("source.position", s.position)
     for i, w in enumerate(s.waypoints):
         c.vec2(f"source.waypoints[{i}]", w)
     if s.waypoints:
         c.positive("source.speed", s.speed)
     c.non_negative("source.noise_std", s.noise_std)
-    c.positive("source.noise_period", s.noise_period)
+    c.positive("source.noise_period", s.noise_period, high=LIMITS["duration"])
     c.non_negative("source.start_time", s.start_time)
+    for i in range(2):
+        c.positive(f"source.q[{i}]", s.q[i])
 
 
 def _check_esc(c: _Checker, sc) -> None:
@@ -91,6 +139,18 @@ def _check_esc(c: _Checker, sc) -> None:
     if not math.isfinite(e.C) or e.C == 0:
         c.fail("esc.C", f"must be a nonzero number (C < 0 descends), got {e.C:g}")
     c.problems("esc.loop", e.loop.problems())
+    if e.is_discrete:
+        c.positive("esc.loop.sample_ratio", e.loop.sample_ratio, high=1e3)
+        if e.loop.sample_ratio < 2:
+            c.fail("esc.loop.sample_ratio", f"must be at least 2 (below it the samples alias the dither), "
+                   f"got {e.loop.sample_ratio:g}")
+    for name in ("speed", "speed_filter"):
+        if hasattr(e.loop, name):
+            c.positive(f"esc.loop.{name}", getattr(e.loop, name))
+    if e.alpha >= sc.world.workspace.radius:
+        c.fail("esc.alpha", f"the dither amplitude must be smaller than the workspace radius, got {e.alpha:g}")
+    if abs(e.C) > LIMITS["esc.C"]:
+        c.fail("esc.C", f"|C| must be at most {LIMITS['esc.C']:g}, got {e.C:g}")
 
 
 def _check_navigation(c: _Checker, sc) -> None:
@@ -102,9 +162,11 @@ def _check_navigation(c: _Checker, sc) -> None:
             c.fail("navigation.k", "k = 0 (phi_0 = 0.1 f0 / (0.1 f0 + beta_0)) needs every obstacle unknown")
         c.positive("navigation.k", nav.k)
     c.non_negative("navigation.inflation", nav.inflation)
+    if nav.k > K_MAX:
+        c.fail("navigation.k", f"at most {K_MAX:g} (the compiled path's f0^k underflows beyond it), got {nav.k:g}")
     k_max = getattr(nav.k_policy, "k_max", None)
-    if k_max is not None and k_max < 1:
-        c.fail("navigation.k_policy.k_max", f"must be at least 1, got {k_max}")
+    if k_max is not None and not 1 <= k_max <= K_MAX:
+        c.fail("navigation.k_policy.k_max", f"must be from 1 to {K_MAX:g}, got {k_max}")
 
 
 def _check_detection(c: _Checker, sc) -> None:
@@ -114,21 +176,66 @@ def _check_detection(c: _Checker, sc) -> None:
     if isinstance(d, Lidar):
         for name in ("beams", "max_range", "rate", "min_hits"):
             c.positive(f"detection.{name}", getattr(d, name))
+        if d.min_hits > d.beams:
+            c.fail("detection.min_hits", f"must be at most detection.beams = {d.beams}, got {d.min_hits}")
         c.non_negative("detection.noise_std", d.noise_std)
+        if not 0 <= d.seed < 2**63:
+            c.fail("detection.seed", f"must be from 0 to 2^63 - 1, got {d.seed}")
         if d.fit not in LIDAR_FITS:
             c.fail("detection.fit", f"unknown fit {d.fit!r}; one of " + ", ".join(LIDAR_FITS))
 
 
 def _check_run(c: _Checker, sc) -> None:
     c.problems("robot", getattr(sc.robot, "problems", list)())
+    for name in ("tracking_gain", "linear_limit", "time_constant"):
+        if hasattr(sc.robot, name):
+            c.positive(f"robot.{name}", getattr(sc.robot, name))
     c.vec2("start", sc.start)
     c.positive("duration", sc.duration)
     c.positive("goal_tolerance", sc.goal_tolerance)
-    c.positive("log_period", sc.log_period)
-    if sc.simulator.integration_scheme not in GetIntegrationSchemes():
-        c.fail("simulator.integration_scheme", f"unknown scheme {sc.simulator.integration_scheme!r}; one of "
+    c.positive("reach_hold_s", sc.reach_hold_s, high=LIMITS["duration"])
+    c.positive("log_period", sc.log_period, high=LIMITS["duration"])
+    period = 2 * math.pi / sc.esc.omega
+    if sc.log_period > period:
+        c.fail("log_period", f"must be at most the dither period 2 pi / omega = {period:.4g} s "
+               f"(so that the samples show the dither and the clearance), got {sc.log_period:g}")
+    if sc.duration / sc.log_period > MAX_SAMPLES:
+        c.fail("log_period", f"{sc.duration / sc.log_period:.3g} samples over the run; at most {MAX_SAMPLES:g}")
+    if sc.duration / period > MAX_PERIODS:
+        c.fail("duration", f"{sc.duration / period:.3g} dither periods; at most {MAX_PERIODS:g}")
+    _check_simulator(c, sc)
+
+
+def _check_simulator(c: _Checker, sc) -> None:
+    s = sc.simulator
+    if s.integration_scheme not in GetIntegrationSchemes():
+        c.fail("simulator.integration_scheme", f"unknown scheme {s.integration_scheme!r}; one of "
                + ", ".join(GetIntegrationSchemes()))
-    c.positive("simulator.max_step_size", sc.simulator.max_step_size)
+    c.positive("simulator.max_step_size", s.max_step_size, high=LIMITS["duration"])
+    if s.use_error_control and not (math.isfinite(s.accuracy) and 1e-12 <= s.accuracy < 1):
+        c.fail("simulator.accuracy", f"must be in (0, 1), at least 1e-12, with use_error_control, got {s.accuracy:g}")
+    if sc.duration / s.max_step_size > MAX_STEPS:
+        c.fail("simulator.max_step_size", f"{sc.duration / s.max_step_size:.3g} steps at the least; at most {MAX_STEPS:g}")
+    if sc.source.noise_std > 0 and sc.duration / sc.source.noise_period > MAX_STEPS:
+        c.fail("source.noise_period", f"{sc.duration / sc.source.noise_period:.3g} noise samples; at most {MAX_STEPS:g}")
+    if not (math.isfinite(s.accuracy) and s.accuracy >= 0):
+        c.fail("simulator.accuracy", f"must be >= 0, got {s.accuracy:g}")
+    if s.start_time != 0:
+        c.fail("simulator.start_time", f"runs start at t = 0 (the source's times are from 0), got {s.start_time:g}")
+    if not (math.isfinite(s.target_realtime_rate) and s.target_realtime_rate >= 0):
+        c.fail("simulator.target_realtime_rate", f"must be >= 0, got {s.target_realtime_rate:g}")
+
+
+def _check_footprint(c: _Checker, sc) -> None:
+    """The robot's real footprint at t = 0 (centred on q(0) = start + alpha z(0)) clear of everything."""
+    world = sc.make_world()
+    x, y = sc.start[0], sc.start[1] - sc.esc.alpha
+    heading = math.radians(getattr(sc.robot, "heading_deg", 0.0))
+    clearance = sc.make_footprint().clearances(world, x, y, heading)
+    for shape, d in clearance.items():
+        if float(np.min(d)) <= 0:
+            where = "the wall" if shape == "wall" else f"world.obstacles[{shape.split('_')[1]}]"
+            c.fail("start", f"the robot at t = 0 (centred on [{x:g}, {y:g}]) touches {where}")
 
 
 def _check_points(c: _Checker, sc) -> None:
@@ -148,7 +255,8 @@ def _check_points(c: _Checker, sc) -> None:
                 c.fail(field, f"{list(p)} is inside world.obstacles[{i}] inflated by navigation.inflation")
 
 
-CHECKS = (_check_world, _check_source, _check_esc, _check_navigation, _check_detection, _check_run, _check_points)
+CHECKS = (_check_world, _check_source, _check_esc, _check_navigation, _check_detection, _check_run, _check_points,
+          _check_footprint)
 
 
 def validate(scenario, source: str = "<scenario>"):

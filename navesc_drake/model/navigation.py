@@ -15,6 +15,7 @@ k grows at discoveries (see ``k_policy``).
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 
 import numpy as np
@@ -103,7 +104,9 @@ def _log_domain(obstacle_map: ObstacleMap, f0, grad_f0, x, y, with_gradient: boo
     k = obstacle_map.k
     shapes = obstacle_map.shapes()
     betas = [np.asarray(sh.beta(x, y), dtype=float) for sh in shapes]
-    inside = np.zeros(np.broadcast(*betas, np.asarray(f0)).shape, dtype=bool)
+    # np.broadcast takes at most 64 arrays: fold the shapes pairwise (any number of obstacles)
+    shape = functools.reduce(np.broadcast_shapes, [np.shape(b) for b in betas], np.shape(f0))
+    inside = np.zeros(shape, dtype=bool)
     for b in betas:
         inside |= b <= 0
     with np.errstate(divide="ignore", invalid="ignore", over="ignore", under="ignore"):

@@ -38,6 +38,7 @@ from ..wiring.diagrams import (
 from ..wiring.names import Port
 from ..wiring.stages import Layout
 from .fast_path import fast_diagram, fast_signals
+from .reach_watch import ReachWatch
 from .result import Result, summarize
 
 __all__ = ["IMPLEMENTATIONS", "Result", "simulate", "simulate_continuous_and_discrete", "simulate_side_by_side"]
@@ -45,22 +46,33 @@ __all__ = ["IMPLEMENTATIONS", "Result", "simulate", "simulate_continuous_and_dis
 IMPLEMENTATIONS = ("fast", "compiled", "modular")
 
 
-def _run(simulator, duration: float, progress: Callable[[float], None] | None, chunks: int = 50):
-    """Advance to ``duration`` (in chunks when reporting progress); the stop record if a monitor ended it."""
+CHUNK_S = 0.5  # our choice: the run advances to every multiple of 0.5 s (progress, stop checks), whether or not
+# progress is shown, so that results do not depend on it and a shorter run is the start of a longer one
+
+
+def _run(simulator, duration: float, progress: Callable[[float], None] | None, watch=None):
+    """Advance to ``duration`` in chunks; the stop record if a monitor ended the run (None otherwise, also
+    when ``watch``, a ReachWatch, found the goal reached)."""
     # The Context's accuracy also sets the witness isolation window (accuracy x 1 s): with the default
     # 1e-7, an event such as a proximity discovery is placed within 1e-7 s of its crossing.
     config_accuracy = simulator.get_integrator().get_target_accuracy()
     if config_accuracy > 0:
         simulator.get_mutable_context().SetAccuracy(config_accuracy)
     simulator.Initialize()
-    n = chunks if progress else 1
-    for i in range(1, n + 1):
-        status = simulator.AdvanceTo(duration * i / n)
+    ends = [CHUNK_S * i for i in range(1, int(np.ceil(duration / CHUNK_S)))] + [duration]
+    for t in ends:
+        status = simulator.AdvanceTo(t)
         if status.reason() == SimulatorStatus.ReturnReason.kReachedTerminationCondition:
             return {"time_s": float(status.return_time()), "message": status.FormatMessage()}
         if progress:
-            progress(i / n)
+            progress(t / duration)
+        if watch is not None and watch(t):
+            return None
     return None
+
+
+def _watch(scenario, read):
+    return ReachWatch(scenario, read) if scenario.stop_when_reached else None
 
 
 def _run_modular(build, scenario, duration, progress):
@@ -69,7 +81,9 @@ def _run_modular(build, scenario, duration, progress):
     ApplySimulatorConfig(scenario.simulator, simulator)
     if scenario.source.noise_std > 0:  # the noise's seed lives in the Context
         built.diagram.SetRandomContext(simulator.get_mutable_context(), RandomGenerator(scenario.source.noise_seed))
-    stop = _run(simulator, duration, progress)
+    p_log = built.loggers[Port.P_HAT]
+    watch = _watch(scenario, lambda: _log_arrays(p_log, simulator.get_context()))
+    stop = _run(simulator, duration, progress, watch)
     if stop is not None:  # log the state at the stop itself, the touching point
         built.diagram.ForcedPublish(simulator.get_context())
     logs = {n: lg.FindLog(simulator.get_context()) for n, lg in built.loggers.items()}
@@ -79,7 +93,13 @@ def _run_modular(build, scenario, duration, progress):
         signals["map_state"] = detector.map_state(detector.GetMyContextFromRoot(simulator.get_context()))
     if stop is not None:
         signals["stop"] = stop
+    signals["watch"] = watch
     return simulator, logs[Port.P_HAT].sample_times(), signals
+
+
+def _log_arrays(logger, context, columns=slice(None)):
+    log = logger.FindLog(context)
+    return log.sample_times(), log.data().T[:, columns]
 
 
 def _run_compiled(build, scenario, duration, progress):
@@ -96,18 +116,21 @@ def _run_compiled(build, scenario, duration, progress):
     simulator = Simulator(builder.Build())
     simulator.get_mutable_context().SetContinuousState(x0)
     ApplySimulatorConfig(scenario.simulator, simulator)
-    _run(simulator, duration, progress)
+    watch = _watch(scenario, lambda: _log_arrays(logger, simulator.get_context(), layout.slice(Port.P_HAT)))
+    _run(simulator, duration, progress, watch)
     log = logger.FindLog(simulator.get_context())
-    return simulator, log.sample_times(), layout.split(log.data().T)
+    return simulator, log.sample_times(), layout.split(log.data().T) | {"watch": watch}
 
 
 def _run_fast(build, scenario, duration, progress):
     loop = fast_diagram(scenario)
     simulator = Simulator(loop.diagram, loop.context)
     ApplySimulatorConfig(scenario.simulator, simulator)
-    _run(simulator, duration, progress)
+    watch = _watch(scenario, lambda: _log_arrays(loop.controller_log, simulator.get_context(),
+                                                  loop.layout.slice(Port.P_HAT)))
+    _run(simulator, duration, progress, watch)
     t, signals = fast_signals(loop, scenario, simulator.get_context())
-    return simulator, t, signals
+    return simulator, t, signals | {"watch": watch}
 
 
 RUNNERS = {"fast": _run_fast, "compiled": _run_compiled, "modular": _run_modular}
@@ -157,6 +180,8 @@ def _result(scenario, t, signals, stats) -> Result:
         map_state=signals.get("map_state"), stop=signals.get("stop"),
     )
     result.summary = summarize(result)
+    watch = signals.get("watch")
+    result.summary["stopped_when_reached_s"] = None if watch is None else watch.stopped_at
     result.summary["run"] = stats
     return result
 

@@ -48,6 +48,7 @@ robot: !Omni                # paper: the triple-omniwheel robot (Table III)
 start: [0.0, 0.0]           # our choice: the start at (0, 0)
 duration: 200.0             # our choice: long enough for the run to settle
 goal_tolerance: 0.2         # our choice: the ESC centre within 0.2 m of the source
+waive_theorem_assumptions: true # paper: its robot gains (C = -20, h = omega/2) break |C| << h on purpose
 log_period: 0.02            # our choice: 4 samples per ESC sample (T_s = 0.08 s)
 simulator:                  # our choice
   integration_scheme: runge_kutta3   # our choice: the pose and wheel speeds are the only continuous states

@@ -30,6 +30,7 @@ navigation:
 start: [1.09, 0.03]         # our choice: 0.42 m below the obstacle at (1.0, 0.7)
 duration: 10.0              # our choice: the run ends long before
 goal_tolerance: 0.05        # our choice: "reached" means |p_hat - p*| <= 5 cm at the end
+waive_theorem_assumptions: true # our choice: the point of this run is a gain far outside Theorem 1
 log_period: 0.01            # our choice: 16 samples per dither period (2 pi / 40 s)
 simulator:                  # our choice: measured so that the path agrees with a tight scipy solve to < 1 cm
   integration_scheme: runge_kutta5   # our choice: 5th-order explicit RK with error control

@@ -42,6 +42,7 @@ detection: !Lidar           # our choice: the paper's MPO-500 carries 2-D laser 
 start: [0.0, 2.5]           # paper: starting point (0, 2.5); the ESC centre p_hat(0)
 duration: 150.0             # our choice: long enough to settle
 goal_tolerance: 0.05        # our choice: "reached" means |p_hat - p*| <= 5 cm at the end
+waive_theorem_assumptions: true # our choice: C = -50 breaks |C| <= h/2 on purpose (see esc.C)
 log_period: 0.01            # our choice: 16 samples per dither period (2 pi / 40 s)
 simulator:                  # our choice: measured so that the path agrees with a tight scipy solve to < 1 cm
   integration_scheme: runge_kutta5   # our choice: 5th-order explicit RK with error control

@@ -1,0 +1,118 @@
+"""A run animated as the paper draws it (``navesc run NAME --animate PATH.gif|.mp4``): the level sets of phi
+on the agent's map at that moment (redrawn at each map update), the path of the ESC centre and of the
+robot so far, the robot (its footprint and heading), the source, the wall and the true obstacles.
+
+GIF through matplotlib's Pillow writer (always available); MP4 through ffmpeg, found on the PATH or in
+the ``imageio-ffmpeg`` package, with a one-line error where there is neither.
+"""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import matplotlib
+import matplotlib.animation
+import matplotlib.pyplot as plt
+import numpy as np
+
+from ..errors import ScenarioError
+from .plotting import draw_world, phi_grid
+
+__all__ = ["FORMATS", "animate", "ffmpeg_path"]
+
+FORMATS = (".gif", ".mp4")
+
+
+def ffmpeg_path() -> str | None:
+    """An ffmpeg executable: on the PATH, else the one ``imageio-ffmpeg`` ships; None if neither."""
+    found = shutil.which("ffmpeg")
+    if found:
+        return found
+    try:
+        import imageio_ffmpeg
+    except ImportError:
+        return None
+    return imageio_ffmpeg.get_ffmpeg_exe()
+
+
+def _map_at(result, versions, t):
+    """The agent's map in force at time t."""
+    current = versions[0][1]
+    for t_v, m in versions:
+        if t_v <= t:
+            current = m
+    return current
+
+
+def _versions(result):
+    out = [(0.0, result.scenario.make_obstacle_map())]
+    if result.map_state is not None:
+        out += [(float(r["time_s"]), m) for r, m in zip(result.map_state.log, result.map_state.history)]
+    return out
+
+
+def _writer(path: Path, fps: int):
+    if path.suffix == ".gif":
+        return matplotlib.animation.PillowWriter(fps=fps)
+    exe = ffmpeg_path()
+    if exe is None:
+        raise ScenarioError("MP4 needs ffmpeg: install it (apt-get install ffmpeg) or "
+                            "python -m pip install imageio-ffmpeg; or write a .gif", "--animate", str(path))
+    matplotlib.rcParams["animation.ffmpeg_path"] = exe
+    return matplotlib.animation.FFMpegWriter(fps=fps, bitrate=1800)
+
+
+def animate(result, path, frames: int = 80, fps: int = 12, grid: int = 120) -> int:
+    """Write the animation of ``result`` to ``path`` (.gif or .mp4).
+
+    Args:
+        result: a Result.
+        path: the output file.
+        frames: frames in the animation, evenly spaced in simulated time.
+        fps: frames per second of the file.
+        grid: points per side of the phi level-set grid.
+    Returns:
+        The number of frames written.
+    Raises:
+        ScenarioError: for an unknown format, or MP4 without ffmpeg.
+    """
+    path = Path(path)
+    if path.suffix not in FORMATS:
+        raise ScenarioError("the file name must end in .gif or .mp4", "--animate", str(path))
+    writer = _writer(path, fps)
+    sc = result.scenario
+    world, field = sc.make_world(), sc.make_source_field()
+    versions = _versions(result)
+    idx = np.unique(np.linspace(0, len(result.t) - 1, frames).astype(int))
+    fig, ax = plt.subplots(figsize=(5.6, 5.2), dpi=80)
+    cache: dict[int, tuple] = {}
+
+    def draw(i):
+        ax.clear()
+        t = float(result.t[i])
+        m = _map_at(result, versions, t)
+        key = id(m)
+        if key not in cache:
+            cache[key] = phi_grid(m, field, world, n=grid, t=t, mask=m.obstacles)
+        X, Y, Z = cache[key]
+        ax.contourf(X, Y, Z, levels=np.linspace(0, 1, 21), cmap="viridis", alpha=0.8)
+        for o in m.obstacles:  # the agent's map, filled
+            pts = o.outline()
+            ax.fill(pts[:, 0], pts[:, 1], color="0.55", alpha=0.7, zorder=2)
+        draw_world(ax, world)
+        ax.plot(result.p_hat[: i + 1, 0], result.p_hat[: i + 1, 1], "k-", lw=1.2, label=r"ESC centre $\hat p$")
+        ax.plot(result.q[: i + 1, 0], result.q[: i + 1, 1], "-", color="0.5", lw=0.4, alpha=0.7)
+        heading = result.pose[i, 2] if result.pose is not None else 0.0
+        body = sc.make_footprint().outline(result.q[i, 0], result.q[i, 1], heading)
+        if len(body) > 1:
+            ax.fill(body[:, 0], body[:, 1], color="tab:orange", alpha=0.8, zorder=5)
+        ax.plot(result.q[i, 0], result.q[i, 1], "o", color="tab:orange", ms=4, zorder=6)
+        ax.plot(*result.source[i], "o", mfc="none", mec="tab:green", ms=9, mew=2, zorder=6)
+        ax.set_title(f"{sc.name}   t = {t:6.1f} s   k = {m.k:g}", fontsize=9)
+        ax.legend(loc="upper right", fontsize=7)
+
+    anim = matplotlib.animation.FuncAnimation(fig, draw, frames=idx, interval=1000 / fps)
+    anim.save(str(path), writer=writer)
+    plt.close(fig)
+    return len(idx)

@@ -1,0 +1,181 @@
+"""A run replayed in Meshcat and saved as one self-contained HTML page (``navesc run NAME --html``).
+
+Built from the logged Result, so it works for every implementation (compiled included). The plane of the
+run is Meshcat's 2-D view (``Set2dRenderMode``: world x to the right, world z up, so a point (x, y) of the
+run is drawn at (x, 0, y)). The page shows the wall and the true obstacles as outlines, the agent's map
+filled (each entry appearing at its discovery, replaced when the lidar refits it), the lidar's hits, the
+robot with its footprint and heading, the ESC centre p_hat, the source, and the trail of p_hat growing
+behind it (the robot itself circles p_hat with the dither). The animation is Meshcat's recording (``StartRecording`` / ``PublishRecording``), sampled at
+``fps`` frames per simulated second and played at real time; ``StaticHtml()`` inlines the viewer, so the
+file opens offline.
+"""
+
+from __future__ import annotations
+
+import logging
+
+import numpy as np
+from pydrake.geometry import Box, Cylinder, Ellipsoid, Meshcat, Rgba, Sphere
+from pydrake.math import RigidTransform, RotationMatrix
+
+from ..model.footprint import Circle, Rectangle
+
+__all__ = ["replay_html"]
+
+THIN = 0.002  # m: the thickness of the flat shapes, out of the plane
+WALL = Rgba(0.1, 0.1, 0.1, 1.0)
+TRUE_OBSTACLE = Rgba(0.35, 0.35, 0.35, 1.0)
+MAPPED = Rgba(0.45, 0.45, 0.5, 0.55)
+ROBOT = Rgba(0.85, 0.45, 0.1, 0.9)
+CENTRE = Rgba(0.0, 0.0, 0.0, 1.0)
+SOURCE = Rgba(0.1, 0.6, 0.2, 1.0)
+TRAIL = Rgba(0.1, 0.1, 0.1, 1.0)
+HITS = Rgba(0.8, 0.1, 0.1, 1.0)
+ROOT = "run"  # every path of the scene; its transform puts the workspace's centre at Meshcat's origin
+FLAT = RotationMatrix.MakeXRotation(np.pi / 2)  # a cylinder's axis (z) turned out of the plane (along y)
+
+
+def _in_plane(points) -> np.ndarray:
+    """(N, 2) points of the run as the (3, N) Meshcat vertices (x, 0, y)."""
+    p = np.asarray(points, dtype=float)
+    return np.vstack([p[:, 0], np.zeros(len(p)), p[:, 1]])
+
+
+def _at(x: float, y: float, heading: float = 0.0) -> RigidTransform:
+    """The pose of a flat object at (x, y) turned by ``heading`` in the plane (about world -y)."""
+    return RigidTransform(RotationMatrix.MakeYRotation(-heading), [x, 0.0, y])
+
+
+def _add_shape(meshcat: Meshcat, path: str, shape, rgba: Rgba) -> None:
+    """A map entry (disc or ellipse, from its ``describe()``) as a filled flat object."""
+    d = shape.describe()
+    if "radius" in d:
+        meshcat.SetObject(path, Cylinder(d["radius"], THIN), rgba)
+        meshcat.SetTransform(path, RigidTransform(FLAT, [d["center"][0], 0.0, d["center"][1]]))
+    else:
+        a, b = d["semi_axes"]
+        meshcat.SetObject(path, Ellipsoid(a, THIN, b), rgba)
+        meshcat.SetTransform(path, _at(d["center"][0], d["center"][1], d["angle_rad"]))
+
+
+def _static_scene(meshcat: Meshcat, result) -> None:
+    world = result.scenario.make_world()
+    meshcat.SetLine(f"{ROOT}/world/wall", _in_plane(world.workspace.outline()), 3.0, WALL)
+    for i, o in enumerate(world.obstacles):
+        meshcat.SetLine(f"{ROOT}/world/obstacle_{i}", _in_plane(o.outline()), 2.0, TRUE_OBSTACLE)
+
+
+def _map_versions(result) -> list[tuple[float, tuple]]:
+    """(time, obstacles of the agent's map) from the start through every map update."""
+    versions = [(0.0, tuple(result.scenario.make_obstacle_map().obstacles))]
+    if result.map_state is not None:
+        for record, m in zip(result.map_state.log, result.map_state.history):
+            versions.append((float(record["time_s"]), tuple(m.obstacles)))
+    return versions
+
+
+def _record_map(meshcat: Meshcat, result) -> None:
+    """Each map entry appears at the update that adds it and is replaced when a refit changes it."""
+    current: dict[int, tuple[str, object]] = {}
+    count = 0
+    for t, obstacles in _map_versions(result):
+        for j, shape in enumerate(obstacles):
+            if j in current and current[j][1] == shape:
+                continue
+            if j in current:
+                meshcat.SetProperty(current[j][0], "visible", False, t)
+            path = f"{ROOT}/map/entry_{j}_{count}"
+            count += 1
+            _add_shape(meshcat, path, shape, MAPPED)
+            if t > 0.0:
+                meshcat.SetProperty(path, "visible", False, 0.0)
+            meshcat.SetProperty(path, "visible", True, t)
+            current[j] = (path, shape)
+
+
+def _record_hits(meshcat: Meshcat, result) -> None:
+    """The lidar's hits at the end of the run, each cluster shown from the update that first mapped it."""
+    s = result.map_state
+    clusters = getattr(getattr(s, "clusters", None), "clusters", ()) if s is not None else ()
+    first = {}
+    for record in (s.log if s is not None else ()):
+        first.setdefault(record["obstacle"], float(record["time_s"]))
+    size = 0.006 * result.scenario.world.workspace.radius
+    for c, hits in enumerate(clusters):
+        path = f"{ROOT}/lidar/cluster_{c}"
+        for i, p in enumerate(hits[:: max(1, len(hits) // 40)]):
+            meshcat.SetObject(f"{path}/hit_{i}", Sphere(size), HITS)
+            meshcat.SetTransform(f"{path}/hit_{i}", _at(p[0], p[1]))
+        meshcat.SetProperty(path, "visible", False, 0.0)
+        meshcat.SetProperty(path, "visible", True, min(first.values(), default=0.0))
+
+
+def _robot(meshcat: Meshcat, result) -> None:
+    footprint = result.scenario.make_footprint()
+    scale = result.scenario.world.workspace.radius
+    if isinstance(footprint, Rectangle):
+        meshcat.SetObject(f"{ROOT}/robot/body", Box(footprint.length, THIN, footprint.width), ROBOT)
+        nose = 0.5 * footprint.length
+    elif isinstance(footprint, Circle):
+        meshcat.SetObject(f"{ROOT}/robot/body", Cylinder(footprint.radius, THIN), ROBOT)
+        meshcat.SetTransform(f"{ROOT}/robot/body", RigidTransform(FLAT, [0.0, 0.0, 0.0]))
+        nose = footprint.radius
+    else:
+        meshcat.SetObject(f"{ROOT}/robot/body", Sphere(0.012 * scale), ROBOT)
+        nose = 0.0
+    if nose > 0:  # the heading: a short bar from the centre to the front
+        meshcat.SetObject(f"{ROOT}/robot/heading", Box(nose, 2 * THIN, 0.15 * nose), Rgba(0.2, 0.1, 0.0, 1.0))
+        meshcat.SetTransform(f"{ROOT}/robot/heading", RigidTransform([0.5 * nose, -THIN, 0.0]))
+    meshcat.SetObject(f"{ROOT}/p_hat", Sphere(0.01 * scale), CENTRE)
+    meshcat.SetObject(f"{ROOT}/source", Sphere(0.015 * scale), SOURCE)
+
+
+def _frames(result, fps: float) -> np.ndarray:
+    """Indices of the logged samples nearest to each frame time (at most ``fps`` per simulated second)."""
+    t = result.t
+    times = np.arange(t[0], t[-1] + 1e-12, 1.0 / fps)
+    return np.unique(np.clip(np.searchsorted(t, times), 0, len(t) - 1))
+
+
+def _record_motion(meshcat: Meshcat, result, fps: float, trail_segments: int) -> None:
+    heading = result.pose[:, 2] if result.pose is not None else np.zeros(len(result.t))
+    for i in _frames(result, fps):
+        t = float(result.t[i])
+        meshcat.SetTransform(f"{ROOT}/robot", _at(result.q[i, 0], result.q[i, 1], heading[i]), t)
+        meshcat.SetTransform(f"{ROOT}/p_hat", _at(result.p_hat[i, 0], result.p_hat[i, 1]), t)
+        meshcat.SetTransform(f"{ROOT}/source", _at(result.source[i, 0], result.source[i, 1]), t)
+    edges = np.linspace(0, len(result.t) - 1, trail_segments + 1).astype(int)
+    for k, (a, b) in enumerate(zip(edges[:-1], edges[1:])):
+        path = f"{ROOT}/trail/segment_{k}"
+        meshcat.SetLine(path, _in_plane(result.p_hat[a : b + 1]), 2.0, TRAIL)
+        meshcat.SetProperty(path, "visible", False, 0.0)
+        meshcat.SetProperty(path, "visible", True, float(result.t[b]))
+
+
+def replay_html(result, fps: float = 10.0, trail_segments: int = 150, meshcat: Meshcat | None = None) -> str:
+    """The run as a self-contained Meshcat page.
+
+    Args:
+        result: a Result (any implementation).
+        fps: recorded frames per simulated second (the file grows with it).
+        trail_segments: pieces of p_hat's trail, each appearing when p_hat has drawn it.
+        meshcat: a Meshcat to use (default: a new one on a free localhost port).
+    Returns:
+        The HTML text; it needs no network to open.
+    """
+    if meshcat is None:
+        logging.getLogger("drake").setLevel(logging.WARNING)  # not the "listening at http://localhost" line
+        meshcat = Meshcat()
+    ws = result.scenario.world.workspace
+    pad = 1.05 * ws.radius
+    meshcat.Set2dRenderMode(RigidTransform([0.0, -1.0, 0.0]), -pad, pad, -pad, pad)
+    meshcat.SetTransform(ROOT, RigidTransform([-ws.center[0], 0.0, -ws.center[1]]))
+    _static_scene(meshcat, result)
+    _robot(meshcat, result)
+    meshcat.StartRecording(frames_per_second=fps, set_visualizations_while_recording=False)
+    _record_map(meshcat, result)
+    _record_hits(meshcat, result)
+    _record_motion(meshcat, result, fps, trail_segments)
+    meshcat.StopRecording()
+    meshcat.PublishRecording()
+    return meshcat.StaticHtml()

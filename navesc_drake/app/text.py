@@ -1,0 +1,26 @@
+"""Numbers as a person reads them: lengths with the precision that shows them, times of events."""
+
+from __future__ import annotations
+
+__all__ = ["length", "run_line"]
+
+
+def length(v: float | None) -> str:
+    """A length in m or mm with three significant digits (0.3 mm is "0.300 mm", not "0.000 m")."""
+    if v is None:
+        return "-"
+    if abs(v) < 0.01:
+        return f"{1e3 * v:.3g} mm"
+    return f"{v:.3g} m" if abs(v) < 1 else f"{v:.3f} m"
+
+
+def run_line(name: str, s: dict) -> str:
+    """The one stdout line of ``navesc run``: reached, error, time to reach, clearance, and a stop."""
+    ttr = "-" if s["time_to_reach_s"] is None else f"{s['time_to_reach_s']:.1f} s"
+    head = f"{name}: reached={s['reached']} final_error={length(s['final_error_m'])} time_to_reach={ttr} " \
+           f"min_clearance={length(s['min_clearance_m'])}"
+    if s.get("status") in ("collided", "left_workspace"):
+        return f"{head} {s['status']} at t = {s['stop_time_s']:.6g} s"
+    if s.get("stopped_when_reached_s") is not None:
+        return f"{head} collided={s['collided']} stopped when reached at t = {s['stopped_when_reached_s']:.1f} s"
+    return f"{head} collided={s['collided']}"
