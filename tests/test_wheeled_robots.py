@@ -130,3 +130,16 @@ def test_sensor_reads_at_the_robot_not_at_the_reference(partial_run):
     assert np.all(np.isfinite(r.phi))
     ref_offset = np.hypot(*(r.q[i] - r.p_hat[i]).T)
     assert ref_offset.max() < 0.15  # it cannot get out to the 0.15 m dither circle
+
+
+def test_the_papers_plus_one_rule_stops_at_a_spurious_minimum_in_the_omni_world():
+    """omni_unknown_increment: after the three inner obstacles the +1 rule holds k = 3, whose phi has a
+    spurious local minimum (found by the descent check), and the ESC centre settles on it; the adaptive
+    policy of omni_unknown raises k to 4 there instead."""
+    from navesc_drake.model.k_policy import local_minima
+
+    r = simulate(load_scenario("omni_unknown_increment"))
+    s = r.summary
+    assert not s["reached"] and not s["collided"] and s["map"]["k"] == 3.0
+    minima = local_minima(r.final_map, r.scenario.make_source_field())
+    assert minima and min(np.hypot(*(np.array(m) - r.p_hat[-1])) for m in minima) < 0.05

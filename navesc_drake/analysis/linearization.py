@@ -65,7 +65,7 @@ def linearize_averaged(scenario) -> AveragedLinearization:
     nav_map = scenario.make_obstacle_map()
     e = scenario.esc
     A_cf = averaged_jacobian_at_source(
-        e.omega, e.alpha, e.C, e.h, scenario.source.q, nav_map.beta(*source), nav_map.k
+        e.omega, e.alpha, e.C, e.h, scenario.source.q, nav_map.beta(*source), nav_map.k, e.demodulation_phase
     )
     order = lambda v: v[np.lexsort((v.imag, v.real))]  # noqa: E731
     return AveragedLinearization(A, order(np.linalg.eigvals(A)), A_cf, order(np.linalg.eigvals(A_cf)), source)

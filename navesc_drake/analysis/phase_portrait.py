@@ -42,7 +42,7 @@ def averaged_field(scenario, obstacle_map=None, n: int = 60, t: float = 0.0):
         free &= o.beta(X, Y) > 0
     with np.errstate(all="ignore"):
         gx, gy = grad_phi_at(m, scenario.make_source_field(), X, Y, t)
-    M = averaged_matrix(e.omega, e.alpha, e.C, e.h)
+    M = averaged_matrix(e.omega, e.alpha, e.C, e.h, e.demodulation_phase)
     U = np.where(free, M[0, 0] * gx + M[0, 1] * gy, np.nan)
     V = np.where(free, M[1, 0] * gx + M[1, 1] * gy, np.nan)
     return X, Y, U, V

@@ -10,6 +10,7 @@ import matplotlib.ticker
 import numpy as np
 
 from ..analysis.gradient_flow import gradient_flow_path
+from ..model.k_policy import local_minima
 from ..model.navigation import phi_at
 from .text import length
 
@@ -61,7 +62,7 @@ def plot_trajectory(result, path=None, show_robot: bool = True):
     """The paper's figure for one run; saved to ``path`` if given. Returns the Figure."""
     sc = result.scenario
     world = sc.make_world()
-    nav_map = sc.make_obstacle_map()
+    nav_map = result.final_map  # an online map's level sets and gradient flow are those of the final map
     field = sc.make_source_field()
     fig, ax = plt.subplots(figsize=(7.2, 6.6), dpi=110)
     X, Y, Z = phi_grid(nav_map, field, world)
@@ -153,7 +154,9 @@ def plot_deviation_scaling(scaling: dict, path=None):
     return _finish(fig, path)
 
 
-def _panel(ax, world, obstacle_map, field, path, title, marker=None, n: int = 160):
+def _panel(ax, world, obstacle_map, field, path, title, marker=None, n: int = 160, flow_from=None):
+    """One map's level sets, the path on them, and with ``flow_from`` the map's gradient flow from that point
+    and its spurious local minima (red x), if any."""
     X, Y, Z = phi_grid(obstacle_map, field, world, n=n, mask=obstacle_map.obstacles)
     norm = matplotlib.colors.Normalize(0.0, 1.0)
     ax.contour(X, Y, Z, levels=np.linspace(0.0, 1.0, 31)[1:-1] ** 1.5, cmap="viridis", norm=norm,
@@ -167,6 +170,11 @@ def _panel(ax, world, obstacle_map, field, path, title, marker=None, n: int = 16
         pts = o.outline()
         ax.fill(pts[:, 0], pts[:, 1], color="0.35", alpha=0.8, zorder=3)
     ax.plot(path[:, 0], path[:, 1], color="k", lw=1.2, zorder=5)
+    if flow_from is not None and obstacle_map.k > 0:
+        flow = gradient_flow_path(obstacle_map, field, flow_from)
+        ax.plot(flow[:, 0], flow[:, 1], color="magenta", lw=1.4, alpha=0.8, zorder=4)
+        for m in local_minima(obstacle_map, field):
+            ax.plot(*m, "x", color="red", ms=9, mew=2.5, zorder=7)
     if marker is not None:
         ax.plot(*marker, "o", color="tab:orange", ms=6, zorder=6)
     ax.plot(*field.source_position(0.0), "o", color="red", mfc="none", ms=8, mew=1.5, zorder=6)
@@ -202,7 +210,7 @@ def plot_discoveries(result, path=None, max_panels: int = 8):
     s = result.summary
     _panel(axes.ravel()[n - 1], world, final, field, result.p_hat,
            f"final: k = {final.k:g}, {'reached' if s.get('reached') else 'not reached'}\n"
-           f"min clearance {length(s['min_clearance_m'])}")
+           f"magenta: its gradient flow; x: spurious minima", flow_from=sc.start)
     fig.suptitle(f"{sc.name}: the path on the level sets of phi before each map update", fontsize=10)
     fig.tight_layout()
     return _finish(fig, path)
@@ -328,9 +336,10 @@ def plot_sweep(doc: dict, rows: list[dict], success_path=None, clearance_path=No
     return fig, fig2
 
 
-def plot_loops(results: dict, path=None):
+def plot_loops(results: dict, path=None, gradient_flow: bool = False):
     """Several runs in the same world on the level sets of phi (left) and their errors |p_hat - p_s|(t)
-    (right); ``results`` maps a label to a Result (with p_av when the averaged model ran beside it)."""
+    (right); ``results`` maps a label to a Result (with p_av when the averaged model ran beside it); with
+    ``gradient_flow`` the true gradient flow of phi from the start too (magenta)."""
     first = next(iter(results.values()))
     sc = first.scenario
     world, nav_map, field = sc.make_world(), sc.make_obstacle_map(), sc.make_source_field()
@@ -349,6 +358,9 @@ def plot_loops(results: dict, path=None):
             ax.plot(r.p_av[:, 0], r.p_av[:, 1], "--", color="darkorange", lw=1.4, zorder=6, label=f"{label}: averaged model")
             err_av = np.hypot(r.p_av[:, 0] - r.source[:, 0], r.p_av[:, 1] - r.source[:, 1])
             ax2.semilogy(r.t, np.maximum(err_av, 1e-5), "--", color="darkorange", lw=1.2, label=f"{label}: averaged")
+    if gradient_flow:
+        flow = gradient_flow_path(nav_map, field, sc.start)
+        ax.plot(flow[:, 0], flow[:, 1], color="magenta", lw=2.2, alpha=0.6, zorder=4, label="gradient flow of phi")
     ax.plot(*sc.start, "x", color="k", ms=10, mew=2.5, zorder=7, label="start")
     ax.plot(*first.source[0], "o", color="red", mfc="none", ms=10, mew=2, zorder=7, label="source")
     ax.legend(loc="lower left", fontsize=8, framealpha=0.9)

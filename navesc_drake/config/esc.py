@@ -2,14 +2,16 @@
 ``!Sampled {sample_ratio}`` (the same loop sampled at omega_s = sample_ratio omega, as in the paper's robot
 runs) or ``!Normalized {speed, speed_filter}`` (the non-stalling loop: a LogBarrier before the filter and a
 speed-normalised integrator). A new loop is a spec here, its systems, and one entry in ``LoopSpec`` and in
-``wiring.loops``."""
+``wiring.loops``. ``esc.demodulation``: ``!InPhase {}`` (the paper's) or ``!PhaseCompensated {}``, which
+demodulates with z(omega t + atan(h/omega)) and so removes the averaged field's skew term."""
 
 
 import dataclasses
 import math
 import typing
 
-__all__ = ["EscConfig", "LoopSpec", "Normalized", "Paper", "Sampled"]
+__all__ = ["DemodulationSpec", "EscConfig", "InPhase", "LoopSpec", "Normalized", "Paper", "PhaseCompensated",
+           "Sampled"]
 
 
 @dataclasses.dataclass
@@ -53,6 +55,31 @@ LOOPS = {cls.name: cls for cls in typing.get_args(LoopSpec)}
 
 
 @dataclasses.dataclass
+class InPhase:
+    """The paper's demodulation: p_hat' = C z(omega t) e, in phase with the dither. The filter's lead
+    atan(h/omega) then turns the averaged field by that angle: K [I + (h/omega) J] grad phi."""
+
+    name = "paper"
+
+    def phase(self, omega: float, h: float) -> float:
+        return 0.0
+
+
+@dataclasses.dataclass
+class PhaseCompensated:
+    """Demodulation with z(omega t + atan(h/omega)): the filter's lead cancelled, the averaged field is the
+    gradient flow itself, K' grad phi with K' = C alpha omega / (2 sqrt(omega^2 + h^2))."""
+
+    name = "phase_compensated"
+
+    def phase(self, omega: float, h: float) -> float:
+        return math.atan2(h, omega)
+
+
+DemodulationSpec = typing.Union[InPhase, PhaseCompensated]
+
+
+@dataclasses.dataclass
 class EscConfig:
     """Dither frequency omega [rad/s], amplitude alpha [m], gain C (< 0 descends), HPF cut-off h [rad/s]."""
 
@@ -61,6 +88,12 @@ class EscConfig:
     C: float = -10.0
     h: float = 20.0
     loop: LoopSpec = dataclasses.field(default_factory=Paper)
+    demodulation: DemodulationSpec = dataclasses.field(default_factory=InPhase)
+
+    @property
+    def demodulation_phase(self) -> float:
+        """The phase of the demodulation direction z(omega t + phase) [rad]."""
+        return self.demodulation.phase(self.omega, self.h)
 
     @property
     def is_normalized(self) -> bool:

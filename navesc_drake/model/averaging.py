@@ -13,10 +13,13 @@ The non-stalling loop's speed normalisation estimates the mean square of the hig
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 __all__ = [
-    "PRIOR_GRADIENT", "averaged_gain", "averaged_jacobian_at_source", "averaged_matrix", "default_s0",
+    "PRIOR_GRADIENT", "averaged_gain", "averaged_jacobian_at_source", "averaged_matrix", "compensated_gain",
+    "default_s0",
     "mean_square_of_e",
 ]
 
@@ -28,16 +31,32 @@ def averaged_gain(omega: float, alpha: float, C: float, h: float) -> float:
     return C * alpha * omega**2 / (2.0 * (omega**2 + h**2))
 
 
-def averaged_matrix(omega: float, alpha: float, C: float, h: float) -> np.ndarray:
-    """K [I + (h/omega) J]."""
-    J = np.array([[0.0, 1.0], [-1.0, 0.0]])
-    return averaged_gain(omega, alpha, C, h) * (np.eye(2) + (h / omega) * J)
+def averaged_matrix(omega: float, alpha: float, C: float, h: float, phase: float = 0.0) -> np.ndarray:
+    """The averaged field's matrix M, p_av' = M grad phi.
+
+    The filter passes the dither with gain |H| = omega / sqrt(omega^2 + h^2) and lead theta = atan(h/omega),
+    so e ~ alpha |H| grad phi . z(tau + theta); demodulating with z(tau + phase) averages to
+    M = (C alpha |H| / 2) R(phase - theta), R the rotation. The paper's phase 0 gives K [I + (h/omega) J];
+    the compensated phase theta gives K' I with K' = C alpha omega / (2 sqrt(omega^2 + h^2)).
+    """
+    if phase == 0.0:
+        J = np.array([[0.0, 1.0], [-1.0, 0.0]])
+        return averaged_gain(omega, alpha, C, h) * (np.eye(2) + (h / omega) * J)
+    delta = phase - math.atan2(h, omega)
+    c, s = math.cos(delta), math.sin(delta)
+    return compensated_gain(omega, alpha, C, h) * np.array([[c, -s], [s, c]])
 
 
-def averaged_jacobian_at_source(omega, alpha, C, h, q, beta_at_source, k) -> np.ndarray:
-    """The closed form A = K [I + (h/omega) J] beta(p*)^(-1/k) diag(2 q_x, 2 q_y)."""
+def compensated_gain(omega: float, alpha: float, C: float, h: float) -> float:
+    """K' = C alpha |H| / 2 = C alpha omega / (2 sqrt(omega^2 + h^2)): the averaged gain with the filter's
+    lead compensated (K' = K sqrt(1 + h^2 / omega^2))."""
+    return C * alpha * omega / (2.0 * math.sqrt(omega**2 + h**2))
+
+
+def averaged_jacobian_at_source(omega, alpha, C, h, q, beta_at_source, k, phase: float = 0.0) -> np.ndarray:
+    """The closed form A = M beta(p*)^(-1/k) diag(2 q_x, 2 q_y), M = ``averaged_matrix``."""
     hessian = beta_at_source ** (-1.0 / k) * np.diag([2.0 * q[0], 2.0 * q[1]])
-    return averaged_matrix(omega, alpha, C, h) @ hessian
+    return averaged_matrix(omega, alpha, C, h, phase) @ hessian
 
 
 def default_s0(alpha: float) -> float:

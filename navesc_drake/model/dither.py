@@ -6,7 +6,8 @@ With the dither phase tau = omega t:
     q_ref        = p_hat + alpha z(omega t)               the probe reference
     v_ref        = p_hat' + alpha omega (cos tau, sin tau)  its velocity d q_ref / dt
 
-and the anti-windup cap of the centre's speed, v -> v / max(1, |v| / v_max), for a robot that cannot follow
+the demodulation direction z(omega t + phase) (phase 0 in the paper; atan(h/omega) for the
+phase-compensated loop, which cancels the high-pass filter's lead), and the anti-windup cap of the centre's speed, v -> v / max(1, |v| / v_max), for a robot that cannot follow
 a fast centre (v_max None: no cap).
 """
 
@@ -17,9 +18,9 @@ import pydrake.math as dmath
 __all__ = ["capped", "dither", "reference", "reference_velocity"]
 
 
-def dither(omega: float, t):
-    """z(omega t) = (sin omega t, -cos omega t)."""
-    tau = omega * t
+def dither(omega: float, t, phase: float = 0.0):
+    """z(omega t + phase) = (sin(omega t + phase), -cos(omega t + phase))."""
+    tau = omega * t if phase == 0.0 else omega * t + phase
     return dmath.sin(tau), -dmath.cos(tau)
 
 

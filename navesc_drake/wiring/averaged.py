@@ -44,7 +44,8 @@ def add_averaged_model(builder: DiagramBuilder, scenario, prefix: str = System.A
     nav = builder.AddNamedSystem(prefix + System.NAVIGATION_FUNCTION, NavigationFunction(scenario.make_obstacle_map()))
     speed = dict(speed=e.loop.speed, speed_filter=e.loop.speed_filter) if isinstance(e.loop, Normalized) else {}
     model = builder.AddNamedSystem(
-        prefix + System.AVERAGED_MODEL, AveragedModel(e.omega, e.alpha, e.C, e.h, p_av0=tuple(scenario.start), **speed)
+        prefix + System.AVERAGED_MODEL, AveragedModel(e.omega, e.alpha, e.C, e.h, p_av0=tuple(scenario.start), phase=e.demodulation_phase,
+                                        **speed)
     )
     p_av = model.GetOutputPort(Port.P_AV)
     builder.Connect(p_av, sensor.GetInputPort(Port.Q))

@@ -35,20 +35,22 @@ class LoopBuilder:
 
 
 def _paper(esc, start, max_speed):
-    return HighPassFilter(esc.h), DemodulatorIntegrator(esc.omega, esc.alpha, esc.C, tuple(start), max_speed)
+    return HighPassFilter(esc.h), DemodulatorIntegrator(esc.omega, esc.alpha, esc.C, tuple(start), max_speed,
+                                                        phase=esc.demodulation_phase)
 
 
 def _sampled(esc, start, max_speed):
     T = esc.sample_period
     return (DiscreteHighPassFilter(esc.h, T),
-            DiscreteDemodulatorIntegrator(esc.omega, esc.alpha, esc.C, T, tuple(start), max_speed))
+            DiscreteDemodulatorIntegrator(esc.omega, esc.alpha, esc.C, T, tuple(start), max_speed,
+                                          phase=esc.demodulation_phase))
 
 
 def _normalized(esc, start, max_speed):
     loop = esc.loop
     speed = loop.speed if max_speed is None else min(loop.speed, max_speed)
     return HighPassFilter(esc.h), NormalizedDemodulatorIntegrator(
-        esc.omega, esc.alpha, esc.C, speed, loop.speed_filter, tuple(start))
+        esc.omega, esc.alpha, esc.C, speed, loop.speed_filter, tuple(start), phase=esc.demodulation_phase)
 
 
 LOOP_BUILDERS: dict[type, LoopBuilder] = {

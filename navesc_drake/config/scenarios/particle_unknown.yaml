@@ -34,7 +34,8 @@ navigation:
                             # the first two discoveries, phi then has a spurious minimum at (0.79, 1.96)
                             # (k_policy.local_minima finds it) and the ESC settles there (C = -40, -50 and
                             # -60 alike); with it off, the step of phi at the second discovery pushes the
-                            # centre on and all five obstacles are found. particle_unknown_adaptive keeps
+                            # centre on; four obstacles are found (k = 4 at the end; (1.0, 0.7) never comes
+                            # within range, at 0.86 m at the closest). particle_unknown_adaptive keeps
                             # the reset on and raises k by the adaptive check instead.
 detection: !Proximity       # paper (omni run): an obstacle is detected when the robot gets close to it
   range: 0.5                # our choice: 0.5 m from the boundary

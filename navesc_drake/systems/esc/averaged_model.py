@@ -44,16 +44,19 @@ def AveragedModel_(T):
             speed: V [m/s] for the normalized loop's averaged model (state p_av, s_av); None: the paper's.
             speed_filter: omega_l [rad/s] of the normalized loop.
             s0: s_av(0) (default: the integrator's prior).
+            phase: the loop's demodulation phase: M = (C alpha |H| / 2) R(phase - atan(h/omega))
+                (``model.averaging.averaged_matrix``; the paper's phase 0 gives K [I + (h/omega) J]).
         Ports:
             input ``grad_phi`` (2); output ``p_av`` (2).
         """
 
         def _construct(self, omega, alpha, C, h, p_av0=(0.0, 0.0), speed=None, speed_filter=4.0, s0=None,
-                       converter=None):
+                       phase=0.0, converter=None):
             LeafSystem_[T].__init__(self, converter)
             self._args = (float(omega), float(alpha), float(C), float(h))
+            self._phase = float(phase)
             self._p_av0 = (float(p_av0[0]), float(p_av0[1]))
-            self._M = averaged_matrix(*self._args)
+            self._M = averaged_matrix(*self._args, self._phase)
             self._speed = None if speed is None else float(speed)
             self._omega_l = float(speed_filter)
             self._s0 = default_s0(float(alpha)) if s0 is None else float(s0)
@@ -66,7 +69,7 @@ def AveragedModel_(T):
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, *other._args, p_av0=other._p_av0, speed=other._speed,
-                            speed_filter=other._omega_l, s0=other._s0, converter=converter)
+                            speed_filter=other._omega_l, s0=other._s0, phase=other._phase, converter=converter)
 
         @property
         def gain(self) -> float:

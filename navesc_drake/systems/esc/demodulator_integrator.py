@@ -35,12 +35,14 @@ def DemodulatorIntegrator_(T):
             C: integrator gain (< 0 descends).
             p_hat0: p_hat(0), the start.
             max_speed: anti-windup cap on |p_hat'| [m/s] (None: no cap).
+            phase: the demodulation's phase: p_hat' = C z(omega t + phase) e (0: the paper's loop).
         Ports:
             input ``e`` (1); outputs ``p_hat`` (2), ``reference`` (2), ``reference_velocity`` (2).
         """
 
-        def _construct(self, omega, alpha, C, p_hat0=(0.0, 0.0), max_speed=None, converter=None):
+        def _construct(self, omega, alpha, C, p_hat0=(0.0, 0.0), max_speed=None, phase=0.0, converter=None):
             LeafSystem_[T].__init__(self, converter)
+            self._phase = float(phase)
             self._omega = float(omega)
             self._alpha = float(alpha)
             self._C = float(C)
@@ -67,7 +69,8 @@ def DemodulatorIntegrator_(T):
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(
-                self, other._omega, other._alpha, other._C, other._p_hat0, other._max_speed, converter=converter
+                self, other._omega, other._alpha, other._C, other._p_hat0, other._max_speed, other._phase,
+                converter=converter,
             )
 
         omega = property(lambda self: self._omega)
@@ -75,7 +78,7 @@ def DemodulatorIntegrator_(T):
         C = property(lambda self: self._C)
 
         def _p_hat_dot(self, context):
-            zx, zy = dither(self._omega, context.get_time())
+            zx, zy = dither(self._omega, context.get_time(), self._phase)
             e = self.get_input_port(0).Eval(context)[0]
             return capped(self._C * zx * e, self._C * zy * e, self._max_speed)
 

@@ -36,12 +36,14 @@ def DiscreteDemodulatorIntegrator_(T):
             period: T_s = 2 pi / omega_s [s].
             p_hat0: p_hat(0).
             max_speed: anti-windup cap, the increment at most T_s max_speed (None: no cap).
+            phase: the demodulation's phase, z(omega t_n + phase) e (0: the paper's loop).
         Ports:
             input ``e`` (1); outputs ``p_hat`` (2), ``reference`` (2), ``reference_velocity`` (2, held).
         """
 
-        def _construct(self, omega, alpha, C, period, p_hat0=(0.0, 0.0), max_speed=None, converter=None):
+        def _construct(self, omega, alpha, C, period, p_hat0=(0.0, 0.0), max_speed=None, phase=0.0, converter=None):
             LeafSystem_[T].__init__(self, converter)
+            self._phase = float(phase)
             self._max_speed = None if max_speed is None else float(max_speed)
             self._omega, self._alpha, self._C = float(omega), float(alpha), float(C)
             self._period = float(period)
@@ -65,7 +67,7 @@ def DiscreteDemodulatorIntegrator_(T):
         def _construct_copy(self, other, converter=None):
             Impl._construct(
                 self, other._omega, other._alpha, other._C, other._period, other._p_hat0, other._max_speed,
-                converter=converter,
+                other._phase, converter=converter,
             )
 
         omega = property(lambda self: self._omega)
@@ -78,8 +80,9 @@ def DiscreteDemodulatorIntegrator_(T):
             t = context.get_time()
             e = self.get_input_port(0).Eval(context)[0]
             zx, zy = dither(self._omega, t)
+            dx, dy = (zx, zy) if self._phase == 0.0 else dither(self._omega, t, self._phase)
             # anti-windup (max_speed): the centre moves no faster than v_max
-            ux, uy = capped(self._C * zx * e, self._C * zy * e, self._max_speed)
+            ux, uy = capped(self._C * dx * e, self._C * dy * e, self._max_speed)
             nx = x[0] + self._period * ux
             ny = x[1] + self._period * uy
             wx, wy = dither(self._omega, t + self._period)

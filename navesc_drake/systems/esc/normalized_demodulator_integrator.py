@@ -49,12 +49,15 @@ def NormalizedDemodulatorIntegrator_(T):
             speed_filter: omega_l [rad/s], the low-pass of e^2.
             p_hat0: p_hat(0).
             s0: s(0) (default: the prior of a gradient of 50).
+            phase: the demodulation's phase (0: the paper's).
         Ports:
             input ``e`` (1); outputs ``p_hat``, ``reference``, ``reference_velocity`` (2 each), ``speed_gain`` (1).
         """
 
-        def _construct(self, omega, alpha, C, speed, speed_filter=4.0, p_hat0=(0.0, 0.0), s0=None, converter=None):
+        def _construct(self, omega, alpha, C, speed, speed_filter=4.0, p_hat0=(0.0, 0.0), s0=None, phase=0.0,
+                       converter=None):
             LeafSystem_[T].__init__(self, converter)
+            self._phase = float(phase)
             if not speed > 0 or not speed_filter > 0:
                 raise ValueError("NormalizedDemodulatorIntegrator: speed and speed_filter must be positive")
             self._omega = float(omega)
@@ -82,7 +85,7 @@ def NormalizedDemodulatorIntegrator_(T):
         def _construct_copy(self, other, converter=None):
             Impl._construct(
                 self, other._omega, other._alpha, other._C, other._V, other._omega_l, other._p_hat0, other._s0,
-                converter=converter,
+                other._phase, converter=converter,
             )
 
         omega = property(lambda self: self._omega)
@@ -96,7 +99,7 @@ def NormalizedDemodulatorIntegrator_(T):
             return 1.0 / dmath.sqrt(1.0 + self._C * self._C * dmath.max(s, 0.0) / (2.0 * self._V * self._V))
 
         def _p_hat_dot(self, context, e):
-            zx, zy = dither(self._omega, context.get_time())
+            zx, zy = dither(self._omega, context.get_time(), self._phase)
             g = self._C * e * self._gain(context)
             return g * zx, g * zy
 
