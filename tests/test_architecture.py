@@ -90,8 +90,11 @@ def test_every_module_declares_its_public_names(path):
 
 def test_the_code_speaks_of_the_project_alone():
     pattern = re.compile(r"design\.md|shared/|\bissue \d+|issue \d+'s|\(issue", re.IGNORECASE)
-    files = MODULES + sorted(PACKAGE.rglob("*.yaml"))
-    hits = [f"{p.relative_to(PACKAGE)}:{i + 1}" for p in files for i, line in enumerate(p.read_text().splitlines())
+    root = PACKAGE.parent
+    files = (MODULES + sorted(PACKAGE.rglob("*.yaml")) + sorted((root / "tests").glob("*.py"))
+             + sorted((root / "notebooks").glob("*.ipynb")) + [root / "README.md"])
+    files = [p for p in files if p.exists() and p.name != "test_architecture.py"]
+    hits = [f"{p.relative_to(root)}:{i + 1}" for p in files for i, line in enumerate(p.read_text().splitlines())
             if pattern.search(line)]
     assert not hits, hits
 

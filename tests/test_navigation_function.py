@@ -91,7 +91,7 @@ def test_system_gradient_port_matches_autodiff_of_phi_port(static_scenario, rng)
 
 
 def test_hessian_at_source_closed_form(static_scenario):
-    """grad^2 phi(p*) = beta(p*)^(-1/k) diag(2 q_x, 2 q_y) (design.md section 1)."""
+    """grad^2 phi(p*) = beta(p*)^(-1/k) diag(2 q_x, 2 q_y) (the closed form at the source)."""
     m, f = static_scenario.make_obstacle_map(), static_scenario.make_source_field()
     d = 1e-5
     H = np.zeros((2, 2))

@@ -16,6 +16,7 @@ from navesc_drake.sim.simulation import simulate
 from navesc_drake.app.sweep import execute
 from navesc_drake.config.sweep_spec import load_sweep
 
+NORMALIZED = "normalized(speed=0.1, speed_filter=4)"  # a loop's label: its name and fields
 SPEC = """
 name: tiny
 base: particle_static
@@ -74,15 +75,15 @@ def local_sweep(tmp_path_factory):
 def test_sweep_writes_rows_summary_and_plots(local_sweep):
     d, proc = local_sweep
     rows = list(csv.DictReader(open(d / "out" / "results.csv")))
-    assert [(r["loop"], r["seed"]) for r in rows] == [("paper", "3"), ("paper", "4"), ("normalized", "3"), ("normalized", "4")]
+    assert [(r["loop"], r["seed"]) for r in rows] == [("paper", "3"), ("paper", "4"), (NORMALIZED, "3"), (NORMALIZED, "4")]
     assert {"seed", "alpha", "omega", "C", "h", "k", "noise", "reached", "time_to_reach_s", "min_clearance_m",
             "collided"} <= set(rows[0])
     doc = json.loads((d / "out" / "summary.json").read_text())
     assert [p["runs"] for p in doc["points"]] == [2, 2]
-    assert [p["label"] for p in doc["points"]] == ["loop = paper", "loop = normalized"]
+    assert [p["label"] for p in doc["points"]] == ["loop = paper", f"loop = {NORMALIZED}"]
     for name in ("success_rate.png", "clearance_histogram.png"):
         assert (d / "out" / name).stat().st_size > 10_000
-    assert "loop = normalized" in proc.stdout
+    assert f"loop = {NORMALIZED}" in proc.stdout
 
 
 def test_sweep_row_is_the_run_of_that_world(local_sweep):

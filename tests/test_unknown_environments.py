@@ -50,7 +50,7 @@ def test_proximity_discovery_is_at_the_crossing_time(unknown_run):
 
 
 def test_adaptive_k_for_the_inner_omni_obstacles():
-    """design.md's omni world, its three inner obstacles inflated by 0.2 m: k = 3 (the +1 rule after three
+    """The bundled omni world, its three inner obstacles inflated by 0.2 m: k = 3 (the +1 rule after three
     discoveries) leaves a spurious minimum near (0.47, +-1.0); the adaptive policy picks k = 4."""
     ws = DiscWorkspace((1.5, 0.0), 2.2)
     obs = tuple(DiscObstacle(c, 0.13 + 0.2) for c in [(1.0, 0.0), (1.5, 1.0), (1.5, -1.0)])

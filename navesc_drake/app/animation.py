@@ -92,7 +92,7 @@ def animate(result, path, frames: int = 80, fps: int = 12, grid: int = 120) -> i
         ax.clear()
         t = float(result.t[i])
         m = _map_at(result, versions, t)
-        key = id(m)
+        key = (id(m), 0.0 if field.is_static else t)  # a moving source's phi moves with it
         if key not in cache:
             cache[key] = phi_grid(m, field, world, n=grid, t=t, mask=m.obstacles)
         X, Y, Z = cache[key]

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import dataclasses
 import json
 import math
 import os
@@ -93,14 +94,14 @@ def _parser() -> argparse.ArgumentParser:
     )
     bench.add_argument("--quick", action="store_true", help="fewer tolerances, one repeat, short scaling")
     bench.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
-    bench.add_argument("--out", type=Path, default=Path("out") / "bench",
+    bench.add_argument("--out", type=str, default=str(Path("out") / "bench"),
                        help="folder for work_precision.png and bench.json (default out/bench)")
     bench.add_argument("--no-scaling", action="store_true", help="skip the obstacle and duration scaling")
     sw = sub.add_parser(
         "sweep", help="a scenario over seeded random worlds and a parameter grid, in parallel; CSV and plots"
     )
     sw.add_argument("spec", help="a sweep spec (YAML), or a bundled one by name (random_worlds)")
-    sw.add_argument("--out", type=Path, required=True, help="folder for results.csv, summary.json and the plots")
+    sw.add_argument("--out", type=str, required=True, help="folder for results.csv, summary.json and the plots")
     sw.add_argument("--scheduler", default="", help="a Dask scheduler address (default: local processes)")
     sw.add_argument("--workers", type=int, default=0, help="local processes (default: the spec's, 0 = one per core)")
     sw.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -219,8 +220,15 @@ def _cmd_run(args) -> int:
     from ..sim.simulation import simulate, simulate_side_by_side
     from .text import run_line
 
+    from ..config.validation import validate
+
     scenario = load_scenario(args.scenario)
-    out = _out_dir(args.out, Path("out") / safe_name(scenario.name))
+    if args.duration is not None:  # the run's limits hold for the duration given here too
+        scenario = validate(dataclasses.replace(scenario, duration=args.duration), "--duration")
+    if args.implementation == "compiled" and scenario.esc.is_discrete:
+        raise ScenarioError("the compiled path is for a continuous loop; use fast or modular for "
+                            f"esc.loop: !{type(scenario.esc.loop).__name__}", "--implementation", args.scenario)
+    out = _out_dir(args.out, Path("out") / safe_name(scenario.name or "scenario"))
     _check_out_dir(out, args.scenario)
     html, animation = _extra_paths(args, out)
     _warn(args.scenario, scenario)
@@ -316,6 +324,9 @@ def _check_linearizable(scenario, source: str) -> None:
     if scenario.has_online_map:
         raise ScenarioError("cannot linearise a run whose map changes (its ObstacleDetector is float only); "
                             "set detection: !NoDetection {} to linearise on the known map", "detection", source)
+    if scenario.is_wheeled:
+        raise ScenarioError("cannot linearise with a wheeled robot yet (the Floquet analysis is of the probe "
+                            "loop, without a plant); set robot: !Particle {}", "robot", source)
 
 
 def _cmd_bench(args) -> int:
@@ -326,6 +337,7 @@ def _cmd_bench(args) -> int:
     from .bench_report import format_table
     from .plotting import plot_work_precision
 
+    args.out = _out_dir(args.out, None)
     _check_out_dir(args.out, "--out")
     progress = None if args.json else (lambda line: print(line, file=sys.stderr))
     result = run_benchmark(quick=args.quick, with_scaling=not args.no_scaling, progress=progress)
@@ -369,8 +381,10 @@ def _cmd_sweep(args) -> int:
 
     from ..config.sweep_spec import load_sweep
     from .sweep import execute, label, summarize_rows, write
+    from .text import length
 
     sweep = load_sweep(args.spec)
+    args.out = _out_dir(args.out, None)
     _check_out_dir(args.out, args.spec)
     if args.workers < 0:
         raise ScenarioError(f"must be >= 0, got {args.workers}", "--workers", args.spec)
@@ -388,7 +402,7 @@ def _cmd_sweep(args) -> int:
     for p in summary:
         med = "-" if p["median_time_to_reach_s"] is None else f"{p['median_time_to_reach_s']:.1f} s"
         print(f"{label(sweep, p['params']):<36} {p['reached']:>4}/{p['runs']:<4} {100 * p['success_rate']:>5.0f}% "
-              f"{p['collisions']:>8} {med:>9} {p['min_clearance_m']:>7.3f} m")
+              f"{p['collisions']:>8} {med:>9} {length(p['min_clearance_m']):>10}")
         if p["errors"]:
             print(f"  {p['errors']} run(s) failed; see the status column of results.csv")
     print(f"-> {args.out}")
@@ -396,6 +410,8 @@ def _cmd_sweep(args) -> int:
 
 
 def main(argv=None) -> int:
+    """The ``navesc`` command: run ``argv`` (default: the process's) and return the exit status (0; 2 for
+    bad input, with one line on stderr; 130 when interrupted)."""
     args = _parser().parse_args(argv)
     command = {
         "list": _cmd_list,

@@ -236,7 +236,7 @@ def _speeds(result, g):
 
 def plot_wheel_speeds(result, path=None, window: float = 3.0):
     """Wheel speeds and the robot's speed against their limits: over the whole run as envelopes (the band
-    each signal fills over a dither period; a plain trace would be a solid block), and in a zoomed window
+    each signal fills over two dither periods; a plain trace would be a solid block), and in a zoomed window
     of ``window`` seconds at the end of the run as traces, legends outside the data."""
     sc = result.scenario
     g = sc.make_geometry()

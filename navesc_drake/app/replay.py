@@ -94,7 +94,8 @@ def _record_map(meshcat: Meshcat, result) -> None:
 
 
 def _record_hits(meshcat: Meshcat, result) -> None:
-    """The lidar's hits at the end of the run, each cluster shown from the update that first mapped it."""
+    """The lidar's hits at the end of the run (every cluster, thinned to 40 points), shown from the first
+    lidar discovery on."""
     s = result.map_state
     clusters = getattr(getattr(s, "clusters", None), "clusters", ()) if s is not None else ()
     first = {}

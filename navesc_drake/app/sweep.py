@@ -140,7 +140,7 @@ def summarize_rows(sweep: Sweep, rows: list[dict]) -> list[dict]:
             "collisions": sum(r["collided"] for r in mine),
             "median_time_to_reach_s": times[len(times) // 2] if times else None,
             "max_time_to_reach_s": times[-1] if times else None,
-            "min_clearance_m": min(clear) if clear else float("nan"),
+            "min_clearance_m": min(clear) if clear else None,
             "errors": sum(str(r["status"]).startswith("error") for r in mine),
             "wall_time_s": round(sum(r["wall_time_s"] for r in mine), 2),
             "simulated_s": round(sum(r.get("simulated_s") or 0.0 for r in mine), 2),

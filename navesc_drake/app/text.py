@@ -6,12 +6,15 @@ __all__ = ["length", "run_line"]
 
 
 def length(v: float | None) -> str:
-    """A length in m or mm with three significant digits (0.3 mm is "0.300 mm", not "0.000 m")."""
+    """A length with the precision that shows it: mm below 1 cm ("0.337 mm", not "0.000 m"), m with three
+    decimals above, and m in scientific notation below a micrometre (a contact's -4.9e-07 m)."""
     if v is None:
         return "-"
+    if abs(v) < 1e-6:
+        return f"{v:.2g} m"
     if abs(v) < 0.01:
-        return f"{1e3 * v:.3g} mm"
-    return f"{v:.3g} m" if abs(v) < 1 else f"{v:.3f} m"
+        return f"{1e3 * v:.3f} mm"
+    return f"{v:.3f} m"
 
 
 def run_line(name: str, s: dict) -> str:

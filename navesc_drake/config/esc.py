@@ -19,8 +19,11 @@ class Paper:
     """The paper's continuous loop: HighPassFilter and DemodulatorIntegrator."""
 
     name = "paper"
+    discrete = False  # sampled (discrete updates) rather than continuous
+    normalized = False  # has a speed cap ``speed`` and a LogBarrier before the filter
 
     def problems(self) -> list[tuple[str, str]]:
+        """(field, problem) for what cannot make this loop."""
         return []
 
 
@@ -29,9 +32,12 @@ class Sampled:
     """The paper's loop sampled at omega_s = sample_ratio * omega (zero-order hold on the command)."""
 
     name = "sampled"
+    discrete = True
+    normalized = False
     sample_ratio: float = 10.0
 
     def problems(self) -> list[tuple[str, str]]:
+        """(field, problem) for what cannot make this loop."""
         r = self.sample_ratio
         return [] if math.isfinite(r) and r > 0 else [("sample_ratio", f"must be positive, got {r:g}")]
 
@@ -42,16 +48,18 @@ class Normalized:
     ``speed`` [m/s] by the low-passed (``speed_filter`` [rad/s]) mean square of e."""
 
     name = "normalized"
+    discrete = False
+    normalized = True
     speed: float = 0.1
     speed_filter: float = 4.0
 
     def problems(self) -> list[tuple[str, str]]:
+        """(field, problem) for what cannot make this loop."""
         return [(n, f"must be positive, got {getattr(self, n):g}") for n in ("speed", "speed_filter")
                 if not (math.isfinite(getattr(self, n)) and getattr(self, n) > 0)]
 
 
 LoopSpec = typing.Union[Paper, Sampled, Normalized]
-LOOPS = {cls.name: cls for cls in typing.get_args(LoopSpec)}
 
 
 @dataclasses.dataclass
@@ -97,11 +105,13 @@ class EscConfig:
 
     @property
     def is_normalized(self) -> bool:
-        return isinstance(self.loop, Normalized)
+        """The loop caps the centre's speed (the loop type's ``normalized``)."""
+        return self.loop.normalized
 
     @property
     def is_discrete(self) -> bool:
-        return isinstance(self.loop, Sampled)
+        """The loop is sampled (the loop type's ``discrete``)."""
+        return self.loop.discrete
 
     @property
     def sample_period(self) -> float:

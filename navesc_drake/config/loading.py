@@ -104,13 +104,34 @@ def _tags(options) -> str:
     return ", ".join(f"!{o.__name__}" for o in options)
 
 
+def _number(text: str):
+    """A number written as YAML 1.1 reads it as a string (``1e-3``: no dot, no exponent sign), as pydrake's
+    loader takes it; None if it is not one."""
+    try:
+        return float(text)
+    except ValueError:
+        return None
+
+
+def _shown(node) -> str:
+    """A YAML value as the file would write it."""
+    return {True: "true", False: "false", None: "null (empty)"}.get(node, repr(node)) if not isinstance(
+        node, (list, dict)) else repr(node)
+
+
 def _check_scalar(node, tp, fail) -> None:
     if tp is bool and not isinstance(node, bool):
-        fail(f"expected true or false, got {node!r}")
-    elif tp is float and (isinstance(node, bool) or not isinstance(node, (int, float))):
+        fail(f"expected true or false, got {_shown(node)}")
+    elif tp is float and isinstance(node, str) and _number(node) is None:
         fail(f"expected a number, got {node!r}")
+    elif tp is float and not isinstance(node, str) and (isinstance(node, bool) or not isinstance(node, (int, float))):
+        fail(f"expected a number, got {_shown(node)}")
+    elif tp is float and isinstance(node, int) and abs(node) > 1e308:
+        fail("the number is too large")
     elif tp is int and (isinstance(node, bool) or not isinstance(node, int)):
-        fail(f"expected an integer, got {node!r}")
+        fail(f"expected an integer, got {_shown(node)}")
+    elif tp is int and abs(node) >= 2**63:
+        fail("the integer is too large")
     elif tp is str and not isinstance(node, str):
         fail(f"expected a string, got {node!r}")
 

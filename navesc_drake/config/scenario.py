@@ -1,5 +1,4 @@
 """Scenarios are data: YAML files loaded into these dataclasses with pydrake's ``yaml_load_typed``
-# no "from __future__ import annotations": pydrake's yaml_load_typed reads the field types at run time
 (``config.loading``); every variant (obstacle shape, robot, ESC loop, k policy, detection model) is a
 tagged union, written ``!Type {...}`` in YAML.
 
@@ -11,6 +10,7 @@ constructible in Python; the defaults are the paper's particle settings (Section
 
 import dataclasses
 
+# no "from __future__ import annotations" here: pydrake's yaml_load_typed reads the field types at run time
 from pydrake.common.yaml import yaml_dump_typed
 from pydrake.systems.analysis import SimulatorConfig
 
@@ -120,8 +120,8 @@ class Scenario:
         return ObstacleMap(world.workspace, known, float(self.navigation.k))
 
     def make_footprint(self):
-        """The robot's real outline (a ``model.footprint`` variant; a Point for the particle)."""
-        return getattr(self.robot, "footprint", Point())
+        """The robot's real outline (a ``model.footprint`` variant; the particle's is a Point)."""
+        return self.robot.footprint
 
     def make_geometry(self):
         """The WheelGeometry of a wheeled robot (None for the particle)."""

@@ -19,7 +19,7 @@ import typing
 from pathlib import Path
 
 from ..errors import ScenarioError
-from .esc import LoopSpec, Normalized
+from .esc import LoopSpec
 from .loading import bundled_scenarios, load_scenario, read_text, read_yaml
 from .random_worlds import RandomWorldConfig, random_world
 from .scenario import Scenario
@@ -65,7 +65,7 @@ class SweepSpec:
 
 
 def _set_speed(sc: Scenario, v: float) -> None:
-    if isinstance(sc.esc.loop, Normalized):  # the speed cap exists only in a normalized loop
+    if sc.esc.is_normalized:  # the speed cap exists only in a normalized loop
         sc.esc = dataclasses.replace(sc.esc, loop=dataclasses.replace(sc.esc.loop, speed=v))
 
 
@@ -88,12 +88,23 @@ GRID_FIELDS = {
 }
 
 
+def loop_label(loop) -> str:
+    """A loop as plain data: its name, and its fields where it has any (``normalized(speed=0.2, ...)``)."""
+    fields = dataclasses.asdict(loop)
+    return loop.name + ("(" + ", ".join(f"{k}={v:g}" for k, v in fields.items()) + ")" if fields else "")
+
+
 def grid_value(params: dict, base: Scenario, key: str):
-    """The value of grid field ``key`` at a grid point, as plain data (a loop by its name)."""
+    """The value of grid field ``key`` at a grid point, as plain data (a loop by its label; a speed only
+    where the point's loop has one, else None)."""
+    if key == "speed":
+        loop = params.get("loop", base.esc.loop)
+        return None if not loop.normalized else params.get("speed", loop.speed)
     if key in params:
         v = params[key]
-        return v.name if key == "loop" else v
-    return GRID_FIELDS[key][0](base)
+        return loop_label(v) if key == "loop" else v
+    value = GRID_FIELDS[key][0](base)
+    return loop_label(base.esc.loop) if key == "loop" else value
 
 
 def apply(base: Scenario, params: dict) -> Scenario:
@@ -165,6 +176,10 @@ def _check_spec(spec: SweepSpec, fail) -> None:
         fail("workers", f"must be >= 0 (0: one per core), got {spec.workers}")
     for field, problem in spec.worlds.generator.check():
         fail(f"worlds.generator.{field}", problem)
+    g = spec.worlds.generator
+    if g.obstacles * (g.radius_max + g.gap) ** 2 > 0.5 * g.workspace_radius**2:  # area the discs need
+        fail("worlds.generator.obstacles", f"{g.obstacles} discs of radius up to {g.radius_max:g} m with gap "
+             f"{g.gap:g} m do not fit in half the workspace's area; fewer or smaller ones")
 
 
 def _grid_points(spec: SweepSpec, fail) -> list[dict]:
@@ -181,7 +196,13 @@ def _grid_points(spec: SweepSpec, fail) -> list[dict]:
 
 
 def _check_grid_values(sweep: Sweep, fail) -> None:
-    """Every grid value must make a valid scenario (checked on the first world)."""
+    """The base scenario and every grid value must make a valid scenario (checked on the first world)."""
+    try:
+        validate(sweep.scenario({}, sweep.seeds[0]))
+    except ScenarioError as err:
+        fail("base", f"on random world {sweep.seeds[0]}: {err.field}: {err.problem}" if err.field else err.problem)
+    except ValueError as err:
+        fail("worlds.generator", str(err))
     for key in GRID_FIELDS:
         for j, value in enumerate(getattr(sweep.spec.grid, key)):
             try:
@@ -191,7 +212,7 @@ def _check_grid_values(sweep: Sweep, fail) -> None:
             except ValueError as err:
                 fail("worlds.generator", str(err))
     loops = sweep.spec.grid.loop or [sweep.base.esc.loop]
-    if sweep.spec.grid.speed and not any(isinstance(loop, Normalized) for loop in loops):
+    if sweep.spec.grid.speed and not any(loop.normalized for loop in loops):
         fail("grid.speed", "a speed applies to a normalized loop (esc.loop: !Normalized) only")
 
 

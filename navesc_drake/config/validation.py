@@ -52,7 +52,9 @@ class _Checker:
             self.fail(field, f"coordinates must be within {MAX_LENGTH:g} m")
 
     def positive(self, field: str, v, high: float | None = None) -> None:
-        if not (math.isfinite(v) and v > 0):
+        if not math.isfinite(v):
+            self.fail(field, f"must be finite, got {v:g}")
+        if not v > 0:
             self.fail(field, f"must be positive, got {v:g}")
         if v < MIN_POSITIVE:
             self.fail(field, f"must be at least {MIN_POSITIVE:g}, got {v:g}")
@@ -127,6 +129,8 @@ def _check_source(c: _Checker, sc) -> None:
     c.non_negative("source.noise_std", s.noise_std)
     c.positive("source.noise_period", s.noise_period, high=LIMITS["duration"])
     c.non_negative("source.start_time", s.start_time)
+    if not 0 <= s.noise_seed < 2**32:
+        c.fail("source.noise_seed", f"must be from 0 to 2^32 - 1, got {s.noise_seed}")
     for i in range(2):
         c.positive(f"source.q[{i}]", s.q[i])
 
@@ -160,13 +164,15 @@ def _check_navigation(c: _Checker, sc) -> None:
     if not unknown_world_rule:
         if nav.k == 0 and grows:
             c.fail("navigation.k", "k = 0 (phi_0 = 0.1 f0 / (0.1 f0 + beta_0)) needs every obstacle unknown")
+        if nav.k > K_MAX:
+            c.fail("navigation.k", f"at most {K_MAX:g} (the compiled path's f0^k underflows beyond it), got {nav.k:g}")
         c.positive("navigation.k", nav.k)
     c.non_negative("navigation.inflation", nav.inflation)
-    if nav.k > K_MAX:
-        c.fail("navigation.k", f"at most {K_MAX:g} (the compiled path's f0^k underflows beyond it), got {nav.k:g}")
     k_max = getattr(nav.k_policy, "k_max", None)
     if k_max is not None and not 1 <= k_max <= K_MAX:
         c.fail("navigation.k_policy.k_max", f"must be from 1 to {K_MAX:g}, got {k_max}")
+    if k_max is not None and nav.k > k_max:
+        c.fail("navigation.k", f"must be at most navigation.k_policy.k_max = {k_max}, got {nav.k:g}")
 
 
 def _check_detection(c: _Checker, sc) -> None:
@@ -251,7 +257,7 @@ def _check_points(c: _Checker, sc) -> None:
         for i, o in enumerate(world.obstacles):
             if o.signed_distance(p[0], p[1]) <= 0:
                 c.fail(field, f"{list(p)} is inside world.obstacles[{i}]")
-            if o.known and inflation > 0 and o.inflated(inflation).beta(p[0], p[1]) <= 0:
+            if inflation > 0 and o.inflated(inflation).beta(p[0], p[1]) <= 0:  # as the map holds it, once known
                 c.fail(field, f"{list(p)} is inside world.obstacles[{i}] inflated by navigation.inflation")
 
 

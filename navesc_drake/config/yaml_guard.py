@@ -33,6 +33,9 @@ def _walk(node, path: str, source: str, budget: list[int]) -> None:
         for key, value in node.value:
             name = key.value if isinstance(key, yaml.ScalarNode) else "<key>"
             sub = f"{path}.{name}" if path else str(name)
+            if not isinstance(key, yaml.ScalarNode) or key.tag != "tag:yaml.org,2002:str" or not name:
+                raise ScenarioError(f"keys must be field names, got {name!r} ({_where(key)})", path or "<top level>",
+                                    source)
             if name in seen:
                 raise ScenarioError(f"duplicate key (at {_where(seen[name])} and {_where(key)})", sub, source)
             seen[name] = key

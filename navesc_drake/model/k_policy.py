@@ -88,7 +88,7 @@ def adaptive_k(obstacle_map: ObstacleMap, field, k_min: float, k_max: int = 30, 
         if not local_minima(dataclasses.replace(obstacle_map, k=float(k)), field, t):
             return float(k)
         k += 1
-    return float(k_max)
+    return float(max(k_max, k_min))  # none up to k_max: the largest allowed, never below the current k
 
 
 @dataclasses.dataclass
@@ -109,6 +109,7 @@ class Increment:
     name = "increment"
 
     def next_k(self, obstacle_map: ObstacleMap, field, t: float = 0.0) -> float:
+        """k + 1."""
         return obstacle_map.k + 1.0
 
 
@@ -120,6 +121,7 @@ class Adaptive:
     k_max: int = 30
 
     def next_k(self, obstacle_map: ObstacleMap, field, t: float = 0.0) -> float:
+        """The smallest k >= the current one with no spurious minimum, at most k_max."""
         return adaptive_k(obstacle_map, field, obstacle_map.k, self.k_max, t)
 
 

@@ -31,6 +31,9 @@ class ConvexShape(Protocol):
     def signed_distance(self, x, y):
         """Euclidean distance to the boundary, positive in free space (floats and numpy arrays)."""
 
+    def distance_at(self, x: float, y: float) -> float:
+        """``signed_distance`` of one point in plain floats (a witness function's per-step call)."""
+
     def outline(self, n: int = 200) -> np.ndarray:
         """n boundary points (n x 2), for figures and overlap checks."""
 
@@ -50,6 +53,10 @@ class ConvexShape(Protocol):
 
     def rectangle_clearance(self, x, y, theta, half_length: float, half_width: float) -> np.ndarray:
         """Signed clearance of a rectangle centred at (x, y), turned by theta, to this shape."""
+
+    def rectangle_clearance_at(self, x: float, y: float, theta: float, half_length: float,
+                               half_width: float) -> float:
+        """``rectangle_clearance`` of one pose in plain floats."""
 
     def same_as(self, other, tolerance: float) -> bool:
         """Whether ``other`` is this shape moved and resized by at most ``tolerance``."""

@@ -221,7 +221,7 @@ def simulate(scenario, duration: float | None = None, implementation: str = "fas
         scenario: a Scenario (validated here unless it was already, unchanged).
         duration: simulated seconds (default: ``scenario.duration``).
         implementation: "fast", "compiled" or "modular" (see the module docstring).
-        progress: called with the fraction done, 50 times over the run.
+        progress: called with the fraction done, every 0.5 s of simulated time.
     Returns:
         The Result, its ``summary`` filled in.
     """

@@ -7,10 +7,10 @@ import dataclasses
 
 from pydrake.systems.framework import DiagramBuilder
 
-from ..config.esc import Normalized
 from ..systems.esc.averaged_model import AveragedModel
 from ..systems.sensing.navigation_function import NavigationFunction
 from ..systems.sensing.source_sensor import SourceSensor
+from .esc_loop import anti_windup_limit
 from .loops import add_filter_input
 from .names import Port, System
 
@@ -42,7 +42,9 @@ def add_averaged_model(builder: DiagramBuilder, scenario, prefix: str = System.A
     e = scenario.esc
     sensor = builder.AddNamedSystem(prefix + System.SOURCE_SENSOR, SourceSensor(scenario.make_source_field()))
     nav = builder.AddNamedSystem(prefix + System.NAVIGATION_FUNCTION, NavigationFunction(scenario.make_obstacle_map()))
-    speed = dict(speed=e.loop.speed, speed_filter=e.loop.speed_filter) if isinstance(e.loop, Normalized) else {}
+    cap = anti_windup_limit(scenario)  # as the loop's own integrator: the speed no faster than the robot
+    speed = dict(speed=e.loop.speed if cap is None else min(e.loop.speed, cap), speed_filter=e.loop.speed_filter) \
+        if e.is_normalized else {}
     model = builder.AddNamedSystem(
         prefix + System.AVERAGED_MODEL, AveragedModel(e.omega, e.alpha, e.C, e.h, p_av0=tuple(scenario.start), phase=e.demodulation_phase,
                                         **speed)
