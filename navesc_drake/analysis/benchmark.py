@@ -69,6 +69,7 @@ def scipy_problem(scenario):
 
 
 def reference_final(scenario, duration: float) -> np.ndarray:
+    """The final p_hat of a tight reference solve (scipy DOP853 at rtol 1e-11) of the same equations."""
     from scipy.integrate import solve_ivp
 
     rhs, y0 = scipy_problem(scenario)
@@ -77,6 +78,7 @@ def reference_final(scenario, duration: float) -> np.ndarray:
 
 
 def run_scipy(scenario, duration: float, method: str, rtol: float, repeats: int) -> dict:
+    """One scipy method at one rtol: the best wall time of ``repeats`` solves, its evaluations and final p_hat."""
     from scipy.integrate import solve_ivp
 
     rhs, y0 = scipy_problem(scenario)
@@ -117,6 +119,8 @@ def _build(scenario, implementation: str):
 
 def run_drake(scenario, duration: float, implementation: str, config: SimulatorConfig,
               repeats: int) -> dict:
+    """One project path and SimulatorConfig: the best integration time of ``repeats``, the setup time, the
+    derivative evaluations and the final p_hat."""
     best, evals, p_hat, setup = math.inf, 0, None, math.inf
     for _ in range(repeats):
         t0 = time.perf_counter()
@@ -166,6 +170,7 @@ def plan(quick: bool, omega: float):
 
 
 def time_at_error(rows, family: str, target: float = TARGET_ERROR) -> float | None:
+    """The shortest time of a method's runs whose final error is within ``target`` (None if none is)."""
     ok = [r["wall_s"] for r in rows if r["family"] == family and r["error_m"] <= target]
     return min(ok) if ok else None
 
@@ -197,6 +202,8 @@ def _linear_fit(x, y) -> dict:
 
 
 def scaling(base, quick: bool, repeats: int) -> dict:
+    """The fast path's wall time against the number of obstacles (10 s simulated) and the simulated time,
+    with linear fits."""
     config = _config("runge_kutta5", None, 2 * math.pi / base.esc.omega / 6)
     counts = (5, 50, 200) if quick else (5, 50, 100, 200, 300, 500)
     rows_n = []
@@ -223,6 +230,7 @@ def scaling(base, quick: bool, repeats: int) -> dict:
 
 
 def discrete_row(base, duration: float, ref: np.ndarray, repeats: int) -> dict:
+    """The sampled ESC's row: its real-time factor and its distance to the continuous loop's reference."""
     sc = dataclasses.replace(base, esc=dataclasses.replace(base.esc, loop=Sampled(10.0)))
     r = run_drake(sc, duration, "fast", SimulatorConfig(), repeats)
     return {
@@ -238,6 +246,12 @@ def discrete_row(base, duration: float, ref: np.ndarray, repeats: int) -> dict:
 
 def run_benchmark(quick: bool = False, duration: float = 60.0, with_scaling: bool = True,
                   progress=None) -> dict:
+    """The work-precision benchmark on particle_static: every Drake path and integrator against scipy's
+    solve_ivp on the same equations.
+
+    Returns:
+        A dict of rows, the time at 1e-4 m per method, the headline ratio and (with ``with_scaling``) the
+        scaling fits."""
     base = load_scenario("particle_static")
     repeats = 1 if quick else 3
     ref = reference_final(base, duration)

@@ -28,15 +28,18 @@ class Progress:
                         disable=not (enabled and self.tty), bar_format=None)
 
     def update_to(self, n: float) -> None:
+        """Report ``n`` units done."""
         self.bar.update(n - self.done)
         self.done = n
 
     def fraction(self, f: float) -> None:
+        """Report the share ``f`` of the total done (the simulator's progress callback)."""
         self.update_to(round(f * self.total, 6))
 
     __call__ = fraction
 
     def close(self) -> None:
+        """End the bar; off a terminal, print the one final line."""
         self.bar.close()
         if self.enabled and not self.tty:
             print(f"{self.desc}: {self.done:g}/{self.total:g} {self.unit} in {time.perf_counter() - self.t0:.1f} s",

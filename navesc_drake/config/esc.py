@@ -70,6 +70,7 @@ class InPhase:
     name = "paper"
 
     def phase(self, omega: float, h: float) -> float:
+        """The demodulation phase [rad] for this omega and h."""
         return 0.0
 
 
@@ -81,6 +82,7 @@ class PhaseCompensated:
     name = "phase_compensated"
 
     def phase(self, omega: float, h: float) -> float:
+        """The demodulation phase [rad] for this omega and h."""
         return math.atan2(h, omega)
 
 

@@ -24,6 +24,7 @@ class Disc:
     known: bool = True
 
     def build(self) -> DiscObstacle:
+        """The model shape this spec describes."""
         return DiscObstacle(tuple(self.center), self.radius, self.known)
 
     def problems(self) -> list[tuple[str, str]]:
@@ -43,6 +44,7 @@ class Ellipse:
     known: bool = True
 
     def build(self) -> EllipseObstacle:
+        """The model shape this spec describes."""
         return EllipseObstacle(tuple(self.center), tuple(self.semi_axes), math.radians(self.angle_deg), self.known)
 
     def problems(self) -> list[tuple[str, str]]:

@@ -27,6 +27,7 @@ class Particle:
     anti_windup = False
 
     def geometry(self) -> None:
+        """The robot's WheelGeometry (None for the particle)."""
         return None
 
 
@@ -47,6 +48,7 @@ class _Wheeled:
     footprint: FootprintSpec = dataclasses.field(default_factory=Point)
 
     def geometry(self) -> WheelGeometry:
+        """The robot's WheelGeometry (None for the particle)."""
         raise NotImplementedError
 
     def problems(self) -> list[tuple[str, str]]:
@@ -77,6 +79,7 @@ class Mecanum(_Wheeled):
     footprint: FootprintSpec = dataclasses.field(default_factory=lambda: Rectangle(LENGTH, WIDTH))
 
     def geometry(self) -> WheelGeometry:
+        """The robot's WheelGeometry (None for the particle)."""
         return mecanum_geometry(linear_limit=self.linear_limit, time_constant=self.time_constant)
 
 
@@ -89,6 +92,7 @@ class Omni(_Wheeled):
     footprint: FootprintSpec = dataclasses.field(default_factory=lambda: Circle(RADIUS))
 
     def geometry(self) -> WheelGeometry:
+        """The robot's WheelGeometry (None for the particle)."""
         return omni_geometry(linear_limit=self.linear_limit, time_constant=self.time_constant)
 
 

@@ -46,6 +46,8 @@ class WorkspaceConfig:
 
 @dataclasses.dataclass
 class WorldConfig:
+    """The workspace and the obstacles (``!Disc`` / ``!Ellipse`` entries)."""
+
     workspace: WorkspaceConfig = dataclasses.field(default_factory=WorkspaceConfig)
     obstacles: list[ObstacleSpec] = dataclasses.field(default_factory=list)
 
@@ -110,6 +112,7 @@ class Scenario:
 
     # -- the model objects this data describes ------------------------------------------------------
     def make_world(self) -> World:
+        """The true World: the workspace and every obstacle (known or not), as model shapes."""
         ws = DiscWorkspace(tuple(self.world.workspace.center), self.world.workspace.radius)
         return World(ws, tuple(o.build() for o in self.world.obstacles))
 
@@ -129,6 +132,7 @@ class Scenario:
 
     @property
     def is_wheeled(self) -> bool:
+        """Whether the robot is a wheeled base (it has a WheelGeometry)."""
         return self.make_geometry() is not None
 
     @property
@@ -137,6 +141,7 @@ class Scenario:
         return not isinstance(self.detection, NoDetection) and any(not o.known for o in self.world.obstacles)
 
     def make_source_field(self) -> SourceField:
+        """The SourceField of ``source`` (its f0, gradient and position over time)."""
         s = self.source
         return SourceField(
             q=tuple(s.q),
@@ -163,6 +168,8 @@ class Scenario:
         }
 
     def warnings(self) -> list[str]:
+        """The lines ``navesc`` prints before a run: Theorem 1's assumptions that fail (or one note when the
+        scenario waives them), a climbing C, a coarse sampled dither, unknown obstacles never discovered."""
         e = self.esc
         text = {
             "C_much_less_than_h": f"|C| = {abs(e.C):g} is not << h = {e.h:g}",

@@ -42,6 +42,8 @@ class WorldsConfig:
 
 @dataclasses.dataclass
 class GridConfig:
+    """For each grid field a list of values (empty: the base scenario's value); see the module docstring."""
+
     alpha: list[float] = dataclasses.field(default_factory=list)
     omega: list[float] = dataclasses.field(default_factory=list)
     C: list[float] = dataclasses.field(default_factory=list)
@@ -54,6 +56,8 @@ class GridConfig:
 
 @dataclasses.dataclass
 class SweepSpec:
+    """A sweep: a base scenario, seeded random worlds, a grid, and where to run it."""
+
     name: str = "sweep"
     base: str = "particle_static"  # a bundled scenario, or a YAML path relative to the spec
     duration: float = 200.0  # simulated seconds per run
@@ -127,13 +131,16 @@ class Sweep:
 
     @property
     def seeds(self) -> list[int]:
+        """The world seeds, first_seed to first_seed + count - 1."""
         w = self.spec.worlds
         return list(range(w.first_seed, w.first_seed + w.count))
 
     def runs(self) -> list[tuple[int, dict, int]]:
+        """Every (grid point index, params, seed), grid point by grid point."""
         return [(i, p, s) for i, p in enumerate(self.points) for s in self.seeds]
 
     def scenario(self, params: dict, seed: int) -> Scenario:
+        """The scenario of one run: the base with ``params`` set, on world ``seed``."""
         sc = random_world(apply(self.base, params), self.spec.worlds.generator, seed)
         return dataclasses.replace(sc, duration=self.spec.duration,
                                    stop_when_reached=sc.stop_when_reached or self.spec.stop_when_reached)

@@ -46,12 +46,15 @@ class ObstacleMap:
     offset: float = 0.0
 
     def shapes(self):
+        """The workspace and the obstacles of K, in the order beta multiplies them."""
         return (self.workspace,) + tuple(self.obstacles)
 
     def beta(self, x, y):
+        """beta = beta_0 prod_{i in K} beta_i at (x, y), scalar-generic."""
         return product_and_gradient(self.shapes(), x, y)[0]
 
     def beta_and_gradient(self, x, y):
+        """beta and grad beta at (x, y), scalar-generic."""
         return product_and_gradient(self.shapes(), x, y)
 
 

@@ -79,11 +79,13 @@ class SourceField:
         return (xs, ys)
 
     def f0(self, x, y, t=0.0):
+        """f0(p, t) = q_x (x - x_s(t))^2 + q_y (y - y_s(t))^2, scalar-generic."""
         xs, ys = self.source_position(t)
         dx = x - xs
         dy = y - ys
         return self.q[0] * dx * dx + self.q[1] * dy * dy
 
     def grad_f0(self, x, y, t=0.0):
+        """grad f0 = (2 q_x (x - x_s(t)), 2 q_y (y - y_s(t))), scalar-generic."""
         xs, ys = self.source_position(t)
         return (2.0 * self.q[0] * (x - xs), 2.0 * self.q[1] * (y - ys))

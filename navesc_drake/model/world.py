@@ -20,6 +20,7 @@ class World:
     obstacles: tuple[ConvexShape, ...] = ()
 
     def known_obstacles(self) -> tuple[ConvexShape, ...]:
+        """The obstacles the agent knows from the start (the paper's initial K)."""
         return tuple(o for o in self.obstacles if o.known)
 
     def clearance(self, x, y) -> np.ndarray:

@@ -70,6 +70,7 @@ def NavigationFunction_(T):
             return context.get_abstract_parameter(self._map_index).get_value()
 
         def set_obstacle_map(self, context, obstacle_map: ObstacleMap) -> None:
+            """Replace the map held in ``context`` (the parameter; a connected input takes precedence)."""
             context.get_mutable_abstract_parameter(self._map_index).set_value(obstacle_map)
 
         def _calc_phi(self, context, output):

@@ -111,6 +111,7 @@ class ObstacleDetector(LeafSystem):
 
     # -- helpers -------------------------------------------------------------------------------------
     def map_state(self, context) -> MapState:
+        """The MapState held in ``context``: the map, the discovery log and the lidar's clusters."""
         return context.get_abstract_state(self._state).get_value()
 
     def _calc_map(self, context, output):
