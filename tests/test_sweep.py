@@ -164,3 +164,32 @@ def test_a_failing_run_is_a_row_not_a_crash(monkeypatch, tmp_path):
     rows = [{"point": 0, "seed": 3, **row}, {"point": 1, "seed": 3, **row}]
     summary = summarize_rows(sweep, rows)
     assert summary[0]["errors"] == 1 and summary[0]["reached"] == 0
+
+
+def test_unknown_worlds_are_discovered_by_the_base_detection_model():
+    """With ``unknown: true`` every generated obstacle is unknown to the agent; the bundled unknown-world
+    specs pair it with the base's proximity detection, k from 0 (adaptive) or k = 6 fixed."""
+    adaptive, fixed = load_sweep("unknown_worlds"), load_sweep("unknown_worlds_fixed_k")
+    for sweep in (adaptive, fixed):
+        sc = sweep.scenario(sweep.points[0], 7)
+        assert sc.has_online_map and not any(o.known for o in sc.world.obstacles)
+        assert sc.esc.is_normalized and sc.esc.C == -10.0 and sc.stop_when_reached
+    assert adaptive.scenario(adaptive.points[0], 7).navigation.k == 0.0
+    fixed_sc = fixed.scenario(fixed.points[0], 7)
+    assert fixed_sc.navigation.k == 6.0 and fixed_sc.navigation.k_policy.name == "fixed"
+    # the same worlds as the known-world generator draws, only unknown
+    known = random_world(load_scenario("particle_static"), RandomWorldConfig(), 7)
+    assert [o.center for o in known.world.obstacles] == [o.center for o in fixed_sc.world.obstacles]
+
+
+def test_a_grid_point_is_checked_as_a_whole(tmp_path):
+    """k = 6 with the fixed policy is valid together, though the fixed policy alone is not with a base at k = 0."""
+    from navesc_drake.errors import ScenarioError
+
+    (tmp_path / "ok.yaml").write_text("base: particle_unknown_adaptive\nworlds: {count: 1, generator: {unknown: true}}\n"
+                                      "grid: {k: [6.0], k_policy: [!Fixed {}]}\n")
+    assert load_sweep(tmp_path / "ok.yaml").points[0]["k"] == 6.0
+    (tmp_path / "bad.yaml").write_text("base: particle_unknown_adaptive\nworlds: {count: 1, generator: {unknown: true}}\n"
+                                       "grid: {k_policy: [!Fixed {}]}\n")
+    with pytest.raises(ScenarioError, match="grid.k_policy"):
+        load_sweep(tmp_path / "bad.yaml")

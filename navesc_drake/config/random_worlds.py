@@ -9,7 +9,8 @@ One world per seed (numpy's PCG64 from ``seed``), by rejection sampling, in this
    and from the discs kept so far, and ``point_clearance`` away from the source and the start.
 
 A candidate is redrawn until it fits (at most 10,000 tries per disc, then the whole world is redrawn from
-the next draws of the same generator), so a seed always gives the same world. All obstacles are known.
+the next draws of the same generator), so a seed always gives the same world. The obstacles are known to
+the agent, or with ``unknown`` to be discovered by the base scenario's detection model.
 The defaults: radius 3 m, five obstacles of radius 0.15 to 0.35 m, start on the
 circle of radius 2.3 m, source in the central 2 m square; the gaps are our choice.
 """
@@ -39,6 +40,8 @@ class RandomWorldConfig:
     source_half_width: float = 1.0
     gap: float = 0.1  # our choice: between two obstacles, and between an obstacle and the wall [m]
     point_clearance: float = 0.3  # our choice: between an obstacle and the start or the source [m]
+    # the obstacles are unknown to the agent, to be discovered by the base scenario's detection model
+    unknown: bool = False
 
     def check(self) -> list[tuple[str, str]]:
         """(field, problem) for every parameter that cannot make a world."""
@@ -100,7 +103,7 @@ def random_world(base: Scenario, cfg: RandomWorldConfig, seed: int) -> Scenario:
     sc.world = dataclasses.replace(
         base.world,
         workspace=WorkspaceConfig(center=[0.0, 0.0], radius=cfg.workspace_radius),
-        obstacles=[Disc(center=[float(c[0]), float(c[1])], radius=float(r)) for c, r in discs],
+        obstacles=[Disc(center=[float(c[0]), float(c[1])], radius=float(r), known=not cfg.unknown) for c, r in discs],
     )
     sc.source = dataclasses.replace(base.source, position=[float(v) for v in source], waypoints=[])
     sc.start = [float(v) for v in start]

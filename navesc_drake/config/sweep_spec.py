@@ -9,6 +9,7 @@ grid times the seeds.
     alpha        esc.alpha          omega   esc.omega       C      esc.C         h   esc.h
     k            navigation.k       noise   source.noise_std
     loop         esc.loop (!Paper {}, !Normalized {...}, ...)   speed  esc.loop.speed (normalized loops)
+    k_policy     navigation.k_policy (!Fixed {}, !Increment {}, !Adaptive {...})
 """
 
 
@@ -19,6 +20,7 @@ import typing
 from pathlib import Path
 
 from ..errors import ScenarioError
+from ..model.k_policy import KPolicy
 from .esc import LoopSpec
 from .loading import bundled_scenarios, load_scenario, read_text, read_yaml
 from .random_worlds import RandomWorldConfig, random_world
@@ -52,6 +54,7 @@ class GridConfig:
     noise: list[float] = dataclasses.field(default_factory=list)
     loop: list[LoopSpec] = dataclasses.field(default_factory=list)
     speed: list[float] = dataclasses.field(default_factory=list)
+    k_policy: list[KPolicy] = dataclasses.field(default_factory=list)
 
 
 @dataclasses.dataclass
@@ -89,11 +92,13 @@ GRID_FIELDS = {
     "noise": (lambda sc: sc.source.noise_std, _setter("source", "noise_std")),
     "loop": (lambda sc: sc.esc.loop.name, lambda sc, v: _setter("esc", "loop")(sc, v)),
     "speed": (lambda sc: getattr(sc.esc.loop, "speed", None), _set_speed),
+    "k_policy": (lambda sc: sc.navigation.k_policy.name, _setter("navigation", "k_policy")),
 }
 
 
 def loop_label(loop) -> str:
-    """A loop as plain data: its name, and its fields where it has any (``normalized(speed=0.2, ...)``)."""
+    """A variant (loop or k policy) as plain data: its name, and its fields where it has any
+    (``normalized(speed=0.2, speed_filter=4)``)."""
     fields = dataclasses.asdict(loop)
     return loop.name + ("(" + ", ".join(f"{k}={v:g}" for k, v in fields.items()) + ")" if fields else "")
 
@@ -106,9 +111,10 @@ def grid_value(params: dict, base: Scenario, key: str):
         return None if not loop.normalized else params.get("speed", loop.speed)
     if key in params:
         v = params[key]
-        return loop_label(v) if key == "loop" else v
-    value = GRID_FIELDS[key][0](base)
-    return loop_label(base.esc.loop) if key == "loop" else value
+        return loop_label(v) if key in ("loop", "k_policy") else v
+    if key == "loop":
+        return loop_label(base.esc.loop)
+    return loop_label(base.navigation.k_policy) if key == "k_policy" else GRID_FIELDS[key][0](base)
 
 
 def apply(base: Scenario, params: dict) -> Scenario:
@@ -202,6 +208,23 @@ def _grid_points(spec: SweepSpec, fail) -> list[dict]:
     return [dict(combo) for combo in itertools.product(*[a for a in axes if a])]
 
 
+MAX_CHECKED_POINTS = 500  # our choice: grid points validated at load (each takes a few ms)
+
+
+def _culprit(sweep: Sweep, params: dict, err: ScenarioError) -> tuple[str, str]:
+    """(field, problem) for a grid point that cannot run: the one grid value that fails alone with the base
+    scenario, else the combination."""
+    for key, value in params.items():
+        try:
+            validate(sweep.scenario({key: value}, sweep.seeds[0]))
+        except ScenarioError as alone:
+            return f"grid.{key}[{getattr(sweep.spec.grid, key).index(value)}]", alone.problem
+        except ValueError:
+            continue
+    shown = ", ".join(f"{k} = {grid_value(params, sweep.base, k)}" for k in params)
+    return "grid", f"the point ({shown}): {err.field}: {err.problem}"
+
+
 def _check_grid_values(sweep: Sweep, fail) -> None:
     """The base scenario and every grid value must make a valid scenario (checked on the first world)."""
     try:
@@ -210,14 +233,13 @@ def _check_grid_values(sweep: Sweep, fail) -> None:
         fail("base", f"on random world {sweep.seeds[0]}: {err.field}: {err.problem}" if err.field else err.problem)
     except ValueError as err:
         fail("worlds.generator", str(err))
-    for key in GRID_FIELDS:
-        for j, value in enumerate(getattr(sweep.spec.grid, key)):
-            try:
-                validate(sweep.scenario({key: value}, sweep.seeds[0]))
-            except ScenarioError as err:
-                fail(f"grid.{key}[{j}]", err.problem)
-            except ValueError as err:
-                fail("worlds.generator", str(err))
+    for params in sweep.points[:MAX_CHECKED_POINTS]:  # every combination must run; name the value at fault
+        try:
+            validate(sweep.scenario(params, sweep.seeds[0]))
+        except ScenarioError as err:
+            fail(*_culprit(sweep, params, err))
+        except ValueError as err:
+            fail("worlds.generator", str(err))
     loops = sweep.spec.grid.loop or [sweep.base.esc.loop]
     if sweep.spec.grid.speed and not any(loop.normalized for loop in loops):
         fail("grid.speed", "a speed applies to a normalized loop (esc.loop: !Normalized) only")
