@@ -11,7 +11,6 @@ import pytest
 from navesc_drake import bundled_scenarios, load_scenario, simulate, simulate_side_by_side
 from navesc_drake.analysis.gradient_flow import gradient_flow_path
 from navesc_drake.analysis.linearization import linearize_averaged
-from navesc_drake.config.esc import PhaseCompensated
 from navesc_drake.model.averaging import averaged_gain, averaged_matrix, compensated_gain
 from navesc_drake.model.navigation import ObstacleMap, grad_phi_at
 from navesc_drake.systems import AveragedModel
@@ -81,7 +80,6 @@ def _boundary_cosines(obstacle_map, field, M, offset=1e-5, n=48):
     """cos of the angle between grad beta_i and the averaged velocity M grad phi, just outside every
     obstacle's boundary and just inside the wall (d beta/dt > 0 means the cosine is positive)."""
     out = []
-    s = np.linspace(0, 2 * np.pi, n, endpoint=False)
     shapes = [(o, +1.0) for o in obstacle_map.obstacles] + [(obstacle_map.workspace, -1.0)]
     for shape, sign in shapes:
         pts = shape.outline(n + 1)[:-1]

@@ -16,7 +16,6 @@ from pydrake.systems.analysis import SimulatorConfig
 
 from ..model.detection import Detection, NoDetection
 from ..model.disc import DiscWorkspace
-from ..model.footprint import Point
 from ..model.k_policy import Fixed, KPolicy
 from ..model.navigation import ObstacleMap
 from ..model.source_field import SourceField

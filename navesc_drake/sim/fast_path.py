@@ -98,7 +98,7 @@ def fast_diagram(scenario, logged: bool = True) -> FastLoop:
     builder = DiagramBuilder()
     ctrl, meas = builder.AddSystem(ctrl), builder.AddSystem(meas)
     if noisy:  # the noise stays Drake's RandomSource; its samples join the controller's output
-        mux = builder.AddNamedSystem(Port.Q_AND_NOISE, Multiplexer([width, 1]))
+        mux = builder.AddNamedSystem(System.NOISE_MUX, Multiplexer([width, 1]))
         builder.Connect(ctrl.get_output_port(), mux.get_input_port(0))
         builder.Connect(add_noise_source(builder, scenario), mux.get_input_port(1))
         builder.Connect(mux.get_output_port(0), meas.get_input_port())

@@ -23,6 +23,8 @@ class System:
     NOISY_F0 = "noisy_f0"
     AVERAGED_PREFIX = "averaged_"
     AVERAGED_MODEL = "model"  # under AVERAGED_PREFIX: "averaged_model"
+    NOISE_SPLIT = "split"  # the noisy measurement stage's Demultiplexer of [controller output, noise]
+    NOISE_MUX = "q_and_noise"  # the fast path's Multiplexer of the same
     MEASUREMENT_STAGE = "measurement"
     CONTROLLER_STAGE = "controller"
     COMPILED_CONTROLLER = "controller_compiled"

@@ -61,7 +61,7 @@ def _measurement(scenario, layout: Layout) -> Diagram:
     builder = DiagramBuilder()
     if scenario.source.noise_std > 0:
         sizes = [n for _, n in layout.signals] + [1]
-        split = builder.AddNamedSystem("split", Demultiplexer(sizes))
+        split = builder.AddNamedSystem(System.NOISE_SPLIT, Demultiplexer(sizes))
         builder.ExportInput(split.get_input_port(0), Port.Q_AND_NOISE)
         noise = split.get_output_port(split.num_output_ports() - 1)
         sensor, nav, _ = add_measurement(builder, scenario, noise=noise)
