@@ -44,6 +44,8 @@ from .systems import (
     SourceSensor_,
     TrackingController,
     TrackingController_,
+    BaseCommand,
+    BaseCommand_,
     WheeledPlant,
     WheeledPlant_,
 )
@@ -51,6 +53,7 @@ from .wiring.diagrams import build_diagram, build_probe_loop, build_side_by_side
 from .wiring.esc_loop import EscLoop, add_esc_loop
 
 __all__ = [
+    "BaseCommand", "BaseCommand_",
     "AveragedModel", "AveragedModel_", "CollisionMonitor", "DemodulatorIntegrator", "DemodulatorIntegrator_",
     "DiscObstacle", "DiscWorkspace", "DiscreteDemodulatorIntegrator", "DiscreteDemodulatorIntegrator_",
     "DiscreteHighPassFilter", "DiscreteHighPassFilter_", "EllipseObstacle", "EscLoop", "HighPassFilter",

@@ -170,6 +170,12 @@ def test_collision_scenario_stops_at_the_contact(tmp_path):
     assert 0.005 < s["stop_time_s"] < 0.02
     x, y = s["stop_position"]
     assert math.hypot(x - 1.0, y - 0.7) == pytest.approx(0.25, abs=1e-5)  # on the obstacle at (1.0, 0.7)
-    assert "fallback" in s["run"]  # the fast path saw it and the modular path placed it
+    assert s["run"]["implementation"] == "fast" and "fallback" not in s["run"]  # the fast path placed it
+    from navesc_drake import simulate
+    from navesc_drake.config.loading import load_scenario
+
+    modular = simulate(load_scenario("particle_collision"), implementation="modular").summary
+    # the same contact: C = 3000 makes the two integrations differ by ~1e-5 m at 1e-7 accuracy
+    assert abs(modular["stop_time_s"] - s["stop_time_s"]) < 1e-5
     rows = np.loadtxt(tmp_path / "c" / "trajectory.csv", delimiter=",", skiprows=1)
     assert np.all(np.isfinite(rows)) and rows[-1, 0] == pytest.approx(s["stop_time_s"])

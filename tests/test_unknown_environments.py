@@ -28,7 +28,7 @@ def test_particle_unknown_reaches_the_source_collision_free(unknown_run):
     assert [r["k_after"] for r in log] == [float(i + 1) for i in range(len(log))]  # the +1 rule from k = 0
     assert s["map"]["k"] == float(len(log))
     assert len(set(r["obstacle"] for r in log)) == len(log)  # each obstacle once
-    assert s["run"]["implementation"] == "modular"  # abstract state: the Python systems run it
+    assert s["run"]["implementation"] == "fast"  # the compiled loop, the map in its parameters
 
 
 def test_proximity_discovery_is_at_the_crossing_time(unknown_run):

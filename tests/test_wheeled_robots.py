@@ -7,7 +7,7 @@ import pytest
 
 from navesc_drake import load_scenario, simulate
 from navesc_drake.model.mecanum import mecanum_geometry
-from navesc_drake.systems import WheeledPlant
+from navesc_drake.systems import BaseCommand, WheeledPlant
 from navesc_drake.model.omni import omni_geometry
 
 
@@ -44,14 +44,20 @@ def test_plant_saturates_and_holds_heading(heading):
     strafe whose wheel speeds exceed 7.54 rad/s, so the wheel limit scales all wheels down, keeping the
     direction. The heading is held."""
     from pydrake.systems.analysis import Simulator
+    from pydrake.systems.framework import DiagramBuilder
+    from pydrake.systems.primitives import ConstantVectorSource
 
     g = mecanum_geometry()
-    p = WheeledPlant(mecanum_geometry(), (0.0, 0.0, heading))
-    ctx = p.CreateDefaultContext()
-    p.get_input_port(0).FixValue(ctx, [2.0, 0.0])
-    sim = Simulator(p, ctx)
+    builder = DiagramBuilder()
+    p = builder.AddSystem(WheeledPlant(g, (0.0, 0.0, heading)))
+    command = builder.AddSystem(BaseCommand(g, heading))
+    source = builder.AddSystem(ConstantVectorSource([2.0, 0.0]))
+    builder.Connect(source.get_output_port(0), command.GetInputPort("velocity"))
+    builder.Connect(p.GetOutputPort("pose"), command.GetInputPort("pose"))
+    builder.Connect(command.GetOutputPort("twist"), p.GetInputPort("twist"))
+    sim = Simulator(builder.Build())
     sim.AdvanceTo(3.0)
-    x = ctx.get_continuous_state_vector().CopyToVector()
+    x = p.GetMyContextFromRoot(sim.get_context()).get_continuous_state_vector().CopyToVector()
     assert x[2] == pytest.approx(heading, abs=1e-6)
     c, s = np.cos(heading), np.sin(heading)
     twist = g.twist(x[3:])

@@ -39,6 +39,10 @@ class DiscWorkspace:
         dy = y - self.center[1]
         return self.radius**2 - (dx * dx + dy * dy)
 
+    def quadric(self):
+        """beta_0 = r^2 - |p - c|^2 as the quadric (c, (-1, 0, -1), -r^2)."""
+        return self.center, (-1.0, 0.0, -1.0), -self.radius**2
+
     def grad_beta(self, x, y):
         return (-2.0 * (x - self.center[0]), -2.0 * (y - self.center[1]))
 
@@ -92,6 +96,10 @@ class DiscObstacle:
         dx = x - self.center[0]
         dy = y - self.center[1]
         return dx * dx + dy * dy - self.radius**2
+
+    def quadric(self):
+        """beta = |p - c|^2 - r^2 as the quadric (c, (1, 0, 1), r^2)."""
+        return self.center, (1.0, 0.0, 1.0), self.radius**2
 
     def grad_beta(self, x, y):
         return (2.0 * (x - self.center[0]), 2.0 * (y - self.center[1]))

@@ -49,6 +49,10 @@ class EllipseObstacle:
         dy = y - self.center[1]
         return a * dx * dx + 2.0 * b * dx * dy + c * dy * dy - 1.0
 
+    def quadric(self):
+        """beta = (p - c)^T A (p - c) - 1 as the quadric (c, (A_xx, A_xy, A_yy), 1)."""
+        return self.center, self._coefficients, 1.0
+
     def grad_beta(self, x, y):
         a, b, c = self._coefficients
         dx = x - self.center[0]

@@ -104,11 +104,15 @@ def estimate(points, fit: str = "auto"):
     return DiscObstacle(center, radius)
 
 
-def _near_boundary(shape, p, margin: float) -> bool:
-    """Whether p lies in the band between the shape shrunk and grown by ``margin`` (cheap, no distance)."""
-    if shape.beta(p[0], p[1]) > 0 and shape.inflated(margin).beta(p[0], p[1]) > 0:
-        return False
-    return shape.inradius <= margin or shape.inflated(-margin).beta(p[0], p[1]) >= 0
+def _near_boundary_all(shape, points: np.ndarray, margin: float) -> np.ndarray:
+    """Whether each point lies in the band between the shape shrunk and grown by ``margin`` (cheap, no
+    distance; the grown and shrunk shapes built once for all the points)."""
+    x, y = points[:, 0], points[:, 1]
+    grown = shape.inflated(margin)
+    outside = (np.asarray(shape.beta(x, y)) > 0) & (np.asarray(grown.beta(x, y)) > 0)
+    if shape.inradius <= margin:
+        return ~outside
+    return ~outside & (np.asarray(shape.inflated(-margin).beta(x, y)) >= 0)
 
 
 def _from_largest_gap(points: np.ndarray) -> np.ndarray:
@@ -134,22 +138,35 @@ class HitClusters:
     def add(self, points, fits=()) -> tuple["HitClusters", set[int]]:
         """The clusters with ``points`` added, and the indices of the clusters that changed. ``fits``
         gives, per cluster, its fitted shape (or None): a hit within ``join_distance`` of that shape's
-        boundary joins the cluster too, so the far side of an obstacle seen later is not a new one."""
+        boundary joins the cluster too, so the far side of an obstacle seen later is not a new one.
+
+        The hits join one at a time, in order (a hit may join a cluster that an earlier hit of the same
+        scan started); each hit's distances to every cluster are one vector operation."""
+        pts = _from_largest_gap(np.asarray(points, dtype=float))
         clusters = [c for c in self.clusters]
+        near = np.zeros((len(clusters), len(pts)), dtype=bool)
+        for i, shape in enumerate(fits[: len(clusters)]):
+            if shape is not None:
+                near[i] = _near_boundary_all(shape, pts, self.join_distance)
+        flat = np.vstack(clusters) if clusters else np.zeros((0, 2))
+        labels = np.concatenate([np.full(len(c), i) for i, c in enumerate(clusters)]) if clusters else np.zeros(0, int)
         changed: set[int] = set()
-        for p in _from_largest_gap(np.asarray(points, dtype=float)):
-            best, best_d = None, self.join_distance
-            for i, c in enumerate(clusters):
-                d = np.min(np.hypot(*(c - p).T))
-                shape = fits[i] if i < len(fits) else None
-                if shape is not None and _near_boundary(shape, p, self.join_distance):
-                    d = min(d, self.resolution * 1.0001)  # on the fitted obstacle: joins, and counts as new
-                if d < best_d:
-                    best, best_d = i, d
+        for j, p in enumerate(pts):
+            raw = np.full(len(clusters), np.inf)
+            np.minimum.at(raw, labels, np.hypot(flat[:, 0] - p[0], flat[:, 1] - p[1]))
+            d = raw.copy()
+            on_fit = np.zeros(len(clusters), dtype=bool)
+            on_fit[: near.shape[0]] = near[:, j]
+            d[on_fit] = np.minimum(d[on_fit], self.resolution * 1.0001)  # on the fitted obstacle: joins
+            best = int(np.argmin(d)) if len(d) and d.min() < self.join_distance else None
             if best is None:
                 clusters.append(p[None, :])
                 changed.add(len(clusters) - 1)
-            elif np.min(np.hypot(*(clusters[best] - p).T)) > self.resolution:
+            elif raw[best] > self.resolution:
                 clusters[best] = np.vstack([clusters[best], p])
                 changed.add(best)
+            else:
+                continue
+            flat = np.vstack([flat, p[None, :]])
+            labels = np.r_[labels, len(clusters) - 1 if best is None else best]
         return HitClusters(tuple(clusters), self.join_distance, self.resolution), changed

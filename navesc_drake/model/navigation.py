@@ -21,7 +21,7 @@ import math
 import numpy as np
 from pydrake.autodiffutils import AutoDiffXd
 import pydrake.math as dmath
-from pydrake.symbolic import Expression
+from pydrake.symbolic import Expression, if_then_else
 
 from .disc import DiscWorkspace
 from .shapes import product_and_gradient
@@ -69,7 +69,9 @@ def phi_from_f0(f0, beta, k):
     """phi = f0 / (f0^k + beta)^(1/k), from the measured f0 and the map's beta (k = 0: phi_0); the plain
     formula (for AutoDiffXd and Expression; floats go through ``phi_and_gradient``'s log domain)."""
     b = _free(beta)
-    if k == 0:
+    if isinstance(k, Expression):  # k a parameter of a compiled map: both forms, chosen by its value
+        phi = if_then_else(k > 0.0, f0 * (f0**k + b) ** (-1.0 / k), K0_WEIGHT * f0 / (K0_WEIGHT * f0 + b))
+    elif k == 0:
         phi = K0_WEIGHT * f0 / (K0_WEIGHT * f0 + b)
     else:
         phi = f0 * (f0**k + b) ** (-1.0 / k)

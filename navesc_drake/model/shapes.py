@@ -28,6 +28,10 @@ class ConvexShape(Protocol):
     def grad_beta(self, x, y):
         """grad beta(p) as a pair, scalar-generic."""
 
+    def quadric(self):
+        """beta as a quadric, for a compiled map slot: (center, (a, b, c), d) with
+        beta = a dx^2 + 2 b dx dy + c dy^2 - d, (dx, dy) = p - center; None if beta is not one."""
+
     def signed_distance(self, x, y):
         """Euclidean distance to the boundary, positive in free space (floats and numpy arrays)."""
 

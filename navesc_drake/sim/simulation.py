@@ -5,15 +5,18 @@ arrays (t, q, p_hat, phi, e, the source position) and a summary (``result.summar
 
 Three implementations of the same model, all built from the same LeafSystems:
 
-* ``"fast"`` (default): the probe loop compiled in two C++ SymbolicVectorSystems (``fast_path``); online
-  maps and wheeled robots run modular;
-* ``"compiled"``: the whole modular Diagram, plant included, compiled into one SymbolicVectorSystem;
-* ``"modular"``: the Diagram of Python LeafSystems with loggers and a CollisionMonitor.
+* ``"fast"`` (default): the modular Diagram's LeafSystems compiled group by group into C++
+  SymbolicVectorSystems (``wiring.compiled_loop``) and run by the event-driven runner (``event_run``):
+  C++ between events, the map updates, lidar scans and the collision check in Python at the events, the
+  log sampled from the integrator's dense output. The sampled ESC on the particle compiles to discrete
+  stages instead (``fast_path``), with an online map it runs modular;
+* ``"compiled"``: the whole Diagram compiled into one SymbolicVectorSystem (known maps, the particle);
+* ``"modular"``: the Diagram of Python LeafSystems with loggers, witness functions for the discoveries
+  and a CollisionMonitor.
 
-They integrate the same equations from the same initial state (tests hold them to 1e-6 m). Compiled paths
-carry no collision monitor: a compiled run that touches an obstacle, leaves the workspace or fails is run
-again on the modular path, whose monitor stops it at the crossing time. ``simulate_side_by_side`` adds the
-averaged model to the same Diagram.
+They integrate the same equations from the same initial state. A compiled run that fails or yields
+non-finite values (and a whole-Diagram compiled run that touches an obstacle: it has no collision check)
+is run again on the modular path. ``simulate_side_by_side`` adds the averaged model to the same Diagram.
 """
 
 from __future__ import annotations
@@ -37,6 +40,8 @@ from ..wiring.diagrams import (
 )
 from ..wiring.names import Port
 from ..wiring.stages import Layout
+from ..wiring.compiled_loop import can_compile
+from .event_run import run_compiled_loop
 from .fast_path import fast_diagram, fast_signals
 from .reach_watch import ReachWatch
 from .result import Result, summarize
@@ -123,6 +128,12 @@ def _run_compiled(build, scenario, duration, progress):
 
 
 def _run_fast(build, scenario, duration, progress):
+    if can_compile(scenario) is None:
+        simulator, t, signals, work = run_compiled_loop(scenario, duration, progress,
+                                                       (lambda read: _watch(scenario, read)))
+        signals["work"] = work
+        signals["collisions_checked"] = True  # the runner stops at the first touch itself
+        return simulator, t, signals
     loop = fast_diagram(scenario)
     simulator = Simulator(loop.diagram, loop.context)
     ApplySimulatorConfig(scenario.simulator, simulator)
@@ -137,13 +148,15 @@ RUNNERS = {"fast": _run_fast, "compiled": _run_compiled, "modular": _run_modular
 
 
 def _path_for(scenario, implementation: str) -> str:
-    """The implementation that can run ``scenario``: online maps, wheeled robots and (for the whole-Diagram
-    compilation) measurement noise have no symbolic form and run modular."""
+    """The implementation that can run ``scenario``: the fast path compiles every loop but the sampled
+    ESC on the particle with an online map; the whole-Diagram compilation needs a known map, the
+    particle and no measurement noise. Everything else runs modular."""
     if implementation not in IMPLEMENTATIONS:
         raise ValueError(f"implementation must be one of {IMPLEMENTATIONS}, got {implementation!r}")
-    if scenario.has_online_map or scenario.is_wheeled:
-        return "modular"
-    if scenario.source.noise_std > 0 and implementation == "compiled":
+    if implementation == "fast":
+        return "fast" if can_compile(scenario) is None or not (scenario.has_online_map or scenario.is_wheeled) \
+            else "modular"
+    if implementation == "compiled" and (scenario.has_online_map or scenario.is_wheeled or scenario.source.noise_std > 0):
         return "modular"
     return implementation
 
@@ -156,14 +169,15 @@ def run_diagram(build, scenario, duration: float, implementation: str = "compile
     wall0 = time.perf_counter()
     simulator, t, signals = RUNNERS[implementation](build, scenario, duration, progress)
     integrator = simulator.get_integrator()
+    steps, derivatives = signals.pop("work", (integrator.get_num_steps_taken(), integrator.get_num_derivative_evaluations()))
     stats = {
         "implementation": implementation,
         "duration_s": duration,
         "integration_scheme": scenario.simulator.integration_scheme,
         "accuracy": scenario.simulator.accuracy,
         "max_step_size": scenario.simulator.max_step_size,
-        "steps": int(integrator.get_num_steps_taken()),
-        "derivative_evaluations": int(integrator.get_num_derivative_evaluations()),
+        "steps": int(steps),
+        "derivative_evaluations": int(derivatives),
         "wall_time_s": round(time.perf_counter() - wall0, 4),
     }
     return np.asarray(t), signals, stats
@@ -187,10 +201,13 @@ def _result(scenario, t, signals, stats) -> Result:
 
 
 def _unsafe(scenario, signals) -> str | None:
-    """Why a compiled run cannot stand (it has no collision monitor): a collision, or non-finite values."""
+    """Why a compiled run cannot stand: non-finite values, or (for a path without a collision check of
+    its own) a collision."""
     for name in (Port.Q, Port.P_HAT, Port.PHI, Port.E):
         if not np.all(np.isfinite(signals[name])):
             return f"non-finite {name}"
+    if signals.get("collisions_checked"):
+        return None
     q = signals[Port.Q]
     if np.min(scenario.make_world().clearance(q[:, 0], q[:, 1])) <= 0:
         return "the robot touched an obstacle or the wall"

@@ -13,6 +13,7 @@ from .esc.high_pass_filter import HighPassFilter, HighPassFilter_
 from .esc.normalized_demodulator_integrator import NormalizedDemodulatorIntegrator, NormalizedDemodulatorIntegrator_
 from .plants.particle_plant import ParticlePlant, ParticlePlant_
 from .plants.tracking_controller import TrackingController, TrackingController_
+from .plants.base_command import BaseCommand, BaseCommand_
 from .plants.wheeled_plant import WheeledPlant, WheeledPlant_
 from .sensing.collision_monitor import CollisionMonitor
 from .sensing.log_barrier import LogBarrier, LogBarrier_
@@ -21,6 +22,7 @@ from .sensing.obstacle_detector import MapState, ObstacleDetector
 from .sensing.source_sensor import SourceSensor, SourceSensor_
 
 __all__ = [
+    "BaseCommand", "BaseCommand_",
     "AveragedModel", "AveragedModel_", "CollisionMonitor", "DemodulatorIntegrator", "DemodulatorIntegrator_",
     "DiscreteDemodulatorIntegrator", "DiscreteDemodulatorIntegrator_", "DiscreteHighPassFilter",
     "DiscreteHighPassFilter_", "HighPassFilter", "HighPassFilter_", "LogBarrier", "LogBarrier_", "MapState",

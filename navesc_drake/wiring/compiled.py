@@ -15,7 +15,8 @@ integrator as another), so that phi is evaluated once per derivative evaluation.
 
 from __future__ import annotations
 
-from typing import Sequence
+import dataclasses
+from typing import Callable, Sequence
 
 import numpy as np
 from pydrake.symbolic import (
@@ -28,7 +29,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import Context, Diagram
 from pydrake.systems.primitives import SymbolicVectorSystem
 
-__all__ = ["compile_diagram", "initial_state", "symbolic_system"]
+__all__ = ["SymbolicForm", "compile_diagram", "initial_state", "symbolic_form", "symbolic_system"]
 
 
 def initial_state(diagram: Diagram, context: Context | None = None) -> np.ndarray:
@@ -45,6 +46,69 @@ def initial_state(diagram: Diagram, context: Context | None = None) -> np.ndarra
 def _discrete_vector(values) -> np.ndarray:
     """All groups of a DiscreteValues, concatenated."""
     return np.concatenate([values.get_vector(i).CopyToVector() for i in range(values.num_groups())])
+
+
+@dataclasses.dataclass
+class SymbolicForm:
+    """The equations of a Diagram on symbolic time, state, input and parameters: what a
+    SymbolicVectorSystem is made of, and the symbolic values of any further output ports (``signals``,
+    for evaluating them on a logged trajectory afterwards)."""
+
+    time: Variable
+    state: np.ndarray
+    input: np.ndarray
+    parameter: np.ndarray
+    dynamics: list
+    output: list
+    x0: np.ndarray
+    period: float
+    signals: dict  # name -> list of Expressions
+
+    def system(self, name: str) -> SymbolicVectorSystem:
+        """The SymbolicVectorSystem of these equations."""
+        # A SymbolicVectorSystem copies its symbolic Environment (one entry per variable) at every
+        # evaluation: a stage that does not read time (a static source's measurement) does without it.
+        everything = list(self.dynamics) + list(self.output)
+        reads_time = any(_as_expression(v).GetVariables().include(self.time) for v in everything)
+        system = SymbolicVectorSystem(
+            time=self.time if reads_time else None, state=self.state, input=self.input, parameter=self.parameter,
+            dynamics=self.dynamics, output=self.output, time_period=self.period,
+        )
+        system.set_name(name)
+        return system
+
+
+def symbolic_form(
+    diagram: Diagram,
+    outputs: Sequence[tuple[str, str]] | None = None,
+    context: Context | None = None,
+    input_size: int | None = None,
+    stateless_period: float = 0.0,
+    parameters: Callable | None = None,
+    signals: dict | None = None,
+) -> SymbolicForm:
+    """The SymbolicForm of ``diagram`` (see ``symbolic_system``); ``parameters(symbolic_diagram,
+    symbolic_context)`` may put symbolic Variables in the converted Context's parameters and returns them
+    (they become the system's numeric parameters); ``signals`` maps names to (system name, port name)
+    pairs whose symbolic values to keep."""
+    context = diagram.CreateDefaultContext() if context is None else context
+    x0 = initial_state(diagram, context)
+    symbolic = diagram.ToSymbolic()
+    sym_context = symbolic.CreateDefaultContext()
+    sym_context.SetTimeStateAndParametersFrom(context)
+    t = Variable("t")
+    sym_context.SetTime(Expression(t))
+    x, x0, period = _symbolic_state(diagram, context, sym_context, x0, stateless_period)
+    u = np.array([], dtype=object)
+    if symbolic.num_input_ports():
+        n_in = symbolic.get_input_port(0).size()
+        u = MakeVectorVariable(max(n_in, input_size or 0), "u")
+        symbolic.get_input_port(0).FixValue(sym_context, [Expression(v) for v in u[:n_in]])
+    p = np.array([], dtype=object) if parameters is None else np.asarray(parameters(symbolic, sym_context))
+    dynamics = _dynamics(symbolic, context, sym_context)
+    values = _outputs(symbolic, sym_context, outputs)
+    kept = {name: _outputs(symbolic, sym_context, [pair]) for name, pair in (signals or {}).items()}
+    return SymbolicForm(t, x, u, p, list(dynamics), values, x0, period, kept)
 
 
 def symbolic_system(
@@ -66,30 +130,8 @@ def symbolic_system(
     ``input_size`` widens the input port with
     unused trailing elements (to read the first elements of a wider signal without a Demultiplexer).
     """
-    context = diagram.CreateDefaultContext() if context is None else context
-    x0 = initial_state(diagram, context)
-    symbolic = diagram.ToSymbolic()
-    sym_context = symbolic.CreateDefaultContext()
-    sym_context.SetTimeStateAndParametersFrom(context)
-    t = Variable("t")
-    sym_context.SetTime(Expression(t))
-    x, x0, period = _symbolic_state(diagram, context, sym_context, x0, stateless_period)
-    u = np.array([], dtype=object)
-    if symbolic.num_input_ports():
-        n_in = symbolic.get_input_port(0).size()
-        u = MakeVectorVariable(max(n_in, input_size or 0), "u")
-        symbolic.get_input_port(0).FixValue(sym_context, [Expression(v) for v in u[:n_in]])
-    dynamics = _dynamics(symbolic, context, sym_context)
-    values = _outputs(symbolic, sym_context, outputs)
-    # A SymbolicVectorSystem copies its symbolic Environment (one entry per variable) at every
-    # evaluation: a stage that does not read time (a static source's measurement) does without it.
-    reads_time = any(_as_expression(v).GetVariables().include(t) for v in list(dynamics) + list(values))
-    system = SymbolicVectorSystem(
-        time=t if reads_time else None, state=x, input=u, dynamics=dynamics, output=values,
-        time_period=period,
-    )
-    system.set_name(name or f"{diagram.get_name()}_compiled")
-    return system, x0
+    form = symbolic_form(diagram, outputs, context, input_size, stateless_period)
+    return form.system(name or f"{diagram.get_name()}_compiled"), form.x0
 
 
 def _symbolic_state(diagram, context, sym_context, x0, stateless_period):

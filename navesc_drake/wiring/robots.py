@@ -10,6 +10,7 @@ import math
 from pydrake.systems.framework import DiagramBuilder
 
 from ..config.robots import Mecanum, Omni, Particle
+from ..systems.plants.base_command import BaseCommand
 from ..systems.plants.particle_plant import ParticlePlant
 from ..systems.plants.tracking_controller import TrackingController
 from ..systems.plants.wheeled_plant import WheeledPlant
@@ -27,6 +28,7 @@ class Plant:
     tracker: object = None  # the TrackingController of a wheeled robot
     pose: object = None  # OutputPort (x, y, theta), wheeled robots only
     wheel_speeds: object = None  # OutputPort, wheeled robots only
+    command: object = None  # the BaseCommand of a wheeled robot
 
 
 def _add_particle(builder: DiagramBuilder, robot, integrator, q0, prefix: str) -> Plant:
@@ -36,15 +38,19 @@ def _add_particle(builder: DiagramBuilder, robot, integrator, q0, prefix: str) -
 
 
 def _add_wheeled(builder: DiagramBuilder, robot, integrator, q0, prefix: str) -> Plant:
-    pose0 = tuple(q0) + (math.radians(robot.heading_deg),)
-    plant = builder.AddNamedSystem(prefix + robot.name, WheeledPlant(robot.geometry(), pose0))
+    heading = math.radians(robot.heading_deg)
+    geometry = robot.geometry()
+    plant = builder.AddNamedSystem(prefix + robot.name, WheeledPlant(geometry, tuple(q0) + (heading,)))
     tracker = builder.AddNamedSystem(prefix + System.TRACKING_CONTROLLER, TrackingController(robot.tracking_gain))
+    command = builder.AddNamedSystem(prefix + System.BASE_COMMAND, BaseCommand(geometry, heading))
     builder.Connect(integrator.GetOutputPort(Port.REFERENCE), tracker.GetInputPort(Port.REFERENCE))
     builder.Connect(integrator.GetOutputPort(Port.REFERENCE_VELOCITY), tracker.GetInputPort(Port.REFERENCE_VELOCITY))
     builder.Connect(plant.GetOutputPort(Port.Q), tracker.GetInputPort(Port.Q))
-    builder.Connect(tracker.GetOutputPort(Port.VELOCITY), plant.GetInputPort(Port.VELOCITY))
+    builder.Connect(tracker.GetOutputPort(Port.VELOCITY), command.GetInputPort(Port.VELOCITY))
+    builder.Connect(plant.GetOutputPort(Port.POSE), command.GetInputPort(Port.POSE))
+    builder.Connect(command.GetOutputPort(Port.TWIST), plant.GetInputPort(Port.TWIST))
     return Plant(plant, plant.GetOutputPort(Port.Q), tracker, plant.GetOutputPort(Port.POSE),
-                 plant.GetOutputPort(Port.WHEEL_SPEEDS))
+                 plant.GetOutputPort(Port.WHEEL_SPEEDS), command)
 
 
 ROBOT_BUILDERS = {Particle: _add_particle, Mecanum: _add_wheeled, Omni: _add_wheeled}

@@ -1,0 +1,86 @@
+"""Interpolating a solution of x' = f(t, x) from its values and derivatives at the integrator's steps.
+
+A cubic Hermite per step (what an integrator's dense output usually is) has an error O(h^4), larger than
+that of a fifth-order step when the dither turns by most of a radian per step. ``sample`` uses instead,
+at each time, the quintic Hermite through (x, x') at three consecutive step ends (the step holding the
+time and its nearer neighbour): error O(h^6), below the integration error of the steps themselves.
+
+The trajectory may come in pieces (the derivative jumps between them: a map update, a discrete update, a
+new noise sample); a stencil never crosses a piece boundary, and a piece of two step ends gets the cubic.
+Vectorised over the times and the state's components.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["sample"]
+
+
+def _first(breaks, lo, hi, t, width) -> np.ndarray:
+    """For each time, the index of the first of ``width`` consecutive breaks around it within its piece
+    (breaks lo..hi)."""
+    i = np.clip(np.searchsorted(breaks, t, side="right") - 1, lo, hi - 1)
+    if width < 3:
+        return np.clip(i, lo, hi - width + 1)
+    left_gap = t - breaks[np.maximum(i - 1, lo)]
+    right_gap = breaks[np.minimum(i + 2, hi)] - t
+    use_left = (i + 2 > hi) | ((i - 1 >= lo) & (left_gap < right_gap))
+    return np.clip(np.where(use_left, i - 1, i), lo, hi - 2)
+
+
+def _newton(z, X, F, t) -> np.ndarray:
+    """The Hermite interpolant through (X, F) at the nodes z (each twice), evaluated at t: Newton form."""
+    m, width, d = X.shape
+    nodes = np.repeat(z, 2, axis=1)
+    column = np.repeat(X, 2, axis=1)
+    coefficients = [column[:, 0]]
+    for level in range(1, 2 * width):
+        size = 2 * width - level
+        nxt = np.empty((m, size, d))
+        for j in range(size):
+            if level == 1 and j % 2 == 0:
+                nxt[:, j] = F[:, j // 2]  # a repeated node: the divided difference is the slope
+            else:
+                nxt[:, j] = (column[:, j + 1] - column[:, j]) / (nodes[:, j + level] - nodes[:, j])[:, None]
+        column = nxt
+        coefficients.append(column[:, 0])
+    out = coefficients[-1].copy()
+    for level in range(2 * width - 2, -1, -1):
+        out = coefficients[level] + (t - nodes[:, level])[:, None] * out
+    return out
+
+
+def sample(breaks, values, derivatives, t, starts=None) -> np.ndarray:
+    """x at the times ``t`` (m,), from x and x' at the ``breaks`` (n,): ``values`` and ``derivatives``
+    (n, d).
+
+    Args:
+        breaks, values, derivatives: the step ends, non-decreasing, pieces one after another (a boundary
+            step end appears at the end of one piece and again at the start of the next).
+        t: the times, each within the span of the breaks.
+        starts: the index of each piece's first break (default: one piece).
+    Returns:
+        (m, d): the quintic Hermite on three breaks of a time's piece (the cubic on a piece of two, the
+        value itself on a piece of one). A time on a boundary belongs to the earlier piece.
+    """
+    breaks = np.asarray(breaks, dtype=float)
+    values, derivatives = np.asarray(values, dtype=float), np.asarray(derivatives, dtype=float)
+    t = np.atleast_1d(np.asarray(t, dtype=float))
+    starts = np.array([0] if starts is None else starts, dtype=int)
+    ends = np.r_[starts[1:] - 1, len(breaks) - 1]  # index of each piece's last break
+    piece = np.clip(np.searchsorted(breaks[ends], t, side="left"), 0, len(starts) - 1)
+    lo, hi = starts[piece], ends[piece]
+    width = np.minimum(hi - lo + 1, 3)
+    out = np.empty((len(t), values.shape[1]))
+    for w in (1, 2, 3):
+        rows = np.flatnonzero(width == w)
+        if not len(rows):
+            continue
+        if w == 1:
+            out[rows] = values[lo[rows]]
+            continue
+        first = _first(breaks, lo[rows], hi[rows], t[rows], w)
+        idx = first[:, None] + np.arange(w)[None, :]
+        out[rows] = _newton(breaks[idx], values[idx], derivatives[idx], t[rows])
+    return out

@@ -1,0 +1,104 @@
+"""The agent's map as numbers: fixed slots that a compiled navigation function reads as parameters.
+
+A map that grows during a run (``online_map``) changes the navigation function's obstacles and k. A
+compiled system cannot change its expression, so the compiled map holds the initial obstacles as constants
+and ``n_slots`` further obstacles as parameters, each a quadric with an active flag:
+
+    beta_slot = s (a dx^2 + 2 b dx dy + c dy^2 - d) + (1 - s),    (dx, dy) = p - (c_x, c_y),
+
+so an inactive slot (s = 0) contributes beta_i = 1 and an active one (s = 1) exactly the obstacle's
+beta_i (every shape whose beta is a quadric: discs and ellipses, ``ConvexShape.quadric``). The order k
+and the bumpless offset are parameters too. A map update then changes values, never the expression.
+
+Layout of the parameter vector: [k, offset, then per slot (c_x, c_y, a, b, c, d, s)]. Where the shapes a
+run may add are known in advance (proximity detection adds the true obstacles, inflated), each slot holds
+its shape as constants and only its flag s is a parameter: [k, offset, s_1, ..., s_n], which a compiled
+system evaluates faster (fewer variables to look up).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from pydrake.symbolic import Expression, MakeVectorContinuousVariable
+
+from .navigation import ObstacleMap
+
+__all__ = ["HEADER", "SLOT_SIZE", "QuadricSlot", "flag_parameters", "map_parameters", "parameter_count",
+           "symbolic_map"]
+
+HEADER = 2  # k, offset
+SLOT_SIZE = 7  # c_x, c_y, a, b, c, d, s
+
+
+def parameter_count(n_slots: int) -> int:
+    """The length of the parameter vector of a map with ``n_slots`` slots."""
+    return HEADER + SLOT_SIZE * n_slots
+
+
+@dataclasses.dataclass(frozen=True)
+class QuadricSlot:
+    """One map slot, its seven numbers scalar-generic (floats or symbolic Variables)."""
+
+    values: tuple
+
+    @property
+    def center(self):
+        return self.values[0], self.values[1]
+
+    def beta(self, x, y):
+        cx, cy, a, b, c, d, s = self.values
+        dx, dy = x - cx, y - cy
+        return s * (a * dx * dx + 2.0 * b * dx * dy + c * dy * dy - d) + (1.0 - s)
+
+    def grad_beta(self, x, y):
+        cx, cy, a, b, c, _, s = self.values
+        dx, dy = x - cx, y - cy
+        return s * 2.0 * (a * dx + b * dy), s * 2.0 * (b * dx + c * dy)
+
+
+def _slot_numbers(shape) -> list[float]:
+    form = shape.quadric() if hasattr(shape, "quadric") else None
+    if form is None:
+        raise ValueError(f"{type(shape).__name__} has no quadric form: it cannot sit in a compiled map slot")
+    (cx, cy), (a, b, c), d = form
+    return [float(cx), float(cy), float(a), float(b), float(c), float(d), 1.0]
+
+
+def map_parameters(obstacle_map: ObstacleMap, n_fixed: int, n_slots: int) -> np.ndarray:
+    """The parameter vector of ``obstacle_map``: its obstacles beyond the first ``n_fixed`` in the slots
+    (in order), the remaining slots inactive. ValueError if they do not fit."""
+    extra = obstacle_map.obstacles[n_fixed:]
+    if len(extra) > n_slots:
+        raise ValueError(f"the map holds {len(extra)} obstacles beyond the initial ones, more than its {n_slots} slots")
+    values = [float(obstacle_map.k), float(obstacle_map.offset)]
+    for shape in extra:
+        values += _slot_numbers(shape)
+    values += [0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0] * (n_slots - len(extra))  # inactive: beta_i = 1
+    return np.array(values)
+
+
+def flag_parameters(obstacle_map: ObstacleMap, active) -> np.ndarray:
+    """The parameter vector of a map whose slots hold fixed shapes: [k, offset, s_1, ..., s_n] with
+    ``active`` the n flags."""
+    return np.array([float(obstacle_map.k), float(obstacle_map.offset)] + [1.0 if a else 0.0 for a in active])
+
+
+def symbolic_map(initial_map: ObstacleMap, n_slots: int, shapes=None):
+    """(the ObstacleMap whose k, offset and ``n_slots`` slots are symbolic after the initial obstacles,
+    the vector of its Variables). With ``shapes`` (n_slots shapes) each slot holds its shape as constants
+    and only its flag is a Variable (layout of ``flag_parameters``); else every slot number is one
+    (layout of ``map_parameters``)."""
+    if shapes is None:
+        p = MakeVectorContinuousVariable(parameter_count(n_slots), "map")
+        values = [tuple(Expression(v) for v in p[HEADER + SLOT_SIZE * j: HEADER + SLOT_SIZE * (j + 1)])
+                  for j in range(n_slots)]
+    else:
+        p = MakeVectorContinuousVariable(HEADER + n_slots, "map")
+        values = [tuple(Expression(v) for v in _slot_numbers(shape)[:-1]) + (Expression(p[HEADER + j]),)
+                  for j, shape in enumerate(shapes)]
+    slots = tuple(QuadricSlot(v) for v in values)
+    m = dataclasses.replace(initial_map, obstacles=tuple(initial_map.obstacles) + slots,
+                            k=Expression(p[0]), offset=Expression(p[1]))
+    return m, p

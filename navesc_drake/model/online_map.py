@@ -1,0 +1,190 @@
+"""The agent's online obstacle map (the paper's set K) and the rules that grow it: pure functions of the
+map state, the time, the robot position and the measured f0, with no Drake system in sight.
+
+One ``OnlineMap`` holds the rules of one run (the true world, the detection model, the k policy, the
+inflation, bumpless transfer); its ``MapState`` is immutable and every update returns a new one:
+
+* proximity: obstacle i is discovered exactly when the robot comes within ``range`` of its boundary,
+  i.e. when its margin m_i(q) = d_i(q) - range (d_i: signed distance to the boundary) turns non-positive;
+  ``margins`` gives m_i for the undiscovered obstacles, so that a simulator can locate the crossing;
+* lidar: a scan ray-casts against the true obstacles (``lidar.scan``), clusters the hits, and maps each
+  cluster with enough hits by its fitted circle or ellipse, refitting it as hits arrive.
+
+Every map entry is inflated by ``inflation``. After a discovery k follows the policy (``k_policy``'s
+``next_k``; the adaptive policy reads the true source field, an oracle the agent itself would not have).
+With ``bumpless`` the map's ``offset`` accumulates the jump phi_new(q) - phi_old(q) at the robot, so that
+the measurement y = phi - offset fed to the high-pass filter is continuous at the update.
+
+The ObstacleDetector system and the event-driven runner both apply these rules, so the two agree by
+construction on what an update does; they differ only in how they find the time of the event.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from . import lidar
+from .detection import Lidar, Proximity
+from .k_policy import Increment
+from .navigation import ObstacleMap, phi_value
+
+__all__ = ["MapState", "OnlineMap"]
+
+
+@dataclasses.dataclass(frozen=True)
+class MapState:
+    """Everything the agent knows, replaced whole at each update."""
+
+    map: ObstacleMap
+    discovered: tuple  # indices (into the true world) of discovered obstacles, in order
+    log: tuple  # one dict per map update
+    entries: tuple = ()  # for each map obstacle beyond the initial ones: the world index it came from
+    clusters: object = None  # lidar.HitClusters
+    cluster_entry: tuple = ()  # for each cluster: index into map.obstacles, or -1 if not mapped yet
+    cluster_fit: tuple = ()  # for each cluster: its fitted shape (not inflated), or None
+    history: tuple = ()  # the map after each update, in the order of ``log``
+
+
+class OnlineMap:
+    """The discovery rules of one run.
+
+    Args:
+        world: the true World; its obstacles with ``known`` False are the ones to discover.
+        initial_map: the agent's ObstacleMap at t = 0 (the known obstacles, inflated).
+        field: the SourceField (used only by the adaptive k policy's check, an oracle).
+        detection: a ``model.detection`` variant with something to detect (Proximity or Lidar).
+        k_policy: a ``model.k_policy`` variant (default: the paper's Increment).
+        inflation: margin added to every discovered obstacle [m].
+        bumpless: keep the measurement y = phi - offset continuous at each update.
+    """
+
+    def __init__(self, world, initial_map: ObstacleMap, field, detection, k_policy=None,
+                 inflation: float = 0.0, bumpless: bool = True):
+        if not isinstance(detection, (Proximity, Lidar)):
+            raise TypeError(f"OnlineMap: detection must be Proximity or Lidar, got {detection!r}")
+        self.world = world
+        self.initial_map = initial_map
+        self.field = field
+        self.detection = detection
+        self.policy = Increment() if k_policy is None else k_policy
+        self.inflation = float(inflation)
+        self.bumpless = bool(bumpless)
+        self.unknown = tuple(i for i, o in enumerate(world.obstacles) if not o.known)
+        self._unknown_world = dataclasses.replace(world, obstacles=tuple(world.obstacles[i] for i in self.unknown))
+
+    @property
+    def is_proximity(self) -> bool:
+        """Discovery by proximity (a state event), else by periodic lidar scans."""
+        return isinstance(self.detection, Proximity)
+
+    @property
+    def max_entries(self) -> int:
+        """An upper bound on the map entries beyond the initial ones that a run can add: one per unknown
+        obstacle by proximity; for the lidar, a cluster per obstacle and as many again for split ones."""
+        return len(self.unknown) * (1 if self.is_proximity else 2)
+
+    def initial(self) -> MapState:
+        """The state at t = 0, before any discovery."""
+        return MapState(self.initial_map, (), (), (), lidar.HitClusters(), ())
+
+    def margins(self, s: MapState, x, y) -> np.ndarray:
+        """m_i = d_i(q) - range for each undiscovered unknown obstacle i (rows), at the points (x, y)
+        (columns; scalars give one column). Empty rows when nothing is left to discover."""
+        x, y = np.atleast_1d(np.asarray(x, dtype=float)), np.atleast_1d(np.asarray(y, dtype=float))
+        rows = [self.world.obstacles[i].signed_distance(x, y) - self.detection.range for i in self.undiscovered(s)]
+        return np.array(rows).reshape(len(rows), len(x))
+
+    def mapped_shape(self, i: int):
+        """The map entry of world obstacle i once discovered by proximity: the true shape, inflated."""
+        return dataclasses.replace(self.world.obstacles[i], known=True).inflated(self.inflation)
+
+    def undiscovered(self, s: MapState) -> tuple:
+        """The world indices of the unknown obstacles not discovered yet."""
+        return tuple(i for i in self.unknown if i not in s.discovered)
+
+    def _with_obstacles(self, s: MapState, obstacles: tuple, kind: str, world_index, t, q, f0, **extra):
+        """The new map (k by the policy, bumpless offset) and its log record."""
+        old = s.map
+        new = dataclasses.replace(old, obstacles=obstacles)
+        k = self.policy.next_k(new, self.field, t) if kind == "discovered" else old.k
+        new = dataclasses.replace(new, k=k)
+        offset = old.offset
+        if self.bumpless:
+            offset += phi_value(new, f0, q[0], q[1]) - phi_value(old, f0, q[0], q[1])
+        new = dataclasses.replace(new, offset=float(offset))
+        record = {"time_s": float(t), "event": kind, "obstacle": int(world_index), "k_after": float(k),
+                  "q": [float(v) for v in q], **extra}
+        return new, record
+
+    def discover(self, s: MapState, indices, t: float, q, f0: float) -> MapState:
+        """``s`` with the world obstacles ``indices`` discovered at time t, robot at q, measuring f0."""
+        q = np.asarray(q, dtype=float)
+        for i in indices:
+            if i in s.discovered:
+                continue
+            o = self.mapped_shape(i)
+            margin = float(self.world.obstacles[i].signed_distance(q[0], q[1])) - self.detection.range
+            new, record = self._with_obstacles(s, s.map.obstacles + (o,), "discovered", i, t, q, f0,
+                                               witness_m=margin)
+            s = dataclasses.replace(s, map=new, discovered=s.discovered + (i,), log=s.log + (record,),
+                                    entries=s.entries + (i,), history=s.history + (new,))
+        return s
+
+    def within_range(self, s: MapState, q) -> list:
+        """The undiscovered obstacles whose margin at q is already non-positive (at t = 0)."""
+        m = self.margins(s, q[0], q[1])[:, 0]
+        return [i for i, mi in zip(self.undiscovered(s), m) if mi <= 0.0]
+
+    def _nearest_world_obstacle(self, shape) -> int:
+        d = [np.hypot(*(np.array(o.center) - np.array(shape.center))) for o in self.world.obstacles]
+        return int(np.argmin(d))
+
+    def scan(self, s: MapState, t: float, q, f0: float) -> MapState:
+        """``s`` after the lidar scan taken at time t from q (the same object if the scan saw nothing).
+
+        The range noise of scan n = round(t rate) is drawn from a generator seeded by (seed, n):
+        reproducible, and independent of when or how often the scan is computed."""
+        cfg = self.detection
+        n = int(round(t * cfg.rate))
+        rng = np.random.default_rng([cfg.seed, n])
+        q = np.asarray(q, dtype=float)
+        # ray-cast against the unknown obstacles only: the known ones are mapped already
+        pts, _, _ = lidar.scan(self._unknown_world, q, cfg.beams, cfg.max_range, cfg.noise_std, rng)
+        if len(pts) == 0:
+            return s
+        clusters, changed = s.clusters.add(pts, s.cluster_fit)
+        grown = len(clusters.clusters) - len(s.cluster_entry)
+        cluster_entry = list(s.cluster_entry) + [-1] * grown
+        cluster_fit = list(s.cluster_fit) + [None] * grown
+        s = dataclasses.replace(s, clusters=clusters)
+        for c in sorted(changed):
+            s = self._map_cluster(s, c, clusters.clusters[c], cluster_entry, cluster_fit, t, q, f0)
+        return dataclasses.replace(s, cluster_entry=tuple(cluster_entry), cluster_fit=tuple(cluster_fit))
+
+    def _map_cluster(self, s, c, hits, cluster_entry, cluster_fit, t, q, f0) -> MapState:
+        """``s`` with cluster c (``hits``) mapped or refined, if it has enough hits and its fit moved."""
+        cfg = self.detection
+        if len(hits) < cfg.min_hits:
+            return s
+        fit = lidar.estimate(hits, cfg.fit)
+        cluster_fit[c] = fit
+        est = fit.inflated(self.inflation)
+        world_index = self._nearest_world_obstacle(est)
+        entry = cluster_entry[c]
+        obstacles = list(s.map.obstacles)
+        if entry >= 0 and obstacles[entry].same_as(est, 1e-3):
+            return s  # the refit moved nothing by a millimetre: keep the map
+        if entry < 0:
+            obstacles.append(est)
+            kind = "discovered"
+            cluster_entry[c] = len(obstacles) - 1
+        else:
+            obstacles[entry] = est
+            kind = "refined"
+        new, record = self._with_obstacles(s, tuple(obstacles), kind, world_index, t, q, f0,
+                                           hits=int(len(hits)), estimate=est.describe())
+        found = (world_index,) if kind == "discovered" else ()
+        return dataclasses.replace(s, map=new, log=s.log + (record,), history=s.history + (new,),
+                                   discovered=s.discovered + found, entries=s.entries + found)

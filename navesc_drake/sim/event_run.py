@@ -1,0 +1,377 @@
+"""The compiled loop's run: C++ between events, Python only at them, logs from the recorded steps.
+
+The simulator advances chunk by chunk (every multiple of 0.5 s, as the modular path does), its step ends
+recorded (``trajectory``). After each chunk the runner looks at every step end for the first event of the
+chunk:
+
+* a proximity discovery: some margin m_i(q) = d_i(q) - range of an undiscovered obstacle turns
+  non-positive (``OnlineMap.margins``);
+* a collision: the footprint's clearance to the wall or to a real obstacle turns non-positive;
+* a lidar scan that changes the map (scans at t = n / rate; those that only add hits to clusters are
+  applied as they come).
+
+A crossing between two step ends is located by Brent's method on the interpolated trajectory, to 1e-12 s.
+The chunk is then integrated again from its start to the event time (so the state there is the
+integrator's, not an interpolation), the map update is written into the compiled system's parameters (or
+the run ends, for a collision), and the chunk goes on from there. Like a witness function, the check
+sees the sign at step ends: a crossing and recrossing within one step goes unseen.
+
+After the run the logged signals are computed at the log times from the interpolated steps
+(``model.hermite``) and the compiled systems' output equations, vectorised: no logger ends a step.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from pydrake.systems.analysis import ApplySimulatorConfig, InitializeParams, Simulator
+from scipy.optimize import brentq
+
+from ..model.footprint import Point
+from ..wiring.compiled_loop import build_compiled_loop
+from ..wiring.names import Port, System
+from .trajectory import Piece, Trajectory, held
+
+__all__ = ["log_times", "run_compiled_loop"]
+
+TOUCH_M = 1e-9  # the robot touches a shape when its clearance is within 1e-9 m of 0
+CHUNK_S = 0.5  # the same chunks as the modular path's (progress and stop checks at every multiple of 0.5 s)
+
+
+@dataclasses.dataclass
+class _Event:
+    time: float
+    kind: str  # "proximity", "collision" or "scan"
+    detail: object = None  # obstacle indices, the shape's name, or the MapState after the scan
+
+
+def log_times(duration: float, period: float) -> np.ndarray:
+    """The modular loggers' sample times: every ``period`` from 0 to ``duration`` included."""
+    n = int(np.floor(duration / period + 1e-9)) + 1
+    return np.arange(n) * period
+
+
+class _Runner:
+    """One run of a CompiledLoop: the simulator, the map state, the pieces of trajectory so far."""
+
+    def __init__(self, scenario, loop):
+        self.scenario, self.loop = scenario, loop
+        self.simulator = Simulator(loop.diagram, loop.context)
+        ApplySimulatorConfig(scenario.simulator, self.simulator)
+        self.integrator = self.simulator.get_integrator()
+        accuracy = self.integrator.get_target_accuracy()
+        if accuracy > 0:
+            self.simulator.get_mutable_context().SetAccuracy(accuracy)
+        self.simulator.Initialize()
+        self.held_logs = self._held_logs()
+        self.trajectory = Trajectory(self.simulator, self._derivatives, [period for _, period in self.held_logs.values()])
+        self.rules = loop.rules
+        self.state = loop.initial_map_state
+        self.params = loop.map_parameters(self.state) if self.state is not None else np.zeros(0)
+        self.counts = np.zeros(2, dtype=np.int64)  # steps, derivative evaluations before the last re-initialisation
+        self.next_scan = 0  # index of the next lidar scan to take
+        self.stop = None
+        self.field = scenario.make_source_field()
+        self.world = scenario.make_world()
+        footprint = scenario.make_footprint()
+        self.footprint = None if footprint is None or type(footprint) is Point else footprint
+
+    @property
+    def context(self):
+        return self.simulator.get_mutable_context()
+
+    # -- the trajectory ----------------------------------------------------------------------------
+    def _held_logs(self) -> dict:
+        """{key: (VectorLogSink, period)} of the held signals: each discrete group's state (key: group
+        index) and the noise samples (key: the noise source's name)."""
+        compiled = self.loop.compiled
+        out = {g: (compiled.state_logs[g], compiled.built[g].period) for g in compiled.state_logs}
+        if self.loop.noise_log is not None:
+            out[System.MEASUREMENT_NOISE] = (self.loop.noise_log, self.loop.noise_period)
+        return out
+
+    def _held(self, key, times, right=None) -> np.ndarray:
+        log, period = self.held_logs[key]
+        port = log.get_input_port(0)
+        current = port.Eval(log.GetMyContextFromRoot(self.context))
+        return held(log.FindLog(self.context), period, times, right, current)
+
+    @property
+    def periods(self) -> list:
+        return [period for _, period in self.held_logs.values()]
+
+    def _states(self, t, X, right=None):
+        """states(leaf) for ``CompiledLoop.evaluate``: continuous ones from X, discrete ones as logged."""
+        compiled = self.loop.compiled
+
+        def states(leaf):
+            n = len(compiled.forms[leaf].state)
+            if leaf in compiled.continuous_offset:
+                i = compiled.continuous_offset[leaf]
+                return X[:, i : i + n]
+            g = self.loop._group_of(leaf)
+            members = compiled.groups[g]
+            i = sum(len(compiled.forms[m].state) for m in members[: members.index(leaf)])
+            return self._held(g, t, right)[:, i : i + n]
+        return states
+
+    def _replaced(self, t, right=None) -> dict:
+        if self.loop.noise_log is None:
+            return {}
+        return {System.MEASUREMENT_NOISE: self._held(System.MEASUREMENT_NOISE, t, right)}
+
+    def _derivatives(self, t, X, params, right) -> np.ndarray:
+        return self.loop.evaluate([], t, self._states(t, X, right), params, self._replaced(t, right),
+                                  derivatives=True)["derivatives"]
+
+    def _positions(self, piece: Piece, t):
+        """{q, pose} at the times t of the piece (at its own step ends without interpolating, once)."""
+        if t is piece.breaks:
+            if piece.positions is None:
+                piece.positions = self.positions(t, piece.X)
+            return piece.positions
+        t = np.atleast_1d(t)
+        return self.positions(t, self.trajectory.state_at(piece, t))
+
+    def positions(self, t, X) -> dict:
+        """{q: (m, 2), pose: (m, 3) or None} at the times t from the continuous states X (m rows)."""
+        names = [Port.Q] + ([Port.POSE] if Port.POSE in self.loop.signal_ports else [])
+        out = self.loop.evaluate(names, t, self._states(t, X))
+        return {Port.Q: out[Port.Q], Port.POSE: out.get(Port.POSE)}
+
+    def _f0(self, t: float, q) -> float:
+        f0 = float(self.field.f0(q[0], q[1], t))
+        if self.loop.noise_log is not None:
+            f0 += self.scenario.source.noise_std * self._noise(np.array([t]))[0]
+        return f0
+
+    def _noise(self, times) -> np.ndarray:
+        """The unit noise sample held at each time (the left limit at a sample time, as a logger sees)."""
+        return self._held(System.MEASUREMENT_NOISE, times)[:, 0]
+
+    # -- events ------------------------------------------------------------------------------------
+    def _first_crossing(self, piece: Piece, rows, values) -> tuple[float, int] | None:
+        """The earliest time some row of ``values`` (rows x step ends) goes positive -> non-positive, located
+        by Brent's method on ``rows(t)``; (time, row) or None."""
+        if values.size == 0:
+            return None
+        down = (values[:, :-1] > 0) & (values[:, 1:] <= 0)
+        if not down.any():
+            return None
+        j = int(np.argmax(down.any(axis=0)))
+        a, b = piece.breaks[j], piece.breaks[j + 1]
+        best = None
+        for r in np.flatnonzero(down[:, j]):
+            root = brentq(lambda t, r=r: rows(t)[r], a, b, xtol=1e-12, rtol=4 * np.finfo(float).eps)
+            if best is None or root < best[0]:
+                best = (float(root), int(r))
+        return best
+
+    def _margins(self, piece: Piece):
+        """Proximity margins of the undiscovered obstacles (rows): at the step ends, and as a function of t."""
+        def at(t):
+            q = self._positions(piece, t)[Port.Q]
+            return self.rules.margins(self.state, q[:, 0], q[:, 1])
+        return at(piece.breaks), lambda t: at(float(t))[:, 0]
+
+    def _clearances(self, piece: Piece):
+        """The footprint's clearance to each real shape (rows: the wall, then the obstacles): at the step
+        ends, and as a function of t."""
+        def at(t):
+            p = self._positions(piece, t)
+            q, pose = p[Port.Q], p[Port.POSE]
+            if self.footprint is None:
+                shapes = (self.world.workspace,) + tuple(self.world.obstacles)
+                return np.array([np.broadcast_to(sh.signed_distance(q[:, 0], q[:, 1]), len(q)) for sh in shapes])
+            return np.array(list(self.footprint.clearances(self.world, q[:, 0], q[:, 1], pose[:, 2]).values()))
+        return at(piece.breaks), lambda t: at(float(t))[:, 0]
+
+    def _shape_name(self, row: int) -> str:
+        return "the wall" if row == 0 else f"obstacle {row - 1}"
+
+    def _scan_times(self, t0: float, t1: float) -> list[tuple[int, float]]:
+        rate = self.rules.detection.rate
+        out, n = [], self.next_scan
+        while n / rate < t1 - 1e-12:
+            if n / rate >= t0 - 1e-12:
+                out.append((n, n / rate))
+            n += 1
+        return out
+
+    def _first_event(self, piece: Piece, t0: float, t1: float) -> _Event | None:
+        candidates = []
+        values, at = self._clearances(piece)
+        hit = self._first_crossing(piece, at, values)
+        if hit is not None:
+            candidates.append(_Event(hit[0], "collision", self._shape_name(hit[1])))
+        if self.rules is not None and self.rules.is_proximity and self.rules.undiscovered(self.state):
+            values, at = self._margins(piece)
+            found = self._first_crossing(piece, at, values)
+            if found is not None:
+                candidates.append(_Event(found[0], "proximity", [self.rules.undiscovered(self.state)[found[1]]]))
+        horizon = min([c.time for c in candidates], default=t1)
+        if self.rules is not None and not self.rules.is_proximity:
+            scan = self._scans_until(piece, t0, horizon)
+            if scan is not None:
+                candidates.append(scan)
+        return min(candidates, key=lambda c: c.time, default=None)
+
+    def _scans_until(self, piece: Piece, t0: float, horizon: float) -> _Event | None:
+        """Take the scans in (t0, horizon) on the dense output, in order; the first that changes the map
+        is returned as an event (not applied), those before it are applied."""
+        due = [(n, t) for n, t in self._scan_times(t0, horizon) if t > t0]
+        if not due:
+            return None
+        where = self._positions(piece, np.array([t for _, t in due]))[Port.Q]  # one interpolation for all
+        for (n, t), q in zip(due, where):
+            new = self.rules.scan(self.state, t, q, self._f0(t, q))
+            if new.map is not self.state.map:
+                return _Event(t, "scan", n)
+            self.state, self.next_scan = new, n + 1
+        return None
+
+    def _scan_now(self, t: float) -> None:
+        """The scan due at the current time (the chunk's start), if any."""
+        for n, ts in self._scan_times(t, t + 1e-9):
+            q = self.positions(np.array([t]), self.context.get_continuous_state_vector().CopyToVector()[None, :])
+            q = q[Port.Q][0]
+            before = self.params
+            self.state, self.next_scan = self.rules.scan(self.state, ts, q, self._f0(t, q)), n + 1
+            self._update_params()
+            if not self.trajectory.pieces and self.params is not before:
+                self.trajectory.hold(before)  # the log at t = 0 sees the map before this first scan
+
+    def _update_params(self) -> None:
+        params = self.loop.map_parameters(self.state)
+        if not np.array_equal(params, self.params):
+            self.params = params
+            self.loop.set_map(self.context, self.state)
+
+    def _apply(self, event: _Event) -> None:
+        t = self.context.get_time()
+        x = self.context.get_continuous_state_vector().CopyToVector()[None, :]
+        q = self.positions(np.array([t]), x)[Port.Q][0]
+        if event.kind == "collision":
+            self.stop = {"time_s": t, "message": f"robot touches {event.detail}", "shape": event.detail}
+            return
+        if event.kind == "proximity":
+            self.state = self.rules.discover(self.state, event.detail, t, q, self._f0(t, q))
+        else:
+            self.state, self.next_scan = self.rules.scan(self.state, t, q, self._f0(t, q)), event.detail + 1
+        self._update_params()
+
+    def aligned(self, t: float) -> float:
+        """``t``, or the periodic event time a few rounding errors from it (Drake places the k-th event of
+        period P at k P): a chunk end one ulp from an event would make a sliver of a step."""
+        for period in self.periods:
+            k = round(t / period)
+            if abs(k * period - t) <= 1e-9 * max(1.0, abs(t)):
+                return k * period
+        return t
+
+    def _rewind(self, saved) -> None:
+        """Back to the Context ``saved`` (the chunk's start): the simulator re-initialised without its
+        initialization events, the work of the discarded integration kept in the counts."""
+        self.counts += (self.integrator.get_num_steps_taken(), self.integrator.get_num_derivative_evaluations())
+        self.context.SetTimeStateAndParametersFrom(saved)
+        self.simulator.Initialize(InitializeParams(suppress_initialization_events=True))
+
+    def work(self) -> tuple[int, int]:
+        """(steps, derivative evaluations) of the whole run, discarded integrations included."""
+        steps, derivs = self.counts
+        return (int(steps + self.integrator.get_num_steps_taken()),
+                int(derivs + self.integrator.get_num_derivative_evaluations()))
+
+    # -- the run -----------------------------------------------------------------------------------
+    def advance(self, t1: float) -> None:
+        """Advance to t1 (a chunk end), handling every event on the way; stops early at a collision."""
+        while self.stop is None and self.context.get_time() < t1:
+            t0 = self.context.get_time()
+            if self.rules is not None and not self.rules.is_proximity:
+                self._scan_now(t0)
+            saved = self.context.Clone()
+            piece = self.trajectory.integrate(t1, self.params)
+            event = self._first_event(piece, t0, t1)
+            if event is None:
+                self.trajectory.pieces.append(piece)
+                continue
+            piece = self._redo_to(saved, event)
+            self.trajectory.pieces.append(piece)
+            if event.kind != "collision" or self._touching(piece):
+                self._apply(event)
+
+    def _redo_to(self, saved, event: _Event) -> Piece:
+        """Integrate again from ``saved`` to the event. The new integration (from a fresh step size) may
+        cross a clearance a little before the first one did: then again to that crossing, until the
+        robot ends within 1e-9 m of touching."""
+        for _ in range(8):
+            self._rewind(saved)
+            piece = self.trajectory.integrate(event.time, self.params)
+            if event.kind != "collision":
+                return piece
+            values, at = self._clearances(piece)
+            earlier = self._first_crossing(piece, at, values) if values[:, -1].min() < -TOUCH_M else None
+            if earlier is None:
+                return piece
+            event.time, event.detail = earlier[0], self._shape_name(earlier[1])
+        return piece
+
+    def _touching(self, piece: Piece) -> bool:
+        """Whether the robot touches something at the end of ``piece`` (clearance <= 1e-9 m): a
+        collision found on the first integration may lie a little later on the second; the run then
+        goes on, and the next check finds it there."""
+        values, _ = self._clearances(piece)
+        return bool(values[:, -1].min() <= TOUCH_M)
+
+    def signals(self, times: np.ndarray, names=None) -> dict:
+        """The logged signals (all of them, or ``names``) at ``times``."""
+        X, P = self.trajectory.samples(times)
+        return self.loop.evaluate(list(self.loop.signal_ports) if names is None else names, times,
+                                  self._states(times, X), P, self._replaced(times))
+
+
+def run_compiled_loop(scenario, duration: float, progress=None, watch_factory=None):
+    """Run ``scenario``'s compiled loop for ``duration`` seconds.
+
+    Args:
+        scenario: a validated Scenario that ``can_compile``.
+        duration: simulated seconds.
+        progress: called with the fraction done after every chunk.
+        watch_factory: given a function returning (t, p_hat) logged so far, returns a ReachWatch (or None).
+    Returns:
+        (simulator, log times, signals dict with ``map_state``, ``stop`` and ``watch`` where they apply,
+        (steps, derivative evaluations) of the whole run).
+    """
+    runner = _Runner(scenario, build_compiled_loop(scenario))
+    grid = log_times(duration, scenario.log_period)
+    watch = None
+    if watch_factory is not None:
+        logged = {"t": np.zeros(0), "p_hat": np.zeros((0, 2))}
+
+        def read():  # p_hat at the log times since the last call, appended
+            t = grid[(grid > (logged["t"][-1] if len(logged["t"]) else -1.0)) & (grid <= runner.context.get_time() + 1e-12)]
+            logged["t"] = np.concatenate([logged["t"], t])
+            logged["p_hat"] = np.vstack([logged["p_hat"], runner.signals(t, [Port.P_HAT])[Port.P_HAT]])
+            return logged["t"], logged["p_hat"]
+        watch = watch_factory(read)
+    ends = [CHUNK_S * i for i in range(1, int(np.ceil(duration / CHUNK_S)))] + [duration]
+    for t1 in (runner.aligned(t) for t in ends):
+        runner.advance(t1)
+        if runner.stop is not None:
+            break
+        if progress:
+            progress(t1 / duration)
+        if watch is not None and watch(t1):
+            break
+    t_end = runner.context.get_time()
+    times = grid[grid <= t_end + 1e-12]
+    if runner.stop is not None and times[-1] < t_end:
+        times = np.append(times, t_end)  # the state at the stop itself, the touching point
+    signals = runner.signals(times)
+    if runner.state is not None:
+        signals["map_state"] = runner.state
+    if runner.stop is not None:
+        signals["stop"] = runner.stop
+    signals["watch"] = watch
+    return runner.simulator, times, signals, runner.work()

@@ -1,0 +1,227 @@
+"""The whole closed loop in C++: the modular Diagram's LeafSystems compiled in groups
+(``grouped.compile_groups``), the agent's map a parameter vector, for every robot and every map.
+
+Groups (each one SymbolicVectorSystem):
+
+* measurement: SourceSensor, the noise's Gain and Adder, NavigationFunction, LogBarrier (phi once per
+  evaluation);
+* controller: HighPassFilter and the demodulator-integrator (continuous, or for the sampled ESC
+  discrete); the velocity-actuated particle runs as the probe loop (it sits on its reference
+  q = p_hat + alpha z exactly, so it adds no state);
+* a wheeled robot: the TrackingController with the BaseCommand, and the WheeledPlant, each a group (every
+  wheel's equation reads the body twist many times over).
+
+The NavigationFunction's group is compiled once with its map in fixed slots (``model.map_slots``): the
+initial obstacles as constants, one quadric slot per obstacle the run may add, k and the bumpless offset,
+read from the group's numeric parameters; ``set_map`` writes a new map into a Context. The
+ObstacleDetector is left out (the runner applies its rules at the events), and so is any logger: no step
+ends for a log time, no Python runs in a derivative evaluation. Measurement noise stays Drake's
+RandomSource, and a discrete group's state is logged at its own period (where the simulator stops anyway).
+
+``signals`` computes the logged signals afterwards from the sampled states, with every LeafSystem's own
+output equations, vectorised.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from pydrake.common import RandomDistribution, RandomGenerator
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import Context, Diagram
+from pydrake.systems.primitives import RandomSource
+
+from ..model.map_slots import flag_parameters, map_parameters, symbolic_map
+from .diagrams import build_diagram, build_probe_loop
+from .grouped import CompiledGroups, compile_groups
+from .names import Port, System
+from .vectorized import vectorize
+
+__all__ = ["CompiledLoop", "build_compiled_loop", "can_compile"]
+
+DYNAMICS = "dynamics"  # the key of a leaf's state equations beside its output ports
+
+
+def can_compile(scenario) -> str | None:
+    """Why ``scenario`` has no compiled loop (None if it has one): the sampled ESC on the particle (no
+    continuous state to follow, the fast path runs it) and map shapes without a quadric form."""
+    if scenario.esc.is_discrete and not scenario.is_wheeled:
+        return "the sampled ESC on the particle has no continuous state; the fast path runs it"
+    for o in scenario.make_obstacle_map().obstacles + tuple(scenario.make_world().obstacles):
+        if not hasattr(o, "quadric") or o.quadric() is None:
+            return f"the {type(o).__name__} shape has no quadric form for a compiled map slot"
+    return None
+
+
+def _groups(scenario, names: set) -> list:
+    measurement = [n for n in (System.SOURCE_SENSOR, System.NOISE_GAIN, System.NOISY_F0, System.NAVIGATION_FUNCTION,
+                               System.LOG_BARRIER) if n in names]
+    controller = [System.HIGH_PASS_FILTER, System.DEMODULATOR_INTEGRATOR]
+    if scenario.is_wheeled:
+        return [measurement, controller, [System.TRACKING_CONTROLLER, System.BASE_COMMAND], [scenario.robot.name]]
+    return [measurement, controller]  # the particle: the probe loop, q = p_hat + alpha z exactly
+
+
+def _initialized_modular(scenario):
+    """The modular Diagram (for the velocity-actuated particle the probe loop: it sits on its reference
+    q = p_hat + alpha z exactly) and its Context after the initialization events (eta(0) = y(0),
+    discoveries within range at t = 0), with the scenario's noise seed."""
+    built = build_diagram(scenario, with_loggers=False) if scenario.is_wheeled else build_probe_loop(scenario)
+    context = built.diagram.CreateDefaultContext()
+    if scenario.source.noise_std > 0:
+        built.diagram.SetRandomContext(context, RandomGenerator(scenario.source.noise_seed))
+    Simulator(built.diagram, context).Initialize()
+    return built, context
+
+
+@dataclasses.dataclass
+class CompiledLoop:
+    """The compiled Diagram, a Context at t = 0 (map and initial state set), and what reads it."""
+
+    diagram: Diagram
+    context: Context
+    compiled: CompiledGroups
+    signal_ports: dict  # signal name -> (leaf name, output index)
+    n_fixed: int
+    n_slots: int
+    initial_map_state: object  # MapState after the initialization events, or None for a fixed map
+    rules: object  # the OnlineMap whose rules grow the map, or None
+    noise_period: float = 0.0  # > 0 with measurement noise
+    _vectorized: dict = dataclasses.field(default_factory=dict)
+
+    @property
+    def noise_log(self):
+        """The VectorLogSink of the unit noise samples (at their own period), or None."""
+        return self.compiled.replaced_logs.get(System.MEASUREMENT_NOISE)
+
+    def _group_of(self, leaf: str) -> int:
+        return next(g for g, members in enumerate(self.compiled.groups) if leaf in members)
+
+    def set_map(self, context: Context, map_state) -> None:
+        """Write the map of ``map_state`` (a MapState) into ``context``."""
+        system = self.compiled.system_of(System.NAVIGATION_FUNCTION)
+        system.GetMyMutableContextFromRoot(context).get_mutable_numeric_parameter(0).SetFromVector(
+            self.map_parameters(map_state))
+
+    def map_parameters(self, map_state) -> np.ndarray:
+        """The NavigationFunction's parameter vector for ``map_state`` (empty for a fixed map): by
+        proximity the flags of the slots (one per unknown obstacle), for the lidar every slot's numbers."""
+        if self.initial_map_state is None:
+            return np.zeros(0)
+        if self.rules.is_proximity:
+            return flag_parameters(map_state.map, [i in map_state.discovered for i in self.rules.unknown])
+        return map_parameters(map_state.map, self.n_fixed, self.n_slots)
+
+    # -- signals on a trajectory -------------------------------------------------------------------
+    def _expressions(self, leaf: str, j) -> list:
+        """Output ``j`` of ``leaf``, or its state equations for j = DYNAMICS."""
+        form = self.compiled.forms[leaf]
+        exprs = form.dynamics if j == DYNAMICS else form.outputs[j]
+        if exprs is None:
+            raise ValueError(f"{leaf} output {j} has no symbolic value")
+        return exprs
+
+    def _function(self, leaf: str, j):
+        """(the vectorised expressions, the input ports they read) of output ``j`` of ``leaf``."""
+        if (leaf, j) not in self._vectorized:
+            form = self.compiled.forms[leaf]
+            exprs = self._expressions(leaf, j)
+            read = set()
+            for e in exprs:
+                read |= {v.get_id() for v in e.GetVariables()}
+            used = {i for i, u in enumerate(form.inputs) if u is not None and any(v.get_id() in read for v in u)}
+            self._vectorized[(leaf, j)] = (vectorize(exprs, [self.compiled.time, *form.variables()]), used)
+        return self._vectorized[(leaf, j)]
+
+    def evaluate(self, names, t, states, params=None, replaced=None, derivatives: bool = False) -> dict:
+        """{signal name: (m, size) array} for the signals ``names`` at the times ``t`` (m,), and with
+        ``derivatives`` also {"derivatives": (m, n)}: the time derivatives of the continuous state.
+
+        ``states(leaf)`` returns a leaf's state samples (m, n); ``params`` the map parameters in force
+        (m, P); ``replaced[leaf]`` the samples of a replaced system's output (the noise)."""
+        cache: dict = {}
+
+        def port(leaf, j):
+            if (leaf, j) in cache:
+                return cache[(leaf, j)]
+            form = self.compiled.forms.get(leaf)
+            if form is None:
+                value = replaced[leaf]
+            else:
+                function, used = self._function(leaf, j)
+                args = list(states(leaf).T) if form.state else []
+                for i, u in enumerate(form.inputs):
+                    if u is None:
+                        continue
+                    src = self.compiled.sources.get((leaf, i))
+                    # an input the port does not read (a state-only output) is not evaluated: no loop
+                    args += list(port(*src).T) if src is not None and i in used else [np.zeros_like(t)] * len(u)
+                if form.parameter:
+                    args += list(params.T)
+                value = np.column_stack(function(t, *args))
+            cache[(leaf, j)] = value
+            return value
+
+        out = {name: port(*self.signal_ports[name]) for name in names}
+        if derivatives:
+            F = np.zeros((len(t), self.diagram.num_continuous_states()))
+            for leaf, i in self.compiled.continuous_offset.items():
+                if self.compiled.forms[leaf].dynamics:
+                    F[:, i : i + len(self.compiled.forms[leaf].state)] = port(leaf, DYNAMICS)
+            out["derivatives"] = F
+        return out
+
+
+def _signal_ports(scenario, built) -> dict:
+    out = {}
+    for name, p in built.loop.signals().items():
+        out[name] = (p.get_system().get_name(), int(p.get_index()))
+    return out
+
+
+def build_compiled_loop(scenario) -> CompiledLoop:
+    """The compiled loop of ``scenario`` (see ``can_compile``), ready to simulate from t = 0.
+
+    Args:
+        scenario: a validated Scenario.
+    Returns:
+        The CompiledLoop.
+    """
+    reason = can_compile(scenario)
+    if reason is not None:
+        raise ValueError(f"no compiled loop for {scenario.name}: {reason}")
+    modular, modular_context = _initialized_modular(scenario)
+    detector = modular.loop.detector
+    map_state = None if detector is None else detector.map_state(detector.GetMyContextFromRoot(modular_context))
+    n_fixed = len(scenario.make_obstacle_map().obstacles)
+    n_slots = 0 if detector is None else detector.rules.max_entries
+    names = {s.get_name() for s in modular.diagram.GetSystems()}
+    parameters = {}
+    if map_state is not None:
+        rules = detector.rules
+        shapes = [rules.mapped_shape(i) for i in rules.unknown] if rules.is_proximity else None
+
+        def slots(sym, sym_context):
+            m, p = symbolic_map(scenario.make_obstacle_map(), n_slots, shapes)
+            sym.set_obstacle_map(sym_context, m)
+            return p
+        parameters[System.NAVIGATION_FUNCTION] = slots
+    replace = {}
+    if scenario.source.noise_std > 0:
+        period = scenario.source.noise_period
+        replace[System.MEASUREMENT_NOISE] = (lambda: RandomSource(RandomDistribution.kGaussian, 1, period), period)
+    compiled = compile_groups(modular.diagram, modular_context, _groups(scenario, names), replace, parameters)
+    diagram = compiled.diagram
+    context = diagram.CreateDefaultContext()
+    if scenario.source.noise_std > 0:
+        diagram.SetRandomContext(context, RandomGenerator(scenario.source.noise_seed))
+    context.SetContinuousState(compiled.x0)
+    for g, x in compiled.discrete_x0.items():
+        compiled.built[g].hold.GetMyMutableContextFromRoot(context).SetDiscreteState(x)
+    loop = CompiledLoop(diagram, context, compiled, _signal_ports(scenario, modular), n_fixed, n_slots, map_state,
+                        None if detector is None else detector.rules,
+                        scenario.source.noise_period if scenario.source.noise_std > 0 else 0.0)
+    if map_state is not None:
+        loop.set_map(context, map_state)
+    return loop

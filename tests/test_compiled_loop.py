@@ -1,0 +1,108 @@
+"""The compiled loop (LeafSystems compiled in groups, the map as parameters, events found on the recorded
+steps) is the same model as the modular Diagram of Python systems with witness functions and loggers."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+from pydrake.symbolic import Expression, Variable, if_then_else, max as smax, min as smin, sin, sqrt
+from pydrake.systems.analysis import SimulatorConfig
+
+from navesc_drake import simulate
+from navesc_drake.config.loading import bundled_scenarios, load_scenario
+from navesc_drake.model.disc import DiscObstacle
+from navesc_drake.model.ellipse import EllipseObstacle
+from navesc_drake.model.hermite import sample
+from navesc_drake.model.map_slots import QuadricSlot, map_parameters, symbolic_map
+from navesc_drake.model.navigation import ObstacleMap
+from navesc_drake.wiring.vectorized import vectorize
+
+WINDOW_S = 3.5  # long enough for every bundled scenario's first discovery (the latest is at 2.6 s)
+
+
+def tight(scenario):
+    """The scenario integrated tightly enough that the two integrations differ far below 1e-6 m."""
+    return dataclasses.replace(scenario, simulator=SimulatorConfig(
+        integration_scheme="runge_kutta5", accuracy=1e-11, max_step_size=0.005, use_error_control=True))
+
+
+@pytest.mark.parametrize("name", bundled_scenarios())
+def test_compiled_loop_matches_the_modular_diagram(name):
+    sc = tight(load_scenario(name))
+    fast = simulate(sc, duration=WINDOW_S)
+    ref = simulate(sc, duration=WINDOW_S, implementation="modular")
+    assert ref.summary["run"]["implementation"] == "modular"
+    assert fast.summary["run"]["implementation"] == "fast" and "fallback" not in fast.summary["run"]
+    assert fast.t.shape == ref.t.shape and np.array_equal(fast.t[:-1], ref.t[:-1])
+    assert abs(fast.t[-1] - ref.t[-1]) < 1e-6  # the end, or the stop at a collision
+    assert np.abs(fast.p_hat - ref.p_hat).max() < 1e-6
+    assert np.abs(fast.q - ref.q).max() < 1e-6
+    assert np.abs(fast.phi - ref.phi).max() < 1e-6
+    if ref.pose is not None:
+        assert np.abs(fast.pose - ref.pose).max() < 1e-6
+        assert np.abs(fast.wheel_speeds - ref.wheel_speeds).max() < 1e-5  # rad/s, speeds up to 7.5
+    a = fast.summary.get("map", {}).get("discoveries", [])
+    b = ref.summary.get("map", {}).get("discoveries", [])
+    assert [(d["obstacle"], d["k_after"]) for d in a] == [(d["obstacle"], d["k_after"]) for d in b]
+    for da, db in zip(a, b):
+        assert abs(da["time_s"] - db["time_s"]) < 1e-6
+    assert bool(a) == sc.has_online_map  # the window holds a discovery
+
+
+def test_logging_does_not_change_the_trajectory():
+    """No logger ends a step: the same run logged every 0.01 s and every 0.004 s takes the same steps, so
+    the samples at common times agree to rounding."""
+    sc = load_scenario("particle_unknown")
+    a = simulate(sc, duration=12.0)
+    b = simulate(dataclasses.replace(sc, log_period=0.004), duration=12.0)
+    assert a.summary["run"]["steps"] == b.summary["run"]["steps"]
+    common = np.arange(0, 1201, 2) * 0.01
+    ia = np.searchsorted(a.t, common - 1e-9)
+    ib = np.searchsorted(b.t, common - 1e-9)
+    assert np.abs(a.p_hat[ia] - b.p_hat[ib]).max() < 1e-12
+    assert [d["time_s"] for d in a.summary["map"]["discoveries"]] == \
+        [d["time_s"] for d in b.summary["map"]["discoveries"]]
+
+
+def test_vectorized_expressions_match_evaluate():
+    x, y = Variable("x"), Variable("y")
+    exprs = [3 + 2 * x + x * y, 2 * x**2 * y**3, x / y, sin(x) * sqrt(y), smax(x, y) - smin(x, 1.0),
+             if_then_else(x > y, x, y * y), x**y, Expression(2.5), -x]
+    f = vectorize(exprs, [x, y])
+    X, Y = np.linspace(0.1, 2, 7), np.linspace(2, 0.2, 7)
+    for e, values in zip(exprs, f(X, Y)):
+        np.testing.assert_allclose(values, [e.Evaluate({x: a, y: b}) for a, b in zip(X, Y)], rtol=1e-14)
+
+
+def test_quintic_hermite_is_exact_for_quintics_and_respects_pieces():
+    rng = np.random.default_rng(3)
+    breaks = np.sort(np.r_[0.0, rng.uniform(0, 2, 20), 2.0])
+    coef = rng.normal(size=6)
+    p, dp = np.polynomial.Polynomial(coef), np.polynomial.Polynomial(coef).deriv()
+    t = np.linspace(0, 2, 501)
+    out = sample(breaks, p(breaks)[:, None], dp(breaks)[:, None], t)
+    np.testing.assert_allclose(out[:, 0], p(t), rtol=0, atol=1e-10 * np.abs(p(t)).max())
+    # |t - 1|^3 has a jump in its third derivative at 1: two pieces meeting there are exact cubics each
+    b = np.r_[np.linspace(0, 1, 9), np.linspace(1, 2, 9)]
+    v, d = (np.abs(b - 1) ** 3)[:, None], (3 * (b - 1) * np.abs(b - 1))[:, None]
+    out = sample(b, v, d, t, starts=[0, 9])
+    np.testing.assert_allclose(out[:, 0], np.abs(t - 1) ** 3, atol=1e-12)
+    across = sample(np.r_[b[:9], b[10:]], np.r_[v[:9], v[10:]], np.r_[d[:9], d[10:]], t)
+    assert np.abs(across[:, 0] - np.abs(t - 1) ** 3).max() > 1e-6  # one piece: the stencil crosses the kink
+
+
+def test_a_map_slot_is_its_shape_or_nothing():
+    """An active slot's beta equals the shape's own, an inactive one is 1 (it leaves beta alone)."""
+    shapes = (DiscObstacle((0.5, -0.2), 0.3), EllipseObstacle((-1.0, 0.4), (0.5, 0.2), 0.7))
+    base = ObstacleMap(load_scenario("particle_static").make_obstacle_map().workspace, (), 3.0)
+    full = dataclasses.replace(base, obstacles=shapes)
+    values = map_parameters(full, 0, 3)
+    slots = [QuadricSlot(tuple(values[2 + 7 * j: 9 + 7 * j])) for j in range(3)]
+    x, y = np.linspace(-2, 2, 41), np.linspace(1.5, -1.5, 41)
+    for slot, shape in zip(slots, shapes):
+        np.testing.assert_allclose(slot.beta(x, y), shape.beta(x, y), rtol=1e-15, atol=1e-15)
+        for g_slot, g_shape in zip(slot.grad_beta(x, y), shape.grad_beta(x, y)):
+            np.testing.assert_allclose(g_slot, g_shape, rtol=1e-15, atol=1e-15)
+    assert np.all(slots[2].beta(x, y) == 1.0)
+    m, p = symbolic_map(base, 3)
+    assert len(p) == len(values) and len(m.obstacles) == 3
