@@ -209,7 +209,8 @@ def test_linearize_text(capsys):
 def test_bench_quick(tmp_path, capsys):
     """`navesc bench --quick` runs the whole table (Drake paths, scipy, the discretised ESC) and writes its files;
     the numbers are the benchmark's, not asserted here, except what must hold whatever the machine."""
-    code, out, _ = run_cli(capsys, "bench", "--quick", "--no-scaling", "--json", "--out", tmp_path / "b")
+    code, out, _ = run_cli(capsys, "bench", "--quick", "--no-scaling", "--no-scenarios", "--json",
+                           "--out", tmp_path / "b")
     assert code == 0
     data = json.loads(out)
     families = {r["family"] for r in data["rows"]}
@@ -220,6 +221,9 @@ def test_bench_quick(tmp_path, capsys):
     assert data["speedup"] > 0
     assert (tmp_path / "b" / "work_precision.png").stat().st_size > 10000
     assert json.loads((tmp_path / "b" / "bench.json").read_text())["rows"]
+    logged = data["logged"]  # simulate() and scipy, both logging: every row logged the same samples
+    assert {r["samples"] for r in logged["rows"]} == {6001}
+    assert logged["at_error"]["0.0001"]["project_s"] is not None
 
 
 def test_binary_file_is_one_line(tmp_path, capsys):

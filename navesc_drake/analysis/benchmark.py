@@ -32,9 +32,11 @@ from ..wiring.compiled import compile_diagram
 from ..wiring.esc_loop import add_esc_loop
 from ..wiring.names import Port
 
-__all__ = ["TARGET_ERROR", "reference_final", "run_benchmark", "scipy_problem"]
+__all__ = ["TARGET_ERROR", "TIGHT_ERROR", "logged_comparison", "reference_final", "run_benchmark", "scenario_rates",
+           "scipy_problem"]
 
 TARGET_ERROR = 1e-4
+TIGHT_ERROR = 1e-6
 
 
 # -- the same equations, by hand --------------------------------------------------------------------------
@@ -244,14 +246,123 @@ def discrete_row(base, duration: float, ref: np.ndarray, repeats: int) -> dict:
     }
 
 
+# -- every scenario as ``navesc run`` runs it ---------------------------------------------------------------
+
+
+def _map_kind(scenario) -> str:
+    return "known" if not scenario.has_online_map else scenario.detection.name
+
+
+def scenario_rates(names=None, progress=None) -> list[dict]:
+    """Each bundled scenario (or ``names``) run as ``navesc run NAME`` runs it: the default path, its own
+    duration, SimulatorConfig and logging. The wall time is the simulation's, as summary.json reports it
+    (building the compiled loop included; loading and writing the outputs not)."""
+    from ..config.loading import bundled_scenarios
+    from ..sim.simulation import simulate
+
+    rows = []
+    for name in names or bundled_scenarios():
+        sc = load_scenario(name)
+        run = simulate(sc).summary["run"]
+        rows.append({"scenario": name, "robot": type(sc.robot).__name__, "map": _map_kind(sc),
+                     "loop": type(sc.esc.loop).__name__, "path": run["implementation"],
+                     "simulated_s": run["duration_s"], "wall_s": run["wall_time_s"],
+                     "realtime_factor": run["duration_s"] / run["wall_time_s"], "steps": run["steps"],
+                     "derivative_evaluations": run["derivative_evaluations"]})
+        if progress:
+            progress(f"{name:28s} {rows[-1]['path']:8s} {rows[-1]['wall_s']:7.3f} s  {rows[-1]['realtime_factor']:6.0f}x")
+    return rows
+
+
+# -- the public simulate() against scipy, both logging -----------------------------------------------------
+
+
+def _simulate_row(base, duration, config, ref, repeats) -> dict:
+    from ..sim.simulation import simulate
+
+    sc = dataclasses.replace(base, simulator=config)
+    best, result = math.inf, None
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        result = simulate(sc, duration=duration)
+        best = min(best, time.perf_counter() - t0)
+    run = result.summary["run"]
+    return {"wall_s": best, "evaluations": run["derivative_evaluations"], "samples": int(len(result.t)),
+            "error_m": float(np.hypot(*(result.p_hat[-1] - ref)))}
+
+
+def _scipy_logged_row(base, duration, method, rtol, log_period, ref, repeats) -> dict:
+    from scipy.integrate import solve_ivp
+
+    rhs, y0 = scipy_problem(base)
+    t_eval = np.arange(int(np.floor(duration / log_period + 1e-9)) + 1) * log_period
+    best, sol = math.inf, None
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        sol = solve_ivp(rhs, (0.0, duration), y0, method=method, rtol=rtol, atol=rtol * 1e-3, t_eval=t_eval)
+        best = min(best, time.perf_counter() - t0)
+    return {"wall_s": best, "evaluations": int(sol.nfev), "samples": int(len(sol.t)),
+            "error_m": float(np.hypot(*(sol.y[:2, -1] - ref)))}
+
+
+def _logged_plan(quick: bool, omega: float):
+    T = 2 * math.pi / omega
+    project = []
+    for acc in (1e-6, 1e-8, 1e-9) if quick else (3e-6, 1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 3e-9, 1e-9, 3e-10):
+        for step in (0.02, 0.05):
+            project.append((f"RK5 accuracy {acc:g}, max step {step:g}", _config("runge_kutta5", acc, step)))
+    for n in (6,) if quick else (5.25, 6, 7, 8, 10, 12, 16):
+        project.append((f"RK5 fixed step T/{n:g}", _config("runge_kutta5", None, T / n)))
+    scipy = {
+        "RK45": (1e-6, 1e-9) if quick else (3e-6, 1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 3e-9, 1e-9, 3e-10),
+        "DOP853": (1e-5, 1e-8) if quick else (3e-5, 1e-5, 3e-6, 1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 3e-9, 1e-9),
+        "LSODA": (2e-6, 1e-9) if quick else (3e-6, 2e-6, 1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 3e-9, 1e-9, 3e-10),
+    }
+    return project, scipy
+
+
+def logged_comparison(quick: bool = False, duration: float = 60.0, log_period: float = 0.01,
+                      progress=None) -> dict:
+    """particle_static for ``duration`` s, both sides logging every ``log_period``: the project's public
+    ``simulate()`` (building included, the best of 3 calls in this process) over a grid of
+    SimulatorConfigs, against scipy's ``solve_ivp`` with ``t_eval`` on the same equations over rtol grids;
+    the final error of p_hat against DOP853 at rtol 1e-11. Returns the rows and, at 1e-4 m and at 1e-6 m,
+    each side's best time and their ratio."""
+    base = dataclasses.replace(load_scenario("particle_static"), log_period=log_period)
+    repeats = 1 if quick else 3
+    ref = reference_final(base, duration)
+    project, scipy = _logged_plan(quick, base.esc.omega)
+    rows = []
+    for label, config in project:
+        rows.append({"family": "simulate()", "label": label, **_simulate_row(base, duration, config, ref, repeats)})
+        if progress:
+            progress(f"simulate()        {label:34s} {rows[-1]['wall_s']:8.4f} s  error {rows[-1]['error_m']:.2e} m")
+    for method, rtols in scipy.items():
+        for rtol in rtols:
+            r = _scipy_logged_row(base, duration, method, rtol, log_period, ref, repeats)
+            rows.append({"family": f"scipy {method}", "label": f"rtol {rtol:g}", **r})
+            if progress:
+                progress(f"scipy {method:11s} rtol {rtol:<29g} {r['wall_s']:8.4f} s  error {r['error_m']:.2e} m")
+    at = {}
+    for target in (TARGET_ERROR, TIGHT_ERROR):
+        project_best = time_at_error(rows, "simulate()", target)
+        scipy_best = min((v for v in (time_at_error(rows, f"scipy {m}", target) for m in scipy) if v is not None),
+                         default=None)
+        at[f"{target:g}"] = {"project_s": project_best, "scipy_s": scipy_best,
+                             "speedup": scipy_best / project_best if project_best and scipy_best else None}
+    return {"scenario": "particle_static", "duration_s": duration, "log_period_s": log_period, "rows": rows,
+            "at_error": at}
+
+
 def run_benchmark(quick: bool = False, duration: float = 60.0, with_scaling: bool = True,
-                  progress=None) -> dict:
+                  progress=None, with_scenarios: bool = True, with_logged: bool = True) -> dict:
     """The work-precision benchmark on particle_static: every Drake path and integrator against scipy's
-    solve_ivp on the same equations.
+    solve_ivp on the same equations; the public ``simulate()`` against scipy with both sides logging
+    (``logged_comparison``); the real-time factor of every bundled scenario (``scenario_rates``).
 
     Returns:
-        A dict of rows, the time at 1e-4 m per method, the headline ratio and (with ``with_scaling``) the
-        scaling fits."""
+        A dict of rows, the time at 1e-4 m per method, the headline ratio, and with the flags the scaling
+        fits, the logged comparison and the scenario table."""
     base = load_scenario("particle_static")
     repeats = 1 if quick else 3
     ref = reference_final(base, duration)
@@ -285,4 +396,8 @@ def run_benchmark(quick: bool = False, duration: float = 60.0, with_scaling: boo
     }
     if with_scaling:
         out["scaling"] = scaling(base, quick, repeats)
+    if with_logged:
+        out["logged"] = logged_comparison(quick, duration, progress=progress)
+    if with_scenarios:
+        out["scenarios"] = scenario_rates(progress=progress)
     return out

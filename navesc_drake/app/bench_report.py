@@ -25,4 +25,30 @@ def format_table(result: dict) -> str:
             pts = ", ".join(f"{r.get('obstacles', r['simulated_s']):g}: {r['wall_s']:.3f} s" for r in result["scaling"][key]["rows"])
             lines.append(f"scaling with {unit}: {pts}; linear fit R^2 = {fit['r_squared']:.4f}, "
                          f"log-log slope {fit['loglog_slope']:.2f}")
+    lines += _logged_lines(result.get("logged"))
+    lines += _scenario_lines(result.get("scenarios"))
     return "\n".join(lines)
+
+
+def _logged_lines(logged) -> list[str]:
+    if not logged:
+        return []
+    lines = ["", f"simulate() against scipy, {logged['duration_s']:g} s of {logged['scenario']}, both logging every "
+             f"{logged['log_period_s']:g} s (best time at each final error):"]
+    for target, row in logged["at_error"].items():
+        p, s, sp = row["project_s"], row["scipy_s"], row["speedup"]
+        lines.append(f"  <= {target} m: simulate() " + (f"{p:.4f} s" if p else "not reached") + ", scipy "
+                     + (f"{s:.4f} s" if s else "not reached") + (f" -> {sp:.2f}x" if sp else ""))
+    return lines
+
+
+def _scenario_lines(rows) -> list[str]:
+    if not rows:
+        return []
+    lines = ["", "every bundled scenario as `navesc run NAME` runs it (its settings, its logging):",
+             f"{'scenario':28s} {'robot':9s} {'map':10s} {'loop':10s} {'path':8s} {'simulated':>9s} {'wall [s]':>9s} "
+             f"{'x real time':>11s} {'steps':>7s}"]
+    for r in rows:
+        lines.append(f"{r['scenario']:28s} {r['robot']:9s} {r['map']:10s} {r['loop']:10s} {r['path']:8s} "
+                     f"{r['simulated_s']:8.0f}s {r['wall_s']:9.3f} {r['realtime_factor']:11.0f} {r['steps']:7d}")
+    return lines

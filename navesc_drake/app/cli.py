@@ -90,13 +90,16 @@ def _parser() -> argparse.ArgumentParser:
     lin.add_argument("scenario", help="a bundled name (navesc list) or a YAML file")
     lin.add_argument("--json", action="store_true", help="print one JSON object")
     bench = sub.add_parser(
-        "bench", help="work-precision benchmark on particle_static against scipy.integrate.solve_ivp"
+        "bench", help="work-precision benchmark on particle_static against scipy.integrate.solve_ivp, and the "
+                      "real-time factor of every bundled scenario"
     )
     bench.add_argument("--quick", action="store_true", help="fewer tolerances, one repeat, short scaling")
     bench.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
     bench.add_argument("--out", type=str, default=str(Path("out") / "bench"),
                        help="folder for work_precision.png and bench.json (default out/bench)")
     bench.add_argument("--no-scaling", action="store_true", help="skip the obstacle and duration scaling")
+    bench.add_argument("--no-scenarios", action="store_true",
+                       help="skip the real-time factor of every bundled scenario (about a minute)")
     sw = sub.add_parser(
         "sweep", help="a scenario over seeded random worlds and a parameter grid, in parallel; CSV and plots"
     )
@@ -340,7 +343,8 @@ def _cmd_bench(args) -> int:
     args.out = _out_dir(args.out, None)
     _check_out_dir(args.out, "--out")
     progress = None if args.json else (lambda line: print(line, file=sys.stderr))
-    result = run_benchmark(quick=args.quick, with_scaling=not args.no_scaling, progress=progress)
+    result = run_benchmark(quick=args.quick, with_scaling=not args.no_scaling, progress=progress,
+                           with_scenarios=not args.no_scenarios)
     try:
         args.out.mkdir(parents=True, exist_ok=True)
         (args.out / "bench.json").write_text(json.dumps(result, indent=2, default=float) + "\n")

@@ -127,6 +127,14 @@ def vectorize(expressions: Sequence, variables: Sequence):
         arrays = [np.asarray(a, dtype=float) for a in arrays]
         shape = np.broadcast_shapes(*[a.shape for a in arrays]) if arrays else ()
         values = tape.run(arrays)
-        return [np.broadcast_to(np.asarray(values[r], dtype=float), shape).copy() for r in roots]
+        out = []
+        for r in roots:
+            v = values[r]
+            if not (isinstance(v, np.ndarray) and v.shape == shape and v.dtype == float):
+                v = np.broadcast_to(np.asarray(v, dtype=float), shape).copy()  # a constant, or a variable passed through
+            elif any(v is a for a in arrays):
+                v = v.copy()  # never hand back a caller's own array
+            out.append(v)
+        return out
 
     return evaluate
