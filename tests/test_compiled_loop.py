@@ -9,7 +9,9 @@ from pydrake.symbolic import Expression, Variable, if_then_else, max as smax, mi
 from pydrake.systems.analysis import SimulatorConfig
 
 from navesc_drake import simulate
+from navesc_drake.config.esc import Normalized, Paper
 from navesc_drake.config.loading import bundled_scenarios, load_scenario
+from navesc_drake.model.detection import Lidar, Proximity
 from navesc_drake.model.disc import DiscObstacle
 from navesc_drake.model.ellipse import EllipseObstacle
 from navesc_drake.model.hermite import sample
@@ -47,6 +49,39 @@ def test_compiled_loop_matches_the_modular_diagram(name):
     for da, db in zip(a, b):
         assert abs(da["time_s"] - db["time_s"]) < 1e-6
     assert bool(a) == sc.has_online_map  # the window holds a discovery
+
+
+def _variant(name, **changes):
+    sc = load_scenario(name)
+    for path, value in changes.items():
+        if "__" not in path:
+            sc = dataclasses.replace(sc, **{path: value})
+            continue
+        head, field = path.split("__")
+        sc = dataclasses.replace(sc, **{head: dataclasses.replace(getattr(sc, head), **{field: value})})
+    return sc
+
+
+VARIANTS = {  # combinations no bundled scenario has
+    "normalized loop, online map, k from 0": lambda: _variant("particle_unknown_adaptive", esc__loop=Normalized(),
+                                                              detection=Proximity(range=1.0)),
+    "noisy measurement, online map": lambda: _variant("particle_unknown", source__noise_std=1e-3),
+    "continuous loop, wheeled robot, partly known map": lambda: _variant("mecanum_partial", esc__loop=Paper()),
+    "lidar on a wheeled robot": lambda: _variant("omni_unknown", detection=Lidar(max_range=1.0)),
+}
+
+
+@pytest.mark.parametrize("label", VARIANTS)
+def test_compiled_loop_matches_the_modular_diagram_off_the_bundle(label):
+    sc = tight(VARIANTS[label]())
+    fast = simulate(sc, duration=WINDOW_S)
+    ref = simulate(sc, duration=WINDOW_S, implementation="modular")
+    assert fast.summary["run"]["implementation"] == "fast" and "fallback" not in fast.summary["run"]
+    assert np.abs(fast.p_hat - ref.p_hat).max() < 1e-6 and np.abs(fast.q - ref.q).max() < 1e-6
+    assert np.abs(fast.phi - ref.phi).max() < 1e-6
+    a, b = fast.summary["map"]["discoveries"], ref.summary["map"]["discoveries"]
+    assert [d["obstacle"] for d in a] == [d["obstacle"] for d in b] and a
+    assert max(abs(da["time_s"] - db["time_s"]) for da, db in zip(a, b)) < 1e-6
 
 
 def test_logging_does_not_change_the_trajectory():

@@ -226,19 +226,30 @@ def phi_and_gradient(obstacle_map: ObstacleMap, f0, grad_f0, x, y):
     k = obstacle_map.k
     beta, (bx, by) = obstacle_map.beta_and_gradient(x, y)
     beta_true, beta = beta, _free(beta)
-    if k == 0:
-        d = K0_WEIGHT * f0 + beta
-        scale = K0_WEIGHT / (d * d)
-        phi = K0_WEIGHT * f0 / d
-        gx, gy = scale * (beta * grad_f0[0] - f0 * bx), scale * (beta * grad_f0[1] - f0 * by)
+    if isinstance(k, Expression):  # k a parameter of a compiled map: both forms, chosen by its value
+        zero, positive = _phi_and_gradient_k0(f0, grad_f0, beta, bx, by), _phi_and_gradient_k(f0, grad_f0, beta, bx, by, k)
+        phi, gx, gy = (if_then_else(k > 0.0, a, b) for a, b in zip(positive, zero))
+    elif k == 0:
+        phi, gx, gy = _phi_and_gradient_k0(f0, grad_f0, beta, bx, by)
     else:
-        d = f0**k + beta
-        phi = f0 * d ** (-1.0 / k)
-        scale = d ** (-1.0 - 1.0 / k)
-        gx = scale * (beta * grad_f0[0] - f0 * bx / k)
-        gy = scale * (beta * grad_f0[1] - f0 * by / k)
+        phi, gx, gy = _phi_and_gradient_k(f0, grad_f0, beta, bx, by, k)
     return (_outside_free_space(beta_true, phi, 1.0),
             (_outside_free_space(beta_true, gx, 0.0), _outside_free_space(beta_true, gy, 0.0)))
+
+
+def _phi_and_gradient_k0(f0, grad_f0, beta, bx, by):
+    """phi_0 = 0.1 f0 / (0.1 f0 + beta) and its gradient (the plain formula)."""
+    d = K0_WEIGHT * f0 + beta
+    scale = K0_WEIGHT / (d * d)
+    return K0_WEIGHT * f0 / d, scale * (beta * grad_f0[0] - f0 * bx), scale * (beta * grad_f0[1] - f0 * by)
+
+
+def _phi_and_gradient_k(f0, grad_f0, beta, bx, by, k):
+    """phi = f0 / (f0^k + beta)^(1/k) and its gradient (the plain formula)."""
+    d = f0**k + beta
+    scale = d ** (-1.0 - 1.0 / k)
+    return (f0 * d ** (-1.0 / k), scale * (beta * grad_f0[0] - f0 * bx / k),
+            scale * (beta * grad_f0[1] - f0 * by / k))
 
 
 def phi_at(obstacle_map: ObstacleMap, field, x, y, t=0.0):
