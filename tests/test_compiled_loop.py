@@ -141,3 +141,15 @@ def test_a_map_slot_is_its_shape_or_nothing():
     assert np.all(slots[2].beta(x, y) == 1.0)
     m, p = symbolic_map(base, 3)
     assert len(p) == len(values) and len(m.obstacles) == 3
+
+
+def test_a_map_that_outgrows_its_slots_runs_modular(monkeypatch):
+    """The compiled map holds a fixed number of slots; a lidar map that splits into more entries than that
+    is run again on the modular path, which says why, rather than failing."""
+    from navesc_drake.model import online_map
+
+    monkeypatch.setattr(online_map.OnlineMap, "max_entries", property(lambda self: 1))
+    r = simulate(load_scenario("particle_lidar"), duration=5.0)
+    assert r.summary["run"]["implementation"] == "modular"
+    assert "outgrew its compiled slots" in r.summary["run"]["fallback"]
+    assert len(r.summary["map"]["discoveries"]) >= 2

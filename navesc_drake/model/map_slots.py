@@ -25,11 +25,15 @@ from pydrake.symbolic import Expression, MakeVectorContinuousVariable
 
 from .navigation import ObstacleMap
 
-__all__ = ["HEADER", "SLOT_SIZE", "QuadricSlot", "flag_parameters", "map_parameters", "parameter_count",
-           "symbolic_map"]
+__all__ = ["HEADER", "SLOT_SIZE", "QuadricSlot", "SlotOverflow", "flag_parameters", "map_parameters",
+           "parameter_count", "symbolic_map"]
 
 HEADER = 2  # k, offset
 SLOT_SIZE = 7  # c_x, c_y, a, b, c, d, s
+
+
+class SlotOverflow(RuntimeError):
+    """A map grew beyond the slots it was compiled with (a run then goes on the modular path)."""
 
 
 def parameter_count(n_slots: int) -> int:
@@ -61,7 +65,7 @@ class QuadricSlot:
 def _slot_numbers(shape) -> list[float]:
     form = shape.quadric() if hasattr(shape, "quadric") else None
     if form is None:
-        raise ValueError(f"{type(shape).__name__} has no quadric form: it cannot sit in a compiled map slot")
+        raise SlotOverflow(f"{type(shape).__name__} has no quadric form: it cannot sit in a compiled map slot")
     (cx, cy), (a, b, c), d = form
     return [float(cx), float(cy), float(a), float(b), float(c), float(d), 1.0]
 
@@ -71,7 +75,7 @@ def map_parameters(obstacle_map: ObstacleMap, n_fixed: int, n_slots: int) -> np.
     (in order), the remaining slots inactive. ValueError if they do not fit."""
     extra = obstacle_map.obstacles[n_fixed:]
     if len(extra) > n_slots:
-        raise ValueError(f"the map holds {len(extra)} obstacles beyond the initial ones, more than its {n_slots} slots")
+        raise SlotOverflow(f"the map holds {len(extra)} obstacles beyond the initial ones, more than its {n_slots} slots")
     values = [float(obstacle_map.k), float(obstacle_map.offset)]
     for shape in extra:
         values += _slot_numbers(shape)

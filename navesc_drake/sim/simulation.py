@@ -40,6 +40,7 @@ from ..wiring.diagrams import (
 )
 from ..wiring.names import Port
 from ..wiring.stages import Layout
+from ..model.map_slots import SlotOverflow
 from ..wiring.compiled_loop import can_compile
 from .event_run import run_compiled_loop
 from .fast_path import fast_diagram, fast_signals
@@ -220,6 +221,8 @@ def _simulate_with_fallback(build, scenario, duration, implementation, progress)
         try:
             t, signals, stats = run_diagram(build, scenario, duration, implementation, progress)
             reason = _unsafe(scenario, signals)
+        except SlotOverflow as err:
+            reason = f"the map outgrew its compiled slots ({err})"
         except RuntimeError as err:
             reason = f"the integrator failed ({str(err).splitlines()[0][:80]})"
         if reason is None:
