@@ -7,6 +7,12 @@ monodromy matrix M = d Phi_T / d x0, comes from trajectory sensitivities: the lo
 AutoDiffXd and simulated with a fixed-step integrator from x0 seeded with the identity. The Floquet
 exponents are log(mu_i) / T for the eigenvalues mu_i of M; averaging theory predicts two close to the
 averaged eigenvalues and one close to -h (the high-pass filter).
+
+The same holds for the normalized loop (one more state, the filtered mean square s of e) and for the
+sampled ESC, whose probe loop is discrete: Phi_T is then the composition of the omega_s / omega updates in
+one period, differentiated through each update. A wheeled robot's loop is analysed as its probe loop (the
+plant assumed to follow its reference; its own states are not in M). The map is the scenario's known one
+or ``obstacle_map``.
 """
 
 from __future__ import annotations
@@ -23,6 +29,8 @@ from pydrake.systems.analysis import (
     SimulatorConfig,
 )
 
+from ..model.detection import NoDetection
+from ..model.dither import dither
 from ..wiring.compiled import initial_state
 from ..wiring.diagrams import build_probe_loop
 from .linearization import source_time_and_position
@@ -30,15 +38,40 @@ from .linearization import source_time_and_position
 __all__ = ["FloquetAnalysis", "PeriodMap", "floquet_analysis"]
 
 
+_LABELS = {1: ["eta"], 2: ["p_hat_x", "p_hat_y"], 3: ["p_hat_x", "p_hat_y", "s"],
+           # the sampled integrator also holds, for the plant, its last command, reference and sample time
+           7: ["p_hat_x", "p_hat_y", "v_x", "v_y", "r_x", "r_y", "t_n"]}
+CORE = ("eta", "p_hat_x", "p_hat_y", "s")  # the loop's own state; the sampled integrator's memory is not
+
+
+def _state_values(context):
+    """The context's state as one vector: the continuous state, or every discrete group in order."""
+    if context.num_discrete_state_groups():
+        return np.concatenate([context.get_discrete_state(i).CopyToVector()
+                               for i in range(context.num_discrete_state_groups())])
+    return context.get_continuous_state_vector().CopyToVector()
+
+
+def _set_state(context, x) -> None:
+    if context.num_discrete_state_groups():
+        i = 0
+        for g in range(context.num_discrete_state_groups()):
+            n = context.get_discrete_state(g).size()
+            context.SetDiscreteState(g, x[i : i + n])
+            i += n
+    else:
+        context.SetContinuousState(x)
+
+
 def _state_names(built) -> list[str]:
-    """Name of each continuous state of the probe loop, in the Diagram's order."""
+    """Name of each state of the probe loop, in the Diagram's order."""
     ctx = built.diagram.CreateDefaultContext()
-    names = [""] * ctx.num_continuous_states()
-    marker = np.arange(len(names), dtype=float)
-    ctx.SetContinuousState(marker)
-    for s, labels in ((built.loop.filter, ["eta"]), (built.loop.esc, ["p_hat_x", "p_hat_y"])):
-        vals = s.GetMyContextFromRoot(ctx).get_continuous_state_vector().CopyToVector()
-        for v, label in zip(vals, labels):
+    n = len(_state_values(ctx))
+    names = [""] * n
+    _set_state(ctx, np.arange(n, dtype=float))
+    for s in (built.loop.filter, built.loop.esc):
+        vals = _state_values(s.GetMyContextFromRoot(ctx))
+        for v, label in zip(vals, _LABELS.get(len(vals), [f"{s.get_name()}_{i}" for i in range(len(vals))])):
             names[int(v)] = label
     return names
 
@@ -54,14 +87,15 @@ class PeriodMap:
     """
 
     def __init__(self, scenario, t0: float = 0.0, steps_per_period: int = 400,
-                 scheme: str = "runge_kutta3"):
+                 scheme: str = "runge_kutta3", obstacle_map=None):
         self.scenario = scenario
         self.T = 2.0 * np.pi / scenario.esc.omega
         self.t0 = t0
         self.config = SimulatorConfig(
             integration_scheme=scheme, max_step_size=self.T / steps_per_period, use_error_control=False
         )
-        self.built = build_probe_loop(scenario)
+        fixed = dataclasses.replace(scenario, detection=NoDetection()) if scenario.has_online_map else scenario
+        self.built = build_probe_loop(fixed)
         self.diagram = self.built.diagram
         self.diagram_ad = self.diagram.ToAutoDiffXd()
         self.state_names = _state_names(self.built)
@@ -69,30 +103,77 @@ class PeriodMap:
         ApplySimulatorConfig(self.config, self._sim)
         self._sim_ad = Simulator_[AutoDiffXd](self.diagram_ad)
         ApplySimulatorConfig(self.config, self._sim_ad)
+        self.obstacle_map = obstacle_map
+        # a discrete loop's state is constant between its updates: stopping half a sample short of t0 + T
+        # takes exactly the updates at t0, t0 + T_s, ..., t0 + T - T_s (not one at t0 + T rounded below it)
+        self.end_margin = 0.5 * scenario.esc.sample_period if scenario.esc.is_discrete else 0.0
+        if obstacle_map is not None:
+            name = self.built.loop.navigation.get_name()
+            for diagram, sim in ((self.diagram, self._sim), (self.diagram_ad, self._sim_ad)):
+                nav = diagram.GetSubsystemByName(name)
+                nav.set_obstacle_map(nav.GetMyMutableContextFromRoot(sim.get_mutable_context()), obstacle_map)
+
+        self.core = [i for i, name in enumerate(self.state_names) if name in CORE]
 
     def initial_guess(self, p_hat) -> np.ndarray:
-        """State with p_hat given and eta = y(t0) (the filter's own initialization)."""
+        """The loop's own state (``CORE``) with p_hat given (s = 0 for the normalized loop) and
+        eta = y(t0) (the filter's own initialization)."""
         ctx = self.diagram.CreateDefaultContext()
+        if self.obstacle_map is not None:
+            nav = self.built.loop.navigation
+            nav.set_obstacle_map(nav.GetMyMutableContextFromRoot(ctx), self.obstacle_map)
         ctx.SetTime(self.t0)
-        self.built.loop.esc.GetMyContextFromRoot(ctx).SetContinuousState(np.asarray(p_hat, dtype=float))
-        return initial_state(self.diagram, ctx)
+        esc = self.built.loop.esc.GetMyMutableContextFromRoot(ctx)
+        n = len(_state_values(esc))
+        _set_state(esc, self._esc_state(np.asarray(p_hat, dtype=float), n))
+        return initial_state(self.diagram, ctx)[self.core]
+
+    def _esc_state(self, p_hat, n: int):
+        """The integrator's state for p_hat. The sampled integrator also holds what it planned at the
+        sample before t0 (its reference there r, its held command v, that sample's time): made
+        consistent with p_hat, so that the probe is at p_hat + alpha z(omega t0) at t0."""
+        if n != 7:
+            return np.r_[p_hat, np.zeros(n - 2)] if isinstance(p_hat[0], float) else \
+                np.r_[p_hat, [AutoDiffXd(0.0)] * (n - 2)]
+        e = self.scenario.esc
+        Ts, a = e.sample_period, e.alpha
+        z0 = np.array(dither(e.omega, self.t0 - Ts))
+        z1 = np.array(dither(e.omega, self.t0))
+        r = p_hat + a * z0
+        v = a * (z1 - z0) / Ts
+        return np.r_[p_hat, v, r, self.t0 - Ts]
+
+    def full(self, core) -> np.ndarray:
+        """The Diagram's whole state from the loop's own (float or AutoDiffXd)."""
+        n = len(self.state_names)
+        out = np.empty(n, dtype=object if not isinstance(core[0], float) else float)
+        out[self.core] = core
+        if n > len(self.core):
+            names = self.state_names
+            p_hat = np.array([core[self.core.index(names.index("p_hat_x"))], core[self.core.index(names.index("p_hat_y"))]])
+            esc = [i for i, name in enumerate(names) if name not in ("eta",)]
+            out[esc] = self._esc_state(p_hat, len(esc))
+        if out.dtype == object:
+            out = np.array([v if isinstance(v, AutoDiffXd) else AutoDiffXd(float(v)) for v in out], dtype=object)
+        return out
 
     def __call__(self, x0, periods: int = 1) -> np.ndarray:
         ctx = self._sim.get_mutable_context()
         ctx.SetTime(self.t0)
-        ctx.SetContinuousState(np.asarray(x0, dtype=float))
+        _set_state(ctx, self.full(np.asarray(x0, dtype=float)).astype(float))
         self._sim.Initialize(_NO_INIT_EVENTS)  # x0 is the state: the filter must not reset eta
-        self._sim.AdvanceTo(self.t0 + periods * self.T)
-        return ctx.get_continuous_state_vector().CopyToVector()
+        self._sim.AdvanceTo(self.t0 + periods * self.T - self.end_margin)
+        return _state_values(ctx)[self.core]
 
     def monodromy(self, x0) -> tuple[np.ndarray, np.ndarray]:
+        """(Phi_T(x0), d Phi_T / d x0) on the loop's own state."""
         ctx = self._sim_ad.get_mutable_context()
         x_ad = InitializeAutoDiff(np.asarray(x0, dtype=float)).flatten()
         ctx.SetTime(AutoDiffXd(self.t0))
-        ctx.SetContinuousState(x_ad)
+        _set_state(ctx, self.full(x_ad))
         self._sim_ad.Initialize(_NO_INIT_EVENTS)
-        self._sim_ad.AdvanceTo(self.t0 + self.T)
-        xT = ctx.get_continuous_state_vector().CopyToVector()
+        self._sim_ad.AdvanceTo(self.t0 + self.T - self.end_margin)
+        xT = _state_values(ctx)[self.core]
         return ExtractValue(xT).flatten(), ExtractGradient(xT)
 
 
@@ -110,21 +191,22 @@ class FloquetAnalysis:
 
 
 def floquet_analysis(scenario, tol: float = 1e-12, max_iter: int = 12,
-                     steps_per_period: int = 400) -> FloquetAnalysis:
+                     steps_per_period: int = 400, obstacle_map=None) -> FloquetAnalysis:
     """Find the periodic orbit of the true loop near the source by shooting, and its Floquet exponents.
 
     Args:
-        scenario: a Scenario with the continuous loop and a map fixed near the source.
+        scenario: a Scenario (its map fixed near the source: its own, or ``obstacle_map``).
         tol: Newton's stopping tolerance on |Phi_T(x0) - x0|.
         max_iter: Newton iterations at most.
-        steps_per_period: fixed RK3 steps per dither period.
+        steps_per_period: fixed RK3 steps per dither period (continuous loops).
+        obstacle_map: the ObstacleMap to analyse on (default: the scenario's known map).
     Returns:
         The FloquetAnalysis.
     """
     t0, source = source_time_and_position(scenario)
     T = 2.0 * np.pi / scenario.esc.omega
     t0 = np.ceil(t0 / T) * T  # whole periods: the loop is periodic in t with period T from here on
-    pm = PeriodMap(scenario, t0, steps_per_period)
+    pm = PeriodMap(scenario, t0, steps_per_period, obstacle_map=obstacle_map)
     x = pm.initial_guess(source)
     residuals = []
     for _ in range(max_iter):
@@ -138,4 +220,4 @@ def floquet_analysis(scenario, tol: float = 1e-12, max_iter: int = 12,
     mu = np.linalg.eigvals(M)
     exponents = np.log(mu.astype(complex)) / T
     order = np.lexsort((exponents.imag, exponents.real))
-    return FloquetAnalysis(T, x, pm.state_names, M, mu[order], exponents[order], residuals)
+    return FloquetAnalysis(T, x, [pm.state_names[i] for i in pm.core], M, mu[order], exponents[order], residuals)

@@ -268,22 +268,24 @@ def _fmt(values) -> str:
 
 def _cmd_linearize(args) -> int:
     from ..analysis.floquet import floquet_analysis
-    from ..analysis.linearization import linearize_averaged
+    from ..analysis.linearization import linearization_map, linearize_averaged, models_used
     from ..config.loading import load_scenario
 
     scenario = load_scenario(args.scenario)
     if not args.json:
         _warn(args.scenario, scenario)
-    _check_linearizable(scenario, args.scenario)
     try:
-        lin = linearize_averaged(scenario)
-        fl = floquet_analysis(scenario)
+        obstacle_map, map_used = linearization_map(scenario)
+        lin = linearize_averaged(scenario, obstacle_map)
+        fl = floquet_analysis(scenario, obstacle_map=obstacle_map)
     except (RuntimeError, ValueError, ArithmeticError, np.linalg.LinAlgError) as err:
         problem = (str(err).splitlines() or [type(err).__name__])[0][:200]
         raise ScenarioError(f"cannot linearise this scenario: {problem}", "", args.scenario) from None
     h = scenario.esc.h
     data = {
         "scenario": scenario.name,
+        "model": models_used(scenario),
+        "map": map_used,
         "source": lin.source.tolist(),
         "A": lin.A.tolist(),
         "A_closed_form": lin.A_closed_form.tolist(),
@@ -303,33 +305,18 @@ def _cmd_linearize(args) -> int:
         print(json.dumps(data, indent=2))
         return 0
     np.set_printoptions(precision=6, suppress=False)
-    print(f"{scenario.name}: averaged model p_av' = K [I + (h/omega) J] grad phi, linearised at p* = {lin.source.tolist()}")
+    print(f"{scenario.name}: on {map_used['used']} (k = {map_used['k']:g}, {map_used['obstacles']} obstacles)")
+    print(f"{data['model']['averaged']}, linearised at p* = {lin.source.tolist()}")
     print(f"  A (Drake Linearize) = {lin.A.tolist()}")
     print(f"  A (closed form)     = {lin.A_closed_form.tolist()}   relative difference {lin.relative_error:.2e}")
     print(f"  eigenvalues: {_fmt(lin.eigenvalues)}   closed form: {_fmt(lin.eigenvalues_closed_form)}")
-    print(f"true loop, state ({', '.join(fl.state_names)}), periodic orbit by shooting over T = 2 pi / omega = {fl.period:.6g} s")
+    print(f"true loop: {data['model']['floquet']}; state ({', '.join(fl.state_names)}), periodic orbit by shooting "
+          f"over T = 2 pi / omega = {fl.period:.6g} s")
     print(f"  orbit x(t0) = {fl.orbit_initial_state.tolist()}   Newton residuals {', '.join(f'{r:.1e}' for r in fl.newton_residuals)}")
     print(f"  monodromy M = {fl.monodromy.tolist()}")
     print(f"  Floquet multipliers: {_fmt(fl.multipliers)}")
     print(f"  Floquet exponents log(mu)/T: {_fmt(fl.exponents)}   (compare -h = {-h:g} and the averaged eigenvalues)")
     return 0
-
-
-def _check_linearizable(scenario, source: str) -> None:
-    """One line for what the linearisation does not cover yet (it is the averaged model of the continuous
-    paper's loop on a fixed map at k > 0, and the Floquet analysis of the probe loop without a plant)."""
-    if scenario.navigation.k == 0:
-        raise ScenarioError("cannot linearise: k = 0 (an unknown world's phi_0); the averaged model is "
-                            "linearised on a map with k > 0", "navigation.k", source)
-    if scenario.esc.is_discrete or scenario.esc.is_normalized:
-        raise ScenarioError(f"cannot linearise the {scenario.esc.loop.name} loop yet; only the paper's continuous "
-                            "loop (esc.loop: !Paper {})", "esc.loop", source)
-    if scenario.has_online_map:
-        raise ScenarioError("cannot linearise a run whose map changes (its ObstacleDetector is float only); "
-                            "set detection: !NoDetection {} to linearise on the known map", "detection", source)
-    if scenario.is_wheeled:
-        raise ScenarioError("cannot linearise with a wheeled robot yet (the Floquet analysis is of the probe "
-                            "loop, without a plant); set robot: !Particle {}", "robot", source)
 
 
 def _cmd_bench(args) -> int:
