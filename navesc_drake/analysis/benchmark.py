@@ -27,6 +27,7 @@ from ..config.esc import Sampled
 from ..config.loading import load_scenario
 from ..config.obstacles import Disc
 from ..config.validation import validate
+from ..sim.event_run import log_times
 from ..sim.fast_path import fast_diagram
 from ..wiring.compiled import compile_diagram
 from ..wiring.esc_loop import add_esc_loop
@@ -263,11 +264,13 @@ def scenario_rates(names=None, progress=None) -> list[dict]:
     rows = []
     for name in names or bundled_scenarios():
         sc = load_scenario(name)
-        run = simulate(sc).summary["run"]
+        result = simulate(sc)
+        run = result.summary["run"]
+        simulated = float(result.t[-1])  # a run that stops (a collision, the goal held) simulates less
         rows.append({"scenario": name, "robot": type(sc.robot).__name__, "map": _map_kind(sc),
                      "loop": type(sc.esc.loop).__name__, "path": run["implementation"],
-                     "simulated_s": run["duration_s"], "wall_s": run["wall_time_s"],
-                     "realtime_factor": run["duration_s"] / run["wall_time_s"], "steps": run["steps"],
+                     "simulated_s": simulated, "wall_s": run["wall_time_s"],
+                     "realtime_factor": simulated / run["wall_time_s"], "steps": run["steps"],
                      "derivative_evaluations": run["derivative_evaluations"]})
         if progress:
             progress(f"{name:28s} {rows[-1]['path']:8s} {rows[-1]['wall_s']:7.3f} s  {rows[-1]['realtime_factor']:6.0f}x")
@@ -295,7 +298,7 @@ def _scipy_logged_row(base, duration, method, rtol, log_period, ref, repeats) ->
     from scipy.integrate import solve_ivp
 
     rhs, y0 = scipy_problem(base)
-    t_eval = np.arange(int(np.floor(duration / log_period + 1e-9)) + 1) * log_period
+    t_eval = log_times(duration, log_period)
     best, sol = math.inf, None
     for _ in range(repeats):
         t0 = time.perf_counter()

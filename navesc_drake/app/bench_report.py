@@ -50,5 +50,5 @@ def _scenario_lines(rows) -> list[str]:
              f"{'x real time':>11s} {'steps':>7s}"]
     for r in rows:
         lines.append(f"{r['scenario']:28s} {r['robot']:9s} {r['map']:10s} {r['loop']:10s} {r['path']:8s} "
-                     f"{r['simulated_s']:8.0f}s {r['wall_s']:9.3f} {r['realtime_factor']:11.0f} {r['steps']:7d}")
+                     f"{r['simulated_s']:8.4g}s {r['wall_s']:9.3f} {r['realtime_factor']:11.4g} {r['steps']:7d}")
     return lines

@@ -65,14 +65,14 @@ class QuadricSlot:
 def _slot_numbers(shape) -> list[float]:
     form = shape.quadric() if hasattr(shape, "quadric") else None
     if form is None:
-        raise SlotOverflow(f"{type(shape).__name__} has no quadric form: it cannot sit in a compiled map slot")
+        raise ValueError(f"{type(shape).__name__} has no quadric form: it cannot sit in a compiled map slot")
     (cx, cy), (a, b, c), d = form
     return [float(cx), float(cy), float(a), float(b), float(c), float(d), 1.0]
 
 
 def map_parameters(obstacle_map: ObstacleMap, n_fixed: int, n_slots: int) -> np.ndarray:
     """The parameter vector of ``obstacle_map``: its obstacles beyond the first ``n_fixed`` in the slots
-    (in order), the remaining slots inactive. ValueError if they do not fit."""
+    (in order), the remaining slots inactive. SlotOverflow if they do not fit."""
     extra = obstacle_map.obstacles[n_fixed:]
     if len(extra) > n_slots:
         raise SlotOverflow(f"the map holds {len(extra)} obstacles beyond the initial ones, more than its {n_slots} slots")

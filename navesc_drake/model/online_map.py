@@ -100,6 +100,10 @@ class OnlineMap:
         """The map entry of world obstacle i once discovered by proximity: the true shape, inflated."""
         return dataclasses.replace(self.world.obstacles[i], known=True).inflated(self.inflation)
 
+    def margin(self, i: int, q) -> float:
+        """m_i(q) = d_i(q) - range for world obstacle i at one point, in floats."""
+        return float(self.world.obstacles[i].signed_distance(q[0], q[1])) - self.detection.range
+
     def undiscovered(self, s: MapState) -> tuple:
         """The world indices of the unknown obstacles not discovered yet."""
         return tuple(i for i in self.unknown if i not in s.discovered)
@@ -125,9 +129,8 @@ class OnlineMap:
             if i in s.discovered:
                 continue
             o = self.mapped_shape(i)
-            margin = float(self.world.obstacles[i].signed_distance(q[0], q[1])) - self.detection.range
             new, record = self._with_obstacles(s, s.map.obstacles + (o,), "discovered", i, t, q, f0,
-                                               witness_m=margin)
+                                               witness_m=self.margin(i, q))
             s = dataclasses.replace(s, map=new, discovered=s.discovered + (i,), log=s.log + (record,),
                                     entries=s.entries + (i,), history=s.history + (new,))
         return s

@@ -1,4 +1,5 @@
-"""The compiled loop's run: C++ between events, Python only at them, logs from the recorded steps.
+"""The compiled loop's run: C++ between events, Python at them and a monitor recording each step, logs
+from the recorded steps.
 
 The simulator advances chunk by chunk (every multiple of 0.5 s, as the modular path does), its step ends
 recorded (``trajectory``). After each chunk the runner looks at every step end for the first event of the
@@ -33,10 +34,16 @@ from ..wiring.compiled_loop import build_compiled_loop
 from ..wiring.names import Port, System
 from .trajectory import Piece, Trajectory, held
 
-__all__ = ["log_times", "run_compiled_loop"]
+__all__ = ["CHUNK_S", "chunk_ends", "log_times", "run_compiled_loop"]
 
 TOUCH_M = 1e-9  # the robot touches a shape when its clearance is within 1e-9 m of 0
-CHUNK_S = 0.5  # the same chunks as the modular path's (progress and stop checks at every multiple of 0.5 s)
+CHUNK_S = 0.5  # our choice: every run advances to every multiple of 0.5 s (progress, stop checks), whether or
+# not progress is shown, so that results do not depend on it and a shorter run is the start of a longer one
+
+
+def chunk_ends(duration: float) -> list[float]:
+    """The times a run advances to, one after the other: every multiple of CHUNK_S, then the duration."""
+    return [CHUNK_S * i for i in range(1, int(np.ceil(duration / CHUNK_S)))] + [duration]
 
 
 @dataclasses.dataclass
@@ -48,8 +55,8 @@ class _Event:
 
 def log_times(duration: float, period: float) -> np.ndarray:
     """The modular loggers' sample times: every ``period`` from 0 to ``duration`` included."""
-    n = int(np.floor(duration / period + 1e-9)) + 1
-    return np.arange(n) * period
+    t = np.arange(int(np.floor(duration / period + 1e-9)) + 1) * period
+    return t[t <= duration]  # k period rounded above the duration is not logged (the run stops before it)
 
 
 class _Runner:
@@ -93,9 +100,8 @@ class _Runner:
 
     def _held(self, key, times, right=None) -> np.ndarray:
         log, period = self.held_logs[key]
-        port = log.get_input_port(0)
-        current = port.Eval(log.GetMyContextFromRoot(self.context))
-        return held(log.FindLog(self.context), period, times, right, current)
+        current = log.get_input_port(0).Eval(log.GetMyContextFromRoot(self.context))
+        return held(log.FindLog(self.context), period, times, right, (current, self.context.get_time()))
 
     @property
     def periods(self) -> list:
@@ -110,7 +116,7 @@ class _Runner:
             if leaf in compiled.continuous_offset:
                 i = compiled.continuous_offset[leaf]
                 return X[:, i : i + n]
-            g = self.loop._group_of(leaf)
+            g = compiled.group_of(leaf)
             members = compiled.groups[g]
             i = sum(len(compiled.forms[m].state) for m in members[: members.index(leaf)])
             return self._held(g, t, right)[:, i : i + n]
@@ -163,7 +169,13 @@ class _Runner:
         a, b = piece.breaks[j], piece.breaks[j + 1]
         best = None
         for r in np.flatnonzero(down[:, j]):
-            root = brentq(lambda t, r=r: rows(t)[r], a, b, xtol=1e-12, rtol=4 * np.finfo(float).eps)
+            f = lambda t, r=r: rows(t)[r]  # noqa: E731
+            # the signs at the step ends are the recorded states'; the interpolant can differ from them at a
+            # grazing zero (a step end left out of it): then the step's end is the crossing
+            if f(a) > 0 >= f(b):
+                root = brentq(f, a, b, xtol=1e-12, rtol=4 * np.finfo(float).eps)
+            else:
+                root = b
             if best is None or root < best[0]:
                 best = (float(root), int(r))
         return best
@@ -218,14 +230,17 @@ class _Runner:
         return min(candidates, key=lambda c: c.time, default=None)
 
     def _scans_until(self, piece: Piece, t0: float, horizon: float) -> _Event | None:
-        """Take the scans in (t0, horizon) on the dense output, in order; the first that changes the map
+        """Take the scans in (t0, horizon) on the recorded steps, in order; the first that changes the map
         is returned as an event (not applied), those before it are applied."""
         due = [(n, t) for n, t in self._scan_times(t0, horizon) if t > t0]
         if not due:
             return None
-        where = self._positions(piece, np.array([t for _, t in due]))[Port.Q]  # one interpolation for all
-        for (n, t), q in zip(due, where):
-            new = self.rules.scan(self.state, t, q, self._f0(t, q))
+        times = np.array([t for _, t in due])
+        where = self._positions(piece, times)[Port.Q]  # one interpolation, one noise look-up for all
+        noise = self._noise(times) if self.loop.noise_log is not None else np.zeros(len(times))
+        for (n, t), q, w in zip(due, where, noise):
+            f0 = float(self.field.f0(q[0], q[1], t)) + self.scenario.source.noise_std * w
+            new = self.rules.scan(self.state, t, q, f0)
             if new.map is not self.state.map:
                 return _Event(t, "scan", n)
             self.state, self.next_scan = new, n + 1
@@ -246,7 +261,7 @@ class _Runner:
         params = self.loop.map_parameters(self.state)
         if not np.array_equal(params, self.params):
             self.params = params
-            self.loop.set_map(self.context, self.state)
+            self.loop.set_map(self.context, self.state, params)
 
     def _apply(self, event: _Event) -> None:
         t = self.context.get_time()
@@ -255,8 +270,9 @@ class _Runner:
         if event.kind == "collision":
             self.stop = {"time_s": t, "message": f"robot touches {event.detail}", "shape": event.detail}
             return
-        if event.kind == "proximity":
-            self.state = self.rules.discover(self.state, event.detail, t, q, self._f0(t, q))
+        if event.kind == "proximity":  # with any other obstacle already within range there (a tie)
+            near = event.detail + [i for i in self.rules.within_range(self.state, q) if i not in event.detail]
+            self.state = self.rules.discover(self.state, near, t, q, self._f0(t, q))
         else:
             self.state, self.next_scan = self.rules.scan(self.state, t, q, self._f0(t, q)), event.detail + 1
         self._update_params()
@@ -355,8 +371,7 @@ def run_compiled_loop(scenario, duration: float, progress=None, watch_factory=No
             logged["p_hat"] = np.vstack([logged["p_hat"], runner.signals(t, [Port.P_HAT])[Port.P_HAT]])
             return logged["t"], logged["p_hat"]
         watch = watch_factory(read)
-    ends = [CHUNK_S * i for i in range(1, int(np.ceil(duration / CHUNK_S)))] + [duration]
-    for t1 in (runner.aligned(t) for t in ends):
+    for t1 in (runner.aligned(t) for t in chunk_ends(duration)):
         runner.advance(t1)
         if runner.stop is not None:
             break

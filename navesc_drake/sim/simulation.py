@@ -8,7 +8,7 @@ Three implementations of the same model, all built from the same LeafSystems:
 * ``"fast"`` (default): the modular Diagram's LeafSystems compiled group by group into C++
   SymbolicVectorSystems (``wiring.compiled_loop``) and run by the event-driven runner (``event_run``):
   C++ between events, the map updates, lidar scans and the collision check in Python at the events, the
-  log sampled from the integrator's dense output. The sampled ESC on the particle compiles to discrete
+  log interpolated between the recorded steps. The sampled ESC on the particle compiles to discrete
   stages instead (``fast_path``), with an online map it runs modular;
 * ``"compiled"``: the whole Diagram compiled into one SymbolicVectorSystem (known maps, the particle);
 * ``"modular"``: the Diagram of Python LeafSystems with loggers, witness functions for the discoveries
@@ -42,7 +42,7 @@ from ..wiring.names import Port
 from ..wiring.stages import Layout
 from ..model.map_slots import SlotOverflow
 from ..wiring.compiled_loop import can_compile
-from .event_run import run_compiled_loop
+from .event_run import chunk_ends, run_compiled_loop
 from .fast_path import fast_diagram, fast_signals
 from .reach_watch import ReachWatch
 from .result import Result, summarize
@@ -52,8 +52,6 @@ __all__ = ["IMPLEMENTATIONS", "Result", "simulate", "simulate_continuous_and_dis
 IMPLEMENTATIONS = ("fast", "compiled", "modular")
 
 
-CHUNK_S = 0.5  # our choice: the run advances to every multiple of 0.5 s (progress, stop checks), whether or not
-# progress is shown, so that results do not depend on it and a shorter run is the start of a longer one
 
 
 def _run(simulator, duration: float, progress: Callable[[float], None] | None, watch=None):
@@ -65,8 +63,7 @@ def _run(simulator, duration: float, progress: Callable[[float], None] | None, w
     if config_accuracy > 0:
         simulator.get_mutable_context().SetAccuracy(config_accuracy)
     simulator.Initialize()
-    ends = [CHUNK_S * i for i in range(1, int(np.ceil(duration / CHUNK_S)))] + [duration]
-    for t in ends:
+    for t in chunk_ends(duration):
         status = simulator.AdvanceTo(t)
         if status.reason() == SimulatorStatus.ReturnReason.kReachedTerminationCondition:
             return {"time_s": float(status.return_time()), "message": status.FormatMessage()}
@@ -157,6 +154,8 @@ def _path_for(scenario, implementation: str) -> str:
     if implementation == "fast":
         return "fast" if can_compile(scenario) is None or not (scenario.has_online_map or scenario.is_wheeled) \
             else "modular"
+    if implementation == "compiled" and scenario.esc.is_discrete:
+        raise ValueError("the 'compiled' path is for the continuous ESC; use 'fast' or 'modular'")
     if implementation == "compiled" and (scenario.has_online_map or scenario.is_wheeled or scenario.source.noise_std > 0):
         return "modular"
     return implementation
@@ -223,8 +222,8 @@ def _simulate_with_fallback(build, scenario, duration, implementation, progress)
             reason = _unsafe(scenario, signals)
         except SlotOverflow as err:
             reason = f"the map outgrew its compiled slots ({err})"
-        except RuntimeError as err:
-            reason = f"the integrator failed ({str(err).splitlines()[0][:80]})"
+        except (RuntimeError, ValueError, NotImplementedError) as err:  # the integrator, or a compiled form
+            reason = f"{type(err).__name__}: {(str(err).splitlines() or [''])[0][:100]}"
         if reason is None:
             return _result(scenario, t, signals, stats)
     t, signals, stats = run_diagram(build, scenario, duration, "modular", progress)

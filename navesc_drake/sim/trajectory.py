@@ -68,8 +68,8 @@ def on_grid(times, period: float) -> np.ndarray:
 def held(log, period: float, times, right=None, current=None) -> np.ndarray:
     """(m, n) values of a signal held between sample times, at ``times``, from its ``log`` taken every
     ``period`` (the k-th entry, logged at k period before that sample's update, is the value held on
-    ((k - 1) period, k period]) and ``current``, the value held now (after the last update, not yet
-    logged). At a sample time the value before that sample's update (as a logger sees it), or where
+    ((k - 1) period, k period]) and ``current``, (the value held now, the time now): after the last
+    update, not yet logged unless now is itself a sample time. At a sample time the value before that sample's update (as a logger sees it), or where
     ``right`` (a boolean mask) is set the value after it. A rewound integration logs some sample times
     twice; the later sample stands."""
     t, data = log.sample_times(), log.data()
@@ -77,9 +77,11 @@ def held(log, period: float, times, right=None, current=None) -> np.ndarray:
     last = {k: i for i, k in enumerate(index)}  # later entries overwrite
     keys = np.array(sorted(last))
     values = data[:, [last[k] for k in keys]].T
-    if current is not None:
-        keys = np.r_[keys, keys[-1] + 1]
-        values = np.vstack([values, np.asarray(current, dtype=float)[None, :]])
+    if current is not None:  # (value, time now): held on (floor(now / P) P, ...] once off the grid
+        value, now = current
+        if not on_grid([now], period)[0]:
+            keys = np.r_[keys, int(np.floor(now / period)) + 1]
+            values = np.vstack([values, np.asarray(value, dtype=float)[None, :]])
     x = np.asarray(times, dtype=float) / period
     want = np.ceil(x - GRID_TOL).astype(int)
     if right is not None:
@@ -167,11 +169,14 @@ class Trajectory:
         return sample(B, X, F, t, starts)
 
     def samples(self, times) -> tuple[np.ndarray, np.ndarray]:
-        """(states, map parameters) at ``times`` from all pieces (a time on a boundary: the earlier)."""
+        """(states, map parameters) at ``times`` (a time on a boundary: the earlier piece), from the
+        pieces that span them only (a run's watch samples its last chunk, not the whole run again)."""
         times = np.asarray(times, dtype=float)
-        B, X, F, starts = self.interpolant(self.pieces)
+        if not len(times):
+            return np.zeros((0, self.pieces[0].X.shape[1])), np.zeros((0, len(self.pieces[0].params)))
         ends = np.array([p.end for p in self.pieces])
         which = np.minimum(np.searchsorted(ends, times - 1e-12, side="left"), len(self.pieces) - 1)
-        params = np.vstack([p.params[None, :] for p in self.pieces])[which] if len(self.pieces[0].params) \
-            else np.zeros((len(times), 0))
+        first, last = int(which.min()), int(which.max())
+        B, X, F, starts = self.interpolant(self.pieces[first : last + 1])
+        params = np.vstack([p.params[None, :] for p in self.pieces])[which]
         return sample(B, X, F, times, starts), params

@@ -16,7 +16,7 @@ integrator as another), so that phi is evaluated once per derivative evaluation.
 from __future__ import annotations
 
 import dataclasses
-from typing import Callable, Sequence
+from typing import Sequence
 
 import numpy as np
 from pydrake.symbolic import (
@@ -50,19 +50,15 @@ def _discrete_vector(values) -> np.ndarray:
 
 @dataclasses.dataclass
 class SymbolicForm:
-    """The equations of a Diagram on symbolic time, state, input and parameters: what a
-    SymbolicVectorSystem is made of, and the symbolic values of any further output ports (``signals``,
-    for evaluating them on a logged trajectory afterwards)."""
+    """The equations of a Diagram on symbolic time, state and input: what a SymbolicVectorSystem is made of."""
 
     time: Variable
     state: np.ndarray
     input: np.ndarray
-    parameter: np.ndarray
     dynamics: list
     output: list
     x0: np.ndarray
     period: float
-    signals: dict  # name -> list of Expressions
 
     def system(self, name: str) -> SymbolicVectorSystem:
         """The SymbolicVectorSystem of these equations."""
@@ -71,8 +67,8 @@ class SymbolicForm:
         everything = list(self.dynamics) + list(self.output)
         reads_time = any(_as_expression(v).GetVariables().include(self.time) for v in everything)
         system = SymbolicVectorSystem(
-            time=self.time if reads_time else None, state=self.state, input=self.input, parameter=self.parameter,
-            dynamics=self.dynamics, output=self.output, time_period=self.period,
+            time=self.time if reads_time else None, state=self.state, input=self.input, dynamics=self.dynamics,
+            output=self.output, time_period=self.period,
         )
         system.set_name(name)
         return system
@@ -84,13 +80,8 @@ def symbolic_form(
     context: Context | None = None,
     input_size: int | None = None,
     stateless_period: float = 0.0,
-    parameters: Callable | None = None,
-    signals: dict | None = None,
 ) -> SymbolicForm:
-    """The SymbolicForm of ``diagram`` (see ``symbolic_system``); ``parameters(symbolic_diagram,
-    symbolic_context)`` may put symbolic Variables in the converted Context's parameters and returns them
-    (they become the system's numeric parameters); ``signals`` maps names to (system name, port name)
-    pairs whose symbolic values to keep."""
+    """The SymbolicForm of ``diagram`` (see ``symbolic_system``)."""
     context = diagram.CreateDefaultContext() if context is None else context
     x0 = initial_state(diagram, context)
     symbolic = diagram.ToSymbolic()
@@ -104,11 +95,9 @@ def symbolic_form(
         n_in = symbolic.get_input_port(0).size()
         u = MakeVectorVariable(max(n_in, input_size or 0), "u")
         symbolic.get_input_port(0).FixValue(sym_context, [Expression(v) for v in u[:n_in]])
-    p = np.array([], dtype=object) if parameters is None else np.asarray(parameters(symbolic, sym_context))
     dynamics = _dynamics(symbolic, context, sym_context)
     values = _outputs(symbolic, sym_context, outputs)
-    kept = {name: _outputs(symbolic, sym_context, [pair]) for name, pair in (signals or {}).items()}
-    return SymbolicForm(t, x, u, p, list(dynamics), values, x0, period, kept)
+    return SymbolicForm(t, x, u, list(dynamics), values, x0, period)
 
 
 def symbolic_system(

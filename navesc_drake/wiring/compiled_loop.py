@@ -35,7 +35,7 @@ from pydrake.systems.primitives import RandomSource
 from ..model.map_slots import flag_parameters, map_parameters, symbolic_map
 from .diagrams import build_diagram, build_probe_loop
 from .grouped import CompiledGroups, compile_groups
-from .names import Port, System
+from .names import System
 from .vectorized import vectorize
 
 __all__ = ["CompiledLoop", "build_compiled_loop", "can_compile"]
@@ -95,14 +95,11 @@ class CompiledLoop:
         """The VectorLogSink of the unit noise samples (at their own period), or None."""
         return self.compiled.replaced_logs.get(System.MEASUREMENT_NOISE)
 
-    def _group_of(self, leaf: str) -> int:
-        return next(g for g, members in enumerate(self.compiled.groups) if leaf in members)
-
-    def set_map(self, context: Context, map_state) -> None:
-        """Write the map of ``map_state`` (a MapState) into ``context``."""
+    def set_map(self, context: Context, map_state, params=None) -> None:
+        """Write the map of ``map_state`` (a MapState; or its ``map_parameters``, ``params``) into ``context``."""
         system = self.compiled.system_of(System.NAVIGATION_FUNCTION)
         system.GetMyMutableContextFromRoot(context).get_mutable_numeric_parameter(0).SetFromVector(
-            self.map_parameters(map_state))
+            self.map_parameters(map_state) if params is None else params)
 
     def map_parameters(self, map_state) -> np.ndarray:
         """The NavigationFunction's parameter vector for ``map_state`` (empty for a fixed map): by
@@ -173,7 +170,7 @@ class CompiledLoop:
         return out
 
 
-def _signal_ports(scenario, built) -> dict:
+def _signal_ports(built) -> dict:
     out = {}
     for name, p in built.loop.signals().items():
         out[name] = (p.get_system().get_name(), int(p.get_index()))
@@ -219,7 +216,7 @@ def build_compiled_loop(scenario) -> CompiledLoop:
     context.SetContinuousState(compiled.x0)
     for g, x in compiled.discrete_x0.items():
         compiled.built[g].hold.GetMyMutableContextFromRoot(context).SetDiscreteState(x)
-    loop = CompiledLoop(diagram, context, compiled, _signal_ports(scenario, modular), n_fixed, n_slots, map_state,
+    loop = CompiledLoop(diagram, context, compiled, _signal_ports(modular), n_fixed, n_slots, map_state,
                         None if detector is None else detector.rules,
                         scenario.source.noise_period if scenario.source.noise_std > 0 else 0.0)
     if map_state is not None:

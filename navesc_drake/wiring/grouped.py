@@ -135,10 +135,13 @@ class CompiledGroups:
     x0: np.ndarray  # the Diagram's continuous state at t = 0
     discrete_x0: dict  # group index -> its discrete state at t = 0
 
+    def group_of(self, leaf: str) -> int:
+        """The index of the group that holds ``leaf``."""
+        return next(g for g, members in enumerate(self.groups) if leaf in members)
+
     def system_of(self, leaf: str):
         """The SymbolicVectorSystem that computes ``leaf``'s outputs (and its parameters)."""
-        g = next(g for g, members in enumerate(self.groups) if leaf in members)
-        return self.built[g].output
+        return self.built[self.group_of(leaf)].output
 
 
 def _wiring(diagram: Diagram) -> dict:
@@ -223,7 +226,7 @@ def _svs(name, time, state, inputs, params, dynamics, outputs, period=0.0):
     return system
 
 
-def _group_system(builder, index, members, forms, sources, exported, time) -> _Group:
+def _group_system(builder, members, forms, sources, exported, time) -> _Group:
     """Add one group's systems to ``builder``. A continuous (or stateless) group is one
     SymbolicVectorSystem. A discrete group x+ = f(x, u) is a stateless one computing f, a ZeroOrderHold
     sampling it every period (it holds x), and a stateless one computing the outputs from the held x: all
@@ -253,14 +256,12 @@ def _group_system(builder, index, members, forms, sources, exported, time) -> _G
     return _Group([update] + ([output] if output else []), output, external, ports, hold, period)
 
 
-def _exported(groups, forms, sources, replaced_inputs):
-    """The output ports that some other group (or a replaced system) reads, in a fixed order."""
+def _exported(groups, sources):
+    """The output ports that another group reads, in a fixed order."""
     where = {leaf: g for g, members in enumerate(groups) for leaf in members}
     out = []
-    for (leaf, i), src in sorted(sources.items()):
-        if forms.get(leaf) is None and leaf not in replaced_inputs:
-            continue
-        if src[0] in where and (leaf not in where or where[leaf] != where[src[0]]) and src not in out:
+    for (leaf, _), src in sorted(sources.items()):
+        if src[0] in where and where[leaf] != where[src[0]] and src not in out:
             out.append(src)
     return out
 
@@ -288,12 +289,12 @@ def compile_groups(diagram: Diagram, context: Context, groups: list, replace: di
         forms[name] = leaf_form(system, system.GetMyContextFromRoot(context), time, parameters.get(name))
     sources = {k: v for k, v in _wiring(diagram).items() if k[0] in forms and (v[0] in forms or v[0] in replace)}
     _check_dropped(diagram, forms, replace)
-    exported = _exported(groups, forms, sources, set())
+    exported = _exported(groups, sources)
     builder = DiagramBuilder()
     new = {name: builder.AddNamedSystem(name, make()) for name, (make, _) in replace.items()}
     replaced_logs = {name: LogVectorOutput(new[name].get_output_port(0), builder, period)
                      for name, (_, period) in replace.items() if period}
-    built = {g: _group_system(builder, g, group, forms, sources, exported, time) for g, group in enumerate(groups)}
+    built = {g: _group_system(builder, group, forms, sources, exported, time) for g, group in enumerate(groups)}
     out_port = _group_outputs(builder, built, forms)
     for name, system in new.items():
         for j in range(system.num_output_ports()):

@@ -18,7 +18,7 @@ from .esc_loop import add_measurement, anti_windup_limit
 from .loops import add_controller, add_filter_input
 from .names import Port, System
 
-__all__ = ["Layout", "Stages", "build_measurement", "build_stages"]
+__all__ = ["Layout", "Stages", "build_stages"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -57,7 +57,7 @@ class Stages:
     integrator: object
 
 
-def build_measurement(scenario, layout: Layout) -> Diagram:
+def _measurement(scenario, layout: Layout) -> Diagram:
     """The measurement stage: input the position q (the first signal of ``layout``, with the unit noise
     sample appended when the source is noisy), output y (phi - offset, or psi for a loop that uses the
     barrier)."""
@@ -102,4 +102,4 @@ def build_stages(scenario, logged: bool = True) -> Stages:
     controller = builder.Build()
     controller.set_name(System.CONTROLLER_STAGE)
     ports = [(source[name][0].get_name(), source[name][1]) for name, _ in signals]
-    return Stages(build_measurement(scenario, layout), controller, layout, ports, hpf, esc)
+    return Stages(_measurement(scenario, layout), controller, layout, ports, hpf, esc)

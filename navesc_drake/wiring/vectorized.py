@@ -1,7 +1,7 @@
 """Symbolic Expressions evaluated on numpy arrays: the compiled systems' output equations applied to a
 whole logged trajectory at once.
 
-The compiled paths log the state (sampled from the integrator's dense output) and compute the derived
+The compiled paths log the state (interpolated between the integrator's recorded steps) and compute the derived
 signals (phi, e, q, ...) afterwards. ``vectorize(expressions, variables)`` walks each Expression once and
 returns a function of arrays, one per variable, that evaluates every expression elementwise with numpy
 from a tape of operations built once (pydrake exposes no identity of shared subexpressions, so one

@@ -35,7 +35,7 @@ def WheeledPlant_(T):
         w' = (w_cmd(twist) - w) / tau, (x, y)' = R(theta) (W^+ w)_xy, theta' = (W^+ w)_Omega.
 
         Args:
-            geometry: the WheelGeometry (kinematics, limits, time constant, heading gain).
+            geometry: the WheelGeometry (kinematics, wheel limit, time constant).
             pose0: (x, y, theta) at t = 0; the wheels start at rest.
         Ports:
             input ``twist`` (3); outputs ``q`` (2), ``pose`` (3), ``wheel_speeds`` (n).

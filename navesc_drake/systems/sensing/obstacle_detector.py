@@ -106,14 +106,15 @@ class ObstacleDetector(LeafSystem):
     def _proximity(self, context, i) -> float:
         if i in self.map_state(context).discovered:
             return 1.0
-        q = self._q(context)
-        return float(self._rules.world.obstacles[i].signed_distance(q[0], q[1])) - self._rules.detection.range
+        return self._rules.margin(i, self._q(context))
 
     def _set(self, state, s: MapState) -> None:
         state.get_mutable_abstract_state(self._state).set_value(s)
 
     def _on_proximity(self, context, state, i):
-        s = self._rules.discover(self.map_state(context), [i], context.get_time(), self._q(context), self._f0(context))
+        s, q = self.map_state(context), self._q(context)
+        near = [i] + [j for j in self._rules.within_range(s, q) if j != i]  # a tie: both at once
+        s = self._rules.discover(s, near, context.get_time(), q, self._f0(context))
         self._set(state, s)
         return EventStatus.Succeeded()
 
