@@ -149,3 +149,13 @@ def test_the_papers_plus_one_rule_stops_at_a_spurious_minimum_in_the_omni_world(
     assert not s["reached"] and not s["collided"] and s["map"]["k"] == 3.0
     minima = local_minima(r.final_map, r.scenario.make_source_field())
     assert minima and min(np.hypot(*(np.array(m) - r.p_hat[-1])) for m in minima) < 0.05
+
+
+def test_without_anti_windup_mecanum_known_leaves_the_workspace():
+    """The YAML's reason for the cap: with no map update at all, C = -200 runs the centre away from a robot
+    held to 0.8 m/s, and the robot follows it out of the workspace."""
+    base = load_scenario("mecanum_known")
+    sc = dataclasses.replace(base, robot=dataclasses.replace(base.robot, anti_windup=False))
+    s = simulate(sc).summary
+    assert s["status"] == "left_workspace" and 30.0 < s["stop_time_s"] < 36.0
+    assert base.robot.anti_windup  # the bundled run keeps the cap

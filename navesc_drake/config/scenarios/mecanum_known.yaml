@@ -34,9 +34,13 @@ navigation:
 robot: !Mecanum             # paper: Neobotix MPO-500
   tracking_gain: 4.0        # our choice: v = v_ref + 4 (q_ref - q)
   linear_limit: 0.8         # paper: the maximum linear speed was limited to 0.8 m/s
+                            # applied to the speed |v| (our choice: the paper's table gives 0.8 m/s for
+                            # v_x and v_y; per axis would allow 1.13 m/s diagonally, beyond the MPO-500's
+                            # published 0.9 m/s top speed)
   time_constant: 0.05       # our choice: the wheel motors' first-order time constant
   heading_deg: 0.0          # our choice: the heading held
   anti_windup: true         # our choice: the ESC centre no faster than 0.8 m/s
+                            # (the paper has none; measured: without it the robot leaves the workspace at 33.2 s, with no map update at all)
   footprint: !Rectangle     # paper: Table II
     length: 0.986           # paper: 986 mm
     width: 0.662            # paper: 662 mm

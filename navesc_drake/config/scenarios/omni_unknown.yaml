@@ -43,6 +43,7 @@ robot: !Omni                # paper: the triple-omniwheel robot (Table III)
   time_constant: 0.05       # our choice: the wheel motors' first-order time constant
   heading_deg: 0.0          # paper: angular speed 0 (heading held)
   anti_windup: true         # our choice: the ESC centre no faster than 0.6 m/s
+                            # (the paper has none; measured: without it the robot hits the obstacle at (2.5, 0.75) at 126.3 s)
   footprint: !Circle        # our choice: the robot as a disc
     radius: 0.2             # our choice: 0.2 m
 start: [0.0, 0.0]           # our choice: the start at (0, 0)
