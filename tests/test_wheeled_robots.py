@@ -90,6 +90,15 @@ def test_mecanum_runs(name):
     check_robot_run(simulate(sc))
 
 
+def test_mecanum_unknown_as_the_paper_ran_it():
+    """The paper's sampled ESC (omega_s = 10 omega) on the unknown map: slower than the continuous loop, it
+    reaches the source collision-free after 150 s, having found four obstacles at k = 4."""
+    r = simulate(load_scenario("mecanum_unknown_sampled"))
+    check_robot_run(r)
+    assert 150.0 < r.summary["time_to_reach_s"] < 200.0
+    assert r.summary["map"]["k"] == len(r.summary["map"]["discoveries"]) == 4
+
+
 def test_mecanum_partial(partial_run):
     assert partial_run.scenario.duration <= 150
     check_robot_run(partial_run)

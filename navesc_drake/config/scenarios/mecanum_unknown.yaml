@@ -25,9 +25,8 @@ esc:
   alpha: 0.15               # paper: alpha = 0.15
   C: -200.0                 # paper: C_x = C_y = -200 (violates Theorem 1's |C| << h, as the paper says)
   h: 3.9269908169872414     # paper: h = omega / 2
-  loop: !Paper {}           # our choice, measured: the paper discretises at omega_s = 10 omega, but in our
-                            # model that run is still 2.8 m from the source at 150 s (the sampled loop is
-                            # slower); the continuous ESC reaches it at 122 s. Set 10 to compare.
+  loop: !Paper {}           # our choice: the continuous ESC (it reaches the source at 122 s); the paper
+                            # discretises at omega_s = 10 omega: mecanum_unknown_sampled, which needs 161 s
 navigation:
   k: 0.0                    # paper: k starts equal to zero
   k_policy: !Increment {}   # paper: k is incremented by one when a new obstacle is detected
