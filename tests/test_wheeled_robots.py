@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from navesc_drake import load_scenario, simulate
+from navesc_drake.errors import ScenarioError
 from navesc_drake.model.mecanum import mecanum_geometry
 from navesc_drake.systems import BaseCommand, WheeledPlant
 from navesc_drake.model.omni import omni_geometry
@@ -168,3 +169,15 @@ def test_without_anti_windup_mecanum_known_leaves_the_workspace():
     s = simulate(sc).summary
     assert s["status"] == "left_workspace" and 30.0 < s["stop_time_s"] < 36.0
     assert base.robot.anti_windup  # the bundled run keeps the cap
+
+
+def test_without_the_position_loop_the_esc_loses_the_gradient():
+    """tracking_gain 0 (feed-forward only, a cmd_vel node): the saturated robot falls behind its probe, the
+    sensor reads where the robot is, and the ESC centre wanders off; the robot still collides with nothing."""
+    base = load_scenario("mecanum_known")
+    sc = dataclasses.replace(base, robot=dataclasses.replace(base.robot, tracking_gain=0.0))
+    s = simulate(sc).summary
+    assert s["status"] == "completed" and not s["reached"] and s["final_error_m"] > 1.0
+    bad = dataclasses.replace(base, robot=dataclasses.replace(base.robot, tracking_gain=-1.0))
+    with pytest.raises(ScenarioError, match="tracking_gain"):
+        simulate(bad)

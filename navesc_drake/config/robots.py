@@ -35,7 +35,8 @@ class Particle:
 class _Wheeled:
     """What the wheeled specs share (a base, not a variant: no variant inherits from another, since the
     YAML union matches variants by type). A wheeled robot follows the probe reference with
-    v = v_ref + tracking_gain (q_ref - q); ``linear_limit`` [m/s] is the model's own (norm or per axis);
+    v = v_ref + tracking_gain (q_ref - q) (tracking_gain 0: feed-forward only, as a ROS node that publishes
+    the ESC's velocity as cmd_vel, with no position loop); ``linear_limit`` [m/s] is the model's own (norm or per axis);
     ``time_constant`` [s] the wheels' first-order lag; ``heading_deg`` the heading held. ``anti_windup``:
     cap the ESC centre's speed |p_hat'| at the linear limit, so the integrator does not run away from a
     robot that cannot follow."""
@@ -54,10 +55,12 @@ class _Wheeled:
     def problems(self) -> list[tuple[str, str]]:
         """(field, problem) for every value that cannot make this robot."""
         out = []
-        for name in ("tracking_gain", "linear_limit", "time_constant"):
+        for name in ("linear_limit", "time_constant"):
             v = getattr(self, name)
             if not (math.isfinite(v) and v > 0):
                 out.append((name, f"must be positive, got {v:g}"))
+        if not (math.isfinite(self.tracking_gain) and self.tracking_gain >= 0):
+            out.append(("tracking_gain", f"must be >= 0 (0: feed-forward only), got {self.tracking_gain:g}"))
         if not math.isfinite(self.heading_deg):
             out.append(("heading_deg", "must be finite"))
         for field, problem in _footprint_problems(self.footprint):

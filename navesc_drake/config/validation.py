@@ -193,9 +193,11 @@ def _check_detection(c: _Checker, sc) -> None:
 
 def _check_run(c: _Checker, sc) -> None:
     c.problems("robot", getattr(sc.robot, "problems", list)())
-    for name in ("tracking_gain", "linear_limit", "time_constant"):
+    for name in ("linear_limit", "time_constant"):
         if hasattr(sc.robot, name):
             c.positive(f"robot.{name}", getattr(sc.robot, name))
+    if hasattr(sc.robot, "tracking_gain"):  # 0: feed-forward only, the ESC's velocity sent as cmd_vel
+        c.non_negative("robot.tracking_gain", sc.robot.tracking_gain, " (0: feed-forward only)")
     c.vec2("start", sc.start)
     c.positive("duration", sc.duration)
     c.positive("goal_tolerance", sc.goal_tolerance)

@@ -36,6 +36,8 @@ detection: !Proximity       # paper: "when a new obstacle is found, the NF is up
   range: 1.5                # our choice: 1.5 m from the real boundary to the robot's centre
 robot: !Mecanum             # paper: Neobotix MPO-500
   tracking_gain: 4.0        # our choice: v = v_ref + 4 (q_ref - q)
+                            # (measured: with 0, feed-forward only as a cmd_vel node, no robot run
+                            # here reaches the source: the robot lags its probe and the ESC loses the gradient)
   linear_limit: 0.8         # paper: the maximum linear speed was limited to 0.8 m/s
                             # applied to the speed |v| (our choice: the paper's table gives 0.8 m/s for
                             # v_x and v_y; per axis would allow 1.13 m/s diagonally, beyond the MPO-500's

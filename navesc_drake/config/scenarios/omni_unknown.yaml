@@ -39,6 +39,8 @@ detection: !Proximity       # paper: detected when the robot gets close to an ob
   range: 0.5                # our choice: 0.5 m from the real boundary to the robot's centre
 robot: !Omni                # paper: the triple-omniwheel robot (Table III)
   tracking_gain: 4.0        # our choice: v = v_ref + 4 (q_ref - q)
+                            # (measured: with 0, feed-forward only as a cmd_vel node, no robot run
+                            # here reaches the source: the robot lags its probe and the ESC loses the gradient)
   linear_limit: 0.6         # paper: |v_x|, |v_y| <= 0.6 m/s
   time_constant: 0.05       # our choice: the wheel motors' first-order time constant
   heading_deg: 0.0          # paper: angular speed 0 (heading held)
