@@ -81,3 +81,20 @@ def test_cli_linearises_and_says_which_model_and_map(name):
     assert set(data["model"]) == {"averaged", "floquet"} and data["map"]["k"] > 0
     assert all(len(v) == 2 for v in data["averaged_eigenvalues"] + data["floquet_exponents"])
     assert all(v[0] < 0 for v in data["averaged_eigenvalues"] + data["floquet_exponents"])
+
+
+def test_a_robot_with_the_continuous_esc_is_analysed_with_its_plant():
+    """The whole loop, plant included: the monodromy holds the pose and the wheel speeds, and its exponents
+    hold the plant's own rates, predicted independently: the wheels' lag -1/tau and the heading hold
+    -k_theta (which the tracking loop does not touch)."""
+    from navesc_drake.config.esc import Paper
+
+    base = load_scenario("mecanum_known")
+    sc = dataclasses.replace(base, esc=dataclasses.replace(base.esc, loop=Paper()))
+    fl = floquet_analysis(sc)
+    assert fl.state_names[:3] == ["eta", "p_hat_x", "p_hat_y"] and "theta" in fl.state_names
+    assert len(fl.state_names) == 3 + 3 + 4 and fl.newton_residuals[-1] < 1e-9
+    g = sc.make_geometry()
+    assert np.min(np.abs(fl.exponents - (-1.0 / g.time_constant))) < 1e-3 / g.time_constant
+    assert np.min(np.abs(fl.exponents - (-g.heading_gain))) < 0.05 * g.heading_gain
+    assert np.all(fl.exponents.real < 0)  # the orbit is stable

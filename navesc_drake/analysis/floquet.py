@@ -10,8 +10,9 @@ averaged eigenvalues and one close to -h (the high-pass filter).
 
 The same holds for the normalized loop (one more state, the filtered mean square s of e) and for the
 sampled ESC, whose probe loop is discrete: Phi_T is then the composition of the omega_s / omega updates in
-one period, differentiated through each update. A wheeled robot's loop is analysed as its probe loop (the
-plant assumed to follow its reference; its own states are not in M). The map is the scenario's known one
+one period, differentiated through each update. A wheeled robot with the continuous ESC is analysed with
+its plant in the loop (pose and wheel speeds in M, the speed and wheel limits' kinks differentiated on the
+side the orbit is on); with the sampled ESC as its probe loop (the plant assumed to follow its reference). The map is the scenario's known one
 or ``obstacle_map``.
 """
 
@@ -32,7 +33,7 @@ from pydrake.systems.analysis import (
 from ..model.detection import NoDetection
 from ..model.dither import dither
 from ..wiring.compiled import initial_state
-from ..wiring.diagrams import build_probe_loop
+from ..wiring.diagrams import build_diagram, build_probe_loop
 from .linearization import source_time_and_position
 
 __all__ = ["FloquetAnalysis", "PeriodMap", "floquet_analysis"]
@@ -41,7 +42,8 @@ __all__ = ["FloquetAnalysis", "PeriodMap", "floquet_analysis"]
 _LABELS = {1: ["eta"], 2: ["p_hat_x", "p_hat_y"], 3: ["p_hat_x", "p_hat_y", "s"],
            # the sampled integrator also holds, for the plant, its last command, reference and sample time
            7: ["p_hat_x", "p_hat_y", "v_x", "v_y", "r_x", "r_y", "t_n"]}
-CORE = ("eta", "p_hat_x", "p_hat_y", "s")  # the loop's own state; the sampled integrator's memory is not
+# the loop's own state (the plant's too, where it is in the Diagram); the sampled integrator's memory is not
+CORE = ("eta", "p_hat_x", "p_hat_y", "s", "x", "y", "theta") + tuple(f"w_{i}" for i in range(8))
 
 
 def _state_values(context):
@@ -69,9 +71,14 @@ def _state_names(built) -> list[str]:
     n = len(_state_values(ctx))
     names = [""] * n
     _set_state(ctx, np.arange(n, dtype=float))
-    for s in (built.loop.filter, built.loop.esc):
+    systems = [(built.loop.filter, None), (built.loop.esc, None)]
+    if built.loop.plant is not None and built.loop.plant.pose is not None:
+        n_wheels = built.loop.plant.wheel_speeds.size()
+        systems.append((built.loop.plant.plant, ["x", "y", "theta"] + [f"w_{i}" for i in range(n_wheels)]))
+    for s, labels in systems:
         vals = _state_values(s.GetMyContextFromRoot(ctx))
-        for v, label in zip(vals, _LABELS.get(len(vals), [f"{s.get_name()}_{i}" for i in range(len(vals))])):
+        labels = labels or _LABELS.get(len(vals), [f"{s.get_name()}_{i}" for i in range(len(vals))])
+        for v, label in zip(vals, labels):
             names[int(v)] = label
     return names
 
@@ -95,7 +102,10 @@ class PeriodMap:
             integration_scheme=scheme, max_step_size=self.T / steps_per_period, use_error_control=False
         )
         fixed = dataclasses.replace(scenario, detection=NoDetection()) if scenario.has_online_map else scenario
-        self.built = build_probe_loop(fixed)
+        # a wheeled robot with the continuous ESC: the whole loop, plant included; with the sampled ESC
+        # (a hybrid Diagram) its probe loop, the plant assumed to follow its reference
+        self.with_plant = scenario.is_wheeled and not scenario.esc.is_discrete
+        self.built = build_diagram(fixed, with_loggers=False) if self.with_plant else build_probe_loop(fixed)
         self.diagram = self.built.diagram
         self.diagram_ad = self.diagram.ToAutoDiffXd()
         self.state_names = _state_names(self.built)
@@ -126,6 +136,12 @@ class PeriodMap:
         esc = self.built.loop.esc.GetMyMutableContextFromRoot(ctx)
         n = len(_state_values(esc))
         _set_state(esc, self._esc_state(np.asarray(p_hat, dtype=float), n))
+        if self.with_plant:  # the robot on its probe reference, at its heading, wheels at rest
+            plant = self.built.loop.plant.plant.GetMyMutableContextFromRoot(ctx)
+            x = plant.get_continuous_state_vector().CopyToVector()
+            x[:2] = np.asarray(p_hat, dtype=float) + self.scenario.esc.alpha * np.array(dither(self.scenario.esc.omega, self.t0))
+            x[3:] = 0.0
+            plant.SetContinuousState(x)
         return initial_state(self.diagram, ctx)[self.core]
 
     def _esc_state(self, p_hat, n: int):
