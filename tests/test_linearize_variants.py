@@ -37,14 +37,27 @@ def test_the_sampled_monodromy_tends_to_the_continuous_loop(ratio):
 
 
 def test_the_sampled_monodromy_matches_finite_differences():
-    sc = load_scenario("mecanum_known")
+    base = load_scenario("particle_static")
+    sc = dataclasses.replace(base, esc=dataclasses.replace(base.esc, loop=Sampled(10.0)))
     fl = floquet_analysis(sc)
     pm = PeriodMap(sc, t0=0.0)
-    x0 = pm.initial_guess(sc.source.position)
+    x0 = fl.orbit_initial_state
     _, M = pm.monodromy(x0)
     d = 1e-6
     fd = np.column_stack([(pm(x0 + d * e) - pm(x0 - d * e)) / (2 * d) for e in np.eye(len(x0))])
-    assert np.abs(M - fd).max() < 1e-5 * max(1.0, np.abs(M).max())
+    assert np.abs(M - fd).max() < 1e-6 * max(1.0, np.abs(M).max())
+    np.testing.assert_allclose(M, fl.monodromy, atol=1e-12)
+
+
+def test_a_robot_with_the_sampled_esc_is_analysed_with_its_plant():
+    """The hybrid loop (a continuous plant, a discrete ESC): its exponents hold the plant's own rates."""
+    sc = load_scenario("mecanum_known")
+    fl = floquet_analysis(sc)
+    assert len(fl.state_names) == 10 and fl.newton_residuals[-1] < 1e-9
+    g = sc.make_geometry()
+    assert np.min(np.abs(fl.exponents - (-1.0 / g.time_constant))) < 1e-3 / g.time_constant
+    assert np.min(np.abs(fl.exponents - (-g.heading_gain))) < 0.05 * g.heading_gain
+    assert np.all(fl.exponents.real < 0)
 
 
 def test_the_normalized_loop_linearises_to_its_closed_form():

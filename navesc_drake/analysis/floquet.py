@@ -10,9 +10,9 @@ averaged eigenvalues and one close to -h (the high-pass filter).
 
 The same holds for the normalized loop (one more state, the filtered mean square s of e) and for the
 sampled ESC, whose probe loop is discrete: Phi_T is then the composition of the omega_s / omega updates in
-one period, differentiated through each update. A wheeled robot with the continuous ESC is analysed with
-its plant in the loop (pose and wheel speeds in M, the speed and wheel limits' kinks differentiated on the
-side the orbit is on); with the sampled ESC as its probe loop (the plant assumed to follow its reference). The map is the scenario's known one
+one period, differentiated through each update. A wheeled robot is analysed with its plant in the loop
+(pose and wheel speeds in M, the speed and wheel limits' kinks differentiated on the side the orbit is on);
+with the sampled ESC the Diagram is hybrid, and the period map integrates the plant between the updates. The map is the scenario's known one
 or ``obstacle_map``.
 """
 
@@ -32,7 +32,6 @@ from pydrake.systems.analysis import (
 
 from ..model.detection import NoDetection
 from ..model.dither import dither
-from ..wiring.compiled import initial_state
 from ..wiring.diagrams import build_diagram, build_probe_loop
 from .linearization import source_time_and_position
 
@@ -47,22 +46,27 @@ CORE = ("eta", "p_hat_x", "p_hat_y", "s", "x", "y", "theta") + tuple(f"w_{i}" fo
 
 
 def _state_values(context):
-    """The context's state as one vector: the continuous state, or every discrete group in order."""
-    if context.num_discrete_state_groups():
-        return np.concatenate([context.get_discrete_state(i).CopyToVector()
-                               for i in range(context.num_discrete_state_groups())])
-    return context.get_continuous_state_vector().CopyToVector()
+    """The context's state as one vector: the continuous state, then every discrete group in order."""
+    parts = [context.get_continuous_state_vector().CopyToVector()]
+    parts += [context.get_discrete_state(i).CopyToVector() for i in range(context.num_discrete_state_groups())]
+    return np.concatenate(parts)
 
 
 def _set_state(context, x) -> None:
-    if context.num_discrete_state_groups():
-        i = 0
-        for g in range(context.num_discrete_state_groups()):
-            n = context.get_discrete_state(g).size()
-            context.SetDiscreteState(g, x[i : i + n])
-            i += n
-    else:
-        context.SetContinuousState(x)
+    i = context.num_continuous_states()
+    if i:
+        context.SetContinuousState(x[:i])
+    for g in range(context.num_discrete_state_groups()):
+        n = context.get_discrete_state(g).size()
+        context.SetDiscreteState(g, x[i : i + n])
+        i += n
+
+
+def _initialized(diagram, context) -> np.ndarray:
+    """The state after the diagram's initialization events (eta = y(t0)), as one vector."""
+    context = context.Clone()
+    Simulator(diagram, context).Initialize()
+    return _state_values(context)
 
 
 def _state_names(built) -> list[str]:
@@ -102,9 +106,8 @@ class PeriodMap:
             integration_scheme=scheme, max_step_size=self.T / steps_per_period, use_error_control=False
         )
         fixed = dataclasses.replace(scenario, detection=NoDetection()) if scenario.has_online_map else scenario
-        # a wheeled robot with the continuous ESC: the whole loop, plant included; with the sampled ESC
-        # (a hybrid Diagram) its probe loop, the plant assumed to follow its reference
-        self.with_plant = scenario.is_wheeled and not scenario.esc.is_discrete
+        # a wheeled robot: the whole loop, plant included (with the sampled ESC a hybrid Diagram)
+        self.with_plant = scenario.is_wheeled
         self.built = build_diagram(fixed, with_loggers=False) if self.with_plant else build_probe_loop(fixed)
         self.diagram = self.built.diagram
         self.diagram_ad = self.diagram.ToAutoDiffXd()
@@ -114,9 +117,13 @@ class PeriodMap:
         self._sim_ad = Simulator_[AutoDiffXd](self.diagram_ad)
         ApplySimulatorConfig(self.config, self._sim_ad)
         self.obstacle_map = obstacle_map
-        # a discrete loop's state is constant between its updates: stopping half a sample short of t0 + T
-        # takes exactly the updates at t0, t0 + T_s, ..., t0 + T - T_s (not one at t0 + T rounded below it)
-        self.end_margin = 0.5 * scenario.esc.sample_period if scenario.esc.is_discrete else 0.0
+        # the sampled ESC: start and end on the update times as Drake places them (k T_s), so that a period
+        # holds exactly the updates at t0, t0 + T_s, ..., t0 + T - T_s (the one at the end is still pending)
+        self.t_end = t0 + self.T
+        if scenario.esc.is_discrete:
+            Ts = scenario.esc.sample_period
+            k0, per = int(round(t0 / Ts)), int(round(self.T / Ts))
+            self.t0, self.t_end = k0 * Ts, (k0 + per) * Ts
         if obstacle_map is not None:
             name = self.built.loop.navigation.get_name()
             for diagram, sim in ((self.diagram, self._sim), (self.diagram_ad, self._sim_ad)):
@@ -142,7 +149,7 @@ class PeriodMap:
             x[:2] = np.asarray(p_hat, dtype=float) + self.scenario.esc.alpha * np.array(dither(self.scenario.esc.omega, self.t0))
             x[3:] = 0.0
             plant.SetContinuousState(x)
-        return initial_state(self.diagram, ctx)[self.core]
+        return _initialized(self.diagram, ctx)[self.core]
 
     def _esc_state(self, p_hat, n: int):
         """The integrator's state for p_hat. The sampled integrator also holds what it planned at the
@@ -167,7 +174,7 @@ class PeriodMap:
         if n > len(self.core):
             names = self.state_names
             p_hat = np.array([core[self.core.index(names.index("p_hat_x"))], core[self.core.index(names.index("p_hat_y"))]])
-            esc = [i for i, name in enumerate(names) if name not in ("eta",)]
+            esc = [i for i, name in enumerate(names) if name in _LABELS[7]]  # the sampled integrator's
             out[esc] = self._esc_state(p_hat, len(esc))
         if out.dtype == object:
             out = np.array([v if isinstance(v, AutoDiffXd) else AutoDiffXd(float(v)) for v in out], dtype=object)
@@ -178,7 +185,7 @@ class PeriodMap:
         ctx.SetTime(self.t0)
         _set_state(ctx, self.full(np.asarray(x0, dtype=float)).astype(float))
         self._sim.Initialize(_NO_INIT_EVENTS)  # x0 is the state: the filter must not reset eta
-        self._sim.AdvanceTo(self.t0 + periods * self.T - self.end_margin)
+        self._sim.AdvanceTo(self.t0 + periods * (self.t_end - self.t0))
         return _state_values(ctx)[self.core]
 
     def monodromy(self, x0) -> tuple[np.ndarray, np.ndarray]:
@@ -188,7 +195,7 @@ class PeriodMap:
         ctx.SetTime(AutoDiffXd(self.t0))
         _set_state(ctx, self.full(x_ad))
         self._sim_ad.Initialize(_NO_INIT_EVENTS)
-        self._sim_ad.AdvanceTo(self.t0 + self.T - self.end_margin)
+        self._sim_ad.AdvanceTo(self.t_end)
         xT = _state_values(ctx)[self.core]
         return ExtractValue(xT).flatten(), ExtractGradient(xT)
 

@@ -107,12 +107,9 @@ def models_used(scenario) -> dict:
     else:
         averaged = "the averaged model p_av' = K [I + (h/omega) J] grad phi"
     floquet = "the probe loop (the probe at p_hat + alpha z)"
-    if e.is_discrete:
-        floquet = f"the sampled probe loop: the monodromy of its {e.loop.sample_ratio:g} updates per dither period"
-    if scenario.is_wheeled and e.is_discrete:
-        floquet += (f"; the {scenario.robot.name} assumed to follow its reference (its pose and wheel speeds are "
-                    "not in the monodromy)")
-    elif scenario.is_wheeled:
+    if scenario.is_wheeled:
         floquet = (f"the whole loop with the {scenario.robot.name} (its pose and wheel speeds in the monodromy; "
                    "the speed and wheel limits differentiated on the side the orbit is on)")
+    if e.is_discrete:
+        floquet += f"; the ESC's {e.loop.sample_ratio:g} discrete updates per dither period differentiated through"
     return {"averaged": averaged, "floquet": floquet}
