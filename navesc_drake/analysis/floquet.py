@@ -12,8 +12,8 @@ The same holds for the normalized loop (one more state, the filtered mean square
 sampled ESC, whose probe loop is discrete: Phi_T is then the composition of the omega_s / omega updates in
 one period, differentiated through each update. A wheeled robot is analysed with its plant in the loop
 (pose and wheel speeds in M, the speed and wheel limits' kinks differentiated on the side the orbit is on);
-with the sampled ESC the Diagram is hybrid, and the period map integrates the plant between the updates. The map is the scenario's known one
-or ``obstacle_map``.
+with the sampled ESC the Diagram is hybrid, and the period map integrates the plant between the updates.
+The map is the scenario's known one or ``obstacle_map``.
 """
 
 from __future__ import annotations
@@ -119,11 +119,12 @@ class PeriodMap:
         self.obstacle_map = obstacle_map
         # the sampled ESC: start and end on the update times as Drake places them (k T_s), so that a period
         # holds exactly the updates at t0, t0 + T_s, ..., t0 + T - T_s (the one at the end is still pending)
-        self.t_end = t0 + self.T
+        self._updates = None  # (k0, updates per period) for the sampled ESC
         if scenario.esc.is_discrete:
             Ts = scenario.esc.sample_period
-            k0, per = int(round(t0 / Ts)), int(round(self.T / Ts))
-            self.t0, self.t_end = k0 * Ts, (k0 + per) * Ts
+            self._updates = (int(round(t0 / Ts)), int(round(self.T / Ts)))
+            self.t0 = self._updates[0] * Ts
+        self.t_end = self.end(1)
         if obstacle_map is not None:
             name = self.built.loop.navigation.get_name()
             for diagram, sim in ((self.diagram, self._sim), (self.diagram_ad, self._sim_ad)):
@@ -131,6 +132,13 @@ class PeriodMap:
                 nav.set_obstacle_map(nav.GetMyMutableContextFromRoot(sim.get_mutable_context()), obstacle_map)
 
         self.core = [i for i, name in enumerate(self.state_names) if name in CORE]
+
+    def end(self, periods: int) -> float:
+        """The time ``periods`` dither periods after t0 (for the sampled ESC the update time k T_s itself)."""
+        if self._updates is None:
+            return self.t0 + periods * self.T
+        k0, per = self._updates
+        return (k0 + periods * per) * self.scenario.esc.sample_period
 
     def initial_guess(self, p_hat) -> np.ndarray:
         """The loop's own state (``CORE``) with p_hat given (s = 0 for the normalized loop) and
@@ -146,7 +154,8 @@ class PeriodMap:
         if self.with_plant:  # the robot on its probe reference, at its heading, wheels at rest
             plant = self.built.loop.plant.plant.GetMyMutableContextFromRoot(ctx)
             x = plant.get_continuous_state_vector().CopyToVector()
-            x[:2] = np.asarray(p_hat, dtype=float) + self.scenario.esc.alpha * np.array(dither(self.scenario.esc.omega, self.t0))
+            e = self.scenario.esc
+            x[:2] = np.asarray(p_hat, dtype=float) + e.alpha * np.array(dither(e.omega, self.t0))
             x[3:] = 0.0
             plant.SetContinuousState(x)
         return _initialized(self.diagram, ctx)[self.core]
@@ -185,7 +194,7 @@ class PeriodMap:
         ctx.SetTime(self.t0)
         _set_state(ctx, self.full(np.asarray(x0, dtype=float)).astype(float))
         self._sim.Initialize(_NO_INIT_EVENTS)  # x0 is the state: the filter must not reset eta
-        self._sim.AdvanceTo(self.t0 + periods * (self.t_end - self.t0))
+        self._sim.AdvanceTo(self.end(periods))
         return _state_values(ctx)[self.core]
 
     def monodromy(self, x0) -> tuple[np.ndarray, np.ndarray]:

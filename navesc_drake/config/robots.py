@@ -36,7 +36,8 @@ class _Wheeled:
     """What the wheeled specs share (a base, not a variant: no variant inherits from another, since the
     YAML union matches variants by type). A wheeled robot follows the probe reference with
     v = v_ref + tracking_gain (q_ref - q) (tracking_gain 0: feed-forward only, as a ROS node that publishes
-    the ESC's velocity as cmd_vel, with no position loop); ``linear_limit`` [m/s] is the model's own (norm or per axis);
+    the ESC's velocity as cmd_vel, with no position loop); ``linear_limit`` [m/s] is the model's own (norm
+    or per axis);
     ``time_constant`` [s] the wheels' first-order lag; ``heading_deg`` the heading held. ``anti_windup``:
     cap the ESC centre's speed |p_hat'| at the linear limit, so the integrator does not run away from a
     robot that cannot follow."""
