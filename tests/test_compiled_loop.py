@@ -68,6 +68,8 @@ VARIANTS = {  # combinations no bundled scenario has
     "noisy measurement, online map": lambda: _variant("particle_unknown", source__noise_std=1e-3),
     "continuous loop, wheeled robot, partly known map": lambda: _variant("mecanum_partial", esc__loop=Paper()),
     "lidar on a wheeled robot": lambda: _variant("omni_unknown", detection=Lidar(max_range=1.0)),
+    # the compiled loop reads p_s from Drake's TrajectorySource, the modular one from the polyline's closed form
+    "a source moving along its polyline from t = 0": lambda: _variant("particle_moving", source__start_time=0.0),
 }
 
 
@@ -78,7 +80,9 @@ def test_compiled_loop_matches_the_modular_diagram_off_the_bundle(label):
     ref = simulate(sc, duration=WINDOW_S, implementation="modular")
     assert fast.summary["run"]["implementation"] == "fast" and "fallback" not in fast.summary["run"]
     assert np.abs(fast.p_hat - ref.p_hat).max() < 1e-6 and np.abs(fast.q - ref.q).max() < 1e-6
-    assert np.abs(fast.phi - ref.phi).max() < 1e-6
+    assert np.abs(fast.source - ref.source).max() < 1e-12 and np.abs(fast.phi - ref.phi).max() < 1e-6
+    if not sc.has_online_map:
+        return
     a, b = fast.summary["map"]["discoveries"], ref.summary["map"]["discoveries"]
     assert [d["obstacle"] for d in a] == [d["obstacle"] for d in b] and a
     assert max(abs(da["time_s"] - db["time_s"]) for da, db in zip(a, b)) < 1e-6

@@ -46,7 +46,8 @@ def test_normalized_loop_reaches_in_the_same_world(stall_runs):
 
 def test_new_systems_are_scalar_generic():
     """LogBarrier and NormalizedDemodulatorIntegrator convert to AutoDiffXd and Expression; the AutoDiffXd
-    derivative of psi is 1 / (1 - y + delta), and the integrator's s' = omega_l (e^2 - s)."""
+    derivative of psi is 1 / (1 - phi + delta), the offset shifts psi alone, and the integrator's
+    s' = omega_l (e^2 - s)."""
     from pydrake.autodiffutils import AutoDiffXd
     from pydrake.symbolic import Variable, Expression
 
@@ -56,11 +57,14 @@ def test_new_systems_are_scalar_generic():
 
     lb = LogBarrier().ToAutoDiffXd()
     ctx = lb.CreateDefaultContext()
-    lb.GetInputPort("y").FixValue(ctx, [AutoDiffXd(0.9, [1.0])])
+    lb.GetInputPort("phi").FixValue(ctx, [AutoDiffXd(0.9, [1.0])])
+    lb.GetInputPort("offset").FixValue(ctx, [AutoDiffXd(0.25, [0.0])])
     lb.GetInputPort("grad_phi").FixValue(ctx, [AutoDiffXd(0.3, [0.0]), AutoDiffXd(-0.1, [0.0])])
     psi = lb.GetOutputPort("psi").Eval(ctx)[0]
-    assert psi.value() == pytest.approx(-math.log(0.1 + DELTA))
+    assert psi.value() == pytest.approx(-math.log(0.1 + DELTA) - 0.25)
     assert psi.derivatives()[0] == pytest.approx(1.0 / (0.1 + DELTA))
+    grad_psi = lb.GetOutputPort("grad_psi").Eval(ctx)
+    assert grad_psi[0].value() == pytest.approx(0.3 / (0.1 + DELTA))  # the offset leaves the gradient
     nd = NormalizedDemodulatorIntegrator(40.0, 0.07, -10.0, 0.1, 4.0, (0.0, 2.5), s0=0.2).ToSymbolic()
     ctx = nd.CreateDefaultContext()
     e = Variable("e")

@@ -1,24 +1,24 @@
 """The paper's moving-source run: the particle finds the source and tracks it to its final position."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
 from navesc_drake import load_scenario
 
 
-def test_source_trajectory_closed_form():
+def test_source_path_moves_for_over_a_minute_at_constant_speed():
     f = load_scenario("particle_moving").make_source_field()
-    L = np.hypot(0.47, 0.38)
     assert f.source_position(0.0) == (0.0, 0.0)
     assert f.source_position(10.0) == pytest.approx((0.0, 0.0))
-    half = 10.0 + 0.5 * L / 0.2
-    assert f.source_position(half) == pytest.approx((-0.235, 0.19))
-    assert f.source_position(10.0 + L / 0.2) == pytest.approx((-0.47, 0.38))
+    assert f.arrival_time() - 10.0 >= 60.0
+    assert f.source_position(f.arrival_time()) == pytest.approx((-0.47, 0.38))
     assert f.source_position(500.0) == pytest.approx((-0.47, 0.38))
-    t = np.linspace(10.0, 10.0 + L / 0.2, 50)
+    t = np.linspace(10.0, f.arrival_time(), 2000)
     p = np.column_stack(f.source_position(t))
     speed = np.hypot(*np.diff(p, axis=0).T) / np.diff(t)
-    np.testing.assert_allclose(speed, 0.2, rtol=1e-9)
+    assert np.all(speed <= 0.2 * (1 + 1e-9)) and np.median(speed) == pytest.approx(0.2, rel=1e-9)
 
 
 def test_polyline_source_moves_at_constant_speed():
@@ -35,7 +35,7 @@ def test_polyline_source_moves_at_constant_speed():
 def test_tracks_to_the_final_position_collision_free(moving_run):
     s = moving_run.summary
     final = np.array([-0.47, 0.38])
-    assert np.hypot(*(moving_run.p_hat[-1] - final)) < 0.1
+    assert np.hypot(*(moving_run.p_hat[-1] - final)) < 0.05
     assert s["reached"] and not s["collided"] and s["min_clearance_m"] > 0
     assert s["final_source"] == pytest.approx(list(final))
 
@@ -50,3 +50,41 @@ def test_summary_reports_tracking_error_over_time(moving_run):
     assert err[12] == pytest.approx(expected)
     assert err[0] == pytest.approx(2.5)
     assert err[-1] < 0.1
+
+
+def _motion(scenario):
+    f = scenario.make_source_field()
+    return f.start_time, f.arrival_time()
+
+
+def test_follows_the_moving_source_within_0_8_m_over_the_second_half_of_its_motion(moving_run):
+    t0, t1 = _motion(moving_run.scenario)
+    half = (moving_run.t >= 0.5 * (t0 + t1)) & (moving_run.t <= t1)
+    assert half.sum() > 1000 and moving_run.error[half].max() < 0.8
+
+
+def _mirrored(scenario):
+    """The same path run the other way round the circle: (x, y) -> (x, -y) about the circle's axis keeps
+    the obstacles' clearance roughly but turns the circle counter-clockwise (with the skew)."""
+    src = scenario.source
+    waypoints = [[x, -y] for x, y in src.waypoints[:-1]] + [list(src.waypoints[-1])]
+    return dataclasses.replace(scenario, source=dataclasses.replace(src, waypoints=waypoints))
+
+
+@pytest.mark.parametrize("direction", ["clockwise", "counter-clockwise"])
+def test_the_lag_is_the_averaged_models_prediction_skew_included(moving_run, direction):
+    """Once the particle has caught up (45 s into the motion; it starts 2.5 m away) and while the source circles, |p_hat - p_s|
+    stays within 25 % of the averaged model's |E| = v / |lambda - i Omega|. The two senses of the same
+    circle are predicted 0.30 m and 0.47 m apart by the skew term alone, and both hold."""
+    from navesc_drake import simulate
+    from navesc_drake.analysis.tracking import predicted_lag
+
+    r = moving_run if direction == "clockwise" else simulate(_mirrored(moving_run.scenario), duration=90.0)
+    t0, t1 = _motion(r.scenario)
+    window = (r.t >= t0 + 45.0) & (r.t <= t1 - 8.0)  # before the last turn off the circle
+    t = r.t[window][::25]
+    lag = np.hypot(*predicted_lag(r.scenario, t).T)
+    measured = r.error[window][::25]
+    assert np.all(np.abs(measured / lag - 1.0) < 0.25), (measured / lag).min()
+    expected = {"clockwise": (0.25, 0.35), "counter-clockwise": (0.40, 0.55)}[direction]
+    assert expected[0] < np.median(lag) < expected[1]

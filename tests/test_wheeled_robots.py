@@ -112,7 +112,11 @@ def test_omni_unknown():
     r = simulate(sc)
     check_robot_run(r)
     assert r.summary["robot"]["max_axis_speed_m_s"] <= 0.6 * (1 + 1e-6)
-    assert r.summary["map"]["k"] >= 4  # the adaptive policy went past the +1 rule's k = 3
+    from navesc_drake.model.k_policy import local_minima
+
+    n = len(r.summary["map"]["discoveries"])
+    assert n >= 1 and r.summary["map"]["k"] >= n + 1  # the adaptive policy: above the +1 rule's k = n
+    assert not local_minima(r.final_map, sc.make_source_field())
 
 
 def test_anti_windup_is_what_keeps_mecanum_partial_inside(partial_run):

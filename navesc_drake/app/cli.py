@@ -124,7 +124,7 @@ def _warn(source: str, scenario) -> None:
 
 def write_outputs(result, out: Path, html: Path | None = None, animation: Path | None = None) -> list[Path]:
     """Write trajectory.csv, summary.json and trajectory.png (and discoveries.png for an online map,
-    wheel_speeds.png for a wheeled robot) to ``out``, all or nothing; with ``html`` a Meshcat replay and
+    wheel_speeds.png for a wheeled robot, tracking.png for a moving source) to ``out``, all or nothing; with ``html`` a Meshcat replay and
     with ``animation`` a GIF or MP4, each at its own path (in ``out`` or elsewhere).
 
     Returns:
@@ -133,7 +133,7 @@ def write_outputs(result, out: Path, html: Path | None = None, animation: Path |
     import matplotlib
 
     matplotlib.use("Agg")  # files only; no window
-    from .plotting import plot_discoveries, plot_trajectory, plot_wheel_speeds
+    from .plotting import plot_discoveries, plot_tracking, plot_trajectory, plot_wheel_speeds, tracking_predictable
 
     extras = [(p, kind) for p, kind in ((html, "html"), (animation, "animation")) if p is not None]
     with output_folder(out) as tmp:
@@ -149,6 +149,8 @@ def write_outputs(result, out: Path, html: Path | None = None, animation: Path |
             plot_discoveries(result, tmp / "discoveries.png")
         if result.wheel_speeds is not None:
             plot_wheel_speeds(result, tmp / "wheel_speeds.png")
+        if tracking_predictable(result):
+            plot_tracking(result, tmp / "tracking.png")
         staged = [(_write_extra(result, kind, tmp / f".extra_{i}{p.suffix}"), p) for i, (p, kind) in enumerate(extras)]
         for staged_file, final in staged:  # every file is written before any is moved into place
             if final.parent.resolve() == out.resolve():

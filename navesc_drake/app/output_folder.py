@@ -13,7 +13,8 @@ __all__ = ["OUTPUTS", "output_folder"]
 
 # every file name the commands write into an output folder
 OUTPUTS = frozenset({
-    "trajectory.csv", "summary.json", "trajectory.png", "discoveries.png", "wheel_speeds.png", "replay.html",
+    "trajectory.csv", "summary.json", "trajectory.png", "discoveries.png", "wheel_speeds.png", "tracking.png",
+    "replay.html",
     "results.csv", "success_rate.png", "clearance_histogram.png",
 })
 

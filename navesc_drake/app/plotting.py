@@ -10,13 +10,15 @@ import matplotlib.ticker
 import numpy as np
 
 from ..analysis.gradient_flow import gradient_flow_path
+from ..analysis.tracking import predicted_lag
 from ..model.k_policy import local_minima
 from ..model.navigation import phi_at
 from .text import length
 
 __all__ = [
     "draw_world", "phi_grid", "plot_continuous_vs_discrete", "plot_deviation", "plot_deviation_scaling",
-    "plot_discoveries", "plot_loops", "plot_sweep", "plot_trajectory", "plot_wheel_speeds", "plot_work_precision",
+    "plot_discoveries", "plot_loops", "plot_sweep", "plot_tracking", "plot_trajectory", "plot_wheel_speeds",
+    "plot_work_precision", "tracking_predictable",
 ]
 
 
@@ -263,6 +265,51 @@ def plot_wheel_speeds(result, path=None, window: float = 3.0):
     ax[1, 0].set_xlabel("t [s] (band: min to max over two dither periods; dashed: the limits)")
     ax[1, 1].set_xlabel("t [s]")
     fig.suptitle(f"{sc.name}: wheel speeds and speed against the limits", fontsize=10)
+    fig.tight_layout()
+    return _finish(fig, path)
+
+
+def tracking_predictable(result) -> bool:
+    """A moving source on a fixed map with k > 0 and a linear loop: ``predicted_lag`` applies."""
+    sc = result.scenario
+    return (not sc.make_source_field().is_static and result.map_state is None and sc.navigation.k > 0
+            and not sc.esc.loop.normalized)
+
+
+def plot_tracking(result, path=None):
+    """A moving source: its path and the ESC centre's on the map (left), and the tracking error
+    |p_hat - p_s|(t) beside the averaged model's predicted lag |E|(t) (right)."""
+    sc = result.scenario
+    field = sc.make_source_field()
+    t0, t1 = field.start_time, field.arrival_time()
+    fig, (a, b) = plt.subplots(1, 2, figsize=(11.5, 4.8), dpi=110, gridspec_kw={"width_ratios": [1, 1.5]})
+    world = sc.make_world()
+    X, Y, Z = phi_grid(sc.make_obstacle_map(), field, world, n=200, t=t1)
+    a.contour(X, Y, Z, levels=np.linspace(0.0, 1.0, 21), linewidths=0.5, cmap="viridis")
+    draw_world(a, world)
+    moving = (result.t >= t0) & (result.t <= t1)
+    a.plot(result.source[:, 0], result.source[:, 1], color="tab:orange", lw=1.2, ls="--", label="source p_s(t)")
+    a.plot(result.p_hat[:, 0], result.p_hat[:, 1], color="k", lw=0.8, label="ESC centre p_hat(t)")
+    a.plot(*result.p_hat[0], "kx", ms=7)
+    a.plot(*field.final_position, "o", mec="tab:red", mfc="none", ms=9, mew=1.5)
+    lo, hi = result.source.min(axis=0) - 1.0, result.source.max(axis=0) + 1.0  # around the source's path
+    a.set_xlim(lo[0], hi[0])
+    a.set_ylim(lo[1], hi[1])
+    a.legend(fontsize=7, loc="lower left")
+    a.set_title("paths near the source's (level sets: phi at its final position)", fontsize=9)
+    b.axvspan(t0, t1, color="0.92", lw=0, label="the source moves")
+    b.plot(result.t, result.error, color="k", lw=0.9, label="|p_hat - p_s| (simulated)")
+    ts = result.t[moving][::10]
+    lag = np.hypot(*predicted_lag(sc, ts).T)
+    b.plot(ts, lag, color="tab:blue", lw=1.5, label="averaged model's lag |E| = v / |lambda - i Omega|")
+    b.fill_between(ts, 0.75 * lag, 1.25 * lag, color="tab:blue", alpha=0.15, lw=0, label="|E| +- 25 %")
+    b.set_xlabel("t [s]")
+    b.set_ylabel("distance to the source [m]")
+    b.set_ylim(0, min(float(np.nanmax(result.error)) * 1.05, 3 * float(lag.max()) + 0.2))
+    b.grid(alpha=0.3)
+    b.legend(fontsize=7, loc="upper right")
+    b.set_title("tracking error against the prediction", fontsize=9)
+    fig.suptitle(f"{sc.name}: following a source that moves at {field.speed:g} m/s for {t1 - t0:.0f} s", fontsize=10)
     fig.tight_layout()
     return _finish(fig, path)
 

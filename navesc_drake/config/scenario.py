@@ -17,7 +17,7 @@ from pydrake.systems.analysis import SimulatorConfig
 from ..model.detection import Detection, NoDetection
 from ..model.disc import DiscWorkspace
 from ..model.k_policy import Fixed, KPolicy
-from ..model.navigation import ObstacleMap
+from ..model.navigation import K0_WEIGHT, ObstacleMap
 from ..model.source_field import SourceField
 from ..model.world import World
 from .esc import EscConfig
@@ -73,12 +73,14 @@ class NavigationConfig:
     """The navigation function's order k and how k changes at a discovery (``k_policy``: ``!Fixed {}``,
     ``!Increment {}`` the paper's +1 per discovery, ``!Adaptive {k_max}``). ``inflation``: margin added to
     every obstacle in the agent's map (robot radius plus a guard). ``bumpless``: keep the measurement fed
-    to the filter continuous at a map update (the filter reset)."""
+    to the filter continuous at a map update (the filter reset). ``k0_weight``: the weight w of
+    phi_0 = w f0 / (w f0 + beta_0) while k = 0 (the paper's 0.1)."""
 
     k: float = 6.0
     k_policy: KPolicy = dataclasses.field(default_factory=Fixed)
     inflation: float = 0.0
     bumpless: bool = True
+    k0_weight: float = K0_WEIGHT
 
 
 def _default_simulator() -> SimulatorConfig:
@@ -119,7 +121,7 @@ class Scenario:
         """The agent's map at the start: the known obstacles, inflated by ``navigation.inflation``."""
         world = self.make_world()
         known = tuple(o.inflated(self.navigation.inflation) for o in world.known_obstacles())
-        return ObstacleMap(world.workspace, known, float(self.navigation.k))
+        return ObstacleMap(world.workspace, known, float(self.navigation.k), k0_weight=float(self.navigation.k0_weight))
 
     def make_footprint(self):
         """The robot's real outline (a ``model.footprint`` variant; the particle's is a Point)."""

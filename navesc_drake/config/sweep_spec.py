@@ -10,6 +10,7 @@ grid times the seeds.
     k            navigation.k       noise   source.noise_std
     loop         esc.loop (!Paper {}, !Normalized {...}, ...)   speed  esc.loop.speed (normalized loops)
     k_policy     navigation.k_policy (!Fixed {}, !Increment {}, !Adaptive {...})
+    k0_weight    navigation.k0_weight (phi_0's weight while k = 0)
 """
 
 
@@ -55,6 +56,7 @@ class GridConfig:
     loop: list[LoopSpec] = dataclasses.field(default_factory=list)
     speed: list[float] = dataclasses.field(default_factory=list)
     k_policy: list[KPolicy] = dataclasses.field(default_factory=list)
+    k0_weight: list[float] = dataclasses.field(default_factory=list)
 
 
 @dataclasses.dataclass
@@ -93,6 +95,7 @@ GRID_FIELDS = {
     "loop": (lambda sc: sc.esc.loop.name, lambda sc, v: _setter("esc", "loop")(sc, v)),
     "speed": (lambda sc: getattr(sc.esc.loop, "speed", None), _set_speed),
     "k_policy": (lambda sc: sc.navigation.k_policy.name, _setter("navigation", "k_policy")),
+    "k0_weight": (lambda sc: sc.navigation.k0_weight, _setter("navigation", "k0_weight")),
 }
 
 
@@ -100,7 +103,8 @@ def loop_label(loop) -> str:
     """A variant (loop or k policy) as plain data: its name, and its fields where it has any
     (``normalized(speed=0.2, speed_filter=4)``)."""
     fields = dataclasses.asdict(loop)
-    return loop.name + ("(" + ", ".join(f"{k}={v:g}" for k, v in fields.items()) + ")" if fields else "")
+    return loop.name + ("(" + ", ".join(f"{k}={str(v).lower() if isinstance(v, bool) else format(v, 'g')}"
+                                   for k, v in fields.items()) + ")" if fields else "")
 
 
 def grid_value(params: dict, base: Scenario, key: str):

@@ -31,6 +31,7 @@ LIMITS = {  # field: (lowest, highest), for positive quantities with no natural 
     "esc.omega": 1e4, "esc.h": 1e5, "esc.C": 1e6, "source.q": 1e6, "source.speed": 1e3, "source.noise_std": 1e3,
     "esc.loop.speed": 1e3, "esc.loop.speed_filter": 1e5, "detection.beams": 1e4, "detection.rate": 1e3,
     "robot.tracking_gain": 1e4, "robot.linear_limit": 1e2, "duration": 1e6,
+    "navigation.k0_weight": 1e6,
 }
 
 
@@ -163,11 +164,12 @@ def _check_navigation(c: _Checker, sc) -> None:
     unknown_world_rule = nav.k == 0 and grows and not any(o.known for o in sc.world.obstacles)
     if not unknown_world_rule:
         if nav.k == 0 and grows:
-            c.fail("navigation.k", "k = 0 (phi_0 = 0.1 f0 / (0.1 f0 + beta_0)) needs every obstacle unknown")
+            c.fail("navigation.k", "k = 0 (phi_0 = w f0 / (w f0 + beta_0)) needs every obstacle unknown")
         if nav.k > K_MAX:
             c.fail("navigation.k", f"at most {K_MAX:g} (the compiled path's f0^k underflows beyond it), got {nav.k:g}")
         c.positive("navigation.k", nav.k)
     c.non_negative("navigation.inflation", nav.inflation)
+    c.positive("navigation.k0_weight", nav.k0_weight, high=LIMITS["navigation.k0_weight"])
     k_max = getattr(nav.k_policy, "k_max", None)
     if k_max is not None and not 1 <= k_max <= K_MAX:
         c.fail("navigation.k_policy.k_max", f"must be from 1 to {K_MAX:g}, got {k_max}")

@@ -1,6 +1,6 @@
 """How the order k of the navigation function changes when the map grows: one type per policy, each a
-YAML variant of ``navigation.k_policy`` (``!Fixed {}``, ``!Increment {}``, ``!Adaptive {k_max: 30}``)
-with one method, ``next_k(new_map, field, t)``.
+YAML variant of ``navigation.k_policy`` (``!Fixed {}``, ``!Increment {}``,
+``!Adaptive {k_max: 30, k_above_obstacles: true}``) with one method, ``next_k(new_map, field, t)``.
 
 * ``Fixed``: k stays.
 * ``Increment``: the paper's rule, k + 1 at every discovery (from k = 0 in an unknown world).
@@ -10,10 +10,15 @@ with one method, ``next_k(new_map, field, t)``.
   k = 3 after three discoveries leaves a spurious minimum that k = 4 removes). Its check uses the true
   source potential, which the agent itself would not have.
 
-The check (``local_minima``) is numerical: descent from a grid of starts over the free space, with
-backtracking on phi itself, then the Hessian (central differences of the closed-form gradient) at every
-end point that is not the source: positive definite means a spurious minimum. Saddles, which every obstacle
-brings (Morse theory), are unstable for descent and are not reported.
+  No spurious minimum is not enough: a small k leaves a plateau. Along a ray from the source, beyond the
+  obstacles (distance d large against their spacing), f0 ~ d^2 and each of the n obstacles' beta_i ~ d^2,
+  so phi ~ d^2 / (d^(2k) + c d^(2n))^(1/k): for k <= n the obstacles' beta outgrows f0^k and phi stops
+  rising with distance (flat for k = n, falling for k < n), and the ESC, whose speed follows |grad phi|,
+  crawls over a region with no minimum in it. ``Adaptive`` therefore also asks for k >= n + 1
+  (``k_above_obstacles``), which makes f0^k outgrow beta. Measured on 100 random unknown worlds with the
+  non-stalling loop: k fixed at 1, 2, 3, 4 reaches on 67, 93, 99, 100 of them; the adaptive check alone
+  (k = 1 on most maps) on 75; with k >= n + 1 on 100, by proximity and by lidar. The paper's fixed k = 6 for
+  its five known obstacles is n + 1; its +1 rule from k = 0 gives k = n, the flat case.
 """
 
 
@@ -81,8 +86,12 @@ def _is_minimum(obstacle_map, field, q, t, d: float = 1e-6) -> bool:
                 and np.hypot(*grad) < 1e-6 * max(scale, 1e-300) ** 0.5 + 1e-9)
 
 
-def adaptive_k(obstacle_map: ObstacleMap, field, k_min: float, k_max: int = 30, t: float = 0.0) -> float:
-    """The smallest integer k >= max(k_min, 1) whose phi has no spurious local minimum on this map."""
+def adaptive_k(obstacle_map: ObstacleMap, field, k_min: float, k_max: int = 30, t: float = 0.0,
+               k_above_obstacles: bool = False) -> float:
+    """The smallest integer k >= max(k_min, 1) whose phi has no spurious local minimum on this map and, with
+    ``k_above_obstacles``, k >= n + 1 for the n obstacles of the map."""
+    if k_above_obstacles:
+        k_min = max(k_min, len(obstacle_map.obstacles) + 1)
     k = max(int(np.ceil(k_min)), 1)
     while k <= k_max:
         if not local_minima(dataclasses.replace(obstacle_map, k=float(k)), field, t):
@@ -115,14 +124,16 @@ class Increment:
 
 @dataclasses.dataclass
 class Adaptive:
-    """The smallest k >= the current one whose phi has no spurious local minimum (at most ``k_max``)."""
+    """The smallest k >= the current one whose phi has no spurious local minimum and, with
+    ``k_above_obstacles``, k >= n + 1 for the n obstacles of the map (at most ``k_max``)."""
 
     name = "adaptive"
     k_max: int = 30
+    k_above_obstacles: bool = True
 
     def next_k(self, obstacle_map: ObstacleMap, field, t: float = 0.0) -> float:
-        """The smallest k >= the current one with no spurious minimum, at most k_max."""
-        return adaptive_k(obstacle_map, field, obstacle_map.k, self.k_max, t)
+        """The smallest k >= the current one with no spurious minimum (and k >= n + 1), at most k_max."""
+        return adaptive_k(obstacle_map, field, obstacle_map.k, self.k_max, t, self.k_above_obstacles)
 
 
 KPolicy = Fixed | Increment | Adaptive

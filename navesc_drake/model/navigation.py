@@ -8,8 +8,10 @@ with beta = beta_0 prod_{i in K} beta_i over the obstacles K known to the agent.
 serves the LeafSystems (float, AutoDiffXd, Expression), the figures (numpy grids) and the tests.
 
 Unknown worlds (the paper's mecanum run): with no obstacle known the agent starts from k = 0 and
-phi_0 = 0.1 f0 / (0.1 f0 + beta_0), grad phi_0 = 0.1 (beta_0 grad f0 - f0 grad beta_0) / (0.1 f0 + beta_0)^2;
-k grows at discoveries (see ``k_policy``).
+phi_0 = w f0 / (w f0 + beta_0), grad phi_0 = w (beta_0 grad f0 - f0 grad beta_0) / (w f0 + beta_0)^2, with the
+paper's weight w = 0.1 (``k0_weight``); k grows at discoveries (see ``k_policy``). phi_0 is the k = 1 function
+of the map with f0 scaled by w, so any w > 0 gives a navigation function of the empty map; w sets how steep
+it is: near the source phi_0 ~ w f0 / beta_0(p_s), and the ESC's rate there is proportional to w.
 """
 
 from __future__ import annotations
@@ -41,9 +43,12 @@ class ObstacleMap:
     workspace: DiscWorkspace
     obstacles: tuple  # DiscObstacle | EllipseObstacle, the set K
     k: float
-    # Bumpless transfer: the measurement fed to the high-pass filter is phi - offset, where the offset
-    # accumulates the jump of phi at the robot at each map update (0 for a map that never changes).
+    # Bumpless transfer: the measurement fed to the high-pass filter is its signal (phi, or the barrier's
+    # psi of it) minus the offset, which accumulates that signal's jump at the robot at each map update (0
+    # for a map that never changes).
     offset: float = 0.0
+    # phi_0's weight w while k = 0 (the paper's 0.1)
+    k0_weight: float = 0.1  # = K0_WEIGHT
 
     def shapes(self):
         """The workspace and the obstacles of K, in the order beta multiplies them."""
@@ -58,21 +63,23 @@ class ObstacleMap:
         return product_and_gradient(self.shapes(), x, y)
 
 
-K0_WEIGHT = 0.1  # the paper's phi_0 = 0.1 f0 / (0.1 f0 + beta_0)
+K0_WEIGHT = 0.1  # the paper's phi_0 = 0.1 f0 / (0.1 f0 + beta_0), ObstacleMap.k0_weight's default
 
 
 def _is_numeric(v) -> bool:
     return isinstance(v, (float, int, np.floating, np.ndarray))
 
 
-def phi_from_f0(f0, beta, k):
-    """phi = f0 / (f0^k + beta)^(1/k), from the measured f0 and the map's beta (k = 0: phi_0); the plain
-    formula (for AutoDiffXd and Expression; floats go through ``phi_and_gradient``'s log domain)."""
+def phi_from_f0(f0, beta, k, k0_weight=K0_WEIGHT):
+    """phi = f0 / (f0^k + beta)^(1/k), from the measured f0 and the map's beta (k = 0: phi_0 with weight
+    ``k0_weight``); the plain formula (for AutoDiffXd and Expression; floats go through
+    ``phi_and_gradient``'s log domain)."""
+    w = k0_weight
     b = _free(beta)
     if isinstance(k, Expression):  # k a parameter of a compiled map: both forms, chosen by its value
-        phi = if_then_else(k > 0.0, f0 * (f0**k + b) ** (-1.0 / k), K0_WEIGHT * f0 / (K0_WEIGHT * f0 + b))
+        phi = if_then_else(k > 0.0, f0 * (f0**k + b) ** (-1.0 / k), w * f0 / (w * f0 + b))
     elif k == 0:
-        phi = K0_WEIGHT * f0 / (K0_WEIGHT * f0 + b)
+        phi = w * f0 / (w * f0 + b)
     else:
         phi = f0 * (f0**k + b) ** (-1.0 / k)
     return _outside_free_space(beta, phi, 1.0)
@@ -103,10 +110,10 @@ def _log_domain(obstacle_map: ObstacleMap, f0, grad_f0, x, y, with_gradient: boo
         grad phi = exp(log beta - (1 + 1/k) log D) grad f0
                    - (1/k) sum_i exp(log f0 + log beta - log beta_i - (1 + 1/k) log D) grad beta_i,
     every exponent finite in the free space, up to its boundary (beta_i -> 0 keeps beta / beta_i finite).
-    For k = 0 the same with D = 0.1 f0 + beta and the exponent 2. Inside an obstacle of the map (some
+    For k = 0 the same with D = w f0 + beta and the exponent 2. Inside an obstacle of the map (some
     beta_i <= 0) phi is undefined; we return its boundary value 1 and a zero gradient, so that a robot
     cutting into an inflated obstacle reads a saturated measurement, never NaN."""
-    k = obstacle_map.k
+    k, w = obstacle_map.k, obstacle_map.k0_weight
     shapes = obstacle_map.shapes()
     betas = [np.asarray(sh.beta(x, y), dtype=float) for sh in shapes]
     # np.broadcast takes at most 64 arrays: fold the shapes pairwise (any number of obstacles)
@@ -120,10 +127,10 @@ def _log_domain(obstacle_map: ObstacleMap, f0, grad_f0, x, y, with_gradient: boo
         f0a = np.asarray(f0, dtype=float)
         log_f0 = np.log(f0a)  # -inf at the source
         if k == 0:
-            log_d = np.logaddexp(np.log(K0_WEIGHT) + log_f0, log_beta)
-            phi = np.exp(np.log(K0_WEIGHT) + log_f0 - log_d)
+            log_d = np.logaddexp(np.log(w) + log_f0, log_beta)
+            phi = np.exp(np.log(w) + log_f0 - log_d)
             power = 2.0
-            c1, c2 = K0_WEIGHT, K0_WEIGHT
+            c1, c2 = w, w
         else:
             log_d = np.logaddexp(k * log_f0, log_beta)
             phi = np.exp(log_f0 - log_d / k)
@@ -158,7 +165,7 @@ def _logaddexp(a: float, b: float) -> float:
 
 def _log_domain_scalar(obstacle_map: ObstacleMap, f0, grad_f0, x, y, with_gradient: bool):
     """``_log_domain`` for one point, in plain floats (the modular path's per-step call)."""
-    k = obstacle_map.k
+    k, w = obstacle_map.k, obstacle_map.k0_weight
     x, y, f0 = float(x), float(y), float(f0)
     shapes = obstacle_map.shapes()
     betas = [float(sh.beta(x, y)) for sh in shapes]
@@ -168,9 +175,9 @@ def _log_domain_scalar(obstacle_map: ObstacleMap, f0, grad_f0, x, y, with_gradie
     log_beta = math.fsum(logs)
     log_f0 = math.log(f0) if f0 > 0.0 else -math.inf
     if k == 0:
-        log_d = _logaddexp(math.log(K0_WEIGHT) + log_f0, log_beta)
-        phi = math.exp(math.log(K0_WEIGHT) + log_f0 - log_d)
-        power, c1, c2 = 2.0, K0_WEIGHT, K0_WEIGHT
+        log_d = _logaddexp(math.log(w) + log_f0, log_beta)
+        phi = math.exp(math.log(w) + log_f0 - log_d)
+        power, c1, c2 = 2.0, w, w
     else:
         log_d = _logaddexp(k * log_f0 if log_f0 > -math.inf else -math.inf, log_beta)
         phi = math.exp(log_f0 - log_d / k) if log_f0 > -math.inf else 0.0
@@ -195,7 +202,7 @@ def phi_value(obstacle_map: ObstacleMap, f0, x, y):
         if np.ndim(f0) == 0 and np.ndim(x) == 0 and np.ndim(y) == 0:
             return _log_domain_scalar(obstacle_map, f0, None, x, y, with_gradient=False)[0]
         return _log_domain(obstacle_map, f0, None, x, y, with_gradient=False)[0]
-    return phi_from_f0(f0, obstacle_map.beta(x, y), obstacle_map.k)
+    return phi_from_f0(f0, obstacle_map.beta(x, y), obstacle_map.k, obstacle_map.k0_weight)
 
 
 def phi_gap(obstacle_map: ObstacleMap, f0, x, y) -> float:
@@ -210,9 +217,9 @@ def phi_gap(obstacle_map: ObstacleMap, f0, x, y) -> float:
     if f0 <= 0.0:
         return 1.0
     # log phi = -softplus(L) / k with L = log beta - k log f0 (phi = (1 + beta / f0^k)^(-1/k)),
-    # or -softplus(log beta - log(0.1 f0)) for k = 0: no difference of two large logs
+    # or -softplus(log beta - log(w f0)) for k = 0: no difference of two large logs
     log_beta = math.fsum(math.log(b) for b in betas)
-    L = log_beta - (math.log(K0_WEIGHT * f0) if k == 0 else k * math.log(f0))
+    L = log_beta - (math.log(obstacle_map.k0_weight * f0) if k == 0 else k * math.log(f0))
     softplus = L + math.log1p(math.exp(-L)) if L > 0 else math.log1p(math.exp(L))
     return -math.expm1(-softplus / (1.0 if k == 0 else k))
 
@@ -223,25 +230,25 @@ def phi_and_gradient(obstacle_map: ObstacleMap, f0, grad_f0, x, y):
         if np.ndim(f0) == 0 and np.ndim(x) == 0 and np.ndim(y) == 0 and np.ndim(grad_f0[0]) == 0:
             return _log_domain_scalar(obstacle_map, f0, grad_f0, x, y, with_gradient=True)
         return _log_domain(obstacle_map, f0, grad_f0, x, y, with_gradient=True)
-    k = obstacle_map.k
+    k, w = obstacle_map.k, obstacle_map.k0_weight
     beta, (bx, by) = obstacle_map.beta_and_gradient(x, y)
     beta_true, beta = beta, _free(beta)
     if isinstance(k, Expression):  # k a parameter of a compiled map: both forms, chosen by its value
-        zero, positive = _phi_and_gradient_k0(f0, grad_f0, beta, bx, by), _phi_and_gradient_k(f0, grad_f0, beta, bx, by, k)
+        zero, positive = _phi_and_gradient_k0(f0, grad_f0, beta, bx, by, w), _phi_and_gradient_k(f0, grad_f0, beta, bx, by, k)
         phi, gx, gy = (if_then_else(k > 0.0, a, b) for a, b in zip(positive, zero))
     elif k == 0:
-        phi, gx, gy = _phi_and_gradient_k0(f0, grad_f0, beta, bx, by)
+        phi, gx, gy = _phi_and_gradient_k0(f0, grad_f0, beta, bx, by, w)
     else:
         phi, gx, gy = _phi_and_gradient_k(f0, grad_f0, beta, bx, by, k)
     return (_outside_free_space(beta_true, phi, 1.0),
             (_outside_free_space(beta_true, gx, 0.0), _outside_free_space(beta_true, gy, 0.0)))
 
 
-def _phi_and_gradient_k0(f0, grad_f0, beta, bx, by):
-    """phi_0 = 0.1 f0 / (0.1 f0 + beta) and its gradient (the plain formula)."""
-    d = K0_WEIGHT * f0 + beta
-    scale = K0_WEIGHT / (d * d)
-    return K0_WEIGHT * f0 / d, scale * (beta * grad_f0[0] - f0 * bx), scale * (beta * grad_f0[1] - f0 * by)
+def _phi_and_gradient_k0(f0, grad_f0, beta, bx, by, w):
+    """phi_0 = w f0 / (w f0 + beta) and its gradient (the plain formula)."""
+    d = w * f0 + beta
+    scale = w / (d * d)
+    return w * f0 / d, scale * (beta * grad_f0[0] - f0 * bx), scale * (beta * grad_f0[1] - f0 * by)
 
 
 def _phi_and_gradient_k(f0, grad_f0, beta, bx, by, k):

@@ -12,8 +12,14 @@ inflation, bumpless transfer); its ``MapState`` is immutable and every update re
 
 Every map entry is inflated by ``inflation``. After a discovery k follows the policy (``k_policy``'s
 ``next_k``; the adaptive policy reads the true source field, an oracle the agent itself would not have).
-With ``bumpless`` the map's ``offset`` accumulates the jump phi_new(q) - phi_old(q) at the robot, so that
-the measurement y = phi - offset fed to the high-pass filter is continuous at the update.
+With ``bumpless`` the map's ``offset`` accumulates the jump of the filter's signal at the robot,
+m(phi_new(q)) - m(phi_old(q)), so that the measurement m(phi) - offset fed to the high-pass filter is
+continuous at the update. m is phi itself for the paper's loop, and the log barrier's psi for the
+non-stalling loop (``barrier``). The offset must live in the signal's own units: an offset in phi moves the
+barrier's pole from phi = 1 to phi = 1 + offset, and after a jump to a larger k (phi ~ 0.999 far from
+the source) the barrier's gain 1 / (1 - phi + offset) collapses to about 1 / offset and the loop stalls
+at the wall (measured on 100 random unknown worlds with k >= 3 from the first discovery: 12 runs stalled
+so with the offset in phi, one with no offset).
 
 The ObstacleDetector system and the event-driven runner both apply these rules, so the two agree by
 construction on what an update does; they differ only in how they find the time of the event.
@@ -28,6 +34,7 @@ import numpy as np
 from . import lidar
 from .detection import Lidar, Proximity
 from .k_policy import Increment
+from .log_barrier import psi
 from .navigation import ObstacleMap, phi_value
 
 __all__ = ["MapState", "OnlineMap"]
@@ -57,11 +64,13 @@ class OnlineMap:
         detection: a ``model.detection`` variant with something to detect (Proximity or Lidar).
         k_policy: a ``model.k_policy`` variant (default: the paper's Increment).
         inflation: margin added to every discovered obstacle [m].
-        bumpless: keep the measurement y = phi - offset continuous at each update.
+        bumpless: keep the filter's measurement continuous at each update.
+        barrier: the filter reads the log barrier's psi(phi) (the non-stalling loop), so the bumpless
+            offset is a jump of psi; else of phi.
     """
 
     def __init__(self, world, initial_map: ObstacleMap, field, detection, k_policy=None,
-                 inflation: float = 0.0, bumpless: bool = True):
+                 inflation: float = 0.0, bumpless: bool = True, barrier: bool = False):
         if not isinstance(detection, (Proximity, Lidar)):
             raise TypeError(f"OnlineMap: detection must be Proximity or Lidar, got {detection!r}")
         self.world = world
@@ -71,6 +80,7 @@ class OnlineMap:
         self.policy = Increment() if k_policy is None else k_policy
         self.inflation = float(inflation)
         self.bumpless = bool(bumpless)
+        self.barrier = bool(barrier)
         self.unknown = tuple(i for i, o in enumerate(world.obstacles) if not o.known)
         self._unknown_world = dataclasses.replace(world, obstacles=tuple(world.obstacles[i] for i in self.unknown))
 
@@ -116,7 +126,8 @@ class OnlineMap:
         new = dataclasses.replace(new, k=k)
         offset = old.offset
         if self.bumpless:
-            offset += phi_value(new, f0, q[0], q[1]) - phi_value(old, f0, q[0], q[1])
+            signal = (lambda v: float(psi(v))) if self.barrier else (lambda v: v)
+            offset += signal(phi_value(new, f0, q[0], q[1])) - signal(phi_value(old, f0, q[0], q[1]))
         new = dataclasses.replace(new, offset=float(offset))
         record = {"time_s": float(t), "event": kind, "obstacle": int(world_index), "k_after": float(k),
                   "q": [float(v) for v in q], **extra}

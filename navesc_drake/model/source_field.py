@@ -78,14 +78,33 @@ class SourceField:
             ys = ys + (b[1] - a[1]) * frac
         return (xs, ys)
 
+    def breakpoints(self) -> tuple[np.ndarray, np.ndarray]:
+        """(times (n,), positions (n, 2)): p_s(t) is the linear interpolation of these, held before the
+        first and after the last (a static source: one point)."""
+        if self.is_static:
+            return np.array([self.start_time]), np.array([self.position], dtype=float)
+        times, points = [self.start_time], [tuple(self.position)]
+        for s0, length, a, b in self._segments():
+            times.append(self.start_time + (s0 + length) / self.speed)
+            points.append(tuple(b))
+        return np.array(times), np.array(points, dtype=float)
+
     def f0(self, x, y, t=0.0):
         """f0(p, t) = q_x (x - x_s(t))^2 + q_y (y - y_s(t))^2, scalar-generic."""
-        xs, ys = self.source_position(t)
+        return self.f0_from(x, y, self.source_position(t))
+
+    def grad_f0(self, x, y, t=0.0):
+        """grad f0 = (2 q_x (x - x_s(t)), 2 q_y (y - y_s(t))), scalar-generic."""
+        return self.grad_f0_from(x, y, self.source_position(t))
+
+    def f0_from(self, x, y, source):
+        """f0 with the source at ``source`` = (x_s, y_s), scalar-generic."""
+        xs, ys = source
         dx = x - xs
         dy = y - ys
         return self.q[0] * dx * dx + self.q[1] * dy * dy
 
-    def grad_f0(self, x, y, t=0.0):
-        """grad f0 = (2 q_x (x - x_s(t)), 2 q_y (y - y_s(t))), scalar-generic."""
-        xs, ys = self.source_position(t)
+    def grad_f0_from(self, x, y, source):
+        """grad f0 with the source at ``source``, scalar-generic."""
+        xs, ys = source
         return (2.0 * self.q[0] * (x - xs), 2.0 * self.q[1] * (y - ys))

@@ -123,9 +123,12 @@ class _Runner:
         return states
 
     def _replaced(self, t, right=None) -> dict:
-        if self.loop.noise_log is None:
-            return {}
-        return {System.MEASUREMENT_NOISE: self._held(System.MEASUREMENT_NOISE, t, right)}
+        out = {}
+        if self.loop.noise_log is not None:
+            out[System.MEASUREMENT_NOISE] = self._held(System.MEASUREMENT_NOISE, t, right)
+        if self.loop.source_field is not None:  # continuous: no left and right limits
+            out[System.SOURCE_TRAJECTORY] = np.column_stack(self.loop.source_field.source_position(np.asarray(t)))
+        return out
 
     def _derivatives(self, t, X, params, right) -> np.ndarray:
         return self.loop.evaluate([], t, self._states(t, X, right), params, self._replaced(t, right),

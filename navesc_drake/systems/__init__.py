@@ -20,6 +20,7 @@ from .sensing.log_barrier import LogBarrier, LogBarrier_
 from .sensing.navigation_function import NavigationFunction, NavigationFunction_
 from .sensing.obstacle_detector import MapState, ObstacleDetector
 from .sensing.source_sensor import SourceSensor, SourceSensor_
+from .sensing.source_trajectory import SourceTrajectory, SourceTrajectory_
 
 __all__ = [
     "BaseCommand", "BaseCommand_",
@@ -28,5 +29,5 @@ __all__ = [
     "DiscreteHighPassFilter_", "HighPassFilter", "HighPassFilter_", "LogBarrier", "LogBarrier_", "MapState",
     "NavigationFunction", "NavigationFunction_", "NormalizedDemodulatorIntegrator",
     "NormalizedDemodulatorIntegrator_", "ObstacleDetector", "ParticlePlant", "ParticlePlant_", "SourceSensor",
-    "SourceSensor_", "TrackingController", "TrackingController_", "WheeledPlant", "WheeledPlant_",
+    "SourceSensor_", "SourceTrajectory", "SourceTrajectory_", "TrackingController", "TrackingController_", "WheeledPlant", "WheeledPlant_",
 ]

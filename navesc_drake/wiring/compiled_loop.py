@@ -30,7 +30,8 @@ import numpy as np
 from pydrake.common import RandomDistribution, RandomGenerator
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import Context, Diagram
-from pydrake.systems.primitives import RandomSource
+from pydrake.systems.primitives import RandomSource, TrajectorySource
+from pydrake.trajectories import PiecewisePolynomial
 
 from ..model.map_slots import flag_parameters, map_parameters, symbolic_map
 from .diagrams import build_diagram, build_probe_loop
@@ -57,10 +58,11 @@ def can_compile(scenario) -> str | None:
 def _groups(scenario, names: set) -> list:
     measurement = [n for n in (System.SOURCE_SENSOR, System.NOISE_GAIN, System.NOISY_F0, System.NAVIGATION_FUNCTION,
                                System.LOG_BARRIER) if n in names]
+    measurement = [measurement]
     controller = [System.HIGH_PASS_FILTER, System.DEMODULATOR_INTEGRATOR]
     if scenario.is_wheeled:
-        return [measurement, controller, [System.TRACKING_CONTROLLER, System.BASE_COMMAND], [scenario.robot.name]]
-    return [measurement, controller]  # the particle: the probe loop, q = p_hat + alpha z exactly
+        return measurement + [controller, [System.TRACKING_CONTROLLER, System.BASE_COMMAND], [scenario.robot.name]]
+    return measurement + [controller]  # the particle: the probe loop, q = p_hat + alpha z exactly
 
 
 def _initialized_modular(scenario):
@@ -88,6 +90,7 @@ class CompiledLoop:
     initial_map_state: object  # MapState after the initialization events, or None for a fixed map
     rules: object  # the OnlineMap whose rules grow the map, or None
     noise_period: float = 0.0  # > 0 with measurement noise
+    source_field: object = None  # the moving source whose p_s(t) a TrajectorySource computes, or None
     _vectorized: dict = dataclasses.field(default_factory=dict)
 
     @property
@@ -136,7 +139,7 @@ class CompiledLoop:
         ``derivatives`` also {"derivatives": (m, n)}: the time derivatives of the continuous state.
 
         ``states(leaf)`` returns a leaf's state samples (m, n); ``params`` the map parameters in force
-        (m, P); ``replaced[leaf]`` the samples of a replaced system's output (the noise)."""
+        (m, P); ``replaced[leaf]`` the samples of a replaced system's output (the noise, p_s)."""
         cache: dict = {}
 
         def port(leaf, j):
@@ -208,6 +211,11 @@ def build_compiled_loop(scenario) -> CompiledLoop:
     if scenario.source.noise_std > 0:
         period = scenario.source.noise_period
         replace[System.MEASUREMENT_NOISE] = (lambda: RandomSource(RandomDistribution.kGaussian, 1, period), period)
+    field = scenario.make_source_field()
+    if System.SOURCE_TRAJECTORY in names:  # the polyline as Drake's first-order hold: a binary search
+        times, points = field.breakpoints()
+        replace[System.SOURCE_TRAJECTORY] = (
+            lambda: TrajectorySource(PiecewisePolynomial.FirstOrderHold(times, points.T)), 0.0)
     compiled = compile_groups(modular.diagram, modular_context, _groups(scenario, names), replace, parameters)
     diagram = compiled.diagram
     context = diagram.CreateDefaultContext()
@@ -218,7 +226,8 @@ def build_compiled_loop(scenario) -> CompiledLoop:
         compiled.built[g].hold.GetMyMutableContextFromRoot(context).SetDiscreteState(x)
     loop = CompiledLoop(diagram, context, compiled, _signal_ports(modular), n_fixed, n_slots, map_state,
                         None if detector is None else detector.rules,
-                        scenario.source.noise_period if scenario.source.noise_std > 0 else 0.0)
+                        scenario.source.noise_period if scenario.source.noise_std > 0 else 0.0,
+                        field if System.SOURCE_TRAJECTORY in names else None)
     if map_state is not None:
         loop.set_map(context, map_state)
     return loop

@@ -23,7 +23,8 @@ from pydrake.systems.primitives import Adder, Gain, RandomSource
 from ..systems.sensing.navigation_function import NavigationFunction
 from ..systems.sensing.obstacle_detector import ObstacleDetector
 from ..systems.sensing.source_sensor import SourceSensor
-from .loops import add_controller, add_filter_input
+from ..systems.sensing.source_trajectory import SourceTrajectory
+from .loops import add_controller, add_filter_input, loop_builder
 from .names import Port, System
 from .robots import Plant, add_plant
 
@@ -72,7 +73,8 @@ def add_noise_source(builder: DiagramBuilder, scenario, prefix: str = ""):
 
 
 def add_measurement(builder: DiagramBuilder, scenario, prefix: str = "", noise=None):
-    """SourceSensor -> NavigationFunction (f0 and grad f0 connected); their ``q`` inputs left open.
+    """SourceSensor -> NavigationFunction (f0 and grad f0 connected; a moving source's p_s from a
+    SourceTrajectory); their ``q`` inputs left open.
 
     With ``source.noise_std`` > 0 the measured f0 is the sensor's plus noise_std times unit Gaussian
     samples (a Gain and an Adder) from ``noise``, an output port, or by default a new ``add_noise_source``.
@@ -80,7 +82,11 @@ def add_measurement(builder: DiagramBuilder, scenario, prefix: str = "", noise=N
     Returns:
         (sensor, navigation function, the measured f0 port).
     """
-    sensor = builder.AddNamedSystem(prefix + System.SOURCE_SENSOR, SourceSensor(scenario.make_source_field()))
+    field = scenario.make_source_field()
+    sensor = builder.AddNamedSystem(prefix + System.SOURCE_SENSOR, SourceSensor(field, source_input=not field.is_static))
+    if not field.is_static:  # p_s(t) once per evaluation, from a system of its own
+        trajectory = builder.AddNamedSystem(prefix + System.SOURCE_TRAJECTORY, SourceTrajectory(field))
+        builder.Connect(trajectory.GetOutputPort(Port.P_S), sensor.GetInputPort(Port.SOURCE_POSITION))
     nav = builder.AddNamedSystem(prefix + System.NAVIGATION_FUNCTION, NavigationFunction(scenario.make_obstacle_map()))
     f0 = sensor.GetOutputPort(Port.F0)
     src = scenario.source
@@ -110,7 +116,7 @@ def _add_detector(builder: DiagramBuilder, scenario, position, measured_f0, nav,
         prefix + System.OBSTACLE_DETECTOR,
         ObstacleDetector(scenario.make_world(), scenario.make_obstacle_map(), scenario.make_source_field(),
                          scenario.detection, k_policy=nav_cfg.k_policy, inflation=nav_cfg.inflation,
-                         bumpless=nav_cfg.bumpless),
+                         bumpless=nav_cfg.bumpless, barrier=loop_builder(scenario.esc.loop).uses_barrier),
     )
     builder.Connect(position, detector.GetInputPort(Port.Q))
     builder.Connect(measured_f0, detector.GetInputPort(Port.F0))

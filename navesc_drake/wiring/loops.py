@@ -70,12 +70,13 @@ def loop_builder(loop) -> LoopBuilder:
 
 
 def add_filter_input(builder: DiagramBuilder, loop, nav, prefix: str = ""):
-    """The measurement the high-pass filter reads: the NavigationFunction's ``y``, or for a loop that uses
-    the barrier a LogBarrier's psi of it. Returns (output port, LogBarrier or None)."""
+    """The measurement the high-pass filter reads: the NavigationFunction's ``y`` (phi - offset), or for a
+    loop that uses the barrier a LogBarrier's psi(phi) - offset. Returns (output port, LogBarrier or None)."""
     if not loop_builder(loop).uses_barrier:
         return nav.GetOutputPort(Port.Y), None
     barrier = builder.AddNamedSystem(prefix + System.LOG_BARRIER, LogBarrier())
-    builder.Connect(nav.GetOutputPort(Port.Y), barrier.GetInputPort(Port.Y))
+    builder.Connect(nav.GetOutputPort(Port.PHI), barrier.GetInputPort(Port.PHI))
+    builder.Connect(nav.GetOutputPort(Port.OFFSET), barrier.GetInputPort(Port.OFFSET))
     builder.Connect(nav.GetOutputPort(Port.GRAD_PHI), barrier.GetInputPort(Port.GRAD_PHI))
     return barrier.GetOutputPort(Port.PSI), barrier
 

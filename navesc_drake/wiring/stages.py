@@ -59,7 +59,7 @@ class Stages:
 
 def _measurement(scenario, layout: Layout) -> Diagram:
     """The measurement stage: input the position q (the first signal of ``layout``, with the unit noise
-    sample appended when the source is noisy), output y (phi - offset, or psi for a loop that uses the
+    sample appended when the source is noisy), output y (phi - offset, or psi - offset for a loop that uses the
     barrier)."""
     builder = DiagramBuilder()
     if scenario.source.noise_std > 0:

@@ -31,8 +31,9 @@ esc:
   loop: !Sampled {sample_ratio: 10.0} # paper: the ESC discretised at omega_s = 10 omega
 navigation:
   k: 0.0                    # our choice: from k = 0 as in the paper's unknown mecanum run
-  k_policy: !Adaptive       # our choice: the paper's +1 rule leaves spurious minima here (see above)
+  k_policy: !Adaptive       # our choice: the smallest k with no spurious minimum and k >= n + 1 (k_policy.py)
     k_max: 30               # our choice
+    k_above_obstacles: true # our choice: below n + 1, phi is a plateau beyond the n mapped obstacles
   inflation: 0.2            # our choice: obstacles inflated by the robot's radius, 0.2 m
   bumpless: true            # our choice: the filter does not see the jump of phi at a map update
 detection: !Proximity       # paper: detected when the robot gets close to an obstacle

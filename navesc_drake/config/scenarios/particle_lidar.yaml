@@ -26,8 +26,9 @@ esc:
   h: 20.0                   # paper: h = 20 rad/s
 navigation:
   k: 0.0                    # paper (mecanum run): k = 0 while no obstacle is known
-  k_policy: !Adaptive       # our choice: the smallest k whose phi has no spurious minimum (k_policy.py)
+  k_policy: !Adaptive       # our choice: the smallest k with no spurious minimum and k >= n + 1 (k_policy.py)
     k_max: 30               # our choice
+    k_above_obstacles: true # our choice: below n + 1, phi is a plateau beyond the n mapped obstacles
   inflation: 0.05           # our choice: a 5 cm guard around every fitted obstacle
   bumpless: true            # our choice: the filter does not see the jump of phi at a map update
 detection: !Lidar           # our choice: the paper's MPO-500 carries 2-D laser scanners; its runs use a table

@@ -2,7 +2,7 @@
 # the source static for 10 s, then moving at 0.2 m/s until it stops at (-0.47, 0.38).
 # Every value carries its origin: "paper" (Section V-A) or "our choice" (the paper does not give it).
 name: particle_moving
-description: Velocity-actuated particle, five known disc obstacles, source moving at 0.2 m/s from t = 10 s.
+description: Velocity-actuated particle, five known disc obstacles, source moving at 0.2 m/s for 72 s from t = 10 s.
 world:
   workspace:
     center: [0.0, 0.0]      # paper: a circled environment centred at the origin
@@ -16,8 +16,33 @@ world:
 source:
   q: [1.0, 1.0]             # paper: q_x = q_y = 1.0
   position: [0.0, 0.0]      # paper: the source starts at (0, 0)
-  waypoints:                # our choice: the paper draws the path but does not give it; a straight segment
-    - [-0.47, 0.38]         # paper: the source stops at (-0.47, 0.38)
+  # our choice: the paper draws the path but does not give it. From (0, 0) out to a circle of radius 0.45 m
+  # about (0.1, 0) (a 24-gon), four and a half turns clockwise through the free space between the five
+  # obstacles (0.44 m from the nearest), then out to the paper's final position (-0.47, 0.38): 14.4 m,
+  # 71.8 s of motion at 0.2 m/s. It stays where phi is steep (the averaged rate there is about 0.3 1/s); on
+  # the outer ring, r > 1.8 m, phi is three times flatter and the lag would grow past 1 m.
+  waypoints: [              # our choice (above); the last, (-0.47, 0.38): paper
+    [0.1000, 0.4500], [0.2165, 0.4347], [0.3250, 0.3897], [0.4182, 0.3182], [0.4897, 0.2250], [0.5347, 0.1165],  # our choice
+    [0.5500, 0.0000], [0.5347, -0.1165], [0.4897, -0.2250], [0.4182, -0.3182], [0.3250, -0.3897], [0.2165, -0.4347],  # our choice
+    [0.1000, -0.4500], [-0.0165, -0.4347], [-0.1250, -0.3897], [-0.2182, -0.3182], [-0.2897, -0.2250], [-0.3347, -0.1165],  # our choice
+    [-0.3500, -0.0000], [-0.3347, 0.1165], [-0.2897, 0.2250], [-0.2182, 0.3182], [-0.1250, 0.3897], [-0.0165, 0.4347],  # our choice
+    [0.1000, 0.4500], [0.2165, 0.4347], [0.3250, 0.3897], [0.4182, 0.3182], [0.4897, 0.2250], [0.5347, 0.1165],  # our choice
+    [0.5500, 0.0000], [0.5347, -0.1165], [0.4897, -0.2250], [0.4182, -0.3182], [0.3250, -0.3897], [0.2165, -0.4347],  # our choice
+    [0.1000, -0.4500], [-0.0165, -0.4347], [-0.1250, -0.3897], [-0.2182, -0.3182], [-0.2897, -0.2250], [-0.3347, -0.1165],  # our choice
+    [-0.3500, -0.0000], [-0.3347, 0.1165], [-0.2897, 0.2250], [-0.2182, 0.3182], [-0.1250, 0.3897], [-0.0165, 0.4347],  # our choice
+    [0.1000, 0.4500], [0.2165, 0.4347], [0.3250, 0.3897], [0.4182, 0.3182], [0.4897, 0.2250], [0.5347, 0.1165],  # our choice
+    [0.5500, 0.0000], [0.5347, -0.1165], [0.4897, -0.2250], [0.4182, -0.3182], [0.3250, -0.3897], [0.2165, -0.4347],  # our choice
+    [0.1000, -0.4500], [-0.0165, -0.4347], [-0.1250, -0.3897], [-0.2182, -0.3182], [-0.2897, -0.2250], [-0.3347, -0.1165],  # our choice
+    [-0.3500, -0.0000], [-0.3347, 0.1165], [-0.2897, 0.2250], [-0.2182, 0.3182], [-0.1250, 0.3897], [-0.0165, 0.4347],  # our choice
+    [0.1000, 0.4500], [0.2165, 0.4347], [0.3250, 0.3897], [0.4182, 0.3182], [0.4897, 0.2250], [0.5347, 0.1165],  # our choice
+    [0.5500, 0.0000], [0.5347, -0.1165], [0.4897, -0.2250], [0.4182, -0.3182], [0.3250, -0.3897], [0.2165, -0.4347],  # our choice
+    [0.1000, -0.4500], [-0.0165, -0.4347], [-0.1250, -0.3897], [-0.2182, -0.3182], [-0.2897, -0.2250], [-0.3347, -0.1165],  # our choice
+    [-0.3500, -0.0000], [-0.3347, 0.1165], [-0.2897, 0.2250], [-0.2182, 0.3182], [-0.1250, 0.3897], [-0.0165, 0.4347],  # our choice
+    [0.1000, 0.4500], [0.2165, 0.4347], [0.3250, 0.3897], [0.4182, 0.3182], [0.4897, 0.2250], [0.5347, 0.1165],  # our choice
+    [0.5500, 0.0000], [0.5347, -0.1165], [0.4897, -0.2250], [0.4182, -0.3182], [0.3250, -0.3897], [0.2165, -0.4347],  # our choice
+    [0.1000, -0.4500], [-0.0165, -0.4347], [-0.1250, -0.3897], [-0.2182, -0.3182], [-0.2897, -0.2250], [-0.3347, -0.1165],  # our choice
+    [-0.3500, -0.0000], [-0.3347, 0.1165], [-0.2897, 0.2250], [-0.2731, 0.2516], [-0.4700, 0.3800]  # our choice
+  ]
   speed: 0.2                # paper: v_l = 0.2 m/s
   start_time: 10.0          # paper: static for the first 10 s
 esc:
@@ -29,7 +54,7 @@ navigation:
   k: 6.0                    # paper: k = 6
 start: [0.0, 2.5]           # paper: starting point (0, 2.5)
 duration: 150.0             # our choice: long enough to converge on the final source position
-goal_tolerance: 0.1         # our choice: "reached" means within 10 cm of the final source position
+goal_tolerance: 0.05        # our choice: "reached" means within 5 cm of the final source position
 log_period: 0.01            # our choice: 16 samples per dither period (2 pi / 40 s)
 simulator:                  # our choice, as in particle_static
   integration_scheme: runge_kutta5   # our choice: 5th-order explicit RK with error control

@@ -1,7 +1,8 @@
 # The particle world of the paper's Section V-A with every obstacle unknown: the agent starts from k = 0
 # (phi_0 = 0.1 f0 / (0.1 f0 + beta_0), the paper's unknown-world rule of its mecanum run) and adds each
 # obstacle to its map when it comes within 0.5 m of it. Unlike particle_unknown, k is raised at each
-# discovery to the smallest value whose phi has no spurious minimum, and the filter reset stays on.
+# discovery to the smallest value, at least n + 1 for n mapped obstacles, whose phi has no spurious
+# minimum, and the filter reset stays on.
 # Every value carries its origin: "paper" or "our choice" (the paper does not give it).
 name: particle_unknown_adaptive
 description: As particle_unknown, with the filter reset on and k raised by the adaptive check.
@@ -29,8 +30,9 @@ esc:
   h: 20.0                   # paper: h = 20 rad/s
 navigation:
   k: 0.0                    # paper (mecanum run): k = 0 while no obstacle is known
-  k_policy: !Adaptive       # our choice: the smallest k whose phi has no spurious minimum (k_policy.py)
+  k_policy: !Adaptive       # our choice: the smallest k with no spurious minimum and k >= n + 1 (k_policy.py)
     k_max: 30               # our choice
+    k_above_obstacles: true # our choice: below n + 1, phi is a plateau beyond the n mapped obstacles
   inflation: 0.0            # our choice: a point robot, no guard
   bumpless: true            # our choice: the filter does not see the jump of phi at a map update
 detection: !Proximity       # paper (omni run): an obstacle is detected when the robot gets close to it

@@ -1,6 +1,6 @@
 # The paper's particle gains with the non-stalling loop on seeded random worlds whose five obstacles are all
 # unknown, discovered by proximity at 0.5 m, k grown from 0 by the adaptive policy. The same worlds with a
-# fixed k: unknown_worlds_fixed_k.
+# fixed k: unknown_worlds_fixed_k; with a lidar: unknown_worlds_lidar and unknown_worlds_lidar_fixed_k.
 name: unknown_worlds
 base: particle_unknown_adaptive  # proximity at 0.5 m, the filter reset on, k = 0 and the adaptive policy
 duration: 200.0  # our choice: the horizon of the success criterion [s]
@@ -20,5 +20,9 @@ worlds:
 grid:
   C: [-10.0]  # paper: the particle run's C (the base's -50 is for its own world)
   loop: [!Normalized {}]  # our choice: the LogBarrier + speed-normalised ESC
+  k_policy: [!Adaptive {k_max: 30, k_above_obstacles: true}]  # our choice: the smallest k with no spurious
+                          # minimum and k >= n + 1 for n mapped obstacles (k_policy.py)
+  k0_weight: [1.0]  # our choice: phi_0 = f0 / (f0 + beta_0), the k = 1 function of the empty map; with the
+                    # paper's 0.1 the empty map is 10x flatter at the source and 39 of 100 runs end short
 stop_when_reached: true  # our choice: a run ends once p_hat has stayed at the source for 5 s
 workers: 0  # our choice: one local process per core

@@ -9,8 +9,9 @@ When the optional abstract input ``obstacle_map`` is connected (an ObstacleDetec
 is used instead.
 
 Ports: inputs ``q`` (2), ``f0`` (1), ``grad_f0`` (2, needed only by ``grad_phi``) and ``obstacle_map``
-(abstract, optional); outputs ``phi`` (1), ``grad_phi`` (2) and ``y`` (1): the measurement fed to the
-high-pass filter, phi - offset, where the map's offset keeps it continuous at map updates (0 for a fixed map).
+(abstract, optional); outputs ``phi`` (1), ``grad_phi`` (2), ``offset`` (1, the map's bumpless offset: 0 for a
+fixed map) and ``y`` (1): phi - offset, the measurement the paper's high-pass filter reads, continuous at map
+updates (a LogBarrier reads ``phi`` and ``offset`` instead: its offset is a jump of psi).
 """
 
 from __future__ import annotations
@@ -34,7 +35,7 @@ def NavigationFunction_(T):
             obstacle_map: the default ObstacleMap (workspace, known obstacles, k), held in the Context.
         Ports:
             inputs ``q`` (2), ``f0`` (1), ``grad_f0`` (2), ``obstacle_map`` (abstract, optional);
-            outputs ``phi`` (1), ``grad_phi`` (2), ``y`` (1, phi - the map's offset).
+            outputs ``phi`` (1), ``grad_phi`` (2), ``offset`` (1), ``y`` (1, phi - offset).
         """
 
         def _construct(self, obstacle_map: ObstacleMap, converter=None):
@@ -59,6 +60,11 @@ def NavigationFunction_(T):
                 prerequisites_of_calc=base | {g.ticket()},
             )
             self.DeclareVectorOutputPort("y", 1, self._calc_y, prerequisites_of_calc=base)
+            self.DeclareVectorOutputPort(
+                "offset", 1, self._calc_offset,
+                prerequisites_of_calc={self._map_port.ticket(),
+                                       self.abstract_parameter_ticket(AbstractParameterIndex(self._map_index))},
+            )
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, other._default_map, converter=converter)
@@ -84,6 +90,9 @@ def NavigationFunction_(T):
             q = self.get_input_port(0).Eval(context)
             f0 = self.get_input_port(1).Eval(context)[0]
             output.SetAtIndex(0, phi_value(m, f0, q[0], q[1]) - m.offset)
+
+        def _calc_offset(self, context, output):
+            output.SetAtIndex(0, self.get_obstacle_map(context).offset)
 
         def _calc_grad_phi(self, context, output):
             m = self.get_obstacle_map(context)

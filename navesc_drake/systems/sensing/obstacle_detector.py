@@ -14,10 +14,11 @@ that apply the rules of ``model.online_map.OnlineMap``:
 
 Every map entry is inflated by ``inflation`` (robot radius + guard). After an update, k follows the
 policy (a ``model.k_policy`` variant's ``next_k``; the adaptive policy checks phi with the true source potential, an oracle the
-agent itself would not have). With ``bumpless`` the map's ``offset`` accumulates the jump
-phi_new(q) - phi_old(q) at the robot, so that the measurement fed to the high-pass filter,
-y = phi - offset, is continuous at the update: the filter's state is carried over to the new phi
-(equivalent to resetting eta by the jump), and the step does not reach the integrator.
+agent itself would not have). With ``bumpless`` the map's ``offset`` accumulates the jump of the filter's
+signal at the robot (phi_new(q) - phi_old(q), or psi_new(q) - psi_old(q) when the filter reads the
+LogBarrier), so that the measurement fed to the high-pass filter, signal - offset, is continuous at the
+update: the filter's state is carried over to the new phi (equivalent to resetting eta by the jump), and the
+step does not reach the integrator.
 
 Ports: inputs ``q`` (2, the robot position) and ``f0`` (1, the measurement, for the bumpless offset);
 output ``obstacle_map`` (abstract ObstacleMap). Float only: event-driven map building is not differentiable
@@ -51,14 +52,15 @@ class ObstacleDetector(LeafSystem):
         detection: a ``model.detection`` variant (Proximity or Lidar).
         k_policy: a ``model.k_policy`` variant (default: the paper's Increment).
         inflation: margin added to every discovered obstacle [m].
-        bumpless: keep the measurement y = phi - offset continuous at each update.
+        bumpless: keep the filter's measurement continuous at each update.
+        barrier: the filter reads the LogBarrier's psi (the offset is then a jump of psi, see ``OnlineMap``).
     """
 
     def __init__(self, world, initial_map: ObstacleMap, field, detection, k_policy=None,
-                 inflation: float = 0.0, bumpless: bool = True):
+                 inflation: float = 0.0, bumpless: bool = True, barrier: bool = False):
         super().__init__()
         try:
-            self._rules = OnlineMap(world, initial_map, field, detection, k_policy, inflation, bumpless)
+            self._rules = OnlineMap(world, initial_map, field, detection, k_policy, inflation, bumpless, barrier)
         except TypeError as err:
             raise TypeError(str(err).replace("OnlineMap", "ObstacleDetector")) from None
         self._state = self.DeclareAbstractState(Value[object](self._rules.initial()))
