@@ -91,9 +91,15 @@ def test_cli_linearises_and_says_which_model_and_map(name):
                        capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     data = json.loads(p.stdout)
-    assert set(data["model"]) == {"averaged", "floquet"} and data["map"]["k"] > 0
-    assert all(len(v) == 2 for v in data["averaged_eigenvalues"] + data["floquet_exponents"])
-    assert all(v[0] < 0 for v in data["averaged_eigenvalues"] + data["floquet_exponents"])
+    wheeled = load_scenario(name).is_wheeled
+    assert set(data["model"]) == {"averaged", "floquet"} | ({"averaged_with_plant"} if wheeled else set())
+    assert data["map"]["k"] > 0
+    eigenvalues = data["averaged_eigenvalues"] + data["floquet_exponents"]
+    if wheeled:  # the averaged model with the robot's mean position: four states
+        assert len(data["averaged_with_plant"]["eigenvalues"]) == 4
+        eigenvalues += data["averaged_with_plant"]["eigenvalues"]
+    assert all(len(v) == 2 for v in eigenvalues)
+    assert all(v[0] < 0 for v in eigenvalues)
 
 
 def test_a_robot_with_the_continuous_esc_is_analysed_with_its_plant():

@@ -268,9 +268,34 @@ def _fmt(values) -> str:
     return ", ".join(f"{np.real(v):.6g}{np.imag(v):+.6g}i" if np.imag(v) else f"{np.real(v):.6g}" for v in values)
 
 
+PLANT_MODEL = ("the true loop averaged over a dither period with p_hat frozen (the robot's limits as they act), "
+               "and the robot's mean position as a state: d/dt [p_hat; q_bar] = [[0, A_plant], [-L, L]]")
+
+
+def _plant_data(plant) -> dict:
+    """The JSON of a PlantAveragedLinearization."""
+    return {
+        "eigenvalues": _pairs(plant.eigenvalues_full),
+        "A_plant": plant.A.tolist(),
+        "A_plant_eigenvalues": _pairs(plant.eigenvalues),
+        "L": plant.L.tolist(),
+        "L_eigenvalues": _pairs(np.linalg.eigvals(plant.L)),
+        "dither_gain": plant.dither_gain,
+        "phase_lag_deg": float(np.degrees(plant.phase_lag)),
+    }
+
+
+def _print_plant(scenario, plant) -> None:
+    print(f"with the {scenario.robot.name} in the loop: {PLANT_MODEL}")
+    print(f"  the sensor sees {plant.dither_gain:.3f} of the dither, {np.degrees(plant.phase_lag):.1f} deg late;"
+          f" A_plant eigenvalues {_fmt(plant.eigenvalues)}; L eigenvalues {_fmt(np.linalg.eigvals(plant.L))}")
+    print(f"  eigenvalues (p_hat, q_bar): {_fmt(plant.eigenvalues_full)}")
+
+
 def _cmd_linearize(args) -> int:
     from ..analysis.floquet import floquet_analysis
     from ..analysis.linearization import linearization_map, linearize_averaged, models_used
+    from ..analysis.plant_averaging import linearize_averaged_with_plant
     from ..config.loading import load_scenario
 
     scenario = load_scenario(args.scenario)
@@ -280,6 +305,7 @@ def _cmd_linearize(args) -> int:
         obstacle_map, map_used = linearization_map(scenario)
         lin = linearize_averaged(scenario, obstacle_map)
         fl = floquet_analysis(scenario, obstacle_map=obstacle_map)
+        plant = linearize_averaged_with_plant(scenario, obstacle_map) if scenario.is_wheeled else None
     except (RuntimeError, ValueError, ArithmeticError, np.linalg.LinAlgError) as err:
         problem = (str(err).splitlines() or [type(err).__name__])[0][:200]
         raise ScenarioError(f"cannot linearise this scenario: {problem}", "", args.scenario) from None
@@ -303,6 +329,9 @@ def _cmd_linearize(args) -> int:
         "floquet_exponents": _pairs(fl.exponents),
         "minus_h": -h,
     }
+    if plant is not None:
+        data["model"]["averaged_with_plant"] = PLANT_MODEL
+        data["averaged_with_plant"] = _plant_data(plant)
     if args.json:
         print(json.dumps(data, indent=2))
         return 0
@@ -312,6 +341,8 @@ def _cmd_linearize(args) -> int:
     print(f"  A (Drake Linearize) = {lin.A.tolist()}")
     print(f"  A (closed form)     = {lin.A_closed_form.tolist()}   relative difference {lin.relative_error:.2e}")
     print(f"  eigenvalues: {_fmt(lin.eigenvalues)}   closed form: {_fmt(lin.eigenvalues_closed_form)}")
+    if plant is not None:
+        _print_plant(scenario, plant)
     print(f"true loop: {data['model']['floquet']}; state ({', '.join(fl.state_names)}), periodic orbit by shooting "
           f"over T = 2 pi / omega = {fl.period:.6g} s")
     print(f"  orbit x(t0) = {fl.orbit_initial_state.tolist()}   Newton residuals {', '.join(f'{r:.1e}' for r in fl.newton_residuals)}")

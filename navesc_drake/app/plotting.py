@@ -270,10 +270,12 @@ def plot_wheel_speeds(result, path=None, window: float = 3.0):
 
 
 def tracking_predictable(result) -> bool:
-    """A moving source on a fixed map with k > 0 and a linear loop: ``predicted_lag`` applies."""
+    """A moving source on a fixed map with k > 0 and a linear loop, moving during the run: ``predicted_lag``
+    applies."""
     sc = result.scenario
-    return (not sc.make_source_field().is_static and result.map_state is None and sc.navigation.k > 0
-            and not sc.esc.loop.normalized)
+    field = sc.make_source_field()
+    return (not field.is_static and result.map_state is None and sc.navigation.k > 0
+            and not sc.esc.loop.normalized and bool(np.any(result.t >= field.start_time)))
 
 
 def plot_tracking(result, path=None):
@@ -300,12 +302,13 @@ def plot_tracking(result, path=None):
     b.axvspan(t0, t1, color="0.92", lw=0, label="the source moves")
     b.plot(result.t, result.error, color="k", lw=0.9, label="|p_hat - p_s| (simulated)")
     ts = result.t[moving][::10]
-    lag = np.hypot(*predicted_lag(sc, ts).T)
+    lag = np.hypot(*predicted_lag(sc, ts).T) if len(ts) else np.zeros(0)
     b.plot(ts, lag, color="tab:blue", lw=1.5, label="averaged model's lag |E| = v / |lambda - i Omega|")
     b.fill_between(ts, 0.75 * lag, 1.25 * lag, color="tab:blue", alpha=0.15, lw=0, label="|E| +- 25 %")
     b.set_xlabel("t [s]")
     b.set_ylabel("distance to the source [m]")
-    b.set_ylim(0, min(float(np.nanmax(result.error)) * 1.05, 3 * float(lag.max()) + 0.2))
+    top = float(np.nanmax(result.error)) * 1.05
+    b.set_ylim(0, min(top, 3 * float(lag.max()) + 0.2) if len(lag) else top)
     b.grid(alpha=0.3)
     b.legend(fontsize=7, loc="upper right")
     b.set_title("tracking error against the prediction", fontsize=9)

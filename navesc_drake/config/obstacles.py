@@ -11,7 +11,7 @@ import typing
 from ..model.disc import DiscObstacle
 from ..model.ellipse import EllipseObstacle
 
-__all__ = ["Disc", "Ellipse", "ObstacleSpec"]
+__all__ = ["Disc", "Ellipse", "ObstacleSpec", "spec_of"]
 
 
 @dataclasses.dataclass
@@ -58,3 +58,18 @@ class Ellipse:
 
 
 ObstacleSpec = typing.Union[Disc, Ellipse]
+
+
+_SPEC_OF = {  # model shape -> its spec, known to the agent
+    DiscObstacle: lambda o: Disc(list(o.center), float(o.radius), True),
+    EllipseObstacle: lambda o: Ellipse(list(o.center), list(o.semi_axes), math.degrees(o.angle), True),
+}
+
+
+def spec_of(shape) -> ObstacleSpec:
+    """The spec of a model obstacle (e.g. one an online map holds), marked known; TypeError for a shape
+    with no spec."""
+    try:
+        return _SPEC_OF[type(shape)](shape)
+    except KeyError:
+        raise TypeError(f"no obstacle spec for {type(shape).__name__}") from None

@@ -28,6 +28,9 @@ from .scenario import Scenario, WorkspaceConfig
 __all__ = ["RandomWorldConfig", "random_world"]
 
 
+MAX_GENERATOR_LENGTH = 1e4  # our choice: the largest length a generator field may give [m] (squares stay finite)
+
+
 @dataclasses.dataclass
 class RandomWorldConfig:
     """The generator's parameters (see the module docstring)."""
@@ -52,6 +55,12 @@ class RandomWorldConfig:
         for name in ("source_half_width", "gap", "point_clearance"):
             if not getattr(self, name) >= 0:
                 out.append((name, f"must be >= 0, got {getattr(self, name):g}"))
+        for name in ("workspace_radius", "radius_min", "radius_max", "start_radius", "source_half_width", "gap",
+                     "point_clearance"):
+            if not getattr(self, name) <= MAX_GENERATOR_LENGTH:  # NaN fails here too
+                out.append((name, f"must be finite and at most {MAX_GENERATOR_LENGTH:g} m, got {getattr(self, name):g}"))
+        if out:
+            return out
         if self.obstacles < 0:
             out.append(("obstacles", f"must be >= 0, got {self.obstacles}"))
         if self.radius_max < self.radius_min:
