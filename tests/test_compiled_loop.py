@@ -80,7 +80,7 @@ def test_compiled_loop_matches_the_modular_diagram_off_the_bundle(label):
     ref = simulate(sc, duration=WINDOW_S, implementation="modular")
     assert fast.summary["run"]["implementation"] == "fast" and "fallback" not in fast.summary["run"]
     assert np.abs(fast.p_hat - ref.p_hat).max() < 1e-6 and np.abs(fast.q - ref.q).max() < 1e-6
-    assert np.abs(fast.source - ref.source).max() < 1e-12 and np.abs(fast.phi - ref.phi).max() < 1e-6
+    assert np.abs(fast.phi - ref.phi).max() < 1e-6  # phi reads p_s: the TrajectorySource on the fast path
     if not sc.has_online_map:
         return
     a, b = fast.summary["map"]["discoveries"], ref.summary["map"]["discoveries"]

@@ -69,8 +69,9 @@ def test_the_adaptive_policy_asks_for_k_above_the_number_of_obstacles():
     m = ObstacleMap(ws, (DiscObstacle((1.721, 0.310), 0.210), DiscObstacle((1.077, 1.223), 0.288)), 0.0)
     field = SourceField((1.0, 1.0), (0.274, -0.460))
     assert local_minima(dataclasses.replace(m, k=1.0), field) == []  # k = 1 has no spurious minimum here
-    assert adaptive_k(m, field, 0.0) == 1.0  # the minima check alone
-    assert adaptive_k(m, field, 0.0, k_above_obstacles=True) == 3.0
+    assert adaptive_k(m, field, 0.0, k_above_obstacles=False) == 1.0  # the minima check alone
+    assert adaptive_k(m, field, 0.0) == 3.0
+    assert adaptive_k(m, field, 0.0, k_max=2) == 2.0  # never above k_max
     assert Adaptive().next_k(m, field) == 3.0  # the default
     assert Adaptive(k_above_obstacles=False).next_k(m, field) == 1.0
     assert Increment().next_k(dataclasses.replace(m, k=1.0), field) == 2.0  # the paper's rule is untouched

@@ -95,7 +95,7 @@ def test_cli_linearises_and_says_which_model_and_map(name):
     assert set(data["model"]) == {"averaged", "floquet"} | ({"averaged_with_plant"} if wheeled else set())
     assert data["map"]["k"] > 0
     eigenvalues = data["averaged_eigenvalues"] + data["floquet_exponents"]
-    if wheeled:  # the averaged model with the robot's mean position: four states
+    if wheeled:  # the averaged model with the robot's mean position: four states (every bundled robot's loop)
         assert len(data["averaged_with_plant"]["eigenvalues"]) == 4
         eigenvalues += data["averaged_with_plant"]["eigenvalues"]
     assert all(len(v) == 2 for v in eigenvalues)

@@ -88,3 +88,24 @@ def test_the_lag_is_the_averaged_models_prediction_skew_included(moving_run, dir
     assert np.all(np.abs(measured / lag - 1.0) < 0.25), (measured / lag).min()
     expected = {"clockwise": (0.25, 0.35), "counter-clockwise": (0.40, 0.55)}[direction]
     assert expected[0] < np.median(lag) < expected[1]
+
+
+def test_the_compiled_loop_reads_p_s_from_a_trajectory_source_equal_to_the_closed_form():
+    from navesc_drake.wiring.compiled_loop import build_compiled_loop
+    from navesc_drake.wiring.names import System
+
+    sc = load_scenario("particle_moving")
+    loop = build_compiled_loop(sc)
+    source = loop.compiled.replaced[System.SOURCE_TRAJECTORY]
+    context = source.CreateDefaultContext()
+    field = sc.make_source_field()
+    for t in np.linspace(0.0, field.arrival_time() + 20.0, 997):
+        context.SetTime(t)
+        assert source.get_output_port(0).Eval(context) == pytest.approx(field.source_position(t), abs=1e-12)
+
+
+def test_a_path_of_length_zero_is_a_static_source():
+    from navesc_drake import SourceField
+
+    f = SourceField(q=(1.0, 1.0), position=(1.0, 2.0), waypoints=((1.0, 2.0),), speed=0.2)
+    assert f.is_static and f.final_position == (1.0, 2.0) and len(f.breakpoints()[0]) == 1

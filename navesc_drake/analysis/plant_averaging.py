@@ -52,9 +52,9 @@ FROZEN = 1e-9  # the integrator's gain scale that freezes p_hat over the averagi
 
 
 def _frozen_scenario(scenario, obstacle_map, p_hat, periods: int, samples_per_period: int):
-    """The scenario on a fixed map (``obstacle_map``'s obstacles, known, already inflated), started with the
-    robot and p_hat at ``p_hat``, its integrator's gain scaled by FROZEN, the sampled ESC replaced by the
-    continuous loop it averages to."""
+    """The scenario on a fixed map (``obstacle_map``'s obstacles, known, already inflated) with its source
+    standing at its final position, started with the robot and p_hat at ``p_hat``, its integrator's gain
+    scaled by FROZEN, the sampled ESC replaced by the continuous loop it averages to."""
     from ..config.obstacles import spec_of
 
     e = scenario.esc
@@ -62,10 +62,13 @@ def _frozen_scenario(scenario, obstacle_map, p_hat, periods: int, samples_per_pe
         raise ValueError("averaged_field_with_plant: the normalized loop's speed cap is not averaged here")
     T = 2.0 * math.pi / e.omega
     world = dataclasses.replace(scenario.world, obstacles=[spec_of(o) for o in obstacle_map.obstacles])
+    final = list(scenario.make_source_field().final_position)  # a moving source: where it ends, still
+    source = dataclasses.replace(scenario.source, position=final, waypoints=[], speed=0.0)
     nav = dataclasses.replace(scenario.navigation, k=float(obstacle_map.k), inflation=0.0)
     esc = dataclasses.replace(e, C=e.C * FROZEN, loop=Paper() if e.is_discrete else e.loop)
     robot = dataclasses.replace(scenario.robot, anti_windup=False) if scenario.is_wheeled else scenario.robot
-    return dataclasses.replace(scenario, world=world, navigation=nav, esc=esc, robot=robot, detection=NoDetection(),
+    return dataclasses.replace(scenario, world=world, source=source, navigation=nav, esc=esc, robot=robot,
+                               detection=NoDetection(),
                                start=[float(p_hat[0]), float(p_hat[1])], duration=periods * T,
                                log_period=T / samples_per_period, stop_when_reached=False)
 
@@ -165,11 +168,13 @@ def mean_position_dynamics(scenario, obstacle_map, p_hat, settle_periods: int = 
     ix, iy = names.index("x"), names.index("y")
     rate = np.log(mu.astype(complex)) / period_map.T
     moving = np.abs(rate) > 1e-3 * abs(scenario.esc.omega)  # p_hat's frozen modes have mu = 1
-    weight = np.where(moving, np.abs(vectors[ix]) ** 2 + np.abs(vectors[iy]) ** 2, -1.0)
-    weight /= np.where(moving, np.sum(np.abs(vectors) ** 2, axis=0), 1.0)
+    weight = np.where(moving, np.abs(vectors[ix]) ** 2 + np.abs(vectors[iy]) ** 2, -1.0)  # unit eigenvectors
     pick = np.argsort(-weight)[:2]
     V = vectors[[ix, iy]][:, pick]
-    return np.real(V @ np.diag(rate[pick]) @ np.linalg.inv(V))
+    L = V @ np.diag(rate[pick]) @ np.linalg.inv(V)
+    if np.abs(L.imag).max() > 1e-6 * max(np.abs(L.real).max(), 1e-300):  # not a conjugate pair or two reals
+        raise ValueError(f"mean_position_dynamics: no pair of modes on x and y (rates {rate[pick]})")
+    return L.real
 
 
 def linear_tracking_response(tracking_gain: float, time_constant: float, omega: float) -> complex:

@@ -16,7 +16,6 @@ v / |lambda|; turning with the skew (counter-clockwise: b > 0 for C < 0) it is l
 (clockwise) smaller. Along a path, A is taken at p_s(t) and Omega from the change of the velocity's direction
 over a window, quasi-statically; for q_x != q_y this is an approximation. Valid for the paper's loop and its
 compensated and sampled forms (the non-stalling loop's speed cap is not linear).
-
 """
 
 from __future__ import annotations

@@ -272,6 +272,9 @@ PLANT_MODEL = ("the true loop averaged over a dither period with p_hat frozen (t
                "and the robot's mean position as a state: d/dt [p_hat; q_bar] = [[0, A_plant], [-L, L]]")
 
 
+NO_PLANT_MODEL = "not computed: the normalized loop's speed cap is not averaged with the plant"
+
+
 def _plant_data(plant) -> dict:
     """The JSON of a PlantAveragedLinearization."""
     return {
@@ -305,7 +308,8 @@ def _cmd_linearize(args) -> int:
         obstacle_map, map_used = linearization_map(scenario)
         lin = linearize_averaged(scenario, obstacle_map)
         fl = floquet_analysis(scenario, obstacle_map=obstacle_map)
-        plant = linearize_averaged_with_plant(scenario, obstacle_map) if scenario.is_wheeled else None
+        with_plant = scenario.is_wheeled and not scenario.esc.is_normalized
+        plant = linearize_averaged_with_plant(scenario, obstacle_map) if with_plant else None
     except (RuntimeError, ValueError, ArithmeticError, np.linalg.LinAlgError) as err:
         problem = (str(err).splitlines() or [type(err).__name__])[0][:200]
         raise ScenarioError(f"cannot linearise this scenario: {problem}", "", args.scenario) from None
@@ -332,9 +336,17 @@ def _cmd_linearize(args) -> int:
     if plant is not None:
         data["model"]["averaged_with_plant"] = PLANT_MODEL
         data["averaged_with_plant"] = _plant_data(plant)
+    elif scenario.is_wheeled:
+        data["model"]["averaged_with_plant"] = NO_PLANT_MODEL
     if args.json:
         print(json.dumps(data, indent=2))
         return 0
+    _print_linearization(scenario, data, lin, fl, plant)
+    return 0
+
+
+def _print_linearization(scenario, data, lin, fl, plant) -> None:
+    map_used, h = data["map"], scenario.esc.h
     np.set_printoptions(precision=6, suppress=False)
     print(f"{scenario.name}: on {map_used['used']} (k = {map_used['k']:g}, {map_used['obstacles']} obstacles)")
     print(f"{data['model']['averaged']}, linearised at p* = {lin.source.tolist()}")
@@ -343,13 +355,14 @@ def _cmd_linearize(args) -> int:
     print(f"  eigenvalues: {_fmt(lin.eigenvalues)}   closed form: {_fmt(lin.eigenvalues_closed_form)}")
     if plant is not None:
         _print_plant(scenario, plant)
+    elif scenario.is_wheeled:
+        print(f"with the {scenario.robot.name} in the loop: {NO_PLANT_MODEL}")
     print(f"true loop: {data['model']['floquet']}; state ({', '.join(fl.state_names)}), periodic orbit by shooting "
           f"over T = 2 pi / omega = {fl.period:.6g} s")
     print(f"  orbit x(t0) = {fl.orbit_initial_state.tolist()}   Newton residuals {', '.join(f'{r:.1e}' for r in fl.newton_residuals)}")
     print(f"  monodromy M = {fl.monodromy.tolist()}")
     print(f"  Floquet multipliers: {_fmt(fl.multipliers)}")
     print(f"  Floquet exponents log(mu)/T: {_fmt(fl.exponents)}   (compare -h = {-h:g} and the averaged eigenvalues)")
-    return 0
 
 
 def _cmd_bench(args) -> int:

@@ -87,11 +87,11 @@ def _is_minimum(obstacle_map, field, q, t, d: float = 1e-6) -> bool:
 
 
 def adaptive_k(obstacle_map: ObstacleMap, field, k_min: float, k_max: int = 30, t: float = 0.0,
-               k_above_obstacles: bool = False) -> float:
+               k_above_obstacles: bool = True) -> float:
     """The smallest integer k >= max(k_min, 1) whose phi has no spurious local minimum on this map and, with
-    ``k_above_obstacles``, k >= n + 1 for the n obstacles of the map."""
+    ``k_above_obstacles``, k >= n + 1 for the n obstacles of the map (at most k_max)."""
     if k_above_obstacles:
-        k_min = max(k_min, len(obstacle_map.obstacles) + 1)
+        k_min = max(k_min, min(len(obstacle_map.obstacles) + 1, k_max))
     k = max(int(np.ceil(k_min)), 1)
     while k <= k_max:
         if not local_minima(dataclasses.replace(obstacle_map, k=float(k)), field, t):

@@ -33,6 +33,9 @@ __all__ = [
 ]
 
 
+K0_WEIGHT = 0.1  # the paper's phi_0 = 0.1 f0 / (0.1 f0 + beta_0), ObstacleMap.k0_weight's default
+
+
 @dataclasses.dataclass(frozen=True)
 class ObstacleMap:
     """What the agent knows: the workspace, the obstacles in K, and the order k > 0.
@@ -48,7 +51,7 @@ class ObstacleMap:
     # for a map that never changes).
     offset: float = 0.0
     # phi_0's weight w while k = 0 (the paper's 0.1)
-    k0_weight: float = 0.1  # = K0_WEIGHT
+    k0_weight: float = K0_WEIGHT
 
     def shapes(self):
         """The workspace and the obstacles of K, in the order beta multiplies them."""
@@ -61,9 +64,6 @@ class ObstacleMap:
     def beta_and_gradient(self, x, y):
         """beta and grad beta at (x, y), scalar-generic."""
         return product_and_gradient(self.shapes(), x, y)
-
-
-K0_WEIGHT = 0.1  # the paper's phi_0 = 0.1 f0 / (0.1 f0 + beta_0), ObstacleMap.k0_weight's default
 
 
 def _is_numeric(v) -> bool:

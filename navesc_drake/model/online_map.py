@@ -18,8 +18,8 @@ continuous at the update. m is phi itself for the paper's loop, and the log barr
 non-stalling loop (``barrier``). The offset must live in the signal's own units: an offset in phi moves the
 barrier's pole from phi = 1 to phi = 1 + offset, and after a jump to a larger k (phi ~ 0.999 far from
 the source) the barrier's gain 1 / (1 - phi + offset) collapses to about 1 / offset and the loop stalls
-at the wall (measured on 100 random unknown worlds with k >= 3 from the first discovery: 12 runs stalled
-so with the offset in phi, one with no offset).
+at the wall (measured on 100 random unknown worlds with w = 1 and k >= 3 from the first discovery: 12
+runs stalled so with the offset in phi, one with no offset).
 
 The ObstacleDetector system and the event-driven runner both apply these rules, so the two agree by
 construction on what an update does; they differ only in how they find the time of the event.

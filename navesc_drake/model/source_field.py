@@ -13,6 +13,7 @@ min/max only, so it is scalar-generic (float, numpy arrays, AutoDiffXd, Expressi
 from __future__ import annotations
 
 import dataclasses
+import functools
 
 import numpy as np
 import pydrake.math as dmath
@@ -38,13 +39,19 @@ class SourceField:
 
     @property
     def is_static(self) -> bool:
-        return not self.waypoints or self.speed == 0.0
+        """No waypoints, no speed, or a path of length 0 (every waypoint at the start)."""
+        return not self.waypoints or self.speed == 0.0 or not self._segments()
 
     @property
     def final_position(self) -> tuple[float, float]:
         return tuple(self.waypoints[-1]) if not self.is_static else tuple(self.position)
 
     def _segments(self):
+        """(arc length at its start, length, a, b) of each segment of positive length, computed once."""
+        return self._segment_table
+
+    @functools.cached_property
+    def _segment_table(self):
         pts = [tuple(self.position)] + [tuple(w) for w in self.waypoints]
         segs = []
         s0 = 0.0

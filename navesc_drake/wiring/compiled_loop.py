@@ -58,11 +58,10 @@ def can_compile(scenario) -> str | None:
 def _groups(scenario, names: set) -> list:
     measurement = [n for n in (System.SOURCE_SENSOR, System.NOISE_GAIN, System.NOISY_F0, System.NAVIGATION_FUNCTION,
                                System.LOG_BARRIER) if n in names]
-    measurement = [measurement]
     controller = [System.HIGH_PASS_FILTER, System.DEMODULATOR_INTEGRATOR]
     if scenario.is_wheeled:
-        return measurement + [controller, [System.TRACKING_CONTROLLER, System.BASE_COMMAND], [scenario.robot.name]]
-    return measurement + [controller]  # the particle: the probe loop, q = p_hat + alpha z exactly
+        return [measurement, controller, [System.TRACKING_CONTROLLER, System.BASE_COMMAND], [scenario.robot.name]]
+    return [measurement, controller]  # the particle: the probe loop, q = p_hat + alpha z exactly
 
 
 def _initialized_modular(scenario):

@@ -18,7 +18,7 @@ source:
   position: [0.0, 0.0]      # paper: the source starts at (0, 0)
   # our choice: the paper draws the path but does not give it. From (0, 0) out to a circle of radius 0.45 m
   # about (0.1, 0) (a 24-gon), four and a half turns clockwise through the free space between the five
-  # obstacles (0.44 m from the nearest), then out to the paper's final position (-0.47, 0.38): 14.4 m,
+  # obstacles (0.40 m from the nearest), then out to the paper's final position (-0.47, 0.38): 14.4 m,
   # 71.8 s of motion at 0.2 m/s. It stays where phi is steep (the averaged rate there is about 0.3 1/s); on
   # the outer ring, r > 1.8 m, phi is three times flatter and the lag would grow past 1 m.
   waypoints: [              # our choice (above); the last, (-0.47, 0.38): paper
