@@ -42,7 +42,8 @@ import math
 import numpy as np
 
 from ..config.esc import Paper
-from ..model.averaging import averaged_matrix
+from ..config.obstacles import spec_of
+from ..model.averaging import averaged_matrix, hessian_at_source
 from ..model.detection import NoDetection
 
 __all__ = ["PlantAveragedLinearization", "averaged_field_with_plant", "linear_tracking_response",
@@ -55,8 +56,6 @@ def _frozen_scenario(scenario, obstacle_map, p_hat, periods: int, samples_per_pe
     """The scenario on a fixed map (``obstacle_map``'s obstacles, known, already inflated) with its source
     standing at its final position, started with the robot and p_hat at ``p_hat``, its integrator's gain
     scaled by FROZEN, the sampled ESC replaced by the continuous loop it averages to."""
-    from ..config.obstacles import spec_of
-
     e = scenario.esc
     if e.is_normalized:
         raise ValueError("averaged_field_with_plant: the normalized loop's speed cap is not averaged here")
@@ -103,14 +102,25 @@ class PlantAveragedLinearization:
     dynamics L, and the 4-state model [[0, A_plant], [-L, L]] with its eigenvalues."""
 
     A: np.ndarray  # dF/dp_hat with the robot on its orbit about p_hat
-    eigenvalues: np.ndarray  # of A (the robot's mean position taken at p_hat)
     L: np.ndarray  # q_bar' = L (q_bar - p_hat)
-    A_full: np.ndarray  # (p_hat, q_bar)
-    eigenvalues_full: np.ndarray
     M: np.ndarray  # A grad^2 phi(p*)^-1, the robot loop's averaged-field matrix
     M_paper: np.ndarray  # the paper's M (the sensor at the probe reference)
     source: np.ndarray
     delta: float
+
+    @property
+    def eigenvalues(self) -> np.ndarray:
+        """Of A (the robot's mean position taken at p_hat)."""
+        return np.linalg.eigvals(self.A)
+
+    @property
+    def A_full(self) -> np.ndarray:
+        """d/dt [p_hat; q_bar] = A_full [p_hat - p*; q_bar - p*]."""
+        return np.block([[np.zeros((2, 2)), self.A], [-self.L, self.L]])
+
+    @property
+    def eigenvalues_full(self) -> np.ndarray:
+        return np.linalg.eigvals(self.A_full)
 
     @property
     def dither_gain(self) -> float:
@@ -141,12 +151,10 @@ def linearize_averaged_with_plant(scenario, obstacle_map=None, delta: float = 0.
                    - averaged_field_with_plant(scenario, ps - d, obstacle_map, **kwargs)) / (2 * delta)
     e = scenario.esc
     q = scenario.make_source_field().q
-    hessian = float(obstacle_map.beta(ps[0], ps[1])) ** (-1.0 / obstacle_map.k) * np.diag([2.0 * q[0], 2.0 * q[1]])
+    hessian = hessian_at_source(q, float(obstacle_map.beta(ps[0], ps[1])), obstacle_map.k)
     M_paper = averaged_matrix(e.omega, e.alpha, e.C, e.h, e.demodulation_phase)
     L = mean_position_dynamics(scenario, obstacle_map, ps)
-    A_full = np.block([[np.zeros((2, 2)), A], [-L, L]])
-    return PlantAveragedLinearization(A, np.linalg.eigvals(A), L, A_full, np.linalg.eigvals(A_full),
-                                      A @ np.linalg.inv(hessian), M_paper, ps, delta)
+    return PlantAveragedLinearization(A, L, A @ np.linalg.inv(hessian), M_paper, ps, delta)
 
 
 def mean_position_dynamics(scenario, obstacle_map, p_hat, settle_periods: int = 30) -> np.ndarray:

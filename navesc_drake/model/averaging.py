@@ -19,7 +19,7 @@ import numpy as np
 
 __all__ = [
     "PRIOR_GRADIENT", "averaged_gain", "averaged_jacobian_at_source", "averaged_matrix", "compensated_gain",
-    "default_s0",
+    "default_s0", "hessian_at_source",
     "mean_square_of_e",
 ]
 
@@ -53,10 +53,14 @@ def compensated_gain(omega: float, alpha: float, C: float, h: float) -> float:
     return C * alpha * omega / (2.0 * math.sqrt(omega**2 + h**2))
 
 
+def hessian_at_source(q, beta_at_source, k) -> np.ndarray:
+    """grad^2 phi(p*) = beta(p*)^(-1/k) diag(2 q_x, 2 q_y) (f0 and grad f0 vanish at the source)."""
+    return beta_at_source ** (-1.0 / k) * np.diag([2.0 * q[0], 2.0 * q[1]])
+
+
 def averaged_jacobian_at_source(omega, alpha, C, h, q, beta_at_source, k, phase: float = 0.0) -> np.ndarray:
     """The closed form A = M beta(p*)^(-1/k) diag(2 q_x, 2 q_y), M = ``averaged_matrix``."""
-    hessian = beta_at_source ** (-1.0 / k) * np.diag([2.0 * q[0], 2.0 * q[1]])
-    return averaged_matrix(omega, alpha, C, h, phase) @ hessian
+    return averaged_matrix(omega, alpha, C, h, phase) @ hessian_at_source(q, beta_at_source, k)
 
 
 def default_s0(alpha: float) -> float:
