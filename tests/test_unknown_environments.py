@@ -142,6 +142,59 @@ def test_lidar_estimates_noise_free(shape):
             assert np.abs(true.signed_distance(pts[:, 0], pts[:, 1])).max() < tol
 
 
+def _clusters_hit_by_hit(clusters, points, fits, join, resolution):
+    """HitClusters.add's rule written out plainly, one hit at a time (the reference)."""
+    from navesc_drake.model.lidar import _from_largest_gap, _near_boundary_all
+
+    clusters, changed = [np.asarray(c) for c in clusters], set()
+    pts = _from_largest_gap(np.asarray(points, dtype=float))
+    on_fit = [None if f is None else _near_boundary_all(f, pts, join) for f in fits]
+    for j, p in enumerate(pts):
+        raw = [float(np.min(np.hypot(c[:, 0] - p[0], c[:, 1] - p[1]))) for c in clusters]
+        d = [min(r, resolution * 1.0001) if i < len(on_fit) and on_fit[i] is not None and on_fit[i][j] else r
+             for i, r in enumerate(raw)]
+        best = int(np.argmin(d)) if d and min(d) < join else None
+        if best is None:
+            clusters.append(p[None, :])
+            changed.add(len(clusters) - 1)
+        elif raw[best] > resolution:
+            clusters[best] = np.vstack([clusters[best], p])
+            changed.add(best)
+    return clusters, changed
+
+
+def test_hit_clusters_follow_the_rule_hit_by_hit():
+    """HitClusters.add (one distance matrix kept current, and no loop for a scan that adds nothing)
+    gives exactly the clusters of the plain hit-by-hit rule, on noisy scans from random poses among
+    ellipses with the fits fed back; the range pre-filter of the detector's scan drops no hit."""
+    from dataclasses import replace
+
+    from navesc_drake.model.lidar import HitClusters, estimate, scan
+
+    world = load_scenario("particle_lidar_ellipses").make_world()
+    rng = np.random.default_rng(3)
+    clusters, fits, reference, unchanged = HitClusters(), [], [], 0
+    for n in range(60):
+        pose = rng.uniform(-2.5, 2.5, 2)
+        if world.clearance(*pose) < 0.05:
+            continue
+        noise = 0.01 * (n % 2)  # every other scan noise-free, and then taken twice: the second adds nothing
+        pts, _, _ = scan(world, pose, 180, 1.5, noise, np.random.default_rng(n))
+        within = tuple(o for o in world.obstacles if np.hypot(*(pose - o.center)) - o.bounding_radius <= 1.5)
+        near_only, _, _ = scan(replace(world, obstacles=within), pose, 180, 1.5, noise, np.random.default_rng(n))
+        assert np.array_equal(pts, near_only)
+        for _ in range(1 if noise else 2):
+            clusters, changed = clusters.add(pts, fits)
+            reference, expected = _clusters_hit_by_hit(reference, pts, fits, clusters.join_distance,
+                                                       clusters.resolution)
+            assert changed == expected
+            assert len(clusters.clusters) == len(reference)
+            assert all(np.array_equal(a, b) for a, b in zip(clusters.clusters, reference))
+            unchanged += len(pts) > 0 and not changed
+            fits = [estimate(c, "auto") if len(c) >= 8 else None for c in clusters.clusters]
+    assert len(clusters.clusters) >= len(world.obstacles) and unchanged > 5
+
+
 def test_lidar_run_maps_every_obstacle_and_reaches(tmp_path, capsys):
     """particle_lidar through `navesc run`: the final map has each obstacle once, within 2 cm (after the
     5 cm inflation is taken off), and the summary and the discovery figure are written."""

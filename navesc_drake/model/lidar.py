@@ -141,32 +141,46 @@ class HitClusters:
         boundary joins the cluster too, so the far side of an obstacle seen later is not a new one.
 
         The hits join one at a time, in order (a hit may join a cluster that an earlier hit of the same
-        scan started); each hit's distances to every cluster are one vector operation."""
+        scan started). A hit joins the cluster nearest to it (its distance to the cluster's points, or
+        at most ``resolution`` on the cluster's fitted boundary) if that is within ``join_distance``,
+        and adds a point only if none of that cluster lies within ``resolution``; else it starts a
+        cluster. The distances of every hit to every cluster are one matrix, kept current as points are
+        added; a scan whose every hit is already seen changes nothing and needs no loop."""
         pts = _from_largest_gap(np.asarray(points, dtype=float))
-        clusters = [c for c in self.clusters]
-        near = np.zeros((len(clusters), len(pts)), dtype=bool)
-        for i, shape in enumerate(fits[: len(clusters)]):
+        clusters = list(self.clusters)
+        n, m = len(pts), len(clusters)
+        near = np.zeros((n, m), dtype=bool)
+        for i, shape in enumerate(fits[:m]):
             if shape is not None:
-                near[i] = _near_boundary_all(shape, pts, self.join_distance)
-        flat = np.vstack(clusters) if clusters else np.zeros((0, 2))
-        labels = np.concatenate([np.full(len(c), i) for i, c in enumerate(clusters)]) if clusters else np.zeros(0, int)
-        changed: set[int] = set()
+                near[:, i] = _near_boundary_all(shape, pts, self.join_distance)
+        raw = np.full((n, m), np.inf)
+        for i, c in enumerate(clusters):
+            raw[:, i] = np.hypot(pts[:, None, 0] - c[None, :, 0], pts[:, None, 1] - c[None, :, 1]).min(axis=1)
+        joined = self.resolution * 1.0001  # on the fitted obstacle: joins
+        if m and n:
+            d = np.where(near, np.minimum(raw, joined), raw)
+            best = d.argmin(axis=1)
+            rows = np.arange(n)
+            if np.all((d[rows, best] < self.join_distance) & (raw[rows, best] <= self.resolution)):
+                return HitClusters(self.clusters, self.join_distance, self.resolution), set()
+        added: dict[int, list] = {}  # cluster -> the hits it gains, in order
         for j, p in enumerate(pts):
-            raw = np.full(len(clusters), np.inf)
-            np.minimum.at(raw, labels, np.hypot(flat[:, 0] - p[0], flat[:, 1] - p[1]))
-            d = raw.copy()
-            on_fit = np.zeros(len(clusters), dtype=bool)
-            on_fit[: near.shape[0]] = near[:, j]
-            d[on_fit] = np.minimum(d[on_fit], self.resolution * 1.0001)  # on the fitted obstacle: joins
+            r = raw[j]
+            d = np.where(near[j], np.minimum(r, joined), r)
             best = int(np.argmin(d)) if len(d) and d.min() < self.join_distance else None
+            if best is not None and r[best] <= self.resolution:
+                continue  # the same surface seen again
+            later = np.hypot(pts[j + 1 :, 0] - p[0], pts[j + 1 :, 1] - p[1])
             if best is None:
-                clusters.append(p[None, :])
-                changed.add(len(clusters) - 1)
-            elif raw[best] > self.resolution:
-                clusters[best] = np.vstack([clusters[best], p])
-                changed.add(best)
+                best = len(clusters)
+                clusters.append(np.zeros((0, 2)))
+                column = np.full(n, np.inf)
+                column[j + 1 :] = later
+                raw = np.column_stack([raw, column])
+                near = np.column_stack([near, np.zeros(n, dtype=bool)])
             else:
-                continue
-            flat = np.vstack([flat, p[None, :]])
-            labels = np.r_[labels, len(clusters) - 1 if best is None else best]
-        return HitClusters(tuple(clusters), self.join_distance, self.resolution), changed
+                raw[j + 1 :, best] = np.minimum(raw[j + 1 :, best], later)
+            added.setdefault(best, []).append(p)
+        for c, hits in added.items():
+            clusters[c] = np.vstack([clusters[c], hits])
+        return HitClusters(tuple(clusters), self.join_distance, self.resolution), set(added)

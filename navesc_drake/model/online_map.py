@@ -164,8 +164,15 @@ class OnlineMap:
         n = int(round(t * cfg.rate))
         rng = np.random.default_rng([cfg.seed, n])
         q = np.asarray(q, dtype=float)
-        # ray-cast against the unknown obstacles only: the known ones are mapped already
-        pts, _, _ = lidar.scan(self._unknown_world, q, cfg.beams, cfg.max_range, cfg.noise_std, rng)
+        # ray-cast against the unknown obstacles only (the known ones are mapped already), and of those
+        # only the ones whose bounding disc reaches within range: a beam's hit on any other lies beyond
+        # max_range, where the scan keeps nothing, so the hits are the same
+        within = tuple(o for o in self._unknown_world.obstacles
+                       if np.hypot(*(q - o.center)) - o.bounding_radius <= cfg.max_range)
+        if not within:
+            return s
+        world = dataclasses.replace(self._unknown_world, obstacles=within)
+        pts, _, _ = lidar.scan(world, q, cfg.beams, cfg.max_range, cfg.noise_std, rng)
         if len(pts) == 0:
             return s
         clusters, changed = s.clusters.add(pts, s.cluster_fit)

@@ -99,9 +99,9 @@ class CompiledLoop:
 
     def set_map(self, context: Context, map_state, params=None) -> None:
         """Write the map of ``map_state`` (a MapState; or its ``map_parameters``, ``params``) into ``context``."""
-        system = self.compiled.system_of(System.NAVIGATION_FUNCTION)
-        system.GetMyMutableContextFromRoot(context).get_mutable_numeric_parameter(0).SetFromVector(
-            self.map_parameters(map_state) if params is None else params)
+        values = self.map_parameters(map_state) if params is None else params
+        for system in self.compiled.parameter_systems(System.NAVIGATION_FUNCTION):
+            system.GetMyMutableContextFromRoot(context).get_mutable_numeric_parameter(0).SetFromVector(values)
 
     def map_parameters(self, map_state) -> np.ndarray:
         """The NavigationFunction's parameter vector for ``map_state`` (empty for a fixed map): by

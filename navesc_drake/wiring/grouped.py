@@ -140,8 +140,12 @@ class CompiledGroups:
         return next(g for g, members in enumerate(self.groups) if leaf in members)
 
     def system_of(self, leaf: str):
-        """The SymbolicVectorSystem that computes ``leaf``'s outputs (and its parameters)."""
+        """The SymbolicVectorSystem that computes ``leaf``'s outputs."""
         return self.built[self.group_of(leaf)].output
+
+    def parameter_systems(self, leaf: str) -> list:
+        """The SymbolicVectorSystems that hold the parameters of ``leaf``'s group (each the same vector)."""
+        return self.built[self.group_of(leaf)].parameterized
 
 
 def _wiring(diagram: Diagram) -> dict:
@@ -189,17 +193,19 @@ class _Group:
     """What one group became: the systems that read its inputs, the one that outputs its ports, and for
     a discrete group the ZeroOrderHold that holds its state."""
 
-    readers: list  # systems whose one input is [held state (discrete groups), external ports...]
+    readers: list  # (system, the external (leaf, port) pairs it reads): its one input is
+    #                [held state (discrete groups), those ports...]
     output: object  # the system whose output is the concatenation of ``ports``
-    reads: list  # the external (leaf, port) pairs read, in input order
+    reads: list  # the external (leaf, port) pairs the group reads, in input order
     ports: list  # the exported (leaf, port) pairs, in output order
     hold: object = None  # ZeroOrderHold of a discrete group
     period: float = 0.0  # its update period
+    parameterized: list = dataclasses.field(default_factory=list)  # the systems that hold the parameters
 
 
 def _input_variables(members, forms, sources, external):
-    """(the group's input variables, one block per external port, and the substitution that aliases
-    every member's variables for the same port to that block)."""
+    """(the group's input variables, one block per external port, in a list per port, and the
+    substitution that aliases every member's variables for the same port to that block)."""
     seen = {}
     for leaf in members:
         for i, u in enumerate(forms[leaf].inputs):
@@ -212,7 +218,17 @@ def _input_variables(members, forms, sources, external):
             src = sources.get((leaf, i))
             if u is not None and src in seen and seen[src] is not u:
                 substitution.update({v: Expression(w) for v, w in zip(u, seen[src])})
-    return [v for src in external for v in seen[src]], substitution
+    return [list(seen[src]) for src in external], substitution
+
+
+def _reads(exprs, external, blocks) -> list:
+    """The external ports (with their variable blocks) that ``exprs`` read: a system whose expressions
+    do not read a port is not wired to it, so evaluating its output never evaluates that port's source
+    (a sampled controller's held outputs do not pull phi through the measurement)."""
+    used = set()
+    for e in exprs:
+        used |= {v.get_id() for v in e.GetVariables()}
+    return [(src, block) for src, block in zip(external, blocks) if any(v.get_id() in used for v in block)]
 
 
 def _svs(name, time, state, inputs, params, dynamics, outputs, period=0.0):
@@ -234,7 +250,8 @@ def _group_system(builder, members, forms, sources, exported, time) -> _Group:
     dynamics, port_values, external = _substitute_group(members, forms, sources)
     ports = [(leaf, j) for (leaf, j) in exported if leaf in members]
     out_exprs = [e for leaf, j in ports for e in port_values(leaf, j)]
-    inputs, alias = _input_variables(members, forms, sources, external)
+    blocks, alias = _input_variables(members, forms, sources, external)
+    inputs = [v for block in blocks for v in block]
     if alias:
         dynamics = [e.Substitute(alias) for e in dynamics]
         out_exprs = [e.Substitute(alias) for e in out_exprs]
@@ -247,13 +264,19 @@ def _group_system(builder, members, forms, sources, exported, time) -> _Group:
     name = "compiled_" + "_".join(members)
     if period == 0.0:
         system = builder.AddSystem(_svs(name, time, state, inputs, params, dynamics, out_exprs))
-        return _Group([system], system, external, ports)
+        return _Group([(system, external)], system, external, ports, parameterized=[system] if params else [])
     update = builder.AddSystem(_svs(name + "_update", time, [], state + inputs, params, [], dynamics))
     hold = builder.AddSystem(ZeroOrderHold(period, len(state)))
     hold.set_name(name + "_state")
     builder.Connect(update.get_output_port(), hold.get_input_port())
-    output = builder.AddSystem(_svs(name, time, [], state + inputs, params, [], out_exprs)) if ports else None
-    return _Group([update] + ([output] if output else []), output, external, ports, hold, period)
+    readers = [(update, external)]
+    output = None
+    if ports:  # the held outputs read only the ports they use (often none: state and time alone)
+        used = _reads(out_exprs, external, blocks)
+        output = builder.AddSystem(_svs(name, time, [], state + [v for _, b in used for v in b], params, [],
+                                        out_exprs))
+        readers.append((output, [src for src, _ in used]))
+    return _Group(readers, output, external, ports, hold, period, [r for r, _ in readers] if params else [])
 
 
 def _exported(groups, sources):
@@ -301,8 +324,8 @@ def compile_groups(diagram: Diagram, context: Context, groups: list, replace: di
             out_port[(name, j)] = system.get_output_port(j)
     for group in built.values():
         held = [group.hold.get_output_port()] if group.hold is not None else []
-        for reader in group.readers:
-            _connect_inputs(builder, reader, held + [out_port[src] for src in group.reads])
+        for reader, reads in group.readers:
+            _connect_inputs(builder, reader, held + [out_port[src] for src in reads])
     state_logs = {g: LogVectorOutput(group.hold.get_output_port(), builder, group.period)
                   for g, group in built.items() if group.hold is not None}
     compiled = builder.Build()

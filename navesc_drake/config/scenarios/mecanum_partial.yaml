@@ -54,7 +54,10 @@ goal_tolerance: 0.2         # our choice: the ESC centre within 0.2 m of the sou
 waive_theorem_assumptions: true # paper: its robot gains (C = -200, h = omega/2) break |C| << h on purpose
 log_period: 0.02            # our choice: 4 samples per ESC sample (T_s = 0.08 s)
 simulator:                  # our choice
-  integration_scheme: runge_kutta3   # our choice: the pose and wheel speeds are the only continuous states
-  accuracy: 1.0e-04                  # our choice: 0.1 mm over a 0.08 s ESC sample
+  integration_scheme: runge_kutta5   # our choice: between samples the command is held and the motion smooth;
+                                     # measured against RK5 at 1e-10 it takes a third of RK3's steps (at 1e-4)
+                                     # and three quarters of its evaluations, to the same final position
+  accuracy: 1.0e-06                  # our choice: the robot within 2e-6 m of that reference all along a
+                                     # known-map run (1e-4 m at most with discoveries, whose times shift)
   max_step_size: 0.02                # our choice: a quarter of an ESC sample
   use_error_control: true            # our choice
