@@ -190,15 +190,19 @@ class _Runner:
             return self.rules.margins(self.state, q[:, 0], q[:, 1])
         return at(piece.breaks), lambda t: at(float(t))[:, 0]
 
-    def _clearances(self, piece: Piece):
+    def _clearances(self, piece: Piece, exact: bool = False):
         """The footprint's clearance to each real shape (rows: the wall, then the obstacles): at the step
-        ends, and as a function of t."""
+        ends, and as a function of t. For a point robot, unless ``exact``, each shape's beta instead: it
+        is positive in free space and zero on the boundary, so it changes sign where the clearance does
+        (the same first crossing), and it is closed-form where the distance to an ellipse is a search."""
         def at(t):
             p = self._positions(piece, t)
             q, pose = p[Port.Q], p[Port.POSE]
             if self.footprint is None:
                 shapes = (self.world.workspace,) + tuple(self.world.obstacles)
-                return np.array([np.broadcast_to(sh.signed_distance(q[:, 0], q[:, 1]), len(q)) for sh in shapes])
+                values = [sh.signed_distance(q[:, 0], q[:, 1]) if exact else sh.beta(q[:, 0], q[:, 1])
+                          for sh in shapes]
+                return np.array([np.broadcast_to(v, len(q)) for v in values])
             return np.array(list(self.footprint.clearances(self.world, q[:, 0], q[:, 1], pose[:, 2]).values()))
         return at(piece.breaks), lambda t: at(float(t))[:, 0]
 
@@ -340,7 +344,7 @@ class _Runner:
         """Whether the robot touches something at the end of ``piece`` (clearance <= 1e-9 m): a
         collision found on the first integration may lie a little later on the second; the run then
         goes on, and the next check finds it there."""
-        values, _ = self._clearances(piece)
+        values, _ = self._clearances(piece, exact=True)
         return bool(values[:, -1].min() <= TOUCH_M)
 
     def signals(self, times: np.ndarray, names=None) -> dict:
