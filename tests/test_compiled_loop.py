@@ -147,6 +147,22 @@ def test_a_map_slot_is_its_shape_or_nothing():
     assert len(p) == len(values) and len(m.obstacles) == 3
 
 
+def test_a_map_that_outgrows_its_first_slots_is_compiled_again(monkeypatch):
+    """A lidar map compiled with fewer slots than it comes to need (here one) is run again from t = 0
+    with every slot it could need: the run stays compiled and matches the run compiled with them all
+    from the start (an empty slot is beta_i = 1)."""
+    from navesc_drake.model import online_map
+
+    sc = load_scenario("particle_lidar")
+    full = simulate(sc, duration=20.0)
+    assert len(full.map_state.map.obstacles) >= 2
+    monkeypatch.setattr(online_map.OnlineMap, "likely_entries", property(lambda self: 1))
+    again = simulate(sc, duration=20.0)
+    assert again.summary["run"]["implementation"] == "fast" and "fallback" not in again.summary["run"]
+    assert again.summary["map"]["discoveries"] == full.summary["map"]["discoveries"]
+    assert np.abs(again.p_hat - full.p_hat).max() < 1e-9
+
+
 def test_a_map_that_outgrows_its_slots_runs_modular(monkeypatch):
     """The compiled map holds a fixed number of slots; a lidar map that splits into more entries than that
     is run again on the modular path, which says why, rather than failing."""

@@ -22,6 +22,39 @@ def test_ellipse_beta_gradient_and_distance():
     np.testing.assert_allclose(e.grad_beta(x, y), fd, rtol=1e-7)
 
 
+def test_ellipse_distance_is_the_nearest_boundary_point():
+    """signed_distance against an independent minimisation: the squared distance to the boundary point
+    c + R(theta) (a cos s, b sin s), minimised over s from the best of 4,000 samples (scipy, bounded to
+    one sample spacing either side), for random ellipses (aspect up to 100) and points inside, near,
+    on the axes and far away; the sign is the side."""
+    from scipy.optimize import minimize_scalar
+
+    rng = np.random.default_rng(11)
+    s = np.linspace(0.0, 2.0 * np.pi, 4000, endpoint=False)
+    for _ in range(40):
+        a, b = rng.uniform(0.02, 2.0), rng.uniform(0.02, 2.0)
+        e = EllipseObstacle(tuple(rng.uniform(-1, 1, 2)), (a, b), rng.uniform(-np.pi, np.pi))
+        c, sn = np.cos(e.angle), np.sin(e.angle)
+        R = np.array([[c, -sn], [sn, c]])
+        local = rng.normal(0.0, max(a, b), (25, 2)) * rng.choice([0.01, 0.5, 1.0, 20.0], (25, 1))
+        local[:3] = [[0.0, 0.0], [0.5 * a, 0.0], [0.0, 1.5 * b]]  # the centre and points on the axes
+        pts = np.array(e.center) + local @ R.T
+        got = e.signed_distance(pts[:, 0], pts[:, 1])
+
+        def boundary(t):  # (2, len(t)) points
+            t = np.atleast_1d(t)
+            return np.array(e.center)[:, None] + R @ np.array([a * np.cos(t), b * np.sin(t)])
+
+        samples = boundary(s)
+        for p, d in zip(pts, got):
+            d2 = lambda t: float(np.sum((boundary(t)[:, 0] - p) ** 2))  # noqa: E731
+            t0 = s[np.argmin(np.sum((samples - p[:, None]) ** 2, axis=0))]
+            best = minimize_scalar(d2, bounds=(t0 - 2e-3, t0 + 2e-3), method="bounded", options={"xatol": 1e-13})
+            inside = float(e.beta(*p)) < 0
+            assert (d < 0) == inside
+            assert abs(abs(d) - np.sqrt(best.fun)) < 1e-8 * max(1.0, abs(d))
+
+
 def test_phi_on_an_ellipse_world():
     sc = load_scenario("particle_ellipses")
     m, f, w = sc.make_obstacle_map(), sc.make_source_field(), sc.make_world()

@@ -11,7 +11,7 @@ import numpy as np
 
 from .shapes import ray_quadratic_roots
 
-__all__ = ["EllipseObstacle"]
+__all__ = ["EllipseObstacle", "boundary_distance"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -65,38 +65,18 @@ class EllipseObstacle:
         u, v = a * np.cos(theta), b * np.sin(theta)
         return self.center[0] + c * u - s * v, self.center[1] + s * u + c * v
 
-    def _nearest_parameter(self, x, y) -> np.ndarray:
-        """The boundary parameter nearest to each point, of 720 samples (bounded memory)."""
-        th = np.linspace(0.0, 2.0 * np.pi, 720, endpoint=False)
-        bx, by = self._point(th)
-        best = np.empty(len(x))
-        for i0 in range(0, len(x), 2048):
-            sl = slice(i0, i0 + 2048)
-            d2 = (x[sl, None] - bx[None, :]) ** 2 + (y[sl, None] - by[None, :]) ** 2
-            best[sl] = th[np.argmin(d2, axis=1)]
-        return best
-
     def signed_distance(self, x, y):
-        """Distance to the boundary (negative inside): the nearest of 720 boundary samples, refined by
-        Newton steps on the boundary parameter."""
+        """Distance to the boundary (negative inside), exact to rounding: ``boundary_distance`` in the
+        ellipse's own frame."""
         scalar = np.ndim(x) == 0 and np.ndim(y) == 0
         x, y = np.broadcast_arrays(np.atleast_1d(np.asarray(x, dtype=float)), np.atleast_1d(np.asarray(y, dtype=float)))
-        shape = x.shape
-        x, y = x.ravel(), y.ravel()
         a, b = self.semi_axes
         c, s = np.cos(self.angle), np.sin(self.angle)
         u = c * (x - self.center[0]) + s * (y - self.center[1])
         v = -s * (x - self.center[0]) + c * (y - self.center[1])
-        t = self._nearest_parameter(x, y)
-        for _ in range(4):  # minimise |(u, v) - (a cos t, b sin t)|^2 over t
-            ct, st = np.cos(t), np.sin(t)
-            g = (a * ct - u) * (-a * st) + (b * st - v) * (b * ct)
-            H = (a * st) ** 2 + (b * ct) ** 2 + (a * ct - u) * (-a * ct) + (b * st - v) * (-b * st)
-            t = t - np.where(H > 1e-12, g / np.where(H > 1e-12, H, 1.0), 0.0)
-        d = np.hypot(u - a * np.cos(t), v - b * np.sin(t))
-        inside = (u / a) ** 2 + (v / b) ** 2 < 1.0
-        out = np.where(inside, -d, d).reshape(shape)
-        return float(out[0]) if scalar else out
+        d = boundary_distance(a, b, u, v) if a >= b else boundary_distance(b, a, v, u)
+        out = np.where((u / a) ** 2 + (v / b) ** 2 < 1.0, -d, d)
+        return float(out.ravel()[0]) if scalar else out
 
     def distance_at(self, x: float, y: float) -> float:
         return float(self.signed_distance(x, y))
@@ -143,3 +123,39 @@ class EllipseObstacle:
 
     def describe(self) -> dict:
         return {"center": list(self.center), "semi_axes": list(self.semi_axes), "angle_rad": self.angle}
+
+
+def boundary_distance(e0: float, e1: float, u, v, iterations: int = 400) -> np.ndarray:
+    """Distance from the points (u, v) to the boundary of the ellipse u^2/e0^2 + v^2/e1^2 = 1, e0 >= e1 > 0,
+    inside or outside (after Eberly, "Distance from a point to an ellipse, an ellipsoid, or a
+    hyperellipsoid", 2013). By symmetry (y0, y1) = (|u|, |v|). The nearest boundary point is
+    x_i = y_i e_i^2 / (t + e_i^2) at the root t > -e1^2 of F(t) = sum_i (e_i y_i / (t + e_i^2))^2 - 1. In
+    w = t / e1^2 + 1, z_i = y_i / e_i and r0 = (e0 / e1)^2,
+        F(w) = (r0 z0 / (w - 1 + r0))^2 + (z1 / w)^2 - 1,
+    convex and decreasing on w > 0, and positive left of both bounds w = z1 and w = r0 (z0 - 1) + 1 (where
+    one term alone is 1): Newton's method from the larger bound climbs to the root without passing it,
+    vectorised over the points, until no point's w moves (at most ``iterations`` steps). Measuring from
+    t = -e1^2 keeps a point near the major axis inside the ellipse exact: there w ~ z1 is tiny. On the
+    axes the closed forms apply."""
+    y0, y1 = np.abs(np.asarray(u, dtype=float)), np.abs(np.asarray(v, dtype=float))
+    z0, z1 = y0 / e0, y1 / e1
+    r0 = (e0 / e1) ** 2
+    n0 = r0 * z0
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        w = np.maximum(z1, n0 - r0 + 1.0)
+        for _ in range(iterations):
+            p0, p1 = n0 / (w - 1.0 + r0), z1 / w
+            f = p0 * p0 + p1 * p1 - 1.0
+            slope = -2.0 * (p0 * p0 / (w - 1.0 + r0) + p1 * p1 / w)
+            step = np.where((f > 0) & (slope < 0), w - f / slope, w)
+            if np.array_equal(step, w):
+                break
+            w = step
+        x0, x1 = r0 * y0 / (w - 1.0 + r0), y1 / w
+        general = np.hypot(x0 - y0, x1 - y1)
+        # v = 0 (on the major axis): the nearest point is off the axis while e0 y0 < e0^2 - e1^2
+        ratio = e0 * y0 / max(e0 * e0 - e1 * e1, np.finfo(float).tiny)
+        off_axis = np.hypot(e0 * ratio - y0, e1 * np.sqrt(np.maximum(1.0 - ratio * ratio, 0.0)))
+        on_major = np.where(ratio < 1.0, off_axis, np.abs(y0 - e0))
+    on_boundary = z0 * z0 + z1 * z1 == 1.0
+    return np.where(y1 > 0, np.where(y0 > 0, np.where(on_boundary, 0.0, general), np.abs(y1 - e1)), on_major)

@@ -95,6 +95,13 @@ class OnlineMap:
         obstacle by proximity; for the lidar, a cluster per obstacle and as many again for split ones."""
         return len(self.unknown) * (1 if self.is_proximity else 2)
 
+    @property
+    def likely_entries(self) -> int:
+        """The entries a run usually adds (at most ``max_entries``): by proximity all of them; for the
+        lidar one per obstacle and one more, a split cluster (a compiled map holds this many slots first:
+        every slot costs each evaluation, and is built again with ``max_entries`` if the map outgrows it)."""
+        return self.max_entries if self.is_proximity else min(len(self.unknown) + 1, self.max_entries)
+
     def initial(self) -> MapState:
         """The state at t = 0, before any discovery."""
         return MapState(self.initial_map, (), (), (), lidar.HitClusters(), ())

@@ -30,6 +30,7 @@ from pydrake.systems.analysis import ApplySimulatorConfig, InitializeParams, Sim
 from scipy.optimize import brentq
 
 from ..model.footprint import Point
+from ..model.map_slots import SlotOverflow
 from ..wiring.compiled_loop import build_compiled_loop
 from ..wiring.names import Port, System
 from .trajectory import Piece, Trajectory, held
@@ -365,8 +366,23 @@ def run_compiled_loop(scenario, duration: float, progress=None, watch_factory=No
     Returns:
         (simulator, log times, signals dict with ``map_state``, ``stop`` and ``watch`` where they apply,
         (steps, derivative evaluations) of the whole run).
+
+    The loop is compiled with the map slots a run usually needs; a map that outgrows them (a lidar
+    cluster split more than once) is run again from t = 0 with every slot it could need, the same
+    equations (an empty slot is beta_i = 1). SlotOverflow only if even those do not suffice.
     """
-    runner = _Runner(scenario, build_compiled_loop(scenario))
+    loop = build_compiled_loop(scenario)
+    try:
+        return _run_loop(scenario, loop, duration, progress, watch_factory)
+    except SlotOverflow:
+        if loop.rules is None or loop.n_slots >= loop.rules.max_entries:
+            raise
+    return _run_loop(scenario, build_compiled_loop(scenario, loop.rules.max_entries), duration, progress,
+                     watch_factory)
+
+
+def _run_loop(scenario, loop, duration, progress, watch_factory):
+    runner = _Runner(scenario, loop)
     grid = log_times(duration, scenario.log_period)
     watch = None
     if watch_factory is not None:

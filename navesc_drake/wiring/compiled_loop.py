@@ -179,11 +179,13 @@ def _signal_ports(built) -> dict:
     return out
 
 
-def build_compiled_loop(scenario) -> CompiledLoop:
+def build_compiled_loop(scenario, slots: int | None = None) -> CompiledLoop:
     """The compiled loop of ``scenario`` (see ``can_compile``), ready to simulate from t = 0.
 
     Args:
         scenario: a validated Scenario.
+        slots: the map slots for obstacles a run may add (default: the detector's ``likely_entries``; at
+            most its ``max_entries``).
     Returns:
         The CompiledLoop.
     """
@@ -194,7 +196,10 @@ def build_compiled_loop(scenario) -> CompiledLoop:
     detector = modular.loop.detector
     map_state = None if detector is None else detector.map_state(detector.GetMyContextFromRoot(modular_context))
     n_fixed = len(scenario.make_obstacle_map().obstacles)
-    n_slots = 0 if detector is None else detector.rules.max_entries
+    if detector is None:
+        n_slots = 0
+    else:
+        n_slots = detector.rules.likely_entries if slots is None else min(int(slots), detector.rules.max_entries)
     names = {s.get_name() for s in modular.diagram.GetSystems()}
     parameters = {}
     if map_state is not None:
