@@ -13,6 +13,7 @@ joins a cluster if it lies within ``join_distance`` of one of its points), and e
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -104,15 +105,22 @@ def estimate(points, fit: str = "auto"):
     return DiscObstacle(center, radius)
 
 
+@functools.lru_cache(maxsize=512)
+def _band(shape, margin: float) -> tuple:
+    """The shape grown and shrunk by ``margin`` (None if it has no inside left): built once per fit, which
+    every later scan reads."""
+    return shape.inflated(margin), None if shape.inradius <= margin else shape.inflated(-margin)
+
+
 def _near_boundary_all(shape, points: np.ndarray, margin: float) -> np.ndarray:
     """Whether each point lies in the band between the shape shrunk and grown by ``margin`` (cheap, no
-    distance; the grown and shrunk shapes built once for all the points)."""
+    distance)."""
     x, y = points[:, 0], points[:, 1]
-    grown = shape.inflated(margin)
+    grown, shrunk = _band(shape, float(margin))
     outside = (np.asarray(shape.beta(x, y)) > 0) & (np.asarray(grown.beta(x, y)) > 0)
-    if shape.inradius <= margin:
+    if shrunk is None:
         return ~outside
-    return ~outside & (np.asarray(shape.inflated(-margin).beta(x, y)) >= 0)
+    return ~outside & (np.asarray(shrunk.beta(x, y)) >= 0)
 
 
 def _from_largest_gap(points: np.ndarray) -> np.ndarray:
@@ -164,10 +172,11 @@ class HitClusters:
             if np.all((d[rows, best] < self.join_distance) & (raw[rows, best] <= self.resolution)):
                 return HitClusters(self.clusters, self.join_distance, self.resolution), set()
         added: dict[int, list] = {}  # cluster -> the hits it gains, in order
+        near_rows = near.tolist()
         for j, p in enumerate(pts):
-            r = raw[j]
-            d = np.where(near[j], np.minimum(r, joined), r)
-            best = int(np.argmin(d)) if len(d) and d.min() < self.join_distance else None
+            r = raw[j].tolist()  # the decision in plain floats: a handful of clusters
+            d = [min(v, joined) if on else v for v, on in zip(r, near_rows[j])]
+            best = min(range(len(d)), key=d.__getitem__) if d and min(d) < self.join_distance else None
             if best is not None and r[best] <= self.resolution:
                 continue  # the same surface seen again
             later = np.hypot(pts[j + 1 :, 0] - p[0], pts[j + 1 :, 1] - p[1])
@@ -177,7 +186,7 @@ class HitClusters:
                 column = np.full(n, np.inf)
                 column[j + 1 :] = later
                 raw = np.column_stack([raw, column])
-                near = np.column_stack([near, np.zeros(n, dtype=bool)])
+                near_rows = [row + [False] for row in near_rows]
             else:
                 raw[j + 1 :, best] = np.minimum(raw[j + 1 :, best], later)
             added.setdefault(best, []).append(p)
