@@ -314,7 +314,9 @@ def _logged_plan(quick: bool, omega: float):
     for acc in (1e-6, 1e-8, 1e-9) if quick else (3e-6, 1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 3e-9, 1e-9, 3e-10):
         for step in (0.02, 0.05):
             project.append((f"RK5 accuracy {acc:g}, max step {step:g}", _config("runge_kutta5", acc, step)))
-    for n in (6,) if quick else (5.25, 6, 7, 8, 10, 12, 16):
+    # fixed steps down to T/24, so that this grid too reaches below 1e-6 m (T/20: 5.8e-7 m), as the
+    # tolerance grids on both sides do
+    for n in (6,) if quick else (5.25, 6, 7, 8, 10, 12, 16, 20, 24):
         project.append((f"RK5 fixed step T/{n:g}", _config("runge_kutta5", None, T / n)))
     scipy = {
         "RK45": (1e-6, 1e-9) if quick else (3e-6, 1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 3e-9, 1e-9, 3e-10),
