@@ -159,6 +159,8 @@ def test_a_map_that_outgrows_its_first_slots_is_compiled_again(monkeypatch):
     monkeypatch.setattr(online_map.OnlineMap, "likely_entries", property(lambda self: 1))
     again = simulate(sc, duration=20.0)
     assert again.summary["run"]["implementation"] == "fast" and "fallback" not in again.summary["run"]
+    assert "run again from t = 0" in again.summary["run"]["recompiled"] and "recompiled" not in full.summary["run"]
+    assert again.summary["run"]["steps"] > full.summary["run"]["steps"]  # both runs counted
     assert again.summary["map"]["discoveries"] == full.summary["map"]["discoveries"]
     assert np.abs(again.p_hat - full.p_hat).max() < 1e-9
 

@@ -53,6 +53,15 @@ def test_ellipse_distance_is_the_nearest_boundary_point():
             inside = float(e.beta(*p)) < 0
             assert (d < 0) == inside
             assert abs(abs(d) - np.sqrt(best.fun)) < 1e-8 * max(1.0, abs(d))
+    # a circle, and a circle stretched by 1e-9, near the centre: r - |p|, with no cancellation in r0 - 1
+    for a in (0.3, 0.3 * (1 + 1e-9)):
+        e = EllipseObstacle((0.5, -0.2), (a, 0.3), 0.7)
+        tol = 1e-15 if a == 0.3 else 1e-9  # the stretched boundary lies 3e-10 m beyond the circle at most
+        for p in ((1e-9, 0.0), (1e-9, 2e-9), (0.0, 1e-12), (0.1, 1e-9)):
+            x = 0.5 + p[0] * np.cos(0.7) - p[1] * np.sin(0.7)
+            y = -0.2 + p[0] * np.sin(0.7) + p[1] * np.cos(0.7)
+            assert abs(e.signed_distance(x, y) + (0.3 - np.hypot(*p))) < tol
+    assert np.isnan(EllipseObstacle((0.0, 0.0), (0.5, 0.2)).signed_distance(np.nan, 1.0))
 
 
 def test_phi_on_an_ellipse_world():

@@ -131,7 +131,7 @@ def boundary_distance(e0: float, e1: float, u, v, iterations: int = 400) -> np.n
     hyperellipsoid", 2013). By symmetry (y0, y1) = (|u|, |v|). The nearest boundary point is
     x_i = y_i e_i^2 / (t + e_i^2) at the root t > -e1^2 of F(t) = sum_i (e_i y_i / (t + e_i^2))^2 - 1. In
     w = t / e1^2 + 1, z_i = y_i / e_i and r0 = (e0 / e1)^2,
-        F(w) = (r0 z0 / (w - 1 + r0))^2 + (z1 / w)^2 - 1,
+        F(w) = (r0 z0 / (w + r0 - 1))^2 + (z1 / w)^2 - 1,
     convex and decreasing on w > 0, and positive left of both bounds w = z1 and w = r0 (z0 - 1) + 1 (where
     one term alone is 1): Newton's method from the larger bound climbs to the root without passing it,
     vectorised over the points, until no point's w moves (at most ``iterations`` steps). Measuring from
@@ -140,22 +140,24 @@ def boundary_distance(e0: float, e1: float, u, v, iterations: int = 400) -> np.n
     y0, y1 = np.abs(np.asarray(u, dtype=float)), np.abs(np.asarray(v, dtype=float))
     z0, z1 = y0 / e0, y1 / e1
     r0 = (e0 / e1) ** 2
+    rm1 = (e0 - e1) * (e0 + e1) / (e1 * e1)  # r0 - 1 without cancellation (a near-circle)
     n0 = r0 * z0
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        w = np.maximum(z1, n0 - r0 + 1.0)
+        w = np.maximum(z1, n0 - rm1)
         for _ in range(iterations):
-            p0, p1 = n0 / (w - 1.0 + r0), z1 / w
+            p0, p1 = n0 / (w + rm1), z1 / w
             f = p0 * p0 + p1 * p1 - 1.0
-            slope = -2.0 * (p0 * p0 / (w - 1.0 + r0) + p1 * p1 / w)
+            slope = -2.0 * (p0 * p0 / (w + rm1) + p1 * p1 / w)
             step = np.where((f > 0) & (slope < 0), w - f / slope, w)
-            if np.array_equal(step, w):
+            if np.array_equal(step, w, equal_nan=True):
                 break
             w = step
-        x0, x1 = r0 * y0 / (w - 1.0 + r0), y1 / w
+        x0, x1 = r0 * y0 / (w + rm1), y1 / w
         general = np.hypot(x0 - y0, x1 - y1)
         # v = 0 (on the major axis): the nearest point is off the axis while e0 y0 < e0^2 - e1^2
-        ratio = e0 * y0 / max(e0 * e0 - e1 * e1, np.finfo(float).tiny)
+        ratio = e0 * y0 / max((e0 - e1) * (e0 + e1), np.finfo(float).tiny)
         off_axis = np.hypot(e0 * ratio - y0, e1 * np.sqrt(np.maximum(1.0 - ratio * ratio, 0.0)))
         on_major = np.where(ratio < 1.0, off_axis, np.abs(y0 - e0))
     on_boundary = z0 * z0 + z1 * z1 == 1.0
-    return np.where(y1 > 0, np.where(y0 > 0, np.where(on_boundary, 0.0, general), np.abs(y1 - e1)), on_major)
+    d = np.where(y1 > 0, np.where(y0 > 0, np.where(on_boundary, 0.0, general), np.abs(y1 - e1)), on_major)
+    return np.where(np.isnan(y0) | np.isnan(y1), np.nan, d)

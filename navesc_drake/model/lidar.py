@@ -108,7 +108,8 @@ def estimate(points, fit: str = "auto"):
 @functools.lru_cache(maxsize=512)
 def _band(shape, margin: float) -> tuple:
     """The shape grown and shrunk by ``margin`` (None if it has no inside left): built once per fit, which
-    every later scan reads."""
+    every later scan reads (cached for the 512 latest fits, keyed by the shape's value: the frozen shapes
+    that ``estimate`` returns)."""
     return shape.inflated(margin), None if shape.inradius <= margin else shape.inflated(-margin)
 
 

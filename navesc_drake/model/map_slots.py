@@ -33,7 +33,8 @@ SLOT_SIZE = 7  # c_x, c_y, a, b, c, d, s
 
 
 class SlotOverflow(RuntimeError):
-    """A map grew beyond the slots it was compiled with (a run then goes on the modular path)."""
+    """A map grew beyond the slots it was compiled with (the runner then compiles the loop again with
+    every slot the run could need; a map beyond those goes on the modular path)."""
 
 
 def parameter_count(n_slots: int) -> int:

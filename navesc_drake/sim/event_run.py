@@ -191,21 +191,29 @@ class _Runner:
             return self.rules.margins(self.state, q[:, 0], q[:, 1])
         return at(piece.breaks), lambda t: at(float(t))[:, 0]
 
-    def _clearances(self, piece: Piece, exact: bool = False):
-        """The footprint's clearance to each real shape (rows: the wall, then the obstacles): at the step
-        ends, and as a function of t. For a point robot, unless ``exact``, each shape's beta instead: it
-        is positive in free space and zero on the boundary, so it changes sign where the clearance does
-        (the same first crossing), and it is closed-form where the distance to an ellipse is a search."""
+    def _clearance_rows(self, p: dict, exact: bool) -> np.ndarray:
+        """The footprint's clearance to each real shape (rows: the wall, then the obstacles) at the
+        positions ``p`` ({q, pose}). For a point robot, unless ``exact``, each shape's beta instead: it is
+        positive in free space and zero on the boundary, so it changes sign where the clearance does (the
+        same first crossing), and it is closed-form where the distance to an ellipse is a root."""
+        q, pose = p[Port.Q], p[Port.POSE]
+        if self.footprint is None:
+            shapes = (self.world.workspace,) + tuple(self.world.obstacles)
+            values = [sh.signed_distance(q[:, 0], q[:, 1]) if exact else sh.beta(q[:, 0], q[:, 1]) for sh in shapes]
+            return np.array([np.broadcast_to(v, len(q)) for v in values])
+        return np.array(list(self.footprint.clearances(self.world, q[:, 0], q[:, 1], pose[:, 2]).values()))
+
+    def _clearances(self, piece: Piece):
+        """The crossing values of ``_clearance_rows``: at the step ends, and as a function of t."""
         def at(t):
-            p = self._positions(piece, t)
-            q, pose = p[Port.Q], p[Port.POSE]
-            if self.footprint is None:
-                shapes = (self.world.workspace,) + tuple(self.world.obstacles)
-                values = [sh.signed_distance(q[:, 0], q[:, 1]) if exact else sh.beta(q[:, 0], q[:, 1])
-                          for sh in shapes]
-                return np.array([np.broadcast_to(v, len(q)) for v in values])
-            return np.array(list(self.footprint.clearances(self.world, q[:, 0], q[:, 1], pose[:, 2]).values()))
+            return self._clearance_rows(self._positions(piece, t), exact=False)
         return at(piece.breaks), lambda t: at(float(t))[:, 0]
+
+    def _end_clearance(self, piece: Piece) -> float:
+        """The robot's least clearance [m] at the end of ``piece`` (exact, also for a point robot)."""
+        p = self._positions(piece, piece.breaks)
+        last = {k: None if v is None else v[-1:] for k, v in p.items()}
+        return float(self._clearance_rows(last, exact=True)[:, 0].min())
 
     def _shape_name(self, row: int) -> str:
         return "the wall" if row == 0 else f"obstacle {row - 1}"
@@ -335,7 +343,7 @@ class _Runner:
             if event.kind != "collision":
                 return piece
             values, at = self._clearances(piece)
-            earlier = self._first_crossing(piece, at, values) if values[:, -1].min() < -TOUCH_M else None
+            earlier = self._first_crossing(piece, at, values) if self._end_clearance(piece) < -TOUCH_M else None
             if earlier is None:
                 return piece
             event.time, event.detail = earlier[0], self._shape_name(earlier[1])
@@ -345,8 +353,7 @@ class _Runner:
         """Whether the robot touches something at the end of ``piece`` (clearance <= 1e-9 m): a
         collision found on the first integration may lie a little later on the second; the run then
         goes on, and the next check finds it there."""
-        values, _ = self._clearances(piece, exact=True)
-        return bool(values[:, -1].min() <= TOUCH_M)
+        return self._end_clearance(piece) <= TOUCH_M
 
     def signals(self, times: np.ndarray, names=None) -> dict:
         """The logged signals (all of them, or ``names``) at ``times``."""
@@ -369,20 +376,34 @@ def run_compiled_loop(scenario, duration: float, progress=None, watch_factory=No
 
     The loop is compiled with the map slots a run usually needs; a map that outgrows them (a lidar
     cluster split more than once) is run again from t = 0 with every slot it could need, the same
-    equations (an empty slot is beta_i = 1). SlotOverflow only if even those do not suffice.
+    equations (an empty slot is beta_i = 1): the signals then hold ``recompiled`` (why, and when), the
+    work counts both runs, and ``progress`` starts again from 0. SlotOverflow only if even those slots do
+    not suffice.
     """
     loop = build_compiled_loop(scenario)
     try:
         return _run_loop(scenario, loop, duration, progress, watch_factory)
-    except SlotOverflow:
+    except SlotOverflow as err:
         if loop.rules is None or loop.n_slots >= loop.rules.max_entries:
             raise
-    return _run_loop(scenario, build_compiled_loop(scenario, loop.rules.max_entries), duration, progress,
-                     watch_factory)
+        first, why = err.work, f"{err}: run again from t = 0 with {loop.rules.max_entries} slots"
+    simulator, times, signals, work = _run_loop(scenario, build_compiled_loop(scenario, loop.rules.max_entries),
+                                                duration, progress, watch_factory)
+    signals["recompiled"] = why
+    return simulator, times, signals, (work[0] + first[0], work[1] + first[1])
 
 
 def _run_loop(scenario, loop, duration, progress, watch_factory):
     runner = _Runner(scenario, loop)
+    try:
+        return _run_chunks(scenario, runner, duration, progress, watch_factory)
+    except SlotOverflow as err:  # when, and the work done so far, for the rerun's account
+        overflow = SlotOverflow(f"at t = {runner.context.get_time():.3f} s, {err}")
+        overflow.work = runner.work()
+        raise overflow from err
+
+
+def _run_chunks(scenario, runner, duration, progress, watch_factory):
     grid = log_times(duration, scenario.log_period)
     watch = None
     if watch_factory is not None:

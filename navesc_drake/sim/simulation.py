@@ -180,6 +180,8 @@ def run_diagram(build, scenario, duration: float, implementation: str = "compile
         "derivative_evaluations": int(derivatives),
         "wall_time_s": round(time.perf_counter() - wall0, 4),
     }
+    if "recompiled" in signals:
+        stats["recompiled"] = signals.pop("recompiled")
     return np.asarray(t), signals, stats
 
 

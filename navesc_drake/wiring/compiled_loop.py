@@ -11,9 +11,10 @@ Groups (each one SymbolicVectorSystem):
 * a wheeled robot: the TrackingController with the BaseCommand, and the WheeledPlant, each a group (every
   wheel's equation reads the body twist many times over).
 
-The NavigationFunction's group is compiled once with its map in fixed slots (``model.map_slots``): the
-initial obstacles as constants, one quadric slot per obstacle the run may add, k and the bumpless offset,
-read from the group's numeric parameters; ``set_map`` writes a new map into a Context. The
+The NavigationFunction's group is compiled with its map in fixed slots (``model.map_slots``): the
+initial obstacles as constants, a quadric slot per obstacle the run is likely to add (``slots``), k and
+the bumpless offset, read from the group's numeric parameters; ``set_map`` writes a new map into a
+Context. The
 ObstacleDetector is left out (the runner applies its rules at the events), and so is any logger: no step
 ends for a log time, no Python runs in a derivative evaluation. Measurement noise stays Drake's
 RandomSource, and a discrete group's state is logged at its own period (where the simulator stops anyway).
@@ -179,13 +180,20 @@ def _signal_ports(built) -> dict:
     return out
 
 
+def _slot_count(rules, slots) -> int:
+    if rules.is_proximity:
+        return rules.max_entries
+    return rules.likely_entries if slots is None else max(1, min(int(slots), rules.max_entries))
+
+
 def build_compiled_loop(scenario, slots: int | None = None) -> CompiledLoop:
     """The compiled loop of ``scenario`` (see ``can_compile``), ready to simulate from t = 0.
 
     Args:
         scenario: a validated Scenario.
-        slots: the map slots for obstacles a run may add (default: the detector's ``likely_entries``; at
-            most its ``max_entries``).
+        slots: for a lidar map, the slots for the obstacles a run may add (default: the detector's
+            ``likely_entries``; between 1 and its ``max_entries``). A proximity map has one slot per
+            unknown obstacle, each holding that obstacle's shape.
     Returns:
         The CompiledLoop.
     """
@@ -196,21 +204,18 @@ def build_compiled_loop(scenario, slots: int | None = None) -> CompiledLoop:
     detector = modular.loop.detector
     map_state = None if detector is None else detector.map_state(detector.GetMyContextFromRoot(modular_context))
     n_fixed = len(scenario.make_obstacle_map().obstacles)
-    if detector is None:
-        n_slots = 0
-    else:
-        n_slots = detector.rules.likely_entries if slots is None else min(int(slots), detector.rules.max_entries)
+    n_slots = 0 if detector is None else _slot_count(detector.rules, slots)
     names = {s.get_name() for s in modular.diagram.GetSystems()}
     parameters = {}
     if map_state is not None:
         rules = detector.rules
         shapes = [rules.mapped_shape(i) for i in rules.unknown] if rules.is_proximity else None
 
-        def slots(sym, sym_context):
+        def slot_parameters(sym, sym_context):
             m, p = symbolic_map(scenario.make_obstacle_map(), n_slots, shapes)
             sym.set_obstacle_map(sym_context, m)
             return p
-        parameters[System.NAVIGATION_FUNCTION] = slots
+        parameters[System.NAVIGATION_FUNCTION] = slot_parameters
     replace = {}
     if scenario.source.noise_std > 0:
         period = scenario.source.noise_period

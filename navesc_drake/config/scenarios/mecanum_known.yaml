@@ -53,9 +53,9 @@ waive_theorem_assumptions: true # paper: its robot gains (C = -200, h = omega/2)
 log_period: 0.02            # our choice: 4 samples per ESC sample (T_s = 0.08 s)
 simulator:                  # our choice
   integration_scheme: runge_kutta5   # our choice: between samples the command is held and the motion smooth;
-                                     # measured against RK5 at 1e-10 it takes a third of RK3's steps (at 1e-4)
-                                     # and three quarters of its evaluations, to the same final position
-  accuracy: 1.0e-06                  # our choice: the robot within 2e-6 m of that reference all along a
-                                     # known-map run (1e-4 m at most with discoveries, whose times shift)
+                                     # measured: 17,004 steps and 134,183 evaluations, RK3 at 1e-4 55,854 and 173,202;
+                                     # both end within 2e-7 m of RK5 at 1e-10
+  accuracy: 1.0e-06                  # our choice: measured, the robot stays within 1.1e-6 m of RK5 at 1e-10
+                                     # all along the run (RK3 at 1e-4: 1.9e-6 m)
   max_step_size: 0.02                # our choice: a quarter of an ESC sample
   use_error_control: true            # our choice
