@@ -14,9 +14,8 @@ Groups (each one SymbolicVectorSystem):
 The NavigationFunction's group is compiled with its map in fixed slots (``model.map_slots``): the
 initial obstacles as constants, a quadric slot per obstacle the run is likely to add (``slots``), k and
 the bumpless offset, read from the group's numeric parameters; ``set_map`` writes a new map into a
-Context. The
-ObstacleDetector is left out (the runner applies its rules at the events), and so is any logger: no step
-ends for a log time, no Python runs in a derivative evaluation. Measurement noise stays Drake's
+Context. The ObstacleDetector is left out (the runner applies its rules at the events), and so is any
+logger: no step ends for a log time, no Python runs in a derivative evaluation. Measurement noise stays Drake's
 RandomSource, and a discrete group's state is logged at its own period (where the simulator stops anyway).
 
 ``signals`` computes the logged signals afterwards from the sampled states, with every LeafSystem's own

@@ -204,8 +204,8 @@ class _Group:
 
 
 def _input_variables(members, forms, sources, external):
-    """(the group's input variables, one block per external port, in a list per port, and the
-    substitution that aliases every member's variables for the same port to that block)."""
+    """(the group's input variables as one block (a list) per external port, and the substitution that
+    aliases every member's variables for the same port to that block)."""
     seen = {}
     for leaf in members:
         for i, u in enumerate(forms[leaf].inputs):
