@@ -113,6 +113,30 @@ def test_vectorized_expressions_match_evaluate():
         np.testing.assert_allclose(values, [e.Evaluate({x: a, y: b}) for a, b in zip(X, Y)], rtol=1e-14)
 
 
+def test_vectorized_tape_computes_a_repeated_subexpression_once():
+    """A subexpression that recurs (here beta = (x - 1)^2 + y^2 - 0.25 in three expressions) takes one
+    place on the tape, the values are still every expression's own, and constants that differ only in
+    sign (0.0 and -0.0) or are NaN are not merged."""
+    from navesc_drake.wiring.vectorized import _CONST, _Tape
+
+    x, y = Variable("x"), Variable("y")
+    beta = (x - 1.0) ** 2 + y**2 - 0.25
+    exprs = [beta * x, beta / (1.0 + beta), sqrt(beta + 1.0), beta * x]
+    tape = _Tape([x, y])
+    roots = [tape.add(e) for e in exprs]
+    alone = _Tape([x, y])
+    alone.add(beta)
+    assert roots[0] == roots[3] and len(tape.ops) < len(alone.ops) + 12
+    f = vectorize(exprs, [x, y])
+    X, Y = np.linspace(0.1, 2, 7), np.linspace(2, 0.2, 7)
+    out = f(X, Y)
+    assert out[0] is not out[3]
+    for e, values in zip(exprs, out):
+        np.testing.assert_allclose(values, [e.Evaluate({x: a, y: b}) for a, b in zip(X, Y)], rtol=1e-14)
+    consts = _Tape([])
+    assert len({consts._emit(_CONST, v) for v in (0.0, -0.0, float("nan"), float("nan"), 1.0)}) == 4
+
+
 def test_quintic_hermite_is_exact_for_quintics_and_respects_pieces():
     rng = np.random.default_rng(3)
     breaks = np.sort(np.r_[0.0, rng.uniform(0, 2, 20), 2.0])

@@ -4,8 +4,10 @@ whole logged trajectory at once.
 The compiled paths log the state (interpolated between the integrator's recorded steps) and compute the derived
 signals (phi, e, q, ...) afterwards. ``vectorize(expressions, variables)`` walks each Expression once and
 returns a function of arrays, one per variable, that evaluates every expression elementwise with numpy
-from a tape of operations built once (pydrake exposes no identity of shared subexpressions, so one
-shared by two expressions is computed twice).
+from a tape of operations built once. pydrake exposes no identity of shared subexpressions, so the tape
+finds them by structure: an operation on the same arguments as an earlier one is that one, and a
+subexpression that recurs (a navigation function's beta_i in phi and in its gradient, a wheel limit's
+common factor in every wheel's equation) is computed once per evaluation.
 """
 
 from __future__ import annotations
@@ -45,10 +47,16 @@ class _Tape:
     def __init__(self, variables):
         self.slot = {v.get_id(): i for i, v in enumerate(variables)}
         self.ops: list = []  # (function or marker, argument indices or value)
+        self._index: dict = {}  # (op, arguments) -> its place on the tape
 
     def _emit(self, op, args) -> int:
-        self.ops.append((op, args))
-        return len(self.ops) - 1
+        # a constant by its bits (0.0 and -0.0 differ, NaN is itself); the rest by their argument indices
+        key = (op, np.float64(args).tobytes() if op is _CONST and not isinstance(args, bool) else
+               tuple(args) if isinstance(args, list) else args)
+        if key not in self._index:
+            self.ops.append((op, args))
+            self._index[key] = len(self.ops) - 1
+        return self._index[key]
 
     def add(self, e) -> int:
         if not isinstance(e, Expression):  # Unapply gives the constant terms of a sum or product as floats
@@ -132,8 +140,8 @@ def vectorize(expressions: Sequence, variables: Sequence):
             v = values[r]
             if not (isinstance(v, np.ndarray) and v.shape == shape and v.dtype == float):
                 v = np.broadcast_to(np.asarray(v, dtype=float), shape).copy()  # a constant, or a variable passed through
-            elif any(v is a for a in arrays):
-                v = v.copy()  # never hand back a caller's own array
+            elif any(v is a for a in arrays) or any(v is o for o in out):
+                v = v.copy()  # never hand back a caller's own array, nor one array twice
             out.append(v)
         return out
 
