@@ -196,7 +196,6 @@ class _Group:
     readers: list  # (system, the external (leaf, port) pairs it reads): its one input is
     #                [held state (discrete groups), those ports...]
     output: object  # the system whose output is the concatenation of ``ports``
-    reads: list  # the external (leaf, port) pairs the group reads, in input order
     ports: list  # the exported (leaf, port) pairs, in output order
     hold: object = None  # ZeroOrderHold of a discrete group
     period: float = 0.0  # its update period
@@ -264,7 +263,7 @@ def _group_system(builder, members, forms, sources, exported, time) -> _Group:
     name = "compiled_" + "_".join(members)
     if period == 0.0:
         system = builder.AddSystem(_svs(name, time, state, inputs, params, dynamics, out_exprs))
-        return _Group([(system, external)], system, external, ports, parameterized=[system] if params else [])
+        return _Group([(system, external)], system, ports, parameterized=[system] if params else [])
     update = builder.AddSystem(_svs(name + "_update", time, [], state + inputs, params, [], dynamics))
     hold = builder.AddSystem(ZeroOrderHold(period, len(state)))
     hold.set_name(name + "_state")
@@ -276,7 +275,7 @@ def _group_system(builder, members, forms, sources, exported, time) -> _Group:
         output = builder.AddSystem(_svs(name, time, [], state + [v for _, b in used for v in b], params, [],
                                         out_exprs))
         readers.append((output, [src for src, _ in used]))
-    return _Group(readers, output, external, ports, hold, period, [r for r, _ in readers] if params else [])
+    return _Group(readers, output, ports, hold, period, [r for r, _ in readers] if params else [])
 
 
 def _exported(groups, sources):
