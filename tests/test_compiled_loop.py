@@ -88,6 +88,34 @@ def test_compiled_loop_matches_the_modular_diagram_off_the_bundle(label):
     assert max(abs(da["time_s"] - db["time_s"]) for da, db in zip(a, b)) < 1e-6
 
 
+@pytest.mark.parametrize("case", ["collision", "goal reached"])
+def test_looking_ahead_for_events_changes_nothing(monkeypatch, case):
+    """On a fixed map the runner integrates up to MAX_BATCH chunks before it looks for a collision. A
+    collision found ahead (an obstacle the agent does not know, on its way, touched at 6.6 s: the sixth
+    chunk of the fourth look, which covers 4 s) and a stop at a chunk end (the goal held for 5 s) give the very run of a look after
+    every chunk: the same contact time, the same logged trajectory, bit for bit."""
+    from navesc_drake.sim import event_run
+
+    sc = load_scenario("particle_static")
+    if case == "collision":
+        unseen = dataclasses.replace(sc.world.obstacles[1], center=[-0.138, 2.215], radius=0.05, known=False)
+        world = dataclasses.replace(sc.world, obstacles=list(sc.world.obstacles) + [unseen])
+        sc = dataclasses.replace(sc, world=world, duration=20.0)
+    else:
+        sc = dataclasses.replace(sc, stop_when_reached=True)
+    ahead = simulate(sc)
+    monkeypatch.setattr(event_run, "MAX_BATCH", 1)
+    each = simulate(sc)
+    if case == "collision":
+        assert ahead.stop is not None and 6.0 < ahead.stop["time_s"] < 7.0
+        assert ahead.stop == each.stop
+    else:
+        assert ahead.summary["stopped_when_reached_s"] == each.summary["stopped_when_reached_s"] < 150.0
+    assert np.array_equal(ahead.t, each.t) and np.array_equal(ahead.p_hat, each.p_hat)
+    assert np.array_equal(ahead.phi, each.phi)
+    assert ahead.summary["run"]["steps"] >= each.summary["run"]["steps"]  # the chunks looked past count
+
+
 def test_logging_does_not_change_the_trajectory():
     """No logger ends a step: the same run logged every 0.01 s and every 0.004 s takes the same steps, so
     the samples at common times agree to rounding."""

@@ -195,6 +195,24 @@ def test_hit_clusters_follow_the_rule_hit_by_hit():
     assert len(clusters.clusters) >= len(world.obstacles) and unchanged > 5
 
 
+def test_hit_clusters_decide_a_hit_at_the_resolution_on_exact_distances():
+    """A scan is seen already when every hit lies within ``resolution`` of a held point (found with a
+    k-d tree): at exactly the resolution it is (<=), one ulp beyond it is not and the hit is added, as
+    the hit-by-hit rule decides on np.hypot."""
+    from navesc_drake.model.lidar import HitClusters
+
+    held = np.array([[0.5, 0.25], [0.75, 0.25]])  # binary fractions: the distances below are exact
+    clusters, _ = HitClusters(join_distance=0.5, resolution=0.125).add(held)
+    assert len(clusters.clusters) == 1 and len(clusters.clusters[0]) == 2
+    same, changed = clusters.add(np.array([[0.5, 0.375], [0.75, 0.125]]))  # 0.125 from a held point
+    assert changed == set() and same.clusters is clusters.clusters
+    hits = np.array([[0.5, np.nextafter(0.375, 1.0)], [0.75, 0.125]])
+    grown, changed = clusters.add(hits)
+    assert changed == {0} and len(grown.clusters[0]) == 3
+    reference, expected = _clusters_hit_by_hit(clusters.clusters, hits, [], 0.5, 0.125)
+    assert expected == changed and all(np.array_equal(a, b) for a, b in zip(grown.clusters, reference))
+
+
 def test_lidar_run_maps_every_obstacle_and_reaches(tmp_path, capsys):
     """particle_lidar through `navesc run`: the final map has each obstacle once, within 2 cm (after the
     5 cm inflation is taken off), and the summary and the discovery figure are written."""

@@ -17,6 +17,7 @@ import functools
 import math
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from .disc import DiscObstacle
 from .ellipse import EllipseObstacle
@@ -143,6 +144,26 @@ class HitClusters:
         self.clusters = clusters  # tuple of (N_i x 2) arrays
         self.join_distance = join_distance
         self.resolution = resolution
+        self._tree = None  # a k-d tree of every cluster's points, once needed
+
+    def _all_seen(self, pts: np.ndarray) -> bool:
+        """Whether every hit lies within ``resolution`` (and ``join_distance``) of a point some cluster
+        holds. Exactly then ``add`` changes nothing, whatever the fits: a hit's nearest cluster by the
+        rule (at most ``resolution`` * 1.0001 on a fitted boundary) is then one of the clusters nearest
+        to it, so it joins a cluster with a point within ``resolution`` and adds nothing; a hit farther
+        than ``resolution`` from every point adds itself somewhere."""
+        if self._tree is None:
+            self._tree = cKDTree(np.vstack(self.clusters))
+        nearest, _ = self._tree.query(pts, k=1)
+        # the tree's distance may differ from np.hypot's (which the loop in ``add`` uses) in the last bits:
+        # a hit that close to a threshold is decided on np.hypot's distances to every held point
+        unsure = np.flatnonzero(np.minimum(np.abs(nearest - self.resolution), np.abs(nearest - self.join_distance))
+                                <= 1e-9 * self.join_distance)
+        if len(unsure):
+            held = self._tree.data
+            nearest[unsure] = np.hypot(pts[unsure, None, 0] - held[None, :, 0],
+                                       pts[unsure, None, 1] - held[None, :, 1]).min(axis=1)
+        return bool(np.all((nearest <= self.resolution) & (nearest < self.join_distance)))
 
     def add(self, points, fits=()) -> tuple["HitClusters", set[int]]:
         """The clusters with ``points`` added, and the indices of the clusters that changed. ``fits``
@@ -154,10 +175,14 @@ class HitClusters:
         at most ``resolution`` on the cluster's fitted boundary) if that is within ``join_distance``,
         and adds a point only if none of that cluster lies within ``resolution``; else it starts a
         cluster. The distances of every hit to every cluster are one matrix, kept current as points are
-        added; a scan whose every hit is already seen changes nothing and needs no loop."""
+        added; a scan whose every hit is already seen changes nothing and needs no loop (``_all_seen``)."""
         pts = _from_largest_gap(np.asarray(points, dtype=float))
         clusters = list(self.clusters)
         n, m = len(pts), len(clusters)
+        if m and n and self._all_seen(pts):
+            same = HitClusters(self.clusters, self.join_distance, self.resolution)
+            same._tree = self._tree
+            return same, set()
         near = np.zeros((n, m), dtype=bool)
         for i, shape in enumerate(fits[:m]):
             if shape is not None:
@@ -166,12 +191,6 @@ class HitClusters:
         for i, c in enumerate(clusters):
             raw[:, i] = np.hypot(pts[:, None, 0] - c[None, :, 0], pts[:, None, 1] - c[None, :, 1]).min(axis=1)
         joined = self.resolution * 1.0001  # on the fitted obstacle: joins
-        if m and n:
-            d = np.where(near, np.minimum(raw, joined), raw)
-            best = d.argmin(axis=1)
-            rows = np.arange(n)
-            if np.all((d[rows, best] < self.join_distance) & (raw[rows, best] <= self.resolution)):
-                return HitClusters(self.clusters, self.join_distance, self.resolution), set()
         added: dict[int, list] = {}  # cluster -> the hits it gains, in order
         near_rows = near.tolist()
         for j, p in enumerate(pts):

@@ -11,6 +11,14 @@ chunk:
 * a lidar scan that changes the map (scans at t = n / rate; those that only add hits to clusters are
   applied as they come).
 
+Looking costs about as much for eight chunks as for one (it is Python, called once), so on a fixed map,
+where the only event is a collision (which ends the run), the runner integrates several chunks, each
+still ended at its own chunk end, and looks once at all of them: one chunk at the start, twice as many
+after every look that finds nothing, up to MAX_BATCH. The steps are the same as chunk by chunk; a look
+ahead that finds a collision keeps the chunks before it and goes back to the start of the chunk holding
+it, and a run that stops at a chunk end (the goal reached) goes back to that end. A map that grows looks
+after every chunk: a discovery or a scan would throw the chunks looked ahead away.
+
 A crossing between two step ends is located by Brent's method on the interpolated trajectory, to 1e-12 s.
 The chunk is then integrated again from its start to the event time (so the state there is the
 integrator's, not an interpolation), the map update is written into the compiled system's parameters (or
@@ -38,6 +46,8 @@ from .trajectory import Piece, Trajectory, held
 __all__ = ["CHUNK_S", "chunk_ends", "log_times", "run_compiled_loop"]
 
 TOUCH_M = 1e-9  # the robot touches a shape when its clearance is within 1e-9 m of 0
+MAX_BATCH = 8  # our choice: at most 8 chunks (4 s) integrated before one look for events (measured: 60 s of
+# particle_static at fixed steps T/5.25 with logging, 0.085 s -> 0.078 s a run; 150 s, about 0.01 s)
 CHUNK_S = 0.5  # our choice: every run advances to every multiple of 0.5 s (progress, stop checks), whether or
 # not progress is shown, so that results do not depend on it and a shorter run is the start of a longer one
 
@@ -163,7 +173,7 @@ class _Runner:
     # -- events ------------------------------------------------------------------------------------
     def _first_crossing(self, piece: Piece, rows, values) -> tuple[float, int] | None:
         """The earliest time some row of ``values`` (rows x step ends) goes positive -> non-positive, located
-        by Brent's method on ``rows(t)``; (time, row) or None."""
+        by Brent's method on ``rows(t)`` (rows x len(t), on the interpolated trajectory); (time, row) or None."""
         if values.size == 0:
             return None
         down = (values[:, :-1] > 0) & (values[:, 1:] <= 0)
@@ -173,7 +183,7 @@ class _Runner:
         a, b = piece.breaks[j], piece.breaks[j + 1]
         best = None
         for r in np.flatnonzero(down[:, j]):
-            f = lambda t, r=r: rows(t)[r]  # noqa: E731
+            f = lambda t, r=r: rows(float(t))[r, 0]  # noqa: E731
             # the signs at the step ends are the recorded states'; the interpolant can differ from them at a
             # grazing zero (a step end left out of it): then the step's end is the crossing
             if f(a) > 0 >= f(b):
@@ -185,11 +195,11 @@ class _Runner:
         return best
 
     def _margins(self, piece: Piece):
-        """Proximity margins of the undiscovered obstacles (rows): at the step ends, and as a function of t."""
+        """Proximity margins of the undiscovered obstacles (rows): at the step ends, and at the times t."""
         def at(t):
             q = self._positions(piece, t)[Port.Q]
             return self.rules.margins(self.state, q[:, 0], q[:, 1])
-        return at(piece.breaks), lambda t: at(float(t))[:, 0]
+        return at(piece.breaks), at
 
     def _clearance_rows(self, p: dict, exact: bool) -> np.ndarray:
         """The footprint's clearance to each real shape (rows: the wall, then the obstacles) at the
@@ -204,10 +214,10 @@ class _Runner:
         return np.array(list(self.footprint.clearances(self.world, q[:, 0], q[:, 1], pose[:, 2]).values()))
 
     def _clearances(self, piece: Piece):
-        """The crossing values of ``_clearance_rows``: at the step ends, and as a function of t."""
+        """The crossing values of ``_clearance_rows``: at the step ends, and at the times t."""
         def at(t):
             return self._clearance_rows(self._positions(piece, t), exact=False)
-        return at(piece.breaks), lambda t: at(float(t))[:, 0]
+        return at(piece.breaks), at
 
     def _end_clearance(self, piece: Piece) -> float:
         """The robot's least clearance [m] at the end of ``piece`` (exact, also for a point robot)."""
@@ -303,7 +313,7 @@ class _Runner:
         return t
 
     def _rewind(self, saved) -> None:
-        """Back to the Context ``saved`` (the chunk's start): the simulator re-initialised without its
+        """Back to the Context ``saved`` (a chunk's start or end): the simulator re-initialised without its
         initialization events, the work of the discarded integration kept in the counts."""
         self.counts += (self.integrator.get_num_steps_taken(), self.integrator.get_num_derivative_evaluations())
         self.context.SetTimeStateAndParametersFrom(saved)
@@ -333,6 +343,40 @@ class _Runner:
             if event.kind != "collision" or self._touching(piece):
                 self._apply(event)
 
+    def advance_chunks(self, ends: list, done) -> tuple[int, bool]:
+        """Advance through the chunk ends ``ends``, looking for events once for all of them (``advance``
+        for each, on a map that grows or for a single chunk). ``done(t1)`` is called at each chunk end reached,
+        in order, once the trajectory up to it is final (its events handled); True ends the run there.
+
+        Returns:
+            (how many of ``ends`` were passed: all, or up to the chunk holding the first event; whether
+            the run ends, by ``done`` or at a collision).
+        """
+        if len(ends) == 1 or self.rules is not None:
+            self.advance(ends[0])
+            return 1, self.stop is not None or done(ends[0])
+        t0 = self.context.get_time()
+        starts, pieces = [], []
+        for t1 in ends:
+            starts.append(self.context.Clone())
+            pieces.append(self.trajectory.integrate(t1, self.params))
+        event = self._first_event(_joined(pieces), t0, ends[-1])
+        j = len(ends) if event is None else next(i for i, p in enumerate(pieces) if event.time <= p.end)
+        for k in range(j):
+            self.trajectory.pieces.append(pieces[k])
+            if done(ends[k]):
+                if k + 1 < len(ends):  # back to the end of this chunk: what follows was a look ahead
+                    self._rewind(starts[k + 1])
+                return k + 1, True
+        if event is None:
+            return len(ends), False
+        piece = self._redo_to(starts[j], event)
+        self.trajectory.pieces.append(piece)
+        if event.kind != "collision" or self._touching(piece):
+            self._apply(event)
+        self.advance(ends[j])
+        return j + 1, self.stop is not None or done(ends[j])
+
     def _redo_to(self, saved, event: _Event) -> Piece:
         """Integrate again from ``saved`` to the event. The new integration (from a fresh step size) may
         cross a clearance a little before the first one did: then again to that crossing, until the
@@ -360,6 +404,12 @@ class _Runner:
         X, P = self.trajectory.samples(times)
         return self.loop.evaluate(list(self.loop.signal_ports) if names is None else names, times,
                                   self._states(times, X), P, self._replaced(times))
+
+
+def _joined(pieces) -> Piece:
+    """One Piece of consecutive pieces with the same map parameters, each shared step end once."""
+    breaks = np.concatenate([pieces[0].breaks] + [p.breaks[1:] for p in pieces[1:]])
+    return Piece(breaks, np.vstack([pieces[0].X] + [p.X[1:] for p in pieces[1:]]), pieces[0].params)
 
 
 def run_compiled_loop(scenario, duration: float, progress=None, watch_factory=None):
@@ -405,24 +455,32 @@ def _run_loop(scenario, loop, duration, progress, watch_factory):
 
 def _run_chunks(scenario, runner, duration, progress, watch_factory):
     grid = log_times(duration, scenario.log_period)
-    watch = None
+    watch, now = None, [0.0]  # now: the chunk end being reported (a look ahead may have integrated further)
     if watch_factory is not None:
         logged = {"t": np.zeros(0), "p_hat": np.zeros((0, 2))}
 
         def read():  # p_hat at the log times since the last call, appended
-            t = grid[(grid > (logged["t"][-1] if len(logged["t"]) else -1.0)) & (grid <= runner.context.get_time() + 1e-12)]
+            t = grid[(grid > (logged["t"][-1] if len(logged["t"]) else -1.0)) & (grid <= now[0] + 1e-12)]
             logged["t"] = np.concatenate([logged["t"], t])
             logged["p_hat"] = np.vstack([logged["p_hat"], runner.signals(t, [Port.P_HAT])[Port.P_HAT]])
             return logged["t"], logged["p_hat"]
         watch = watch_factory(read)
-    for t1 in (runner.aligned(t) for t in chunk_ends(duration)):
-        runner.advance(t1)
-        if runner.stop is not None:
-            break
+
+    def done(t1) -> bool:
+        now[0] = t1
         if progress:
             progress(t1 / duration)
-        if watch is not None and watch(t1):
+        return watch is not None and watch(t1)
+
+    ends = [runner.aligned(t) for t in chunk_ends(duration)]
+    i, size = 0, 1
+    while i < len(ends):
+        batch = ends[i : i + size]
+        n, stop = runner.advance_chunks(batch, done)
+        if stop:
             break
+        size = min(2 * size, MAX_BATCH) if n == len(batch) else 1
+        i += n
     t_end = runner.context.get_time()
     times = grid[grid <= t_end + 1e-12]
     if runner.stop is not None and times[-1] < t_end:
