@@ -25,6 +25,7 @@ from ..model.hermite import sample
 __all__ = ["Piece", "Trajectory", "held", "on_grid"]
 
 GRID_TOL = 1e-9  # a time within 1e-9 (relative to the period) of k * period is the k-th sample time
+_NOTHING = EventStatus.DidNothing()  # what the monitor returns after every step (Drake copies it)
 MIN_GAP_S = 1e-6  # step ends closer than this to a kept neighbour are left out of the interpolation: the
 # simulator's step to a chunk end or an event can be a sliver, and nodes that close make the divided
 # differences of the quintic ill-conditioned
@@ -112,7 +113,7 @@ class Trajectory:
     def _record(self, context):
         self._t.append(context.get_time())
         self._x.append(context.get_continuous_state_vector().CopyToVector())
-        return EventStatus.DidNothing()
+        return _NOTHING
 
     def hold(self, params) -> None:
         """A piece of one point at the current time with ``params``: the map before an update made at the
