@@ -88,31 +88,40 @@ def test_compiled_loop_matches_the_modular_diagram_off_the_bundle(label):
     assert max(abs(da["time_s"] - db["time_s"]) for da, db in zip(a, b)) < 1e-6
 
 
-@pytest.mark.parametrize("case", ["collision", "goal reached"])
+@pytest.mark.parametrize("case", ["collision", "collision at a chunk end", "goal reached"])
 def test_looking_ahead_for_events_changes_nothing(monkeypatch, case):
     """On a fixed map the runner integrates up to MAX_BATCH chunks before it looks for a collision. A
-    collision found ahead (an obstacle the agent does not know, on its way, touched at 6.6 s: the sixth
-    chunk of the fourth look, which covers 4 s) and a stop at a chunk end (the goal held for 5 s) give the very run of a look after
-    every chunk: the same contact time, the same logged trajectory, bit for bit."""
+    collision found ahead (an obstacle the agent does not know, on its way: touched at 6.58 s, in the
+    seventh chunk of the fourth look; touched 0.2 ms before a chunk end, where the joined chunks'
+    interpolant differs from the chunk's own) and a stop at a chunk end (the goal held for 5 s) give the
+    run of a look after every chunk: bit for bit up to the chunk of the contact, and from there to the
+    contact within rounding (the redo's first step is the integrator's last step size, which a look ahead
+    leaves elsewhere)."""
     from navesc_drake.sim import event_run
 
     sc = load_scenario("particle_static")
-    if case == "collision":
-        unseen = dataclasses.replace(sc.world.obstacles[1], center=[-0.138, 2.215], radius=0.05, known=False)
+    where = {"collision": ([-0.138, 2.215], 0.05, 20.0), "collision at a chunk end":
+             ([-0.02197943647443022, 2.313713662328013], 0.01, 10.0)}
+    if case in where:
+        center, radius, duration = where[case]
+        unseen = dataclasses.replace(sc.world.obstacles[1], center=center, radius=radius, known=False)
         world = dataclasses.replace(sc.world, obstacles=list(sc.world.obstacles) + [unseen])
-        sc = dataclasses.replace(sc, world=world, duration=20.0)
+        sc = dataclasses.replace(sc, world=world, duration=duration)
     else:
         sc = dataclasses.replace(sc, stop_when_reached=True)
     ahead = simulate(sc)
     monkeypatch.setattr(event_run, "MAX_BATCH", 1)
     each = simulate(sc)
-    if case == "collision":
-        assert ahead.stop is not None and 6.0 < ahead.stop["time_s"] < 7.0
-        assert ahead.stop == each.stop
+    assert np.array_equal(ahead.t[:-1], each.t[:-1])
+    if case in where:
+        assert ahead.stop is not None and ahead.stop["shape"] == each.stop["shape"]
+        assert abs(ahead.stop["time_s"] - each.stop["time_s"]) < 1e-9
+        before = ahead.t < np.floor(ahead.stop["time_s"] / event_run.CHUNK_S) * event_run.CHUNK_S
+        assert np.array_equal(ahead.p_hat[before], each.p_hat[before])
+        assert np.abs(ahead.p_hat - each.p_hat).max() < 1e-8 and np.abs(ahead.q - each.q).max() < 1e-8
     else:
         assert ahead.summary["stopped_when_reached_s"] == each.summary["stopped_when_reached_s"] < 150.0
-    assert np.array_equal(ahead.t, each.t) and np.array_equal(ahead.p_hat, each.p_hat)
-    assert np.array_equal(ahead.phi, each.phi)
+        assert np.array_equal(ahead.p_hat, each.p_hat) and np.array_equal(ahead.phi, each.phi)
     assert ahead.summary["run"]["steps"] >= each.summary["run"]["steps"]  # the chunks looked past count
 
 

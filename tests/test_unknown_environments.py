@@ -213,6 +213,24 @@ def test_hit_clusters_decide_a_hit_at_the_resolution_on_exact_distances():
     assert expected == changed and all(np.array_equal(a, b) for a, b in zip(grown.clusters, reference))
 
 
+def test_hit_clusters_leave_the_degenerate_cases_to_the_rule():
+    """Resolution 0 (a hit on a fitted boundary joins that cluster, though it lies on a point of
+    another) and non-finite hits (kept, not an error) are decided hit by hit, as the rule does."""
+    from navesc_drake.model.lidar import HitClusters
+
+    held = (np.array([[0.0, 0.0]]), np.array([[0.05, 0.0]]))
+    fits = (DiscObstacle((0.0, 0.0), 0.05), None)
+    hit = np.array([[0.05, 0.0]])
+    clusters, changed = HitClusters(held, 0.15, 0.0).add(hit, fits)
+    reference, expected = _clusters_hit_by_hit(list(held), hit, list(fits), 0.15, 0.0)
+    assert changed == expected == {0} and all(np.array_equal(a, b) for a, b in zip(clusters.clusters, reference))
+    with_nan, changed = HitClusters(held).add(np.array([[np.nan, 0.0]]))
+    assert changed == {2} and np.isnan(with_nan.clusters[2]).any()
+    again, changed = with_nan.add(np.array([[0.0, 0.0]]))  # a held non-finite point: no k-d tree, the rule
+    assert changed == set() and len(again.clusters) == 3
+    assert all(np.array_equal(a, b, equal_nan=True) for a, b in zip(again.clusters, with_nan.clusters))
+
+
 def test_lidar_run_maps_every_obstacle_and_reaches(tmp_path, capsys):
     """particle_lidar through `navesc run`: the final map has each obstacle once, within 2 cm (after the
     5 cm inflation is taken off), and the summary and the discovery figure are written."""

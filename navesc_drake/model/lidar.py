@@ -149,11 +149,17 @@ class HitClusters:
     def _all_seen(self, pts: np.ndarray) -> bool:
         """Whether every hit lies within ``resolution`` (and ``join_distance``) of a point some cluster
         holds. Exactly then ``add`` changes nothing, whatever the fits: a hit's nearest cluster by the
-        rule (at most ``resolution`` * 1.0001 on a fitted boundary) is then one of the clusters nearest
-        to it, so it joins a cluster with a point within ``resolution`` and adds nothing; a hit farther
-        than ``resolution`` from every point adds itself somewhere."""
+        rule (at most ``resolution`` * 1.0001 on a fitted boundary, more than ``resolution`` when that is
+        positive) is then one of the clusters nearest to it, so it joins a cluster with a point within
+        ``resolution`` and adds nothing; a hit farther than ``resolution`` from every point adds itself
+        somewhere. Non-finite hits are left to the rule."""
+        if not self.resolution > 0 or not np.isfinite(pts).all():
+            return False  # (at resolution 0 a hit on a fitted boundary may join a farther cluster)
         if self._tree is None:
-            self._tree = cKDTree(np.vstack(self.clusters))
+            held = np.vstack(self.clusters)
+            self._tree = cKDTree(held) if np.isfinite(held).all() else False
+        if self._tree is False:  # a cluster holds a non-finite hit: the rule decides hit by hit
+            return False
         nearest, _ = self._tree.query(pts, k=1)
         # the tree's distance may differ from np.hypot's (which the loop in ``add`` uses) in the last bits:
         # a hit that close to a threshold is decided on np.hypot's distances to every held point

@@ -14,10 +14,13 @@ chunk:
 Looking costs about as much for eight chunks as for one (it is Python, called once), so on a fixed map,
 where the only event is a collision (which ends the run), the runner integrates several chunks, each
 still ended at its own chunk end, and looks once at all of them: one chunk at the start, twice as many
-after every look that finds nothing, up to MAX_BATCH. The steps are the same as chunk by chunk; a look
-ahead that finds a collision keeps the chunks before it and goes back to the start of the chunk holding
-it, and a run that stops at a chunk end (the goal reached) goes back to that end. A map that grows looks
-after every chunk: a discovery or a scan would throw the chunks looked ahead away.
+after every look that finds nothing, up to MAX_BATCH. The steps are the same as chunk by chunk, and so
+is a run that stops at a chunk end (the goal reached: it goes back to that end). A look ahead that finds
+a collision keeps the chunks before it, locates the crossing again on its own chunk and redoes that
+chunk from its start; the redo's first step is the integrator's last step size (Drake keeps it across a
+rewind), which a look ahead leaves elsewhere, so from that chunk's start to the contact the steps may
+differ, and the contact with them, by rounding. A map that grows looks after every chunk: a discovery
+or a scan would throw the chunks looked ahead away.
 
 A crossing between two step ends is located by Brent's method on the interpolated trajectory, to 1e-12 s.
 The chunk is then integrated again from its start to the event time (so the state there is the
@@ -370,6 +373,9 @@ class _Runner:
                 return k + 1, True
         if event is None:
             return len(ends), False
+        # located again on its own chunk, whose interpolant a look after every chunk uses (the joined one
+        # reaches across chunk ends): the same crossing time
+        event = self._first_event(pieces[j], float(pieces[j].breaks[0]), ends[j]) or event
         piece = self._redo_to(starts[j], event)
         self.trajectory.pieces.append(piece)
         if event.kind != "collision" or self._touching(piece):
