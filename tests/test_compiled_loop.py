@@ -89,7 +89,7 @@ def test_compiled_loop_matches_the_modular_diagram_off_the_bundle(label):
 
 
 @pytest.mark.parametrize("case", ["collision", "collision at a chunk end", "goal reached"])
-def test_looking_ahead_for_events_changes_nothing(monkeypatch, case):
+def test_looking_ahead_for_events_gives_the_same_run(monkeypatch, case):
     """On a fixed map the runner integrates up to MAX_BATCH chunks before it looks for a collision. A
     collision found ahead (an obstacle the agent does not know, on its way: touched at 6.58 s, in the
     seventh chunk of the fourth look; touched 0.2 ms before a chunk end, where the joined chunks'

@@ -384,8 +384,9 @@ class _Runner:
         return j + 1, self.stop is not None or done(ends[j])
 
     def _redo_to(self, saved, event: _Event) -> Piece:
-        """Integrate again from ``saved`` to the event. The new integration (from a fresh step size) may
-        cross a clearance a little before the first one did: then again to that crossing, until the
+        """Integrate again from ``saved`` to the event. The new integration (whose first step is the
+        integrator's last step size, which Drake keeps across a rewind) may cross a clearance a little
+        before the first one did: then again to that crossing, until the
         robot ends within 1e-9 m of touching."""
         for _ in range(8):
             self._rewind(saved)
