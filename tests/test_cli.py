@@ -151,7 +151,10 @@ def test_run_writes_csv_summary_and_figure(tmp_path, capsys):
     assert summary["final_error_m"] == pytest.approx(np.hypot(data[-1, 3], data[-1, 4]), abs=1e-8)
     png = (out / "trajectory.png").read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 20000
-    assert sorted(p.name for p in out.iterdir()) == ["summary.json", "trajectory.csv", "trajectory.png"]
+    assert sorted(p.name for p in out.iterdir()) == [".navesc-outputs", "summary.json", "trajectory.csv",
+                                                      "trajectory.png"]
+    assert (out / ".navesc-outputs").read_text().split() == ["run", "summary.json", "trajectory.csv",
+                                                             "trajectory.png"]
 
 
 def test_list_and_show(capsys):
@@ -260,3 +263,89 @@ def test_out_must_name_a_folder(tmp_path, capsys):
 def test_a_closed_pipe_is_no_traceback():
     p = subprocess.run(f"{sys.executable} -m navesc_drake list | head -1", shell=True, capture_output=True, text=True)
     assert p.stdout.count("\n") == 1 and "Traceback" not in p.stderr and "Error" not in p.stderr
+
+
+def test_an_output_folder_keeps_what_navesc_did_not_write(tmp_path, capsys):
+    out = tmp_path / "d"
+    out.mkdir()
+    (out / "notes.txt").write_text("mine")
+    (out / "replay.html").write_text("mine too")
+    assert run_cli(capsys, "run", "particle_static", "--duration", "1", "--quiet", "--out", out)[0] == 0
+    assert (out / "notes.txt").read_text() == "mine" and (out / "replay.html").read_text() == "mine too"
+    assert run_cli(capsys, "run", "particle_static", "--duration", "1", "--quiet", "--out", out, "--html")[0] == 0
+    assert (out / "replay.html").read_text() != "mine too"  # asked for: written over
+    assert run_cli(capsys, "run", "particle_static", "--duration", "1", "--quiet", "--out", out)[0] == 0
+    assert not (out / "replay.html").exists() and (out / "notes.txt").exists()  # navesc's own stale replay
+
+
+def test_an_output_folder_of_another_command_is_refused_before_the_run(tmp_path, capsys):
+    out = tmp_path / "sweep_out"
+    out.mkdir()
+    (out / "results.csv").write_text("point,seed\n")
+    code, _, err = run_cli(capsys, "run", "particle_static", "--duration", "1", "--quiet", "--out", out)
+    assert code == 2 and "--out: holds the outputs of `navesc sweep` (results.csv)" in err
+    assert sorted(p.name for p in out.iterdir()) == ["results.csv"]
+
+
+def test_a_folder_in_the_way_stops_the_commit_before_any_file_moves(tmp_path, capsys):
+    out = tmp_path / "d"
+    assert run_cli(capsys, "run", "particle_static", "--duration", "1", "--quiet", "--out", out)[0] == 0
+    before = (out / "trajectory.csv").read_bytes()
+    (out / "trajectory.png").unlink()
+    (out / "trajectory.png").mkdir()
+    code, _, err = run_cli(capsys, "run", "particle_static", "--duration", "2", "--quiet", "--out", out)
+    assert code == 2 and "trajectory.png: a folder of that name is in the way" in err
+    assert (out / "trajectory.csv").read_bytes() == before
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]  # no staging folder left
+
+
+def test_the_replay_may_not_be_the_output_folder(tmp_path, capsys):
+    out = tmp_path / "o.html"
+    code, _, err = run_cli(capsys, "run", "particle_static", "--duration", "1", "--quiet", "--out", out, "--html", out)
+    assert code == 2 and "--html: is the output folder itself (--out)" in err and not out.exists()
+
+
+def test_paths_the_system_refuses_are_one_line(tmp_path):
+    long_name = "w" * 300 + ".yaml"
+    p = subprocess.run([sys.executable, "-m", "navesc_drake", "show", long_name], cwd=tmp_path, capture_output=True,
+                       text=True)
+    assert p.returncode == 2 and "File name too long" in p.stderr and p.stderr.count("\n") == 1
+    p = subprocess.run(f"{sys.executable} -m navesc_drake list > /dev/full", shell=True, capture_output=True, text=True)
+    assert p.returncode == 2 and "No space left on device" in p.stderr and p.stderr.count("\n") == 1
+
+
+def test_nesting_and_misplaced_tags_are_named(tmp_path, capsys):
+    for text, expected in [
+        ("start: " + "[" * 70 + "]" * 70 + "\n", "nested more than 64 levels deep"),
+        ("start: " + "[" * 3000 + "]" * 3000 + "\n", "nested more than 64 levels deep"),
+        ("navigation: !Fixed {k: 6.0}\n", "navigation: a type tag (!Fixed) is not allowed here"),
+        ("!Disc\nname: x\n", "<top level>: a type tag (!Disc) is not allowed here"),
+    ]:
+        path = tmp_path / "s.yaml"
+        path.write_text(text)
+        code, _, err = run_cli(capsys, "show", path)
+        assert code == 2 and expected in err and err.count("\n") == 1, err
+
+
+def test_linearize_leaves_the_noise_out_and_names_a_small_k(tmp_path, capsys):
+    path = tmp_path / "noisy.yaml"
+    path.write_text("source: {noise_std: 0.01}\nduration: 5.0\n")
+    code, out, err = run_cli(capsys, "linearize", path, "--json")
+    data = json.loads(out)
+    assert code == 0 and "without the measurement noise" in data["model"]["floquet"]
+    assert all(np.isfinite(v) for pair in data["floquet_exponents"] for v in pair)
+    path.write_text("navigation: {k: 0.5}\nduration: 5.0\n")
+    code, _, err = run_cli(capsys, "linearize", path)
+    assert code == 2 and "navigation.k: k = 0.5 < 1" in err
+
+
+def test_an_obstacle_thinner_than_a_step_of_the_dither_is_named():
+    from navesc_drake.config.loading import parse_scenario
+
+    text = "world:\n  obstacles:\n    - !Ellipse {center: [0.0, 1.9], semi_axes: [0.6, 0.001]}\n"
+    warnings = parse_scenario(text).warnings()
+    # the dither moves the probe alpha omega max_step_size = 0.07 * 40 * 0.02 = 0.056 m in one step
+    assert any("world.obstacles[0] is 0.002 m thick, less than the 0.056 m" in w for w in warnings)
+    assert any("below 0.000714 s" in w for w in warnings)  # 0.002 / 2.8
+    thick = text.replace("0.001]", "0.03]")
+    assert not any("thick" in w for w in parse_scenario(thick).warnings())

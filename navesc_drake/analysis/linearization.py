@@ -112,4 +112,6 @@ def models_used(scenario) -> dict:
                    "the speed and wheel limits differentiated on the side the orbit is on)")
     if e.is_discrete:
         floquet += f"; the ESC's {e.loop.sample_ratio:g} discrete updates per dither period differentiated through"
+    if scenario.source.noise_std > 0:
+        floquet += f"; without the measurement noise (std {scenario.source.noise_std:g}): the noise-free orbit"
     return {"averaged": averaged, "floquet": floquet}

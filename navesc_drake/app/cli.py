@@ -14,12 +14,13 @@ import math
 import os
 import re
 import sys
+import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import ScenarioError
-from .output_folder import output_folder
+from .output_folder import check_output_folder, output_folder
 from .progress import Progress
 
 __all__ = ["EXIT_BAD_INPUT", "main", "write_outputs"]
@@ -136,29 +137,49 @@ def write_outputs(result, out: Path, html: Path | None = None, animation: Path |
     from .plotting import plot_discoveries, plot_tracking, plot_trajectory, plot_wheel_speeds, tracking_predictable
 
     extras = [(p, kind) for p, kind in ((html, "html"), (animation, "animation")) if p is not None]
-    with output_folder(out) as tmp:
-        cols = result.columns()
-        with open(tmp / "trajectory.csv", "w", newline="") as f:
-            w = csv.writer(f)
-            w.writerow(list(cols))
-            rows = zip(*[c.tolist() for c in cols.values()])
-            w.writerows([f"{v:.9g}" for v in row] for row in rows)
-        (tmp / "summary.json").write_text(json.dumps(result.summary, indent=2) + "\n")
-        plot_trajectory(result, tmp / "trajectory.png")
-        if result.map_state is not None:
-            plot_discoveries(result, tmp / "discoveries.png")
-        if result.wheel_speeds is not None:
-            plot_wheel_speeds(result, tmp / "wheel_speeds.png")
-        if tracking_predictable(result):
-            plot_tracking(result, tmp / "tracking.png")
-        staged = [(_write_extra(result, kind, tmp / f".extra_{i}{p.suffix}"), p) for i, (p, kind) in enumerate(extras)]
-        for staged_file, final in staged:  # every file is written before any is moved into place
-            if final.parent.resolve() == out.resolve():
-                os.replace(staged_file, tmp / final.name)
-            else:
-                final.parent.mkdir(parents=True, exist_ok=True)
-                os.replace(staged_file, final)
+    staged = []  # (temporary file beside its final path, final path) of the extras outside the folder
+    try:
+        with output_folder(out, "run") as tmp:
+            cols = result.columns()
+            with open(tmp / "trajectory.csv", "w", newline="") as f:
+                w = csv.writer(f)
+                w.writerow(list(cols))
+                rows = zip(*[c.tolist() for c in cols.values()])
+                w.writerows([f"{v:.9g}" for v in row] for row in rows)
+            (tmp / "summary.json").write_text(json.dumps(result.summary, indent=2) + "\n")
+            plot_trajectory(result, tmp / "trajectory.png")
+            if result.map_state is not None:
+                plot_discoveries(result, tmp / "discoveries.png")
+            if result.wheel_speeds is not None:
+                plot_wheel_speeds(result, tmp / "wheel_speeds.png")
+            if tracking_predictable(result):
+                plot_tracking(result, tmp / "tracking.png")
+            for p, kind in extras:
+                if p.parent.resolve() == out.resolve():
+                    _write_extra(result, kind, tmp / p.name)
+                else:
+                    staged.append((_write_extra(result, kind, _staging_file(p, kind)), p))
+        for staged_file, final in staged:  # the folder is in place: the extras follow, each one rename
+            os.replace(staged_file, final)
+        staged = []
+    finally:
+        for staged_file, _ in staged:
+            staged_file.unlink(missing_ok=True)
     return [p for p, _ in extras]
+
+
+def _staging_file(final: Path, kind: str) -> Path:
+    """A new hidden file beside ``final`` (its folder created), so that moving it there is one rename."""
+    try:
+        final.parent.mkdir(parents=True, exist_ok=True)
+        fd, name = tempfile.mkstemp(prefix=f".{final.name}.", suffix=final.suffix, dir=final.parent)
+    except OSError as err:
+        raise ScenarioError(f"cannot write: {err.strerror or err}", FLAGS[kind], str(final)) from None
+    os.close(fd)
+    return Path(name)
+
+
+FLAGS = {"html": "--html", "animation": "--animate"}
 
 
 def _write_extra(result, kind: str, path: Path) -> Path:
@@ -189,6 +210,12 @@ def _extra_paths(args, out: Path):
         if animation.suffix == ".mp4" and ffmpeg_path() is None:
             raise ScenarioError("MP4 needs ffmpeg: install it (apt-get install ffmpeg) or python -m pip install "
                                 "imageio-ffmpeg; or write a .gif", "--animate", str(animation))
+    given = [(p, flag) for p, flag in ((html, "--html"), (animation, "--animate")) if p is not None]
+    for p, flag in given:
+        if p.resolve() == out.resolve():
+            raise ScenarioError("is the output folder itself (--out)", flag, str(p))
+        if p.exists() and p.is_dir():
+            raise ScenarioError("is a folder; name a file", flag, str(p))
     return html, animation
 
 
@@ -215,11 +242,6 @@ def _cmd_show(args) -> int:
     return 0
 
 
-def _check_out_dir(out: Path, source: str) -> None:
-    if out.exists() and not out.is_dir():
-        raise ScenarioError("exists and is not a folder", "--out", str(out))
-
-
 def _cmd_run(args) -> int:
     from ..config.loading import load_scenario
     from ..sim.simulation import simulate, simulate_side_by_side
@@ -234,7 +256,7 @@ def _cmd_run(args) -> int:
         raise ScenarioError("the compiled path is for a continuous loop; use fast or modular for "
                             f"esc.loop: !{type(scenario.esc.loop).__name__}", "--implementation", args.scenario)
     out = _out_dir(args.out, Path("out") / safe_name(scenario.name or "scenario"))
-    _check_out_dir(out, args.scenario)
+    check_output_folder(out, "run")
     html, animation = _extra_paths(args, out)
     _warn(args.scenario, scenario)
     duration = args.duration if args.duration is not None else scenario.duration
@@ -306,10 +328,16 @@ def _cmd_linearize(args) -> int:
         _warn(args.scenario, scenario)
     try:
         obstacle_map, map_used = linearization_map(scenario)
+        if 0 < obstacle_map.k < 1:
+            raise ScenarioError(f"k = {obstacle_map.k:g} < 1: at the source d(f0^k)/dq = k f0^(k-1) grad f0 is "
+                                "inf times 0 to autodiff, so there is no Jacobian to report; use k >= 1",
+                                "navigation.k", args.scenario)
         lin = linearize_averaged(scenario, obstacle_map)
         fl = floquet_analysis(scenario, obstacle_map=obstacle_map)
         with_plant = scenario.is_wheeled and not scenario.esc.is_normalized
         plant = linearize_averaged_with_plant(scenario, obstacle_map) if with_plant else None
+    except ScenarioError:
+        raise
     except (RuntimeError, ValueError, ArithmeticError, np.linalg.LinAlgError) as err:
         problem = (str(err).splitlines() or [type(err).__name__])[0][:200]
         raise ScenarioError(f"cannot linearise this scenario: {problem}", "", args.scenario) from None
@@ -374,14 +402,14 @@ def _cmd_bench(args) -> int:
     from .plotting import plot_work_precision
 
     args.out = _out_dir(args.out, None)
-    _check_out_dir(args.out, "--out")
+    check_output_folder(args.out, "bench")
     progress = None if args.json else (lambda line: print(line, file=sys.stderr))
     result = run_benchmark(quick=args.quick, with_scaling=not args.no_scaling, progress=progress,
                            with_scenarios=not args.no_scenarios)
     try:
-        args.out.mkdir(parents=True, exist_ok=True)
-        (args.out / "bench.json").write_text(json.dumps(result, indent=2, default=float) + "\n")
-        plot_work_precision(result, args.out / "work_precision.png")
+        with output_folder(args.out, "bench") as tmp:
+            (tmp / "bench.json").write_text(json.dumps(result, indent=2, default=float) + "\n")
+            plot_work_precision(result, tmp / "work_precision.png")
     except OSError as err:
         raise ScenarioError(f"cannot write: {err.strerror or err}", "--out", str(args.out)) from None
     if args.json:
@@ -406,7 +434,7 @@ def _cmd_diagram(args) -> int:
     try:
         if args.out.parent and not args.out.parent.exists():
             args.out.parent.mkdir(parents=True)
-        render_diagram(diagram, args.out, max_depth=args.depth)
+        render_diagram(diagram, args.out, max_depth=min(args.depth, 2**31 - 1))  # deeper than any Diagram
     except OSError as err:
         raise ScenarioError(f"cannot write: {err.strerror or err}", "--out", str(args.out)) from None
     print(f"{scenario.name}: diagram -> {args.out}")
@@ -422,7 +450,7 @@ def _cmd_sweep(args) -> int:
 
     sweep = load_sweep(args.spec)
     args.out = _out_dir(args.out, None)
-    _check_out_dir(args.out, args.spec)
+    check_output_folder(args.out, "sweep")
     if args.workers < 0:
         raise ScenarioError(f"must be >= 0, got {args.workers}", "--workers", args.spec)
     t0 = time.perf_counter()
@@ -467,6 +495,11 @@ def main(argv=None) -> int:
         return 0
     except ScenarioError as err:
         print(f"navesc: error: {err}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except OSError as err:  # a path the system refuses (too long, no permission) or a full stdout
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # nothing more to flush there
+        where = f"{err.filename}: " if err.filename else ""
+        print(f"navesc: error: {where}{err.strerror or err}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         print("navesc: interrupted", file=sys.stderr)

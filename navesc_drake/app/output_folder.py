@@ -1,5 +1,11 @@
 """All-or-nothing output folders: files are written to a hidden sibling folder and moved into place only
-when every one of them is written, so a failure (or Ctrl-C) never leaves a half-written folder."""
+when every one of them is written, so a failure (or Ctrl-C) never leaves a half-written folder.
+
+A folder remembers, in a hidden manifest (``MANIFEST``), which command wrote which of its files. A command
+removes only the files that its own earlier run there wrote and this run did not (an online map's
+discoveries.png beside a later known-map run would be stale); a file it did not write is never removed.
+A folder that holds another command's outputs (a sweep's results.csv, a run's trajectory.csv) is refused
+before anything runs, so that the two never mix."""
 
 from __future__ import annotations
 
@@ -9,23 +15,73 @@ import shutil
 import tempfile
 from pathlib import Path
 
-__all__ = ["OUTPUTS", "output_folder"]
+from ..errors import ScenarioError
 
-# every file name the commands write into an output folder
-OUTPUTS = frozenset({
-    "trajectory.csv", "summary.json", "trajectory.png", "discoveries.png", "wheel_speeds.png", "tracking.png",
-    "replay.html",
-    "results.csv", "success_rate.png", "clearance_histogram.png",
-})
+__all__ = ["MANIFEST", "OUTPUTS", "check_output_folder", "output_folder"]
+
+# the files each command may write into its output folder
+OUTPUTS = {
+    "run": frozenset({"trajectory.csv", "summary.json", "trajectory.png", "discoveries.png", "wheel_speeds.png",
+                      "tracking.png", "replay.html"}),
+    "sweep": frozenset({"results.csv", "summary.json", "success_rate.png", "clearance_histogram.png"}),
+    "bench": frozenset({"bench.json", "work_precision.png"}),
+}
+# a file that only that command writes: how a folder written before the manifest existed is recognised
+_SIGNATURE = {"run": "trajectory.csv", "sweep": "results.csv", "bench": "bench.json"}
+MANIFEST = ".navesc-outputs"  # first line the command, then one file name a line
+
+
+def _manifest(out: Path) -> tuple[str | None, set]:
+    """(the command that last wrote ``out``, the files it wrote), or (None, set()) without a manifest."""
+    try:
+        lines = (out / MANIFEST).read_text().splitlines()
+    except (OSError, UnicodeDecodeError):
+        return None, set()
+    return (lines[0], set(lines[1:])) if lines and lines[0] in OUTPUTS else (None, set())
+
+
+def check_output_folder(out, kind: str) -> None:
+    """Raise a one-line ScenarioError (field ``--out``) if ``out`` cannot take ``kind``'s outputs: it is a
+    file, or it holds another command's outputs."""
+    out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise ScenarioError("exists and is not a folder", "--out", str(out))
+    if not out.is_dir():
+        return
+    owner, _ = _manifest(out)
+    others = [k for k in OUTPUTS if k != kind and (owner == k or (owner is None and (out / _SIGNATURE[k]).exists()))]
+    if others:
+        raise ScenarioError(f"holds the outputs of `navesc {others[0]}` ({_SIGNATURE[others[0]]}); choose another "
+                            "folder", "--out", str(out))
+
+
+def _commit(tmp: Path, out: Path, kind: str) -> None:
+    """Move the files of ``tmp`` into the existing folder ``out``: checked first, so that a file that cannot
+    be replaced (a folder of that name) stops the commit before anything is moved."""
+    written = {item.name for item in tmp.iterdir()} - {MANIFEST}
+    for name in sorted(written):
+        if (out / name).is_dir():
+            raise ScenarioError(f"cannot write {name}: a folder of that name is in the way", "--out", str(out))
+    owner, before = _manifest(out)
+    for item in tmp.iterdir():
+        os.replace(item, out / item.name)
+    tmp.rmdir()
+    if owner == kind:  # files this command wrote here before and did not write now: not left stale
+        for name in (before & OUTPUTS[kind]) - written:
+            stale = out / name
+            if stale.is_file():
+                stale.unlink()
 
 
 @contextlib.contextmanager
-def output_folder(out):
-    """``with output_folder(out) as tmp:`` write into ``tmp``; on success its files replace those of
-    ``out`` (created if missing), and the files of ``OUTPUTS`` that this run did not write are removed, so
-    no output of an earlier run stays beside the new ones (other files are left alone); on an exception
-    nothing under ``out`` changes."""
+def output_folder(out, kind: str):
+    """``with output_folder(out, "run") as tmp:`` write into ``tmp``; on success its files replace those of
+    ``out`` (created if missing) and the manifest records them; on an exception nothing under ``out``
+    changes. ``kind`` is the command ("run", "sweep" or "bench")."""
+    if kind not in OUTPUTS:
+        raise ValueError(f"kind must be one of {sorted(OUTPUTS)}, got {kind!r}")
     out = Path(out)
+    check_output_folder(out, kind)
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
     umask = os.umask(0)
@@ -33,15 +89,10 @@ def output_folder(out):
     os.chmod(tmp, 0o777 & ~umask)  # a folder's usual permissions (mkdtemp makes it private, 0700)
     try:
         yield tmp
+        names = sorted(item.name for item in tmp.iterdir())
+        (tmp / MANIFEST).write_text("\n".join([kind, *names]) + "\n")
         if out.exists():
-            written = {item.name for item in tmp.iterdir()}
-            for item in tmp.iterdir():
-                os.replace(item, out / item.name)
-            tmp.rmdir()
-            for name in OUTPUTS - written:  # a file an earlier run wrote and this one did not: not left stale
-                stale = out / name
-                if stale.is_file():
-                    stale.unlink()
+            _commit(tmp, out, kind)
         else:
             os.replace(tmp, out)
     finally:

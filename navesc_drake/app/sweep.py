@@ -161,7 +161,7 @@ def write(sweep: Sweep, rows: list[dict], summary: list[dict], out: Path, wall_t
     matplotlib.use("Agg")
     from .plotting import plot_sweep
 
-    with output_folder(out) as tmp:
+    with output_folder(out, "sweep") as tmp:
         columns = ["point", "seed", *GRID_FIELDS, *RESULT_FIELDS]
         with open(tmp / "results.csv", "w", newline="") as f:
             w = csv.DictWriter(f, fieldnames=columns)

@@ -142,7 +142,8 @@ def check_node(node, tp, path: str, source: str) -> None:
     def fail(problem):
         raise ScenarioError(problem, path or "<top level>", source)
 
-    if _is_union(tp):
+    tagged = _is_union(tp)  # only a choice of types takes a !Tag
+    if tagged:
         tp = _variant(node, tp, path, source)
     if typing.get_origin(tp) in (list, typing.List):
         if not isinstance(node, list):
@@ -155,6 +156,8 @@ def check_node(node, tp, path: str, source: str) -> None:
         if not isinstance(node, dict):
             fail(f"expected a mapping, got {node!r}")
         fields = _fields_of(tp)
+        if "_tag" in node and not tagged:
+            fail(f"a type tag ({node['_tag']}) is not allowed here: this field is always a {tp.__name__}")
         for key, value in node.items():
             if key == "_tag":
                 continue

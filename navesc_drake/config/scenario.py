@@ -170,7 +170,8 @@ class Scenario:
 
     def warnings(self) -> list[str]:
         """The lines ``navesc`` prints before a run: Theorem 1's assumptions that fail (or one note when the
-        scenario waives them), a climbing C, a coarse sampled dither, unknown obstacles never discovered."""
+        scenario waives them), a climbing C, a coarse sampled dither, a paced run, unknown obstacles never
+        discovered."""
         e = self.esc
         text = {
             "C_much_less_than_h": f"|C| = {abs(e.C):g} is not << h = {e.h:g}",
@@ -187,9 +188,25 @@ class Scenario:
         if self.esc.is_discrete and self.esc.loop.sample_ratio < 5:
             out.append(f"esc.loop.sample_ratio = {self.esc.loop.sample_ratio:g} samples the dither coarsely "
                        "(fewer than 5 samples a period); running anyway")
+        out += self._thin_obstacle_warnings()
+        rate = self.simulator.target_realtime_rate
+        if rate > 0:
+            out.append(f"simulator.target_realtime_rate = {rate:g} paces the run: each simulated second takes at "
+                       f"least {1.0 / rate:.3g} s of wall time (0 runs as fast as it can)")
         if isinstance(self.detection, NoDetection) and any(not o.known for o in self.world.obstacles):
             out.append("some obstacles are unknown and detection is !NoDetection: they are never discovered")
         return out
+
+    def _thin_obstacle_warnings(self) -> list[str]:
+        """The obstacles a point robot's probe could cross within one step, unseen: the collision check
+        reads the sign of beta at the step ends. The probe's dither alone moves it alpha omega per second."""
+        if self.is_wheeled:  # a footprint's clearance widens every shape by the robot's size
+            return []
+        reach = self.esc.alpha * self.esc.omega * self.simulator.max_step_size
+        return [f"world.obstacles[{i}] is {o.thickness():.3g} m thick, less than the {reach:.3g} m the probe's "
+                f"dither moves in one step (alpha omega max_step_size): a crossing within a step can go unseen; "
+                f"lower simulator.max_step_size below {o.thickness() / (self.esc.alpha * self.esc.omega):.3g} s"
+                for i, o in enumerate(self.world.obstacles) if o.thickness() < reach]
 
     def to_yaml(self) -> str:
         """The scenario as YAML (``navesc show``), every field written out; a field-less variant that

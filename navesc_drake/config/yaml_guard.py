@@ -1,6 +1,7 @@
 """What a YAML document must be before anything reads it: at most ``MAX_BYTES`` long, no key twice in one
-mapping, and at most ``MAX_VALUES`` values once its aliases are expanded (a "billion laughs" document,
-whose anchors refer to anchors, is refused before it can grow). Checked on the composed node graph, where
+mapping, at most ``MAX_VALUES`` values once its aliases are expanded (a "billion laughs" document,
+whose anchors refer to anchors, is refused before it can grow) and at most ``MAX_DEPTH`` levels of nesting
+(the YAML reader recurses once a level, and Python's stack is finite). Checked on the composed node graph, where
 an alias is the same node object as its anchor, so nothing is expanded to check it."""
 
 from __future__ import annotations
@@ -9,10 +10,11 @@ import yaml
 
 from ..errors import ScenarioError
 
-__all__ = ["MAX_BYTES", "MAX_VALUES", "check_document"]
+__all__ = ["MAX_BYTES", "MAX_DEPTH", "MAX_VALUES", "check_document"]
 
 MAX_BYTES = 1_000_000  # our choice: a scenario or sweep spec is a few kB; 1 MB holds 10,000 obstacles
 MAX_VALUES = 200_000  # our choice: values of the document with every alias expanded
+MAX_DEPTH = 64  # our choice: a scenario's deepest value (a sweep's grid entry) is about 6 levels down
 
 
 class _Loader(yaml.SafeLoader):
@@ -23,7 +25,9 @@ def _where(node) -> str:
     return f"line {node.start_mark.line + 1}"
 
 
-def _walk(node, path: str, source: str, budget: list[int]) -> None:
+def _walk(node, path: str, source: str, budget: list[int], depth: int = 0) -> None:
+    if depth > MAX_DEPTH:
+        raise ScenarioError(f"nested more than {MAX_DEPTH} levels deep", path, source)
     budget[0] -= 1
     if budget[0] < 0:
         raise ScenarioError(f"the document expands to more than {MAX_VALUES:,} values (YAML aliases of aliases?)",
@@ -39,10 +43,10 @@ def _walk(node, path: str, source: str, budget: list[int]) -> None:
             if name in seen:
                 raise ScenarioError(f"duplicate key (at {_where(seen[name])} and {_where(key)})", sub, source)
             seen[name] = key
-            _walk(value, sub, source, budget)
+            _walk(value, sub, source, budget, depth + 1)
     elif isinstance(node, yaml.SequenceNode):
         for i, item in enumerate(node.value):
-            _walk(item, f"{path}[{i}]", source, budget)
+            _walk(item, f"{path}[{i}]", source, budget, depth + 1)
 
 
 def check_document(text: str, source: str) -> None:
@@ -54,5 +58,12 @@ def check_document(text: str, source: str) -> None:
         root = yaml.compose(text, Loader=_Loader)
     except yaml.YAMLError:
         return
-    if root is not None:
-        _walk(root, "", source, [MAX_VALUES])
+    except RecursionError:  # PyYAML's composer recurses once a level of nesting
+        raise ScenarioError(f"nested more than {MAX_DEPTH} levels deep (the YAML reader ran out of stack)", "",
+                            source) from None
+    if root is None:
+        return
+    if isinstance(root, yaml.MappingNode) and root.tag != "tag:yaml.org,2002:map":
+        raise ScenarioError(f"a type tag ({root.tag}) is not allowed here: the document is always one mapping",
+                            "<top level>", source)
+    _walk(root, "", source, [MAX_VALUES])
