@@ -2,6 +2,7 @@
 
 import csv
 import json
+import os
 import subprocess
 import sys
 
@@ -310,7 +311,9 @@ def test_paths_the_system_refuses_are_one_line(tmp_path):
     p = subprocess.run([sys.executable, "-m", "navesc_drake", "show", long_name], cwd=tmp_path, capture_output=True,
                        text=True)
     assert p.returncode == 2 and "File name too long" in p.stderr and p.stderr.count("\n") == 1
-    p = subprocess.run(f"{sys.executable} -m navesc_drake list > /dev/full", shell=True, capture_output=True, text=True)
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONUNBUFFERED"}  # stdout buffered, as in a shell
+    p = subprocess.run(f"{sys.executable} -m navesc_drake list > /dev/full", shell=True, capture_output=True,
+                       text=True, env=env)
     assert p.returncode == 2 and "No space left on device" in p.stderr and p.stderr.count("\n") == 1
 
 
@@ -345,7 +348,38 @@ def test_an_obstacle_thinner_than_a_step_of_the_dither_is_named():
     text = "world:\n  obstacles:\n    - !Ellipse {center: [0.0, 1.9], semi_axes: [0.6, 0.001]}\n"
     warnings = parse_scenario(text).warnings()
     # the dither moves the probe alpha omega max_step_size = 0.07 * 40 * 0.02 = 0.056 m in one step
-    assert any("world.obstacles[0] is 0.002 m thick, less than the 0.056 m" in w for w in warnings)
+    assert any("world.obstacles[0] is 0.002 m thick, less than the 0.056 m the probe moves in one step" in w
+               for w in warnings)
     assert any("below 0.000714 s" in w for w in warnings)  # 0.002 / 2.8
     thick = text.replace("0.001]", "0.03]")
     assert not any("thick" in w for w in parse_scenario(thick).warnings())
+    # sampled at 10 a period, the probe jumps 2 alpha sin(pi / 10) = 0.0433 m from sample to sample
+    sampled = text.replace("0.001]", "0.02]") + "esc: {loop: !Sampled {sample_ratio: 10.0}}\n"
+    assert any("0.04 m thick, less than the 0.0433 m the probe jumps" in w and "raise esc.loop.sample_ratio" in w
+               for w in parse_scenario(sampled).warnings())
+
+
+def test_a_folder_whose_manifest_names_another_command_is_refused(tmp_path, capsys):
+    out = tmp_path / "b"
+    out.mkdir()
+    (out / ".navesc-outputs").write_text("bench\nbench.json\nwork_precision.png\n")
+    code, _, err = run_cli(capsys, "run", "particle_static", "--duration", "1", "--quiet", "--out", out)
+    assert code == 2 and "holds the outputs of `navesc bench`" in err
+
+
+def test_extras_outside_the_folder_arrive_whole_with_the_usual_permissions(tmp_path, capsys):
+    out, elsewhere = tmp_path / "o", tmp_path / "extras" / "deep"
+    code, _, err = run_cli(capsys, "run", "particle_static", "--duration", "1", "--quiet", "--out", out,
+                           "--html", elsewhere / "r.html")
+    assert code == 0, err
+    assert sorted(p.name for p in elsewhere.iterdir()) == ["r.html"]  # no staging file left beside it
+    umask = os.umask(0)
+    os.umask(umask)
+    assert (elsewhere / "r.html").stat().st_mode & 0o777 == 0o666 & ~umask
+    assert (out / "trajectory.csv").stat().st_mode & 0o777 == 0o666 & ~umask
+
+
+def test_a_name_too_long_for_the_system_names_its_flag(tmp_path, capsys):
+    code, _, err = run_cli(capsys, "run", "particle_static", "--duration", "1", "--quiet",
+                           "--out", tmp_path / ("w" * 300))
+    assert code == 2 and "--out: cannot use: File name too long" in err

@@ -9,6 +9,8 @@ from __future__ import annotations
 import argparse
 import csv
 import dataclasses
+import errno
+import io
 import json
 import math
 import os
@@ -137,7 +139,7 @@ def write_outputs(result, out: Path, html: Path | None = None, animation: Path |
     from .plotting import plot_discoveries, plot_tracking, plot_trajectory, plot_wheel_speeds, tracking_predictable
 
     extras = [(p, kind) for p, kind in ((html, "html"), (animation, "animation")) if p is not None]
-    staged = []  # (temporary file beside its final path, final path) of the extras outside the folder
+    staged = []  # (temporary file beside its final path, final path, kind) of the extras outside the folder
     try:
         with output_folder(out, "run") as tmp:
             cols = result.columns()
@@ -157,26 +159,39 @@ def write_outputs(result, out: Path, html: Path | None = None, animation: Path |
             for p, kind in extras:
                 if p.parent.resolve() == out.resolve():
                     _write_extra(result, kind, tmp / p.name)
-                else:
-                    staged.append((_write_extra(result, kind, _staging_file(p, kind)), p))
-        for staged_file, final in staged:  # the folder is in place: the extras follow, each one rename
-            os.replace(staged_file, final)
+                    continue
+                staging = _staging_file(p, kind)
+                staged.append((staging, p, kind))  # listed first: removed if the writing fails or is stopped
+                _flagged(kind, p, lambda: _write_extra(result, kind, staging))
+        for staging, final, kind in staged:  # the folder is in place: each extra follows, one rename
+            _flagged(kind, final, lambda: os.replace(staging, final))
         staged = []
     finally:
-        for staged_file, _ in staged:
-            staged_file.unlink(missing_ok=True)
+        for staging, _, _ in staged:
+            staging.unlink(missing_ok=True)
     return [p for p, _ in extras]
 
 
-def _staging_file(final: Path, kind: str) -> Path:
-    """A new hidden file beside ``final`` (its folder created), so that moving it there is one rename."""
+def _flagged(kind: str, final: Path, write):
+    """``write()``, an OSError in it a one-line ScenarioError naming the extra's flag and path."""
     try:
-        final.parent.mkdir(parents=True, exist_ok=True)
-        fd, name = tempfile.mkstemp(prefix=f".{final.name}.", suffix=final.suffix, dir=final.parent)
+        return write()
     except OSError as err:
         raise ScenarioError(f"cannot write: {err.strerror or err}", FLAGS[kind], str(final)) from None
-    os.close(fd)
-    return Path(name)
+
+
+def _staging_file(final: Path, kind: str) -> Path:
+    """A new hidden file beside ``final`` (its folder created), with a file's usual permissions (mkstemp
+    makes it private), so that moving it there is one rename."""
+    def make():
+        final.parent.mkdir(parents=True, exist_ok=True)
+        fd, name = tempfile.mkstemp(prefix=f".{final.name}.", suffix=final.suffix, dir=final.parent)
+        os.close(fd)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(name, 0o666 & ~umask)
+        return Path(name)
+    return _flagged(kind, final, make)
 
 
 FLAGS = {"html": "--html", "animation": "--animate"}
@@ -212,9 +227,13 @@ def _extra_paths(args, out: Path):
                                 "imageio-ffmpeg; or write a .gif", "--animate", str(animation))
     given = [(p, flag) for p, flag in ((html, "--html"), (animation, "--animate")) if p is not None]
     for p, flag in given:
-        if p.resolve() == out.resolve():
+        try:
+            same, is_dir = p.resolve() == out.resolve(), p.is_dir()
+        except OSError as err:  # a name too long, a folder on the way without permission
+            raise ScenarioError(f"cannot use: {err.strerror or err}", flag, str(p)) from None
+        if same:
             raise ScenarioError("is the output folder itself (--out)", flag, str(p))
-        if p.exists() and p.is_dir():
+        if is_dir:
             raise ScenarioError("is a folder; name a file", flag, str(p))
     return html, animation
 
@@ -474,6 +493,13 @@ def _cmd_sweep(args) -> int:
     return 0
 
 
+def _silence_stdout() -> None:
+    try:
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+    except (OSError, ValueError, io.UnsupportedOperation):  # a stdout without a descriptor (captured)
+        pass
+
+
 def main(argv=None) -> int:
     """The ``navesc`` command: run ``argv`` (default: the process's) and return the exit status (0; 2 for
     bad input, with one line on stderr; 130 when interrupted)."""
@@ -488,7 +514,9 @@ def main(argv=None) -> int:
         "sweep": _cmd_sweep,
     }
     try:
-        return command[args.command](args)
+        status = command[args.command](args)
+        sys.stdout.flush()  # a full or closed stdout fails here, inside the handlers, not at exit
+        return status
     except BrokenPipeError:  # e.g. `navesc list | head -1`: the reader left; no traceback
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
@@ -496,9 +524,12 @@ def main(argv=None) -> int:
     except ScenarioError as err:
         print(f"navesc: error: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    except OSError as err:  # a path the system refuses (too long, no permission) or a full stdout
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # nothing more to flush there
-        where = f"{err.filename}: " if err.filename else ""
+    except OSError as err:  # a path the system refuses (too long, no permission), or a full stdout
+        if err.filename is None and err.errno not in (errno.ENOSPC, errno.EIO):
+            raise  # neither a path nor the output stream: a fault of the program, with its traceback
+        if err.filename is None:
+            _silence_stdout()  # its buffer cannot be written: nothing more is tried at exit
+        where = f"{err.filename}: " if err.filename is not None else "standard output: "
         print(f"navesc: error: {where}{err.strerror or err}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:

@@ -2,8 +2,10 @@
 when every one of them is written, so a failure (or Ctrl-C) never leaves a half-written folder.
 
 A folder remembers, in a hidden manifest (``MANIFEST``), which command wrote which of its files. A command
-removes only the files that its own earlier run there wrote and this run did not (an online map's
-discoveries.png beside a later known-map run would be stale); a file it did not write is never removed.
+removes only the files that the manifest says its own earlier run wrote there and that this run does not
+write again (an online map's discoveries.png beside a later known-map run would be stale); a file the
+manifest does not list is never removed (so a folder written before manifests existed keeps its old
+outputs).
 A folder that holds another command's outputs (a sweep's results.csv, a run's trajectory.csv) is refused
 before anything runs, so that the two never mix."""
 
@@ -44,9 +46,13 @@ def check_output_folder(out, kind: str) -> None:
     """Raise a one-line ScenarioError (field ``--out``) if ``out`` cannot take ``kind``'s outputs: it is a
     file, or it holds another command's outputs."""
     out = Path(out)
-    if out.exists() and not out.is_dir():
+    try:
+        exists, is_dir = out.exists(), out.is_dir()
+    except OSError as err:  # a name too long, a folder on the way without permission
+        raise ScenarioError(f"cannot use: {err.strerror or err}", "--out", str(out)) from None
+    if exists and not is_dir:
         raise ScenarioError("exists and is not a folder", "--out", str(out))
-    if not out.is_dir():
+    if not is_dir:
         return
     owner, _ = _manifest(out)
     others = [k for k in OUTPUTS if k != kind and (owner == k or (owner is None and (out / _SIGNATURE[k]).exists()))]
@@ -59,7 +65,7 @@ def _commit(tmp: Path, out: Path, kind: str) -> None:
     """Move the files of ``tmp`` into the existing folder ``out``: checked first, so that a file that cannot
     be replaced (a folder of that name) stops the commit before anything is moved."""
     written = {item.name for item in tmp.iterdir()} - {MANIFEST}
-    for name in sorted(written):
+    for name in sorted(written | {MANIFEST}):
         if (out / name).is_dir():
             raise ScenarioError(f"cannot write {name}: a folder of that name is in the way", "--out", str(out))
     owner, before = _manifest(out)

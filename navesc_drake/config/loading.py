@@ -157,7 +157,7 @@ def check_node(node, tp, path: str, source: str) -> None:
             fail(f"expected a mapping, got {node!r}")
         fields = _fields_of(tp)
         if "_tag" in node and not tagged:
-            fail(f"a type tag ({node['_tag']}) is not allowed here: this field is always a {tp.__name__}")
+            fail(f"a type tag ({node['_tag']}) is not allowed here: this field has only one type")
         for key, value in node.items():
             if key == "_tag":
                 continue
@@ -230,8 +230,11 @@ def scenario_path(name_or_path: typing.Union[str, Path]) -> Path:
     if text in bundled_scenarios():
         return SCENARIO_DIR / f"{text}.yaml"
     path = Path(text)
-    if path.is_file():
-        return path
+    try:
+        if path.is_file():
+            return path
+    except OSError as err:  # a name too long, a folder on the way without permission
+        raise ScenarioError(f"cannot read: {err.strerror or err}", "", text) from None
     if path.suffix in (".yaml", ".yml") or "/" in text or path.exists():
         raise ScenarioError("no such file" if not path.exists() else "not a file", "", text)
     raise ScenarioError("not a bundled scenario (" + ", ".join(bundled_scenarios()) + ") nor a YAML file", "", text)

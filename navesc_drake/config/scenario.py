@@ -9,6 +9,7 @@ constructible in Python; the defaults are the paper's particle settings (Section
 
 
 import dataclasses
+import math
 
 # no "from __future__ import annotations" here: pydrake's yaml_load_typed reads the field types at run time
 from pydrake.common.yaml import yaml_dump_typed
@@ -199,13 +200,19 @@ class Scenario:
 
     def _thin_obstacle_warnings(self) -> list[str]:
         """The obstacles a point robot's probe could cross within one step, unseen: the collision check
-        reads the sign of beta at the step ends. The probe's dither alone moves it alpha omega per second."""
+        reads the sign of beta at the step ends. The probe's dither moves it alpha omega per second; the
+        sampled ESC's probe jumps 2 alpha sin(pi / ratio) from one sample to the next."""
         if self.is_wheeled:  # a footprint's clearance widens every shape by the robot's size
             return []
-        reach = self.esc.alpha * self.esc.omega * self.simulator.max_step_size
-        return [f"world.obstacles[{i}] is {o.thickness():.3g} m thick, less than the {reach:.3g} m the probe's "
-                f"dither moves in one step (alpha omega max_step_size): a crossing within a step can go unseen; "
-                f"lower simulator.max_step_size below {o.thickness() / (self.esc.alpha * self.esc.omega):.3g} s"
+        e = self.esc
+        if e.is_discrete:
+            reach, what = 2 * e.alpha * math.sin(math.pi / e.loop.sample_ratio), "jumps from one sample to the next"
+            advice = lambda width: "raise esc.loop.sample_ratio"  # noqa: E731
+        else:
+            reach, what = e.alpha * e.omega * self.simulator.max_step_size, "moves in one step"
+            advice = lambda width: f"lower simulator.max_step_size below {width / (e.alpha * e.omega):.3g} s"  # noqa: E731
+        return [f"world.obstacles[{i}] is {o.thickness():.3g} m thick, less than the {reach:.3g} m the probe "
+                f"{what}: a crossing within a step can go unseen; {advice(o.thickness())}"
                 for i, o in enumerate(self.world.obstacles) if o.thickness() < reach]
 
     def to_yaml(self) -> str:
