@@ -383,3 +383,15 @@ def test_a_name_too_long_for_the_system_names_its_flag(tmp_path, capsys):
     code, _, err = run_cli(capsys, "run", "particle_static", "--duration", "1", "--quiet",
                            "--out", tmp_path / ("w" * 300))
     assert code == 2 and "--out: cannot use: File name too long" in err
+
+
+def test_a_long_value_is_quoted_short_and_a_huge_file_is_refused_unread(tmp_path, capsys):
+    path = tmp_path / "s.yaml"
+    path.write_text("name: [" + ", ".join(["1"] * 100_000) + "]\n")
+    code, _, err = run_cli(capsys, "show", path)
+    assert code == 2 and "name: expected a string, got [1, 1," in err and err.rstrip().endswith("...")
+    assert len(err) < 300
+    with open(path, "wb") as f:  # 300 MB of holes: refused on its size, never read
+        f.truncate(300_000_000)
+    code, _, err = run_cli(capsys, "show", path)
+    assert code == 2 and "the file is 300,000,000 bytes; at most 1,000,000" in err

@@ -15,7 +15,7 @@ from pydrake.common.yaml import yaml_load_data, yaml_load_typed
 from ..errors import ScenarioError
 from .scenario import Scenario
 from .validation import validate
-from .yaml_guard import check_document
+from .yaml_guard import MAX_BYTES, check_document
 
 __all__ = ["SCENARIO_DIR", "bundled_scenarios", "check_node", "load_scenario", "parse_scenario",
            "read_yaml", "scenario_path"]
@@ -90,7 +90,7 @@ def _variant(node, tp, path: str, source: str):
     """The variant of union ``tp`` that the node's ``!Tag`` names (untagged: the first)."""
     options = typing.get_args(tp)
     if not isinstance(node, dict):
-        raise ScenarioError(f"expected one of {_tags(options)}, got {node!r}", path or "<top level>", source)
+        raise ScenarioError(f"expected one of {_tags(options)}, got {_brief(node)}", path or "<top level>", source)
     tag = node.get("_tag")
     if tag is None:
         return options[0]
@@ -113,17 +113,26 @@ def _number(text: str):
         return None
 
 
+SHOWN_CHARS = 80  # our choice: an offending value is quoted up to 80 characters, so the error stays one line
+
+
+def _brief(node) -> str:
+    """``repr(node)``, cut to SHOWN_CHARS (a value may be a list of 100,000 numbers)."""
+    text = repr(node)
+    return text if len(text) <= SHOWN_CHARS else text[: SHOWN_CHARS - 3] + "..."
+
+
 def _shown(node) -> str:
-    """A YAML value as the file would write it."""
-    return {True: "true", False: "false", None: "null (empty)"}.get(node, repr(node)) if not isinstance(
-        node, (list, dict)) else repr(node)
+    """A YAML value as the file would write it (cut to SHOWN_CHARS)."""
+    return {True: "true", False: "false", None: "null (empty)"}.get(node, _brief(node)) if not isinstance(
+        node, (list, dict)) else _brief(node)
 
 
 def _check_scalar(node, tp, fail) -> None:
     if tp is bool and not isinstance(node, bool):
         fail(f"expected true or false, got {_shown(node)}")
     elif tp is float and isinstance(node, str) and _number(node) is None:
-        fail(f"expected a number, got {node!r}")
+        fail(f"expected a number, got {_brief(node)}")
     elif tp is float and not isinstance(node, str) and (isinstance(node, bool) or not isinstance(node, (int, float))):
         fail(f"expected a number, got {_shown(node)}")
     elif tp is float and isinstance(node, int) and abs(node) > 1e308:
@@ -133,7 +142,7 @@ def _check_scalar(node, tp, fail) -> None:
     elif tp is int and abs(node) >= 2**63:
         fail("the integer is too large")
     elif tp is str and not isinstance(node, str):
-        fail(f"expected a string, got {node!r}")
+        fail(f"expected a string, got {_brief(node)}")
 
 
 def check_node(node, tp, path: str, source: str) -> None:
@@ -147,14 +156,14 @@ def check_node(node, tp, path: str, source: str) -> None:
         tp = _variant(node, tp, path, source)
     if typing.get_origin(tp) in (list, typing.List):
         if not isinstance(node, list):
-            fail(f"expected {_type_name(tp)}, got {node!r}")
+            fail(f"expected {_type_name(tp)}, got {_brief(node)}")
         (item,) = typing.get_args(tp)
         for i, v in enumerate(node):
             check_node(v, item, f"{path}[{i}]", source)
         return
     if dataclasses.is_dataclass(tp) or hasattr(tp, "__fields__"):
         if not isinstance(node, dict):
-            fail(f"expected a mapping, got {node!r}")
+            fail(f"expected a mapping, got {_brief(node)}")
         fields = _fields_of(tp)
         if "_tag" in node and not tagged:
             fail(f"a type tag ({node['_tag']}) is not allowed here: this field has only one type")
@@ -241,8 +250,11 @@ def scenario_path(name_or_path: typing.Union[str, Path]) -> Path:
 
 
 def read_text(path: Path, source: str) -> str:
-    """The file's text, or a one-line ScenarioError."""
+    """The file's text, or a one-line ScenarioError; a file over MAX_BYTES is refused before it is read."""
     try:
+        size = path.stat().st_size
+        if size > MAX_BYTES:
+            raise ScenarioError(f"the file is {size:,} bytes; at most {MAX_BYTES:,}", "", source)
         return path.read_text()
     except (OSError, UnicodeDecodeError) as err:
         raise ScenarioError(f"cannot read: {getattr(err, 'strerror', None) or err}", "", source) from None
