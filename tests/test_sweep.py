@@ -127,6 +127,7 @@ def test_sweep_on_a_dask_cluster_gives_the_same_rows(local_sweep, tmp_path):
         ("base: nowhere.yaml", "base"),
         ("duration: -5", "duration"),
         ("grid: {alpha: fast}", "grid.alpha"),
+        ("workers: 100000", "workers"),
     ],
 )
 def test_bad_spec_is_one_line_exit_2_nothing_written(tmp_path, text, field):
@@ -193,3 +194,12 @@ def test_a_grid_point_is_checked_as_a_whole(tmp_path):
                                        "grid: {k_policy: [!Fixed {}]}\n")
     with pytest.raises(ScenarioError, match="grid.k_policy"):
         load_sweep(tmp_path / "bad.yaml")
+
+
+def test_workers_beyond_four_a_core_are_refused(tmp_path):
+    import os
+
+    (tmp_path / "tiny.yaml").write_text(SPEC)
+    proc = _cli("sweep", "tiny.yaml", "--out", "out", "--workers", str(4 * (os.cpu_count() or 1) + 1), cwd=tmp_path)
+    assert proc.returncode == 2 and "--workers: must be from 0 (one per core) to" in proc.stderr
+    assert not (tmp_path / "out").exists()

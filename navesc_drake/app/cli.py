@@ -463,15 +463,16 @@ def _cmd_diagram(args) -> int:
 def _cmd_sweep(args) -> int:
     import time
 
-    from ..config.sweep_spec import load_sweep
+    from ..config.sweep_spec import WORKERS_PER_CORE, load_sweep, max_workers
     from .sweep import execute, label, summarize_rows, write
     from .text import length
 
     sweep = load_sweep(args.spec)
     args.out = _out_dir(args.out, None)
     check_output_folder(args.out, "sweep")
-    if args.workers < 0:
-        raise ScenarioError(f"must be >= 0, got {args.workers}", "--workers", args.spec)
+    if not 0 <= args.workers <= max_workers():
+        raise ScenarioError(f"must be from 0 (one per core) to {max_workers()} ({WORKERS_PER_CORE} per core of this "
+                            f"machine), got {args.workers}", "--workers", args.spec)
     t0 = time.perf_counter()
     rows = execute(sweep, scheduler=args.scheduler, workers=args.workers, progress=not args.quiet)
     summary = summarize_rows(sweep, rows)

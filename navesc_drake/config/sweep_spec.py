@@ -17,6 +17,7 @@ grid times the seeds.
 import dataclasses
 import itertools
 import math
+import os
 import typing
 from pathlib import Path
 
@@ -29,8 +30,15 @@ from .scenario import Scenario
 from .validation import MAX_OBSTACLES, validate
 
 MAX_RUNS = 100_000  # our choice: runs in one sweep (the run list and the rows stay a few MB)
+WORKERS_PER_CORE = 4  # our choice: local processes a sweep may start per core (each loads Drake, about 0.3 GB)
 
-__all__ = ["GRID_FIELDS", "MAX_RUNS", "GridConfig", "Sweep", "SweepSpec", "WorldsConfig", "apply", "bundled_sweeps",
+
+def max_workers() -> int:
+    """The most local processes a sweep may start on this machine."""
+    return WORKERS_PER_CORE * (os.cpu_count() or 1)
+
+
+__all__ = ["GRID_FIELDS", "MAX_RUNS", "max_workers", "GridConfig", "Sweep", "SweepSpec", "WorldsConfig", "apply", "bundled_sweeps",
            "load_sweep"]
 
 
@@ -189,8 +197,9 @@ def _check_spec(spec: SweepSpec, fail) -> None:
         fail("worlds.first_seed", f"seeds run from 0 to 2^32 - 1, got first_seed {spec.worlds.first_seed}")
     if spec.worlds.generator.obstacles > MAX_OBSTACLES:
         fail("worlds.generator.obstacles", f"at most {MAX_OBSTACLES}, got {spec.worlds.generator.obstacles}")
-    if spec.workers < 0:
-        fail("workers", f"must be >= 0 (0: one per core), got {spec.workers}")
+    if not 0 <= spec.workers <= max_workers():
+        fail("workers", f"must be from 0 (one per core) to {max_workers()} ({WORKERS_PER_CORE} per core of this "
+                        f"machine), got {spec.workers}")
     for field, problem in spec.worlds.generator.check():
         fail(f"worlds.generator.{field}", problem)
     g = spec.worlds.generator
