@@ -279,13 +279,17 @@ def test_an_output_folder_keeps_what_navesc_did_not_write(tmp_path, capsys):
     assert not (out / "replay.html").exists() and (out / "notes.txt").exists()  # navesc's own stale replay
 
 
-def test_an_output_folder_of_another_command_is_refused_before_the_run(tmp_path, capsys):
-    out = tmp_path / "sweep_out"
+@pytest.mark.parametrize("name, text, owner", [
+    ("results.csv", "point,seed\n", "`navesc sweep` (results.csv)"),  # written before manifests existed
+    (".navesc-outputs", "bench\nbench.json\nwork_precision.png\n", "`navesc bench` (bench.json)"),
+])
+def test_an_output_folder_of_another_command_is_refused_before_the_run(tmp_path, capsys, name, text, owner):
+    out = tmp_path / "theirs"
     out.mkdir()
-    (out / "results.csv").write_text("point,seed\n")
+    (out / name).write_text(text)
     code, _, err = run_cli(capsys, "run", "particle_static", "--duration", "1", "--quiet", "--out", out)
-    assert code == 2 and "--out: holds the outputs of `navesc sweep` (results.csv)" in err
-    assert sorted(p.name for p in out.iterdir()) == ["results.csv"]
+    assert code == 2 and f"--out: holds the outputs of {owner}" in err
+    assert sorted(p.name for p in out.iterdir()) == [name]
 
 
 def test_a_folder_in_the_way_stops_the_commit_before_any_file_moves(tmp_path, capsys):
@@ -357,14 +361,6 @@ def test_an_obstacle_thinner_than_a_step_of_the_dither_is_named():
     sampled = text.replace("0.001]", "0.02]") + "esc: {loop: !Sampled {sample_ratio: 10.0}}\n"
     assert any("0.04 m thick, less than the 0.0433 m the probe jumps" in w and "raise esc.loop.sample_ratio" in w
                for w in parse_scenario(sampled).warnings())
-
-
-def test_a_folder_whose_manifest_names_another_command_is_refused(tmp_path, capsys):
-    out = tmp_path / "b"
-    out.mkdir()
-    (out / ".navesc-outputs").write_text("bench\nbench.json\nwork_precision.png\n")
-    code, _, err = run_cli(capsys, "run", "particle_static", "--duration", "1", "--quiet", "--out", out)
-    assert code == 2 and "holds the outputs of `navesc bench`" in err
 
 
 def test_extras_outside_the_folder_arrive_whole_with_the_usual_permissions(tmp_path, capsys):
