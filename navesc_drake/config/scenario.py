@@ -205,15 +205,20 @@ class Scenario:
         if self.is_wheeled:  # a footprint's clearance widens every shape by the robot's size
             return []
         e = self.esc
+        speed = e.alpha * e.omega
         if e.is_discrete:
             reach, what = 2 * e.alpha * math.sin(math.pi / e.loop.sample_ratio), "jumps from one sample to the next"
-            advice = lambda width: "raise esc.loop.sample_ratio"  # noqa: E731
         else:
-            reach, what = e.alpha * e.omega * self.simulator.max_step_size, "moves in one step"
-            advice = lambda width: f"lower simulator.max_step_size below {width / (e.alpha * e.omega):.3g} s"  # noqa: E731
-        return [f"world.obstacles[{i}] is {o.thickness():.3g} m thick, less than the {reach:.3g} m the probe "
-                f"{what}: a crossing within a step can go unseen; {advice(o.thickness())}"
-                for i, o in enumerate(self.world.obstacles) if o.thickness() < reach]
+            reach, what = speed * self.simulator.max_step_size, "moves in one step"
+        out = []
+        for i, o in enumerate(self.world.obstacles):
+            width = o.thickness()
+            if width < reach:
+                advice = ("raise esc.loop.sample_ratio" if e.is_discrete
+                          else f"lower simulator.max_step_size below {width / speed:.3g} s")
+                out.append(f"world.obstacles[{i}] is {width:.3g} m thick, less than the {reach:.3g} m the probe "
+                           f"{what}: a crossing within a step can go unseen; {advice}")
+        return out
 
     def to_yaml(self) -> str:
         """The scenario as YAML (``navesc show``), every field written out; a field-less variant that

@@ -38,8 +38,8 @@ def max_workers() -> int:
     return WORKERS_PER_CORE * (os.cpu_count() or 1)
 
 
-__all__ = ["GRID_FIELDS", "MAX_RUNS", "max_workers", "GridConfig", "Sweep", "SweepSpec", "WorldsConfig", "apply", "bundled_sweeps",
-           "load_sweep"]
+__all__ = ["GRID_FIELDS", "MAX_RUNS", "WORKERS_PER_CORE", "GridConfig", "Sweep", "SweepSpec", "WorldsConfig", "apply",
+           "bundled_sweeps", "load_sweep", "max_workers"]
 
 
 @dataclasses.dataclass

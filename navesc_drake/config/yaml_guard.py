@@ -1,8 +1,9 @@
 """What a YAML document must be before anything reads it: at most ``MAX_BYTES`` long, no key twice in one
-mapping, at most ``MAX_VALUES`` values once its aliases are expanded (a "billion laughs" document,
-whose anchors refer to anchors, is refused before it can grow) and at most ``MAX_DEPTH`` levels of nesting
-(the YAML reader recurses once a level, and Python's stack is finite). Checked on the composed node graph, where
-an alias is the same node object as its anchor, so nothing is expanded to check it."""
+mapping, at most ``MAX_VALUES`` values once its aliases are expanded (a "billion laughs" document, whose
+anchors refer to anchors, is refused before it can grow), at most ``MAX_DEPTH`` levels of nesting (the YAML
+reader recurses once a level, and Python's stack is finite) and no type tag on the document itself. Checked
+on the composed node graph, where an alias is the same node object as its anchor, so nothing is expanded to
+check it."""
 
 from __future__ import annotations
 
