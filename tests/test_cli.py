@@ -346,23 +346,6 @@ def test_linearize_leaves_the_noise_out_and_names_a_small_k(tmp_path, capsys):
     assert code == 2 and "navigation.k: k = 0.5 < 1" in err
 
 
-def test_an_obstacle_thinner_than_a_step_of_the_dither_is_named():
-    from navesc_drake.config.loading import parse_scenario
-
-    text = "world:\n  obstacles:\n    - !Ellipse {center: [0.0, 1.9], semi_axes: [0.6, 0.001]}\n"
-    warnings = parse_scenario(text).warnings()
-    # the dither moves the probe alpha omega max_step_size = 0.07 * 40 * 0.02 = 0.056 m in one step
-    assert any("world.obstacles[0] is 0.002 m thick, less than the 0.056 m the probe moves in one step" in w
-               for w in warnings)
-    assert any("below 0.000714 s" in w for w in warnings)  # 0.002 / 2.8
-    thick = text.replace("0.001]", "0.03]")
-    assert not any("thick" in w for w in parse_scenario(thick).warnings())
-    # sampled at 10 a period, the probe jumps 2 alpha sin(pi / 10) = 0.0433 m from sample to sample
-    sampled = text.replace("0.001]", "0.02]") + "esc: {loop: !Sampled {sample_ratio: 10.0}}\n"
-    assert any("0.04 m thick, less than the 0.0433 m the probe jumps" in w and "raise esc.loop.sample_ratio" in w
-               for w in parse_scenario(sampled).warnings())
-
-
 def test_extras_outside_the_folder_arrive_whole_with_the_usual_permissions(tmp_path, capsys):
     out, elsewhere = tmp_path / "o", tmp_path / "extras" / "deep"
     code, _, err = run_cli(capsys, "run", "particle_static", "--duration", "1", "--quiet", "--out", out,

@@ -251,17 +251,20 @@ def test_lidar_run_maps_every_obstacle_and_reaches(tmp_path, capsys):
     assert (out / "discoveries.png").stat().st_size > 20000
 
 
-def test_unknown_world_rule_phi0():
-    """k = 0: phi_0 = 0.1 f0 / (0.1 f0 + beta_0), and its closed-form gradient."""
+@pytest.mark.parametrize("w", [None, 0.1, 2.5])
+def test_unknown_world_rule_phi0(w):
+    """k = 0: phi_0 = w f0 / (w f0 + beta_0) (w = 1 by default, the paper's 0.1), and its closed-form
+    gradient."""
     from navesc_drake.model.navigation import grad_phi_at, phi_at
 
     ws = DiscWorkspace((0.0, 0.0), 3.0)
-    m = ObstacleMap(ws, (), 0.0)
+    m = ObstacleMap(ws, (), 0.0) if w is None else ObstacleMap(ws, (), 0.0, k0_weight=w)
+    w = 1.0 if w is None else w
     f = SourceField((1.0, 2.0), (0.3, -0.2))
     x, y = 0.7, 1.1
     f0 = (x - 0.3) ** 2 + 2 * (y + 0.2) ** 2
     b0 = 9 - x * x - y * y
-    assert phi_at(m, f, x, y) == pytest.approx(0.1 * f0 / (0.1 * f0 + b0), rel=1e-14)
+    assert phi_at(m, f, x, y) == pytest.approx(w * f0 / (w * f0 + b0), rel=1e-14)
     d = 1e-6
     g = grad_phi_at(m, f, x, y)
     assert g[0] == pytest.approx((phi_at(m, f, x + d, y) - phi_at(m, f, x - d, y)) / (2 * d), rel=1e-6)

@@ -27,10 +27,6 @@ class Disc:
         """The model shape this spec describes."""
         return DiscObstacle(tuple(self.center), self.radius, self.known)
 
-    def thickness(self) -> float:
-        """The narrowest width across the shape [m]: how short a path can cross it."""
-        return 2.0 * self.radius
-
     def problems(self) -> list[tuple[str, str]]:
         """(field, problem) for what cannot make this shape (the centre is checked by the caller)."""
         return [] if math.isfinite(self.radius) and 1e-6 <= self.radius <= 1e4 else [
@@ -50,10 +46,6 @@ class Ellipse:
     def build(self) -> EllipseObstacle:
         """The model shape this spec describes."""
         return EllipseObstacle(tuple(self.center), tuple(self.semi_axes), math.radians(self.angle_deg), self.known)
-
-    def thickness(self) -> float:
-        """The narrowest width across the shape [m]: how short a path can cross it."""
-        return 2.0 * min(self.semi_axes)
 
     def problems(self) -> list[tuple[str, str]]:
         if len(self.semi_axes) != 2:

@@ -9,7 +9,6 @@ constructible in Python; the defaults are the paper's particle settings (Section
 
 
 import dataclasses
-import math
 
 # no "from __future__ import annotations" here: pydrake's yaml_load_typed reads the field types at run time
 from pydrake.common.yaml import yaml_dump_typed
@@ -75,7 +74,8 @@ class NavigationConfig:
     ``!Increment {}`` the paper's +1 per discovery, ``!Adaptive {k_max}``). ``inflation``: margin added to
     every obstacle in the agent's map (robot radius plus a guard). ``bumpless``: keep the measurement fed
     to the filter continuous at a map update (the filter reset). ``k0_weight``: the weight w of
-    phi_0 = w f0 / (w f0 + beta_0) while k = 0 (the paper's 0.1)."""
+    phi_0 = w f0 / (w f0 + beta_0) while k = 0 (default 1, the k = 1 function of the empty map; the
+    paper's is 0.1, ten times flatter at the source: ``model.navigation``)."""
 
     k: float = 6.0
     k_policy: KPolicy = dataclasses.field(default_factory=Fixed)
@@ -189,35 +189,12 @@ class Scenario:
         if self.esc.is_discrete and self.esc.loop.sample_ratio < 5:
             out.append(f"esc.loop.sample_ratio = {self.esc.loop.sample_ratio:g} samples the dither coarsely "
                        "(fewer than 5 samples a period); running anyway")
-        out += self._thin_obstacle_warnings()
         rate = self.simulator.target_realtime_rate
         if rate > 0:
             out.append(f"simulator.target_realtime_rate = {rate:g} paces the run: each simulated second takes at "
                        f"least {1.0 / rate:.3g} s of wall time (0 runs as fast as it can)")
         if isinstance(self.detection, NoDetection) and any(not o.known for o in self.world.obstacles):
             out.append("some obstacles are unknown and detection is !NoDetection: they are never discovered")
-        return out
-
-    def _thin_obstacle_warnings(self) -> list[str]:
-        """The obstacles a point robot's probe could cross within one step, unseen: the collision check
-        reads the sign of beta at the step ends. The probe's dither moves it alpha omega per second; the
-        sampled ESC's probe jumps 2 alpha sin(pi / ratio) from one sample to the next."""
-        if self.is_wheeled:  # a footprint's clearance widens every shape by the robot's size
-            return []
-        e = self.esc
-        speed = e.alpha * e.omega
-        if e.is_discrete:
-            reach, what = 2 * e.alpha * math.sin(math.pi / e.loop.sample_ratio), "jumps from one sample to the next"
-        else:
-            reach, what = speed * self.simulator.max_step_size, "moves in one step"
-        out = []
-        for i, o in enumerate(self.world.obstacles):
-            width = o.thickness()
-            if width < reach:
-                advice = ("raise esc.loop.sample_ratio" if e.is_discrete
-                          else f"lower simulator.max_step_size below {width / speed:.3g} s")
-                out.append(f"world.obstacles[{i}] is {width:.3g} m thick, less than the {reach:.3g} m the probe "
-                           f"{what}: a crossing within a step can go unseen; {advice}")
         return out
 
     def to_yaml(self) -> str:

@@ -32,6 +32,8 @@ class _Clearances:
     matches variants by type, so they must not inherit from each other)."""
 
     radius = 0.0
+    turn_radius = 0.0  # how far a clearance moves per radian of heading: the farthest point's distance
+    # from the centre, for a footprint whose clearance depends on the heading (0 where it does not)
 
     def clearance_to(self, shape, x, y, theta) -> np.ndarray:
         x, y, theta = _arrays(x, y, theta)
@@ -46,6 +48,11 @@ class _Clearances:
         for i, o in enumerate(world.obstacles):
             out[f"obstacle_{i}"] = self.clearance_to(o, x, y, theta)
         return out
+
+    def clearance_rows(self, world, x, y, theta) -> np.ndarray:
+        """(1 + obstacles, m): the clearances of ``clearances`` as rows, the wall first."""
+        x, y, theta = _arrays(x, y, theta)
+        return np.array([np.broadcast_to(v, x.shape) for v in self.clearances(world, x, y, theta).values()])
 
     def clearance(self, world, x, y, theta) -> np.ndarray:
         return np.min(np.vstack(list(self.clearances(world, x, y, theta).values())), axis=0)
@@ -84,6 +91,11 @@ class Rectangle(_Clearances):
 
     length: float = 1.0
     width: float = 0.5
+
+    @property
+    def turn_radius(self) -> float:
+        """The half-diagonal: a corner moves that far per radian of heading."""
+        return float(np.hypot(self.length / 2, self.width / 2))
 
     def outline(self, x, y, theta, n: int = 60) -> np.ndarray:
         hl, hw = self.length / 2, self.width / 2

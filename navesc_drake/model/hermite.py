@@ -7,14 +7,17 @@ time and its nearer neighbour): error O(h^6), below the integration error of the
 
 The trajectory may come in pieces (the derivative jumps between them: a map update, a discrete update, a
 new noise sample); a stencil never crosses a piece boundary, and a piece of two step ends gets the cubic.
-Vectorised over the times and the state's components.
+Vectorised over the times and the state's components. ``step_speed_bounds`` bounds the speed of some
+components over each step, for whichever stencil ``sample`` uses there.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["sample"]
+from .certified_clearance import speed_bounds
+
+__all__ = ["sample", "step_speed_bounds"]
 
 
 def _first(breaks, lo, hi, t, width) -> np.ndarray:
@@ -29,8 +32,9 @@ def _first(breaks, lo, hi, t, width) -> np.ndarray:
     return np.clip(np.where(use_left, i - 1, i), lo, hi - 2)
 
 
-def _newton(z, X, F, t) -> np.ndarray:
-    """The Hermite interpolant through (X, F) at the nodes z (each twice), evaluated at t: Newton form."""
+def _coefficients(z, X, F) -> tuple[np.ndarray, np.ndarray]:
+    """The Newton form of the Hermite interpolant through (X, F) at the nodes z (each twice): its
+    coefficients (m, 2 width, d) and nodes (m, 2 width)."""
     m, width, d = X.shape
     nodes = np.repeat(z, 2, axis=1)
     column = np.repeat(X, 2, axis=1)
@@ -45,10 +49,20 @@ def _newton(z, X, F, t) -> np.ndarray:
                 nxt[:, j] = (column[:, j + 1] - column[:, j]) / (nodes[:, j + level] - nodes[:, j])[:, None]
         column = nxt
         coefficients.append(column[:, 0])
-    out = coefficients[-1].copy()
-    for level in range(2 * width - 2, -1, -1):
-        out = coefficients[level] + (t - nodes[:, level])[:, None] * out
+    return np.stack(coefficients, axis=1), nodes
+
+
+def _horner(coefficients, nodes, t) -> np.ndarray:
+    """The Newton form (``_coefficients``) evaluated at t (m,)."""
+    out = coefficients[:, -1].copy()
+    for level in range(coefficients.shape[1] - 2, -1, -1):
+        out = coefficients[:, level] + (t - nodes[:, level])[:, None] * out
     return out
+
+
+def _newton(z, X, F, t) -> np.ndarray:
+    """The Hermite interpolant through (X, F) at the nodes z (each twice), evaluated at t: Newton form."""
+    return _horner(*_coefficients(z, X, F), t)
 
 
 def sample(breaks, values, derivatives, t, starts=None) -> np.ndarray:
@@ -84,3 +98,53 @@ def sample(breaks, values, derivatives, t, starts=None) -> np.ndarray:
         idx = first[:, None] + np.arange(w)[None, :]
         out[rows] = _newton(breaks[idx], values[idx], derivatives[idx], t[rows])
     return out
+
+
+def step_speed_bounds(breaks, values, derivatives, starts, columns) -> tuple[np.ndarray, np.ndarray]:
+    """sup |x_columns'(t)| over each interval [breaks[i], breaks[i + 1]] of the interpolant of ``sample``,
+    and the jump of x_columns inside it.
+
+    Within a step ``sample`` uses one of two stencils (the step and its left or its right neighbour), each
+    a polynomial of degree 5 (3 on a piece of two step ends); the speed bound holds for both. It is the
+    norm of the derivative's Bernstein coefficients (``certified_clearance.speed_bounds``). Where the
+    stencil changes, at the middle of the outer neighbours, the two polynomials differ by the interpolation
+    error: that jump is returned, so that |x(t) - x(s)| <= bound |t - s| + jump on the step. An interval
+    between two pieces (a boundary step end repeated) has length 0 and bounds 0.
+
+    Args:
+        breaks, values, derivatives, starts: as for ``sample``.
+        columns: the components whose speed (their vector's norm) is bounded.
+    Returns:
+        (bounds, jumps), each (len(breaks) - 1,).
+    """
+    breaks = np.asarray(breaks, dtype=float)
+    columns = np.asarray(columns, dtype=int)
+    values = np.asarray(values, dtype=float)[:, columns]
+    derivatives = np.asarray(derivatives, dtype=float)[:, columns]
+    starts = np.array([0] if starts is None else starts, dtype=int)
+    ends = np.r_[starts[1:] - 1, len(breaks) - 1]
+    bounds, jumps = np.zeros(max(len(breaks) - 1, 0)), np.zeros(max(len(breaks) - 1, 0))
+    counts = np.maximum(ends - starts, 0)
+    lo_all, hi_all = np.repeat(starts, counts), np.repeat(ends, counts)
+    steps = np.concatenate([np.arange(a, b) for a, b in zip(starts, ends)] + [np.zeros(0)]).astype(int)
+    h = breaks[steps + 1] - breaks[steps]
+    width = np.minimum(hi_all - lo_all + 1, 3)
+    for w in (2, 3):
+        rows = np.flatnonzero(width == w)
+        if not len(rows):
+            continue
+        i, lo, hi = steps[rows], lo_all[rows], hi_all[rows]
+        firsts = [lo] if w == 2 else [np.clip(i - 1, lo, hi - 2), np.clip(i, lo, hi - 2)]
+        degree = 2 * w - 1
+        s = np.linspace(0.0, 1.0, degree + 1)
+        switch = 0.5 * (breaks[np.maximum(i - 1, lo)] + breaks[np.minimum(i + 2, hi)])
+        at_switch = []
+        for first in firsts:
+            idx = first[:, None] + np.arange(w)[None, :]
+            coefficients, nodes = _coefficients(breaks[idx], values[idx], derivatives[idx])
+            v = np.stack([_horner(coefficients, nodes, breaks[i] + sj * h[rows]) for sj in s], axis=1)
+            bounds[i] = np.maximum(bounds[i], speed_bounds(v, h[rows]))
+            at_switch.append(_horner(coefficients, nodes, switch))
+        if len(at_switch) == 2:
+            jumps[i] = np.linalg.norm(at_switch[0] - at_switch[1], axis=1)
+    return bounds, jumps

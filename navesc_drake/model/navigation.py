@@ -12,6 +12,13 @@ phi_0 = w f0 / (w f0 + beta_0), grad phi_0 = w (beta_0 grad f0 - f0 grad beta_0)
 paper's weight w = 0.1 (``k0_weight``); k grows at discoveries (see ``k_policy``). phi_0 is the k = 1 function
 of the map with f0 scaled by w, so any w > 0 gives a navigation function of the empty map; w sets how steep
 it is: near the source phi_0 ~ w f0 / beta_0(p_s), and the ESC's rate there is proportional to w.
+
+The default is w = 1, phi_0 = f0 / (f0 + beta_0), not the paper's 0.1: with f0 = q |p - p_s|^2 and
+beta_0 = R^2 - |p - c|^2 both of the workspace's scale (q of order 1), w = 1 balances the two, where w = 0.1
+makes phi_0 ten times flatter at the source (the paper's robot run makes up for it with |C| = 200). On the
+particle's unknown worlds with the paper's other gains, 39 runs in 100 ended short of the source with
+w = 0.1, crawling on the empty map's plateau with nothing discovered; with w = 1, none. A field far from
+q = 1 wants w of order 1 / q. The paper's scenarios state w = 0.1 where they start from k = 0.
 """
 
 from __future__ import annotations
@@ -33,7 +40,8 @@ __all__ = [
 ]
 
 
-K0_WEIGHT = 0.1  # the paper's phi_0 = 0.1 f0 / (0.1 f0 + beta_0), ObstacleMap.k0_weight's default
+K0_WEIGHT = 1.0  # our choice: phi_0 = f0 / (f0 + beta_0), the k = 1 function of the empty map (the paper's
+# w = 0.1 is ten times flatter at the source; see the module's docstring), ObstacleMap.k0_weight's default
 
 
 @dataclasses.dataclass(frozen=True)
@@ -50,7 +58,7 @@ class ObstacleMap:
     # psi of it) minus the offset, which accumulates that signal's jump at the robot at each map update (0
     # for a map that never changes).
     offset: float = 0.0
-    # phi_0's weight w while k = 0 (the paper's 0.1)
+    # phi_0's weight w while k = 0 (the paper's is 0.1)
     k0_weight: float = K0_WEIGHT
 
     def shapes(self):

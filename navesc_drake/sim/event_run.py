@@ -40,15 +40,19 @@ import numpy as np
 from pydrake.systems.analysis import ApplySimulatorConfig, InitializeParams, Simulator
 from scipy.optimize import brentq
 
-from ..model.footprint import Point
+from ..model.certified_clearance import ClearanceSearch, search
+from ..model.hermite import sample, step_speed_bounds
 from ..model.map_slots import SlotOverflow
-from ..wiring.compiled_loop import build_compiled_loop
+from ..wiring.compiled_loop import build_compiled_loop, runs_probe_loop
 from ..wiring.names import Port, System
+from ..wiring.robots import motion
 from .trajectory import Piece, Trajectory, held
 
 __all__ = ["CHUNK_S", "chunk_ends", "log_times", "run_compiled_loop"]
 
 TOUCH_M = 1e-9  # the robot touches a shape when its clearance is within 1e-9 m of 0
+CLEARANCE_TOL_M = 5e-7  # our choice: the run's least clearance is found within 5e-7 m of the interpolated
+# path's (below the default integrator's accuracy, 1e-7)
 MAX_BATCH = 8  # our choice: at most 8 chunks (4 s) integrated before one look for events (measured: 60 s of
 # particle_static at fixed steps T/5.25 with logging, 0.085 s -> 0.078 s a run; 150 s, about 0.01 s)
 CHUNK_S = 0.5  # our choice: every run advances to every multiple of 0.5 s (progress, stop checks), whether or
@@ -95,8 +99,12 @@ class _Runner:
         self.stop = None
         self.field = scenario.make_source_field()
         self.world = scenario.make_world()
-        footprint = scenario.make_footprint()
-        self.footprint = None if footprint is None or type(footprint) is Point else footprint
+        self.footprint = scenario.make_footprint()
+        self.motion = motion(scenario.robot, scenario.esc, probe_loop=runs_probe_loop(scenario))
+        first = loop.compiled.continuous_offset[self.motion.leaf]
+        self.position_columns = [first, first + 1]
+        turn = self.footprint.turn_radius
+        self.heading = (first + 2, turn) if self.motion.heading and turn > 0 else None
 
     @property
     def context(self):
@@ -204,29 +212,51 @@ class _Runner:
             return self.rules.margins(self.state, q[:, 0], q[:, 1])
         return at(piece.breaks), at
 
-    def _clearance_rows(self, p: dict, exact: bool) -> np.ndarray:
+    def _clearance_rows(self, p: dict) -> np.ndarray:
         """The footprint's clearance to each real shape (rows: the wall, then the obstacles) at the
-        positions ``p`` ({q, pose}). For a point robot, unless ``exact``, each shape's beta instead: it is
-        positive in free space and zero on the boundary, so it changes sign where the clearance does (the
-        same first crossing), and it is closed-form where the distance to an ellipse is a root."""
+        positions ``p`` ({q, pose}): signed distances, which change no faster than the footprint moves."""
         q, pose = p[Port.Q], p[Port.POSE]
-        if self.footprint is None:
-            shapes = (self.world.workspace,) + tuple(self.world.obstacles)
-            values = [sh.signed_distance(q[:, 0], q[:, 1]) if exact else sh.beta(q[:, 0], q[:, 1]) for sh in shapes]
-            return np.array([np.broadcast_to(v, len(q)) for v in values])
-        return np.array(list(self.footprint.clearances(self.world, q[:, 0], q[:, 1], pose[:, 2]).values()))
+        heading = np.zeros(len(q)) if pose is None else pose[:, 2]
+        return self.footprint.clearance_rows(self.world, q[:, 0], q[:, 1], heading)
 
-    def _clearances(self, piece: Piece):
-        """The crossing values of ``_clearance_rows``: at the step ends, and at the times t."""
+    def _lipschitz(self, B, X, F, starts) -> tuple[np.ndarray, np.ndarray]:
+        """(bounds on |c'|, jumps of c) of every clearance c on each interval of the interpolant: the
+        position's speed (its state's, plus the motion that is no state) and the heading's times the
+        footprint's turn radius."""
+        speed, jump = step_speed_bounds(B, X, F, starts, self.position_columns)
+        speed = speed + self.motion.extra_speed
+        if self.heading is not None:
+            column, radius = self.heading
+            turn, turn_jump = step_speed_bounds(B, X, F, starts, [column])
+            speed, jump = speed + radius * turn, jump + radius * turn_jump
+        return speed, jump
+
+    def _certified(self, piece: Piece, tol: float | None = None) -> ClearanceSearch:
+        """The certified clearance search (``model.certified_clearance``) on ``piece``'s interpolant:
+        its first contact with a real shape, between step ends too."""
+        if piece.interpolant is None:
+            piece.interpolant = self.trajectory.interpolant([piece])
+        B, X, F, starts = piece.interpolant
+        speed, jump = self._lipschitz(B, X, F, starts)
+        c = self._clearance_rows(self.positions(B, X))
+        return search(B, c, speed, lambda t: self._clearance_rows(self._positions(piece, t)), tol,
+                      jump)
+
+    def clearance_minimum(self) -> ClearanceSearch:
+        """The certified least clearance to each real shape over the whole run, within CLEARANCE_TOL_M."""
+        B, X, F, starts = self.trajectory.full_interpolant()
+        speed, jump = self._lipschitz(B, X, F, starts)
+        c = self._clearance_rows(self.positions(B, X))
+
         def at(t):
-            return self._clearance_rows(self._positions(piece, t), exact=False)
-        return at(piece.breaks), at
+            return self._clearance_rows(self.positions(t, sample(B, X, F, t, starts)))
+        return search(B, c, speed, at, CLEARANCE_TOL_M, jump)
 
     def _end_clearance(self, piece: Piece) -> float:
         """The robot's least clearance [m] at the end of ``piece`` (exact, also for a point robot)."""
         p = self._positions(piece, piece.breaks)
         last = {k: None if v is None else v[-1:] for k, v in p.items()}
-        return float(self._clearance_rows(last, exact=True)[:, 0].min())
+        return float(self._clearance_rows(last)[:, 0].min())
 
     def _shape_name(self, row: int) -> str:
         return "the wall" if row == 0 else f"obstacle {row - 1}"
@@ -242,8 +272,7 @@ class _Runner:
 
     def _first_event(self, piece: Piece, t0: float, t1: float) -> _Event | None:
         candidates = []
-        values, at = self._clearances(piece)
-        hit = self._first_crossing(piece, at, values)
+        hit = self._certified(piece).contact
         if hit is not None:
             candidates.append(_Event(hit[0], "collision", self._shape_name(hit[1])))
         if self.rules is not None and self.rules.is_proximity and self.rules.undiscovered(self.state):
@@ -393,8 +422,7 @@ class _Runner:
             piece = self.trajectory.integrate(event.time, self.params)
             if event.kind != "collision":
                 return piece
-            values, at = self._clearances(piece)
-            earlier = self._first_crossing(piece, at, values) if self._end_clearance(piece) < -TOUCH_M else None
+            earlier = self._certified(piece).contact if self._end_clearance(piece) < -TOUCH_M else None
             if earlier is None:
                 return piece
             event.time, event.detail = earlier[0], self._shape_name(earlier[1])
@@ -493,6 +521,7 @@ def _run_chunks(scenario, runner, duration, progress, watch_factory):
     if runner.stop is not None and times[-1] < t_end:
         times = np.append(times, t_end)  # the state at the stop itself, the touching point
     signals = runner.signals(times)
+    signals["clearance"] = runner.clearance_minimum()
     if runner.state is not None:
         signals["map_state"] = runner.state
     if runner.stop is not None:

@@ -26,6 +26,7 @@ class Result:
     wheel_speeds: np.ndarray | None = None  # (N, n) its wheel speeds [rad/s]
     map_state: object = None  # the ObstacleDetector's final MapState, for runs with an online map
     stop: dict | None = None  # set when the CollisionMonitor ended the run early
+    clearance: object = None  # the certified ClearanceSearch of the continuous path (None: the samples')
 
     @property
     def final_map(self):
@@ -132,6 +133,12 @@ def summarize(result: Result) -> dict:
     err = result.error
     clearance, per_shape = _clearance(result)
     i_min = int(np.argmin(clearance))
+    least, least_time = float(clearance[i_min]), float(result.t[i_min])
+    certified = result.clearance
+    if certified is not None:  # between the samples too (model.certified_clearance)
+        per_shape = {name: float(v) for name, v in zip(per_shape, certified.minimum)}
+        row = int(np.argmin(certified.minimum))
+        least, least_time = float(certified.minimum[row]), float(certified.argmin[row])
     stop = result.stop
     status = "completed" if stop is None else ("left_workspace" if "wall" in stop["message"] else "collided")
     summary = {
@@ -143,10 +150,11 @@ def summarize(result: Result) -> dict:
         "goal_tolerance_m": sc.goal_tolerance,
         "final_error_m": float(err[-1]),
         "time_to_reach_s": time_to_reach(result.t, err, sc.goal_tolerance),
-        "min_clearance_m": float(clearance[i_min]),
-        "min_clearance_time_s": float(result.t[i_min]),
+        "min_clearance_m": least,
+        "min_clearance_time_s": least_time,
         "min_clearance_by_shape_m": per_shape,
-        "collided": bool(stop is not None or clearance[i_min] <= 0.0),
+        "min_clearance_certified": certified is not None,
+        "collided": bool(stop is not None or least <= 0.0),
         "final_p_hat": [float(v) for v in result.p_hat[-1]],
         "final_q": [float(v) for v in result.q[-1]],
         "final_source": [float(v) for v in result.source[-1]],

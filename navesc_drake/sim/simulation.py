@@ -8,19 +8,23 @@ Three implementations of the same model, all built from the same LeafSystems:
 * ``"fast"`` (default): the modular Diagram's LeafSystems compiled group by group into C++
   SymbolicVectorSystems (``wiring.compiled_loop``) and run by the event-driven runner (``event_run``):
   C++ between events, the map updates, lidar scans and the collision check in Python at the events, the
-  log interpolated between the recorded steps. The sampled ESC on the particle compiles to discrete
-  stages instead (``fast_path``), with an online map it runs modular;
+  log interpolated between the recorded steps. A scenario whose shapes have no compiled form runs
+  modular, and says so on stderr, once;
 * ``"compiled"``: the whole Diagram compiled into one SymbolicVectorSystem (known maps, the particle);
 * ``"modular"``: the Diagram of Python LeafSystems with loggers, witness functions for the discoveries
   and a CollisionMonitor.
 
-They integrate the same equations from the same initial state. A compiled run that fails or yields
-non-finite values (and a whole-Diagram compiled run that touches an obstacle: it has no collision check)
-is run again on the modular path. ``simulate_side_by_side`` adds the averaged model to the same Diagram.
+They integrate the same equations from the same initial state, and every one checks collisions with the
+same certified rule (``model.certified_clearance``: the exact clearance at the step ends and a bound on
+its rate between them), on the runner's interpolant or on the integrator's dense output
+(``dense_contact``), so a thin obstacle crossed within one step is a collision on every path, and the
+least clearance is that of the continuous path. A compiled run that fails or yields non-finite values is
+run again on the modular path. ``simulate_side_by_side`` adds the averaged model to the same Diagram.
 """
 
 from __future__ import annotations
 
+import sys
 import time
 from typing import Callable
 
@@ -42,8 +46,9 @@ from ..wiring.names import Port
 from ..wiring.stages import Layout
 from ..model.map_slots import SlotOverflow
 from ..wiring.compiled_loop import can_compile
-from .event_run import chunk_ends, run_compiled_loop
-from .fast_path import fast_diagram, fast_signals
+from ..wiring.robots import motion
+from .dense_contact import DenseContact, continuous_offset
+from .event_run import CLEARANCE_TOL_M, chunk_ends, run_compiled_loop
 from .reach_watch import ReachWatch
 from .result import Result, summarize
 
@@ -54,18 +59,29 @@ IMPLEMENTATIONS = ("fast", "compiled", "modular")
 
 
 
-def _run(simulator, duration: float, progress: Callable[[float], None] | None, watch=None):
+def _run(simulator, duration: float, progress: Callable[[float], None] | None, watch=None, contact=None):
     """Advance to ``duration`` in chunks; the stop record if a monitor ended the run (None otherwise, also
-    when ``watch``, a ReachWatch, found the goal reached)."""
+    when ``watch``, a ReachWatch, found the goal reached). ``contact``, a DenseContact, checks each chunk
+    between its step ends and ends the run at a contact found there."""
     # The Context's accuracy also sets the witness isolation window (accuracy x 1 s): with the default
     # 1e-7, an event such as a proximity discovery is placed within 1e-7 s of its crossing.
     config_accuracy = simulator.get_integrator().get_target_accuracy()
     if config_accuracy > 0:
         simulator.get_mutable_context().SetAccuracy(config_accuracy)
     simulator.Initialize()
+    if contact is not None:
+        contact.start(simulator)
     for t in chunk_ends(duration):
+        saved = simulator.get_context().Clone() if contact is not None else None
         status = simulator.AdvanceTo(t)
-        if status.reason() == SimulatorStatus.ReturnReason.kReachedTerminationCondition:
+        stopped = status.reason() == SimulatorStatus.ReturnReason.kReachedTerminationCondition
+        if contact is not None:
+            found = contact.check(simulator, saved, float(status.return_time()) if stopped else None)
+            if found is not None:
+                time_s, row = found
+                shape = "the wall" if row == 0 else f"obstacle {row - 1}"
+                return {"time_s": float(time_s), "message": f"robot touches {shape}", "shape": shape}
+        if stopped:
             return {"time_s": float(status.return_time()), "message": status.FormatMessage()}
         if progress:
             progress(t / duration)
@@ -78,6 +94,23 @@ def _watch(scenario, read):
     return ReachWatch(scenario, read) if scenario.stop_when_reached else None
 
 
+def _contact(scenario, diagram, simulated=None) -> DenseContact:
+    """The certified collision check of a run of ``diagram`` (the modular Diagram), or of ``simulated``,
+    its compiled form, whose continuous state is in the same order."""
+    moving = motion(scenario.robot, scenario.esc)
+    first = continuous_offset(diagram, moving.leaf)
+    if simulated is not None:  # C++: the whole derivative costs little
+        return DenseContact(scenario, moving, first, lambda c: simulated.EvalTimeDerivatives(c).CopyToVector())
+    plant, n = diagram.GetSubsystemByName(moving.leaf), diagram.num_continuous_states()
+
+    def derivative(context):  # the plant's own (the rest of the Diagram is Python: not needed)
+        out = np.zeros(n)
+        d = plant.EvalTimeDerivatives(plant.GetMyContextFromRoot(context)).CopyToVector()
+        out[first : first + len(d)] = d
+        return out
+    return DenseContact(scenario, moving, first, derivative)
+
+
 def _run_modular(build, scenario, duration, progress):
     built = build(scenario, with_loggers=True, with_monitor=True)
     simulator = Simulator(built.diagram)
@@ -86,7 +119,8 @@ def _run_modular(build, scenario, duration, progress):
         built.diagram.SetRandomContext(simulator.get_mutable_context(), RandomGenerator(scenario.source.noise_seed))
     p_log = built.loggers[Port.P_HAT]
     watch = _watch(scenario, lambda: _log_arrays(p_log, simulator.get_context()))
-    stop = _run(simulator, duration, progress, watch)
+    contact = _contact(scenario, built.diagram)
+    stop = _run(simulator, duration, progress, watch, contact)
     if stop is not None:  # log the state at the stop itself, the touching point
         built.diagram.ForcedPublish(simulator.get_context())
     logs = {n: lg.FindLog(simulator.get_context()) for n, lg in built.loggers.items()}
@@ -97,6 +131,8 @@ def _run_modular(build, scenario, duration, progress):
     if stop is not None:
         signals["stop"] = stop
     signals["watch"] = watch
+    signals["clearance"] = contact.minimum(CLEARANCE_TOL_M)
+    signals["collisions_checked"] = True
     return simulator, logs[Port.P_HAT].sample_times(), signals
 
 
@@ -120,40 +156,45 @@ def _run_compiled(build, scenario, duration, progress):
     simulator.get_mutable_context().SetContinuousState(x0)
     ApplySimulatorConfig(scenario.simulator, simulator)
     watch = _watch(scenario, lambda: _log_arrays(logger, simulator.get_context(), layout.slice(Port.P_HAT)))
-    _run(simulator, duration, progress, watch)
+    contact = _contact(scenario, built.diagram, simulator.get_system())
+    stop = _run(simulator, duration, progress, watch, contact)
+    if stop is not None:  # log the state at the contact itself
+        simulator.get_system().ForcedPublish(simulator.get_context())
     log = logger.FindLog(simulator.get_context())
-    return simulator, log.sample_times(), layout.split(log.data().T) | {"watch": watch}
+    signals = layout.split(log.data().T) | {"watch": watch, "clearance": contact.minimum(CLEARANCE_TOL_M),
+                                             "collisions_checked": True}
+    if stop is not None:
+        signals["stop"] = stop
+    return simulator, log.sample_times(), signals
 
 
 def _run_fast(build, scenario, duration, progress):
-    if can_compile(scenario) is None:
-        simulator, t, signals, work = run_compiled_loop(scenario, duration, progress,
-                                                       (lambda read: _watch(scenario, read)))
-        signals["work"] = work
-        signals["collisions_checked"] = True  # the runner stops at the first touch itself
-        return simulator, t, signals
-    loop = fast_diagram(scenario)
-    simulator = Simulator(loop.diagram, loop.context)
-    ApplySimulatorConfig(scenario.simulator, simulator)
-    watch = _watch(scenario, lambda: _log_arrays(loop.controller_log, simulator.get_context(),
-                                                  loop.layout.slice(Port.P_HAT)))
-    _run(simulator, duration, progress, watch)
-    t, signals = fast_signals(loop, scenario, simulator.get_context())
-    return simulator, t, signals | {"watch": watch}
+    simulator, t, signals, work = run_compiled_loop(scenario, duration, progress,
+                                                   (lambda read: _watch(scenario, read)))
+    signals["work"] = work
+    signals["collisions_checked"] = True  # the runner stops at the first touch itself
+    return simulator, t, signals
 
 
 RUNNERS = {"fast": _run_fast, "compiled": _run_compiled, "modular": _run_modular}
 
 
+_SAID: set = set()  # the reasons already given on stderr for a run off the compiled path
+
+
 def _path_for(scenario, implementation: str) -> str:
-    """The implementation that can run ``scenario``: the fast path compiles every loop but the sampled
-    ESC on the particle with an online map; the whole-Diagram compilation needs a known map, the
-    particle and no measurement noise. Everything else runs modular."""
+    """The implementation that can run ``scenario``: the fast path compiles every loop whose shapes have a
+    compiled form (``can_compile``; a scenario that has none runs modular, and says why on stderr, once);
+    the whole-Diagram compilation needs a known map, the particle and no measurement noise. Everything
+    else runs modular."""
     if implementation not in IMPLEMENTATIONS:
         raise ValueError(f"implementation must be one of {IMPLEMENTATIONS}, got {implementation!r}")
     if implementation == "fast":
-        return "fast" if can_compile(scenario) is None or not (scenario.has_online_map or scenario.is_wheeled) \
-            else "modular"
+        reason = can_compile(scenario)
+        if reason is not None and reason not in _SAID:
+            _SAID.add(reason)
+            print(f"navesc: {scenario.name}: runs on the modular path: {reason}", file=sys.stderr)
+        return "fast" if reason is None else "modular"
     if implementation == "compiled" and scenario.esc.is_discrete:
         raise ValueError("the 'compiled' path is for the continuous ESC; use 'fast' or 'modular'")
     if implementation == "compiled" and (scenario.has_online_map or scenario.is_wheeled or scenario.source.noise_std > 0):
@@ -193,7 +234,7 @@ def _result(scenario, t, signals, stats) -> Result:
         scenario=scenario, t=t, q=signals[Port.Q], p_hat=signals[Port.P_HAT], phi=signals[Port.PHI][:, 0],
         e=signals[Port.E][:, 0], source=source, summary={}, p_av=signals.get(Port.P_AV),
         pose=signals.get(Port.POSE), wheel_speeds=signals.get(Port.WHEEL_SPEEDS),
-        map_state=signals.get("map_state"), stop=signals.get("stop"),
+        map_state=signals.get("map_state"), stop=signals.get("stop"), clearance=signals.get("clearance"),
     )
     result.summary = summarize(result)
     watch = signals.get("watch")

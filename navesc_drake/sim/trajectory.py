@@ -106,6 +106,7 @@ class Trajectory:
         self.derivatives = derivatives
         self.periods = list(periods)
         self.pieces: list[Piece] = []
+        self._full: tuple | None = None  # (number of pieces, their interpolant), once computed
         self._t: list = []
         self._x: list = []
         simulator.set_monitor(self._record)
@@ -162,6 +163,12 @@ class Trajectory:
         B, X, P, right = np.concatenate(B), np.vstack(X), np.vstack(P), np.concatenate(right)
         return B, X, self.derivatives(B, X, P, right), np.array(starts)
 
+    def full_interpolant(self) -> tuple:
+        """``interpolant`` of all the pieces so far (computed once for as long as no piece is added)."""
+        if self._full is None or self._full[0] != len(self.pieces):
+            self._full = (len(self.pieces), self.interpolant(self.pieces))
+        return self._full[1]
+
     def state_at(self, piece: Piece, t) -> np.ndarray:
         """The state at the times ``t`` within one piece."""
         if piece.interpolant is None:
@@ -178,6 +185,7 @@ class Trajectory:
         ends = np.array([p.end for p in self.pieces])
         which = np.minimum(np.searchsorted(ends, times - 1e-12, side="left"), len(self.pieces) - 1)
         first, last = int(which.min()), int(which.max())
-        B, X, F, starts = self.interpolant(self.pieces[first : last + 1])
+        whole = first == 0 and last == len(self.pieces) - 1
+        B, X, F, starts = self.full_interpolant() if whole else self.interpolant(self.pieces[first : last + 1])
         params = np.vstack([p.params[None, :] for p in self.pieces])[which]
         return sample(B, X, F, times, starts), params

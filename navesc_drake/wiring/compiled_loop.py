@@ -39,16 +39,20 @@ from .grouped import CompiledGroups, compile_groups
 from .names import System
 from .vectorized import vectorize
 
-__all__ = ["CompiledLoop", "build_compiled_loop", "can_compile"]
+__all__ = ["CompiledLoop", "build_compiled_loop", "can_compile", "runs_probe_loop"]
 
 DYNAMICS = "dynamics"  # the key of a leaf's state equations beside its output ports
 
 
+def runs_probe_loop(scenario) -> bool:
+    """Whether the compiled loop is the probe loop: the velocity-actuated particle under a continuous ESC
+    sits on its reference q = p_hat + alpha z exactly, so its plant adds no state. Under the sampled ESC
+    its command is held between samples, and the plant q' = u is a state of its own."""
+    return not scenario.is_wheeled and not scenario.esc.is_discrete
+
+
 def can_compile(scenario) -> str | None:
-    """Why ``scenario`` has no compiled loop (None if it has one): the sampled ESC on the particle (no
-    continuous state to follow, the fast path runs it) and map shapes without a quadric form."""
-    if scenario.esc.is_discrete and not scenario.is_wheeled:
-        return "the sampled ESC on the particle has no continuous state; the fast path runs it"
+    """Why ``scenario`` has no compiled loop (None if it has one): map shapes without a quadric form."""
     for o in scenario.make_obstacle_map().obstacles + tuple(scenario.make_world().obstacles):
         if not hasattr(o, "quadric") or o.quadric() is None:
             return f"the {type(o).__name__} shape has no quadric form for a compiled map slot"
@@ -61,14 +65,16 @@ def _groups(scenario, names: set) -> list:
     controller = [System.HIGH_PASS_FILTER, System.DEMODULATOR_INTEGRATOR]
     if scenario.is_wheeled:
         return [measurement, controller, [System.TRACKING_CONTROLLER, System.BASE_COMMAND], [scenario.robot.name]]
-    return [measurement, controller]  # the particle: the probe loop, q = p_hat + alpha z exactly
+    if runs_probe_loop(scenario):
+        return [measurement, controller]  # the particle: the probe loop, q = p_hat + alpha z exactly
+    return [measurement, controller, [System.PARTICLE]]  # the sampled ESC's held command, integrated
 
 
 def _initialized_modular(scenario):
     """The modular Diagram (for the velocity-actuated particle the probe loop: it sits on its reference
     q = p_hat + alpha z exactly) and its Context after the initialization events (eta(0) = y(0),
     discoveries within range at t = 0), with the scenario's noise seed."""
-    built = build_diagram(scenario, with_loggers=False) if scenario.is_wheeled else build_probe_loop(scenario)
+    built = build_probe_loop(scenario) if runs_probe_loop(scenario) else build_diagram(scenario, with_loggers=False)
     context = built.diagram.CreateDefaultContext()
     if scenario.source.noise_std > 0:
         built.diagram.SetRandomContext(context, RandomGenerator(scenario.source.noise_seed))

@@ -16,7 +16,7 @@ from ..systems.plants.tracking_controller import TrackingController
 from ..systems.plants.wheeled_plant import WheeledPlant
 from .names import Port, System
 
-__all__ = ["Plant", "ROBOT_BUILDERS", "add_plant"]
+__all__ = ["MOTIONS", "Motion", "Plant", "ROBOT_BUILDERS", "add_plant", "motion"]
 
 
 @dataclasses.dataclass
@@ -54,6 +54,42 @@ def _add_wheeled(builder: DiagramBuilder, robot, integrator, q0, prefix: str) ->
 
 
 ROBOT_BUILDERS = {Particle: _add_particle, Mecanum: _add_wheeled, Omni: _add_wheeled}
+
+
+@dataclasses.dataclass(frozen=True)
+class Motion:
+    """Where a run's position lives in the continuous state, for a bound on its speed between step ends:
+    the first two state components of the system ``leaf`` move as q does, less a motion of speed at most
+    ``extra_speed`` that is no state (the probe loop's dither: q = p_hat + alpha z(omega t), |d(alpha z)/dt|
+    = alpha omega); with ``heading`` the third component is the heading theta."""
+
+    leaf: str
+    heading: bool = False
+    extra_speed: float = 0.0
+
+
+def _particle_motion(robot, esc, probe_loop: bool, prefix: str = "") -> Motion:
+    if probe_loop:  # the probe loop has no plant: q = p_hat + alpha z(omega t) exactly
+        return Motion(prefix + System.DEMODULATOR_INTEGRATOR, False, esc.alpha * esc.omega)
+    return Motion(prefix + System.PARTICLE)
+
+
+def _wheeled_motion(robot, esc, probe_loop: bool, prefix: str = "") -> Motion:
+    return Motion(prefix + robot.name, True)
+
+
+MOTIONS = {Particle: _particle_motion, Mecanum: _wheeled_motion, Omni: _wheeled_motion}
+
+
+def motion(robot, esc, probe_loop: bool = False, prefix: str = "") -> Motion:
+    """The Motion of ``robot``'s position in a Diagram built by ``add_plant`` (or, with ``probe_loop``, in
+    the probe loop of the velocity-actuated particle, which has no plant)."""
+    try:
+        make = MOTIONS[type(robot)]
+    except KeyError:
+        raise TypeError(f"no motion for robot {robot!r}; registered: "
+                        + ", ".join(t.__name__ for t in MOTIONS)) from None
+    return make(robot, esc, probe_loop, prefix)
 
 
 def add_plant(builder: DiagramBuilder, robot, integrator, q0, prefix: str = "") -> Plant:

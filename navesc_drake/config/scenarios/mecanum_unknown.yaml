@@ -29,6 +29,7 @@ esc:
                             # discretises at omega_s = 10 omega: mecanum_unknown_sampled, which needs 161 s
 navigation:
   k: 0.0                    # paper: k starts equal to zero
+  k0_weight: 0.1            # paper: phi_0 = 0.1 f0 / (0.1 f0 + beta_0) while k = 0
   k_policy: !Increment {}   # paper: k is incremented by one when a new obstacle is detected
   inflation: 0.594          # our choice: obstacles inflated by the MPO-500's half-diagonal (986 x 662 mm)
   bumpless: true            # our choice: the filter does not see the jump of phi at a map update

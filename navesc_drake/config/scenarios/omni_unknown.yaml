@@ -31,6 +31,7 @@ esc:
   loop: !Sampled {sample_ratio: 10.0} # paper: the ESC discretised at omega_s = 10 omega
 navigation:
   k: 0.0                    # our choice: from k = 0 as in the paper's unknown mecanum run
+  k0_weight: 0.1            # paper (mecanum run): phi_0 = 0.1 f0 / (0.1 f0 + beta_0) while k = 0
   k_policy: !Adaptive       # our choice: the smallest k with no spurious minimum and k >= n + 1 (k_policy.py)
     k_max: 30               # our choice
     k_above_obstacles: true # our choice: below n + 1, phi is a plateau beyond the n mapped obstacles

@@ -32,6 +32,7 @@ esc:
   loop: !Sampled {sample_ratio: 10.0} # paper: the ESC discretised at omega_s = 10 omega
 navigation:
   k: 0.0                    # our choice: from k = 0 as in the paper's unknown mecanum run
+  k0_weight: 0.1            # paper (mecanum run): phi_0 = 0.1 f0 / (0.1 f0 + beta_0) while k = 0
   k_policy: !Increment {}   # paper: k is incremented by one when a new obstacle is detected
   inflation: 0.2            # our choice: obstacles inflated by the robot's radius, 0.2 m
   bumpless: true            # our choice: the filter does not see the jump of phi at a map update

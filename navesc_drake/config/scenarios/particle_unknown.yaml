@@ -28,6 +28,8 @@ esc:
   h: 20.0                   # paper: h = 20 rad/s
 navigation:
   k: 0.0                    # paper (mecanum run): k = 0 while no obstacle is known
+  k0_weight: 0.1            # paper (mecanum run): phi_0 = 0.1 f0 / (0.1 f0 + beta_0); the +1 rule's
+                            # story below is told with it (with w = 1 the centre stops at k = 2's spurious minimum)
   k_policy: !Increment {}   # paper: k goes up by one at every discovery
   inflation: 0.0            # our choice: a point robot, no guard
   bumpless: false           # our choice, measured: with the filter reset on, the +1 rule leaves k = 2 after

@@ -22,7 +22,5 @@ grid:
   loop: [!Normalized {}]  # our choice: the LogBarrier + speed-normalised ESC
   k_policy: [!Adaptive {k_max: 30, k_above_obstacles: true}]  # our choice: the smallest k with no spurious
                           # minimum and k >= n + 1 for n mapped obstacles (k_policy.py)
-  k0_weight: [1.0]  # our choice: phi_0 = f0 / (f0 + beta_0), the k = 1 function of the empty map; with the
-                    # paper's 0.1 the empty map is 10x flatter at the source and 39 of 100 runs end short
 stop_when_reached: true  # our choice: a run ends once p_hat has stayed at the source for 5 s
 workers: 0  # our choice: one local process per core

@@ -1,0 +1,172 @@
+"""The certified clearance of a continuous path: its first contact and its least clearance, between step ends
+as well as at them.
+
+A path q(t) is known at its step ends t_0 < ... < t_n and can be evaluated anywhere between them (an
+integrator's interpolant). Each clearance c_i(t) (the footprint's signed distance to shape i) changes no
+faster than a bound L_j on the step [t_j, t_{j+1}]: the signed distance is 1-Lipschitz in the position, so
+L_j = sup |q'| over the step, plus r sup |theta'| for a footprint that turns (r: how far its farthest
+point lies from the centre). Then, on the step,
+
+    c_i(t) >= max(c_i(t_j) - L_j (t - t_j), c_i(t_{j+1}) - L_j (t_{j+1} - t))
+           >= (c_i(t_j) + c_i(t_{j+1}) - L_j (t_{j+1} - t_j)) / 2 =: b_ij,
+
+so a step with b_ij > 0 for every shape is free of contact, whatever the path does inside it, and no
+point of it is closer than b_ij. ``search`` halves the steps that this does not clear (branch and bound on
+the evaluated path) until each is cleared, or a contact is found (some c_i <= 0 at a point: the first
+crossing is then located by Brent's method between that point and the free point before it), or (for
+the least clearance) until every part of the path is known to lie within ``tol`` of the least value
+found. A crossing and recrossing within one step, which a sign test at step ends misses (a thin obstacle,
+a grazing pass), is found this way.
+
+``speed_bounds`` gives sup |x'| over each step of a piecewise polynomial from its values at equally
+spaced points of the step: the polynomial's derivative in the Bernstein basis, whose coefficients bound
+it (the convex hull property). Pure numpy.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+
+import numpy as np
+from scipy.optimize import brentq
+
+__all__ = ["ClearanceSearch", "bernstein_derivative_matrix", "search", "speed_bounds"]
+
+TOUCH_M = 1e-10  # our choice: a part of a step whose bound b falls short of 0 by less than this is not
+# halved further (a grazing contact within 1e-10 m counts as no contact: below the integrator's accuracy)
+MAX_ROUNDS = 80  # our choice: at most 80 halvings of a step (2^-80 of it: far below any time resolution)
+
+
+@dataclasses.dataclass(frozen=True)
+class ClearanceSearch:
+    """What ``search`` found on [t_0, t_n].
+
+    Attributes:
+        contact: (time, row) of the first crossing c_row(t) = 0 from free space, or None.
+        minimum: (rows,) the least clearance of each row found (up to the contact, if there is one), each
+            within ``tol`` of the row's true least value when the search was asked for it.
+        argmin: (rows,) the time of each row's least clearance.
+        evaluations: how many points of the path were evaluated beyond the step ends.
+    """
+
+    contact: tuple[float, int] | None
+    minimum: np.ndarray
+    argmin: np.ndarray
+    evaluations: int
+
+
+@functools.lru_cache(maxsize=None)
+def bernstein_derivative_matrix(degree: int) -> np.ndarray:
+    """D (degree x degree + 1): for a polynomial of ``degree`` on [0, 1] with values v at s_j = j / degree,
+    D @ v are the Bernstein coefficients of its derivative d/ds (so each |(D @ v)_k| / h bounds d/dt
+    on a step of length h)."""
+    s = np.linspace(0.0, 1.0, degree + 1)
+    basis = np.array([[math.comb(degree, k) * sj**k * (1 - sj) ** (degree - k) for k in range(degree + 1)]
+                      for sj in s])
+    coefficients = np.linalg.inv(basis)  # values -> Bernstein coefficients
+    D = degree * (coefficients[1:] - coefficients[:-1])
+    D.flags.writeable = False
+    return D
+
+
+def speed_bounds(values: np.ndarray, h: np.ndarray) -> np.ndarray:
+    """sup |x'(t)| over each step of a piecewise polynomial.
+
+    Args:
+        values: (m, degree + 1, d) the polynomial of each of m steps at degree + 1 equally spaced points
+            of its step, both ends included; d the coordinates whose speed is bounded together (the norm).
+        h: (m,) the step lengths.
+    Returns:
+        (m,) bounds: the largest norm of the derivative's Bernstein coefficients, over h.
+    """
+    values = np.asarray(values, dtype=float)
+    D = bernstein_derivative_matrix(values.shape[1] - 1)
+    control = np.einsum("kj,mjd->mkd", D, values)  # (m, degree, d)
+    return np.max(np.linalg.norm(control, axis=2), axis=1) / np.maximum(np.asarray(h, dtype=float), 1e-300)
+
+
+def _bounds(ca, cb, L, h, J):
+    return 0.5 * (ca + cb - L[None, :] * h[None, :]) - J[None, :]
+
+
+def search(t, c, lipschitz, clearance_at, tol: float | None = None, jumps=0.0) -> ClearanceSearch:
+    """The first contact and the least clearances of a path on [t_0, t_n].
+
+    Args:
+        t: (n + 1,) increasing step ends.
+        c: (rows, n + 1) the clearances there (rows: the shapes).
+        lipschitz: (n,) L_j, a bound on |c_i'| over each step (or one number for all).
+        clearance_at: times (m,) -> (rows, m) the clearances at points between step ends.
+        tol: find each row's least clearance within ``tol`` [m] (None: only the contact, and the least
+            value among the points evaluated for it).
+        jumps: (n,) how far the clearance may jump inside each step besides (an interpolant made of
+            polynomials that meet with a small gap), or one number: the bound b above less the jump.
+    Returns:
+        The ClearanceSearch.
+    """
+    t = np.asarray(t, dtype=float)
+    c = np.atleast_2d(np.asarray(c, dtype=float))
+    L = np.broadcast_to(np.asarray(lipschitz, dtype=float), (len(t) - 1,)).copy()
+    J = np.broadcast_to(np.asarray(jumps, dtype=float), (len(t) - 1,)).copy()
+    T, C = [t], [c]  # every point evaluated
+    a, b, ca, cb = t[:-1], t[1:], c[:, :-1], c[:, 1:]
+    first = _first_contact_time(t, c)
+    evaluations = 0
+    for _ in range(MAX_ROUNDS):
+        keep = a < first  # parts after a contact found do not matter
+        a, b, ca, cb, L, J = a[keep], b[keep], ca[:, keep], cb[:, keep], L[keep], J[keep]
+        h = b - a
+        lb = _bounds(ca, cb, L, h, J)
+        free = (ca > 0).all(axis=0) & (cb > 0).all(axis=0)
+        split = free & (lb.min(axis=0) <= 0) & (L * h > TOUCH_M)
+        if tol is not None and not np.isfinite(first):
+            best = np.min(np.hstack(C), axis=1)
+            split |= (lb < best[:, None] - tol).any(axis=0) & (L * h > tol)
+        if not split.any():
+            break
+        a, b, ca, cb, L, J = a[split], b[split], ca[:, split], cb[:, split], L[split], J[split]
+        mid = 0.5 * (a + b)
+        cm = np.atleast_2d(np.asarray(clearance_at(mid), dtype=float))
+        evaluations += len(mid)
+        T.append(mid)
+        C.append(cm)
+        first = min(first, _first_contact_time(mid, cm))
+        a, b = np.r_[a, mid], np.r_[mid, b]
+        ca, cb = np.hstack([ca, cm]), np.hstack([cm, cb])
+        L, J = np.r_[L, L], np.r_[J, J]
+    T, C = np.concatenate(T), np.hstack(C)
+    order = np.argsort(T, kind="stable")
+    T, C = T[order], C[:, order]
+    contact = None
+    if np.isfinite(first):
+        contact = _locate(T, C, clearance_at)
+        before = T <= contact[0]
+        T, C = T[before], C[:, before]
+    i = np.argmin(C, axis=1)
+    minimum, argmin = C[np.arange(len(C)), i], T[i]
+    if contact is not None:
+        minimum[contact[1]], argmin[contact[1]] = 0.0, contact[0]
+    return ClearanceSearch(contact, minimum, argmin, evaluations)
+
+
+def _first_contact_time(t, c) -> float:
+    hit = (c <= 0).any(axis=0)
+    return float(t[np.argmax(hit)]) if hit.any() else math.inf
+
+
+def _locate(T, C, clearance_at) -> tuple[float, int]:
+    """The first crossing: between the first point in contact and the free point before it (Brent's
+    method on each row that is in contact there), the earliest root."""
+    j = int(np.argmax((C <= 0).any(axis=0)))
+    if j == 0:
+        return float(T[0]), int(np.argmin(C[:, 0]))
+    lo, hi = float(T[j - 1]), float(T[j])
+    best = None
+    for r in np.flatnonzero(C[:, j] <= 0):
+        f = lambda s, r=r: float(np.atleast_2d(clearance_at(np.array([s])))[r, 0])  # noqa: E731
+        root = brentq(f, lo, hi, xtol=1e-12, rtol=4 * np.finfo(float).eps) if f(lo) > 0 >= f(hi) else hi
+        if best is None or root < best[0]:
+            best = (float(root), int(r))
+    return best
