@@ -57,6 +57,44 @@ def test_model_holds_no_drake_systems(path):
     assert "pydrake.systems" not in text and "LeafSystem" not in text.replace("LeafSystems", "")
 
 
+# what model/ may take from pydrake: its scalar types and their maths, nothing of Systems or of compiling
+MODEL_PYDRAKE = {
+    "pydrake.math": None,  # any name: the scalar-generic functions
+    "pydrake.autodiffutils": {"AutoDiffXd", "InitializeAutoDiff", "ExtractGradient", "ExtractValue"},
+    "pydrake.symbolic": {"Expression", "if_then_else", "Formula", "abs", "cos", "exp", "log", "max", "min", "pow",
+                         "sin", "sqrt", "tan", "atan2"},
+}
+
+
+def _pydrake_imports(path: Path) -> list[tuple[str, str]]:
+    """(module, name) of every pydrake import in a module (name "*" for a whole-module import)."""
+    out = []
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("pydrake"):
+            out += [(node.module, alias.name) for alias in node.names]
+        elif isinstance(node, ast.Import):
+            out += [(alias.name, "*") for alias in node.names if alias.name.startswith("pydrake")]
+    return out
+
+
+@pytest.mark.parametrize("path", [p for p in MODULES if _layer(p) == "model"], ids=lambda p: p.name)
+def test_model_uses_only_pydrake_scalar_types_and_maths(path):
+    wrong = []
+    for module, name in _pydrake_imports(path):
+        allowed = MODEL_PYDRAKE.get(module, set())
+        if module not in MODEL_PYDRAKE or (allowed is not None and name != "*" and name not in allowed) or (
+                name == "*" and module != "pydrake.math"):
+            wrong.append(f"{module}.{name}")
+    assert not wrong, f"{path.relative_to(PACKAGE)} imports {wrong}: model/ is pure maths on pydrake's scalars"
+
+
+def test_the_model_purity_test_sees_compiler_machinery():
+    """The checker itself: the map's compiled slots (symbolic variables) would not pass in model/."""
+    imports = _pydrake_imports(PACKAGE / "wiring" / "map_slots.py")
+    assert ("pydrake.symbolic", "MakeVectorContinuousVariable") in imports
+    assert "MakeVectorContinuousVariable" not in MODEL_PYDRAKE["pydrake.symbolic"]
+
+
 def test_the_layer_test_sees_real_imports():
     """The checker itself: a wiring module does import systems and config."""
     assert {"systems", "config"} <= _imported_layers(PACKAGE / "wiring" / "loops.py")

@@ -16,7 +16,7 @@ from navesc_drake import simulate
 from navesc_drake.config.loading import load_scenario, parse_scenario
 from navesc_drake.config.obstacles import Disc
 from navesc_drake.model.certified_clearance import search, speed_bounds
-from navesc_drake.model.hermite import sample, step_speed_bounds
+from navesc_drake.sim.hermite import sample, step_speed_bounds
 
 OMEGA, R = 40.0, 1.0  # a point circling the origin: q(t) = R (cos omega t, sin omega t), speed R omega
 

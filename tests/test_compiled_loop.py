@@ -14,8 +14,8 @@ from navesc_drake.config.loading import bundled_scenarios, load_scenario
 from navesc_drake.model.detection import Lidar, Proximity
 from navesc_drake.model.disc import DiscObstacle
 from navesc_drake.model.ellipse import EllipseObstacle
-from navesc_drake.model.hermite import sample
-from navesc_drake.model.map_slots import QuadricSlot, map_parameters, symbolic_map
+from navesc_drake.sim.hermite import sample
+from navesc_drake.wiring.map_slots import QuadricSlot, map_parameters, symbolic_map
 from navesc_drake.model.navigation import ObstacleMap
 from navesc_drake.wiring.vectorized import vectorize
 

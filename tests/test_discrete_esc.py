@@ -42,7 +42,7 @@ def test_discrete_esc_reaches_the_source_collision_free(static_scenario):
 def test_particle_follows_the_held_reference(static_scenario):
     """The held command moves the particle along r[n] + (t - t_n) v[n], so it is at p_hat + alpha z at every
     sample: the plant's integrated q equals the integrator's reference output at all times."""
-    from navesc_drake import add_esc_loop
+    from navesc_drake.wiring.esc_loop import add_esc_loop
 
     sc = with_ratio(static_scenario, 10)
     builder = DiagramBuilder()

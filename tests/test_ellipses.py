@@ -3,7 +3,8 @@
 import numpy as np
 from pydrake.autodiffutils import AutoDiffXd, ExtractGradient, InitializeAutoDiff
 
-from navesc_drake import NavigationFunction_, load_scenario, simulate
+from navesc_drake import load_scenario, simulate
+from navesc_drake.systems import NavigationFunction_
 from navesc_drake.model.navigation import grad_phi_at, phi_at
 from navesc_drake.model.ellipse import EllipseObstacle
 

@@ -6,7 +6,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, Sine
 
-from navesc_drake import HighPassFilter
+from navesc_drake.systems import HighPassFilter
 
 
 def steady_state_response(h, omega):

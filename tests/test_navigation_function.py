@@ -5,7 +5,7 @@ import pytest
 from pydrake.autodiffutils import AutoDiffXd, InitializeAutoDiff, ExtractGradient
 from pydrake.symbolic import Expression, Variable
 
-from navesc_drake import NavigationFunction_, SourceSensor_
+from navesc_drake.systems import NavigationFunction_, SourceSensor_
 from navesc_drake.model.navigation import grad_phi_at, phi_and_gradient, phi_at
 
 from conftest import independent_phi

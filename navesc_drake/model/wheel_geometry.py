@@ -8,6 +8,7 @@ each world axis ("axes").
 from __future__ import annotations
 
 import dataclasses
+import itertools
 
 import numpy as np
 
@@ -52,3 +53,11 @@ class WheelGeometry:
         tw = np.asarray(wheel_speeds, dtype=float) @ self.W_plus.T
         c, s = np.cos(heading), np.sin(heading)
         return c * tw[:, 0] - s * tw[:, 1], s * tw[:, 0] + c * tw[:, 1]
+
+    def speed_limits(self) -> tuple[float, float]:
+        """(the largest speed |(v_x, v_y)| [m/s], the largest turn rate |Omega| [rad/s]) the base can reach
+        with every wheel within the limit: over the corners of the box |w_i| <= w_max, which the twist
+        W^+ w maps to the corners of the polytope of reachable twists, where a norm is largest."""
+        corners = np.array(list(itertools.product((-1.0, 1.0), repeat=self.n_wheels))) * self.max_wheel_speed
+        twists = corners @ self.W_plus.T
+        return float(np.max(np.hypot(twists[:, 0], twists[:, 1]))), float(np.max(np.abs(twists[:, 2])))

@@ -85,6 +85,7 @@ class DenseContact:
         self.heading_radius = turn if motion.heading and turn > 0 else 0.0
         self.columns = [first, first + 1] + ([first + 2] if motion.heading else [])
         self.derivative = derivative
+        self.limits = motion.limits
         self.t: list = []
         self.x: list = []
         self.v: list = []
@@ -137,9 +138,12 @@ class DenseContact:
         coefficients, h = _polynomials(t, X, V, cut)
         s = np.linspace(0.0, 1.0, 4)
         values = np.stack([_evaluate(coefficients, np.full(len(h), sj)) for sj in s], axis=1)
-        speed = speed_bounds(values[:, :, :2], h) + self.extra_speed
-        if self.heading_radius > 0:
-            speed += self.heading_radius * speed_bounds(values[:, :, 2:3], h)
+        if self.limits is not None:  # the robot's own
+            speed = np.full(len(h), self.limits[0] + self.heading_radius * self.limits[1])
+        else:
+            speed = speed_bounds(values[:, :, :2], h) + self.extra_speed
+            if self.heading_radius > 0:
+                speed += self.heading_radius * speed_bounds(values[:, :, 2:3], h)
 
         def at(times):
             j = np.clip(np.searchsorted(t, times, side="right") - 1, 0, len(h) - 1)

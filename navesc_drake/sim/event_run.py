@@ -7,7 +7,9 @@ chunk:
 
 * a proximity discovery: some margin m_i(q) = d_i(q) - range of an undiscovered obstacle turns
   non-positive (``OnlineMap.margins``);
-* a collision: the footprint's clearance to the wall or to a real obstacle turns non-positive;
+* a collision: the footprint's clearance to the wall or to a real obstacle reaches 0, at a step end or
+  between two (``model.certified_clearance``: the exact clearances at the step ends and a bound on their
+  rate over each step, the steps halved where it does not clear them);
 * a lidar scan that changes the map (scans at t = n / rate; those that only add hits to clusters are
   applied as they come).
 
@@ -25,11 +27,15 @@ or a scan would throw the chunks looked ahead away.
 A crossing between two step ends is located by Brent's method on the interpolated trajectory, to 1e-12 s.
 The chunk is then integrated again from its start to the event time (so the state there is the
 integrator's, not an interpolation), the map update is written into the compiled system's parameters (or
-the run ends, for a collision), and the chunk goes on from there. Like a witness function, the check
-sees the sign at step ends: a crossing and recrossing within one step goes unseen.
+the run ends, for a collision), and the chunk goes on from there. Like a witness function, the discovery
+check sees the sign of the margins at step ends (a margin crossed and recrossed within one step is a
+discovery missed for a moment, found at the next approach); the collision check does not.
+
+After the run the same certified search gives the least clearance to each shape along the whole
+interpolated path, within CLEARANCE_TOL_M.
 
 After the run the logged signals are computed at the log times from the interpolated steps
-(``model.hermite``) and the compiled systems' output equations, vectorised: no logger ends a step.
+(``hermite``) and the compiled systems' output equations, vectorised: no logger ends a step.
 """
 
 from __future__ import annotations
@@ -41,8 +47,8 @@ from pydrake.systems.analysis import ApplySimulatorConfig, InitializeParams, Sim
 from scipy.optimize import brentq
 
 from ..model.certified_clearance import ClearanceSearch, search
-from ..model.hermite import sample, step_speed_bounds
-from ..model.map_slots import SlotOverflow
+from .hermite import sample, step_speed_bounds
+from ..wiring.map_slots import SlotOverflow
 from ..wiring.compiled_loop import build_compiled_loop, runs_probe_loop
 from ..wiring.names import Port, System
 from ..wiring.robots import motion
@@ -52,7 +58,7 @@ __all__ = ["CHUNK_S", "chunk_ends", "log_times", "run_compiled_loop"]
 
 TOUCH_M = 1e-9  # the robot touches a shape when its clearance is within 1e-9 m of 0
 CLEARANCE_TOL_M = 5e-7  # our choice: the run's least clearance is found within 5e-7 m of the interpolated
-# path's (below the default integrator's accuracy, 1e-7)
+# path's (the interpolant itself is within the integrator's error of the solution, about 1e-6 m by default)
 MAX_BATCH = 8  # our choice: at most 8 chunks (4 s) integrated before one look for events (measured: 60 s of
 # particle_static at fixed steps T/5.25 with logging, 0.085 s -> 0.078 s a run; 150 s, about 0.01 s)
 CHUNK_S = 0.5  # our choice: every run advances to every multiple of 0.5 s (progress, stop checks), whether or
@@ -221,8 +227,12 @@ class _Runner:
 
     def _lipschitz(self, B, X, F, starts) -> tuple[np.ndarray, np.ndarray]:
         """(bounds on |c'|, jumps of c) of every clearance c on each interval of the interpolant: the
-        position's speed (its state's, plus the motion that is no state) and the heading's times the
-        footprint's turn radius."""
+        position's speed (the robot's limit, or the interpolant's own plus the motion that is no state) and
+        the heading's rate times the footprint's turn radius."""
+        if self.motion.limits is not None:  # the robot's own: the same on every step
+            speed, turn = self.motion.limits
+            radius = 0.0 if self.heading is None else self.heading[1]
+            return np.full(max(len(B) - 1, 0), speed + radius * turn), np.zeros(max(len(B) - 1, 0))
         speed, jump = step_speed_bounds(B, X, F, starts, self.position_columns)
         speed = speed + self.motion.extra_speed
         if self.heading is not None:

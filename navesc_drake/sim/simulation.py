@@ -44,7 +44,7 @@ from ..wiring.diagrams import (
 )
 from ..wiring.names import Port
 from ..wiring.stages import Layout
-from ..model.map_slots import SlotOverflow
+from ..wiring.map_slots import SlotOverflow
 from ..wiring.compiled_loop import can_compile
 from ..wiring.robots import motion
 from .dense_contact import DenseContact, continuous_offset
@@ -132,7 +132,6 @@ def _run_modular(build, scenario, duration, progress):
         signals["stop"] = stop
     signals["watch"] = watch
     signals["clearance"] = contact.minimum(CLEARANCE_TOL_M)
-    signals["collisions_checked"] = True
     return simulator, logs[Port.P_HAT].sample_times(), signals
 
 
@@ -161,8 +160,7 @@ def _run_compiled(build, scenario, duration, progress):
     if stop is not None:  # log the state at the contact itself
         simulator.get_system().ForcedPublish(simulator.get_context())
     log = logger.FindLog(simulator.get_context())
-    signals = layout.split(log.data().T) | {"watch": watch, "clearance": contact.minimum(CLEARANCE_TOL_M),
-                                             "collisions_checked": True}
+    signals = layout.split(log.data().T) | {"watch": watch, "clearance": contact.minimum(CLEARANCE_TOL_M)}
     if stop is not None:
         signals["stop"] = stop
     return simulator, log.sample_times(), signals
@@ -172,7 +170,6 @@ def _run_fast(build, scenario, duration, progress):
     simulator, t, signals, work = run_compiled_loop(scenario, duration, progress,
                                                    (lambda read: _watch(scenario, read)))
     signals["work"] = work
-    signals["collisions_checked"] = True  # the runner stops at the first touch itself
     return simulator, t, signals
 
 
@@ -243,32 +240,30 @@ def _result(scenario, t, signals, stats) -> Result:
     return result
 
 
-def _unsafe(scenario, signals) -> str | None:
-    """Why a compiled run cannot stand: non-finite values, or (for a path without a collision check of
-    its own) a collision."""
+def _unsafe(signals) -> str | None:
+    """Why a compiled run cannot stand: non-finite values (every path checks collisions itself)."""
     for name in (Port.Q, Port.P_HAT, Port.PHI, Port.E):
         if not np.all(np.isfinite(signals[name])):
             return f"non-finite {name}"
-    if signals.get("collisions_checked"):
-        return None
-    q = signals[Port.Q]
-    if np.min(scenario.make_world().clearance(q[:, 0], q[:, 1])) <= 0:
-        return "the robot touched an obstacle or the wall"
     return None
 
 
 def _simulate_with_fallback(build, scenario, duration, implementation, progress) -> Result:
+    """A compiled run, or (if it fails in the integrator, outgrows its map's slots or ends non-finite) the
+    same run on the modular path, with a warning on stderr and the reason in the summary."""
     reason = None
     if _path_for(scenario, implementation) != "modular":
         try:
             t, signals, stats = run_diagram(build, scenario, duration, implementation, progress)
-            reason = _unsafe(scenario, signals)
+            reason = _unsafe(signals)
         except SlotOverflow as err:
             reason = f"the map outgrew its compiled slots ({err})"
-        except (RuntimeError, ValueError, NotImplementedError) as err:  # the integrator, or a compiled form
+        except RuntimeError as err:  # Drake's integrator (a step size below its minimum, a NaN)
             reason = f"{type(err).__name__}: {(str(err).splitlines() or [''])[0][:100]}"
         if reason is None:
             return _result(scenario, t, signals, stats)
+        print(f"navesc: {scenario.name}: the {implementation} path failed ({reason}); running it on the modular "
+              "path", file=sys.stderr)
     t, signals, stats = run_diagram(build, scenario, duration, "modular", progress)
     if reason is not None:
         stats["fallback"] = f"{implementation} path rerun on the modular path: {reason}"

@@ -4,7 +4,7 @@ sampled from them.
 The monitor keeps (t, x) after every step: no step ends for a log time, and the integrator spends no
 extra derivative evaluation on a dense output. A ``Piece`` is one integration with one map (the map
 parameters are constant along it). Between step ends the state is the quintic Hermite of
-``model.hermite``, whose derivatives x' = f(t, x) at the step ends are computed afterwards, vectorised,
+``hermite``, whose derivatives x' = f(t, x) at the step ends are computed afterwards, vectorised,
 from the compiled systems' own equations. Where a held signal changes (a discrete update, a new noise
 sample: x' jumps) a piece is cut, and a stencil never crosses the cut; at such a cut the derivative
 after it reads the new sample (the right limit), the one before it the old one.
@@ -20,7 +20,7 @@ import dataclasses
 import numpy as np
 from pydrake.systems.framework import EventStatus
 
-from ..model.hermite import sample
+from .hermite import sample
 
 __all__ = ["Piece", "Trajectory", "held", "on_grid"]
 
@@ -144,7 +144,7 @@ class Trajectory:
         return np.flatnonzero(cut)
 
     def interpolant(self, pieces) -> tuple:
-        """(breaks, X, F, starts) of ``pieces`` for ``model.hermite.sample``, cut where held signals
+        """(breaks, X, F, starts) of ``pieces`` for ``hermite.sample``, cut where held signals
         change, with a boundary step end repeated at the start of the next sub-piece."""
         B, X, P, right, starts = [], [], [], [], []
         n = 0

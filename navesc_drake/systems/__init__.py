@@ -11,9 +11,9 @@ from .esc.discrete_demodulator_integrator import DiscreteDemodulatorIntegrator, 
 from .esc.discrete_high_pass_filter import DiscreteHighPassFilter, DiscreteHighPassFilter_
 from .esc.high_pass_filter import HighPassFilter, HighPassFilter_
 from .esc.normalized_demodulator_integrator import NormalizedDemodulatorIntegrator, NormalizedDemodulatorIntegrator_
+from .plants.base_command import BaseCommand, BaseCommand_
 from .plants.particle_plant import ParticlePlant, ParticlePlant_
 from .plants.tracking_controller import TrackingController, TrackingController_
-from .plants.base_command import BaseCommand, BaseCommand_
 from .plants.wheeled_plant import WheeledPlant, WheeledPlant_
 from .sensing.collision_monitor import CollisionMonitor
 from .sensing.log_barrier import LogBarrier, LogBarrier_
@@ -23,11 +23,11 @@ from .sensing.source_sensor import SourceSensor, SourceSensor_
 from .sensing.source_trajectory import SourceTrajectory, SourceTrajectory_
 
 __all__ = [
-    "BaseCommand", "BaseCommand_",
-    "AveragedModel", "AveragedModel_", "CollisionMonitor", "DemodulatorIntegrator", "DemodulatorIntegrator_",
-    "DiscreteDemodulatorIntegrator", "DiscreteDemodulatorIntegrator_", "DiscreteHighPassFilter",
-    "DiscreteHighPassFilter_", "HighPassFilter", "HighPassFilter_", "LogBarrier", "LogBarrier_", "MapState",
-    "NavigationFunction", "NavigationFunction_", "NormalizedDemodulatorIntegrator",
+    "AveragedModel", "AveragedModel_", "BaseCommand", "BaseCommand_", "CollisionMonitor", "DemodulatorIntegrator",
+    "DemodulatorIntegrator_", "DiscreteDemodulatorIntegrator", "DiscreteDemodulatorIntegrator_",
+    "DiscreteHighPassFilter", "DiscreteHighPassFilter_", "HighPassFilter", "HighPassFilter_", "LogBarrier",
+    "LogBarrier_", "MapState", "NavigationFunction", "NavigationFunction_", "NormalizedDemodulatorIntegrator",
     "NormalizedDemodulatorIntegrator_", "ObstacleDetector", "ParticlePlant", "ParticlePlant_", "SourceSensor",
-    "SourceSensor_", "SourceTrajectory", "SourceTrajectory_", "TrackingController", "TrackingController_", "WheeledPlant", "WheeledPlant_",
+    "SourceSensor_", "SourceTrajectory", "SourceTrajectory_", "TrackingController", "TrackingController_",
+    "WheeledPlant", "WheeledPlant_",
 ]

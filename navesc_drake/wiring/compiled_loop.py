@@ -11,7 +11,7 @@ Groups (each one SymbolicVectorSystem):
 * a wheeled robot: the TrackingController with the BaseCommand, and the WheeledPlant, each a group (every
   wheel's equation reads the body twist many times over).
 
-The NavigationFunction's group is compiled with its map in fixed slots (``model.map_slots``): the
+The NavigationFunction's group is compiled with its map in fixed slots (``map_slots``): the
 initial obstacles as constants, a quadric slot per obstacle the run is likely to add (``slots``), k and
 the bumpless offset, read from the group's numeric parameters; ``set_map`` writes a new map into a
 Context. The ObstacleDetector is left out (the runner applies its rules at the events), and so is any
@@ -33,7 +33,7 @@ from pydrake.systems.framework import Context, Diagram
 from pydrake.systems.primitives import RandomSource, TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
-from ..model.map_slots import flag_parameters, map_parameters, symbolic_map
+from .map_slots import flag_parameters, map_parameters, symbolic_map
 from .diagrams import build_diagram, build_probe_loop
 from .grouped import CompiledGroups, compile_groups
 from .names import System

@@ -61,11 +61,14 @@ class Motion:
     """Where a run's position lives in the continuous state, for a bound on its speed between step ends:
     the first two state components of the system ``leaf`` move as q does, less a motion of speed at most
     ``extra_speed`` that is no state (the probe loop's dither: q = p_hat + alpha z(omega t), |d(alpha z)/dt|
-    = alpha omega); with ``heading`` the third component is the heading theta."""
+    = alpha omega); with ``heading`` the third component is the heading theta. ``limits``: (speed, turn
+    rate) the robot cannot exceed (a wheeled base, every wheel within its limit), or None where the
+    speed is bounded from the path itself."""
 
     leaf: str
     heading: bool = False
     extra_speed: float = 0.0
+    limits: tuple[float, float] | None = None
 
 
 def _particle_motion(robot, esc, probe_loop: bool, prefix: str = "") -> Motion:
@@ -75,7 +78,7 @@ def _particle_motion(robot, esc, probe_loop: bool, prefix: str = "") -> Motion:
 
 
 def _wheeled_motion(robot, esc, probe_loop: bool, prefix: str = "") -> Motion:
-    return Motion(prefix + robot.name, True)
+    return Motion(prefix + robot.name, True, 0.0, robot.geometry().speed_limits())
 
 
 MOTIONS = {Particle: _particle_motion, Mecanum: _wheeled_motion, Omni: _wheeled_motion}

@@ -23,7 +23,7 @@ import dataclasses
 import numpy as np
 from pydrake.symbolic import Expression, MakeVectorContinuousVariable
 
-from .navigation import ObstacleMap
+from ..model.navigation import ObstacleMap
 
 __all__ = ["HEADER", "SLOT_SIZE", "QuadricSlot", "SlotOverflow", "flag_parameters", "map_parameters",
            "parameter_count", "symbolic_map"]

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .certified_clearance import speed_bounds
+from ..model.certified_clearance import speed_bounds
 
 __all__ = ["sample", "step_speed_bounds"]
 
