@@ -131,7 +131,9 @@ def boundary_distance(e0: float, e1: float, u, v, iterations: int = 400) -> np.n
     hyperellipsoid", 2013). By symmetry (y0, y1) = (|u|, |v|). The nearest boundary point is
     x_i = y_i e_i^2 / (t + e_i^2) at the root t > -e1^2 of F(t) = sum_i (e_i y_i / (t + e_i^2))^2 - 1. In
     w = t / e1^2 + 1, z_i = y_i / e_i and r0 = (e0 / e1)^2,
+
         F(w) = (r0 z0 / (w + r0 - 1))^2 + (z1 / w)^2 - 1,
+
     convex and decreasing on w > 0, and positive left of both bounds w = z1 and w = r0 (z0 - 1) + 1 (where
     one term alone is 1): Newton's method from the larger bound climbs to the root without passing it,
     vectorised over the points, until no point's w moves (at most ``iterations`` steps). Measuring from

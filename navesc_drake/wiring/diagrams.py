@@ -129,7 +129,7 @@ def build_continuous_and_discrete(scenario, sample_ratio: float = 10.0) -> Built
         scenario: a validated Scenario.
         sample_ratio: omega_s / omega of the sampled twin.
     Returns:
-        A Built with ``loops`` {"continuous_": EscLoop, "discrete_": EscLoop}.
+        A Built with ``loops`` ``{"continuous_": EscLoop, "discrete_": EscLoop}``.
     """
     builder = DiagramBuilder()
     loops, logs = {}, {}
