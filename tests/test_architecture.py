@@ -92,7 +92,9 @@ def test_the_code_speaks_of_the_project_alone():
     pattern = re.compile(r"design\.md|shared/|\bissue \d+|issue \d+'s|\(issue", re.IGNORECASE)
     root = PACKAGE.parent
     files = (MODULES + sorted(PACKAGE.rglob("*.yaml")) + sorted((root / "tests").glob("*.py"))
-             + sorted((root / "notebooks").glob("*.ipynb")) + [root / "README.md"])
+             + sorted((root / "notebooks").glob("*.ipynb")) + [root / "README.md"]
+             + sorted(p for p in (root / "docs").rglob("*.md") if "_build" not in p.parts)
+             + [root / "docs" / "conf.py"])
     files = [p for p in files if p.exists() and p.name != "test_architecture.py"]
     hits = [f"{p.relative_to(root)}:{i + 1}" for p in files for i, line in enumerate(p.read_text().splitlines())
             if pattern.search(line)]
