@@ -54,7 +54,9 @@ def source_velocity_and_turn_rate(field, t, window: float = 4.0, dt: float = 1e-
 
 def predicted_lag(scenario, t, window: float = 4.0) -> np.ndarray:
     """The averaged loop's steady error E(t) = (A(p_s(t)) - Omega(t) J+)^(-1) v_s(t) (N, 2) [m] for the
-    scenario's moving source (its known map, k > 0); 0 where the source is still."""
+    scenario's moving source (its known map, k > 0); 0 where the source is still, NaN where it is not in
+    the map's free space (beta(p_s) <= 0: no minimum of phi to follow; a validated scenario's path never
+    is)."""
     if scenario.esc.loop.normalized:
         raise ValueError("predicted_lag: the non-stalling loop's speed cap is not linear; use the paper's loop")
     m = scenario.make_obstacle_map()
@@ -69,6 +71,9 @@ def predicted_lag(scenario, t, window: float = 4.0) -> np.ndarray:
             continue
         ps = field.source_position(float(ti))
         beta = float(m.beta(ps[0], ps[1]))
+        if not beta > 0:
+            out[i] = np.nan
+            continue
         A = averaged_jacobian_at_source(e.omega, e.alpha, e.C, e.h, field.q, beta, m.k, e.demodulation_phase)
         out[i] = np.linalg.solve(A - omega[i] * J_PLUS, v[i])
     return out

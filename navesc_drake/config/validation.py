@@ -17,6 +17,7 @@ from pydrake.systems.analysis import GetIntegrationSchemes
 
 from ..errors import ScenarioError
 from ..model.detection import LIDAR_FITS, Lidar, Proximity
+from ..model.shapes import TOUCH, containment_margin, overlap_margin
 
 __all__ = ["K_MAX", "MAX_LENGTH", "MIN_POSITIVE", "MAX_OBSTACLES", "MAX_PERIODS", "MAX_SAMPLES", "ensure_valid", "validate"]
 
@@ -74,12 +75,8 @@ class _Checker:
             self.fail(f"{prefix}.{field}", problem)
 
 
-def _overlap(a, b) -> bool:
-    """Whether two obstacles intersect (closures): bounding discs first, then boundary samples."""
-    if math.dist(a.center, b.center) > a.bounding_radius + b.bounding_radius:
-        return False
-    pa, pb = a.outline(720), b.outline(720)
-    return bool(np.min(b.beta(*pa.T)) <= 0 or np.min(a.beta(*pb.T)) <= 0)
+def _contact(margin: float) -> str:
+    return "touches" if margin >= -TOUCH else "overlaps"
 
 
 def _check_world(c: _Checker, sc) -> None:
@@ -101,21 +98,31 @@ def _check_world(c: _Checker, sc) -> None:
 
 
 def _check_disjoint(c: _Checker, workspace, obstacles, how: str) -> None:
-    """Each obstacle inside the workspace, no two intersecting (bounding discs sorted along x first)."""
-    for i, o in enumerate(obstacles):
-        if np.min(workspace.beta(*o.outline(360).T)) <= 0:
-            c.fail(f"world.obstacles[{i}]", f"obstacle at {list(o.center)}{how} leaves the workspace")
-    order = sorted(range(len(obstacles)), key=lambda i: obstacles[i].center[0] - obstacles[i].bounding_radius)
-    active: list[int] = []
-    for i in order:
-        o = obstacles[i]
-        left = o.center[0] - o.bounding_radius
-        active = [j for j in active if obstacles[j].center[0] + obstacles[j].bounding_radius >= left]
-        for j in active:
-            if _overlap(o, obstacles[j]):
-                a, b = sorted((i, j))
-                c.fail(f"world.obstacles[{b}]", f"obstacle{how} overlaps world.obstacles[{a}]{how}")
-        active.append(i)
+    """Each obstacle strictly inside the workspace and no two meeting, exactly (``model.shapes``'s margins);
+    touching counts as meeting: the navigation function needs disjoint closed obstacles inside the open
+    workspace. The pairs whose bounding discs meet are tested, all at once."""
+    inside = containment_margin(obstacles, workspace.center, workspace.radius)
+    for i in np.flatnonzero(inside <= TOUCH)[:1]:
+        where = "touches the wall" if inside[i] >= -TOUCH else "leaves the workspace"
+        c.fail(f"world.obstacles[{i}]", f"obstacle at {list(obstacles[i].center)}{how} {where} (every obstacle must "
+               "lie strictly inside it)")
+    if len(obstacles) < 2:
+        return
+    centers = np.array([o.center for o in obstacles], dtype=float)
+    reach = np.array([o.bounding_radius for o in obstacles], dtype=float)
+    both = reach[:, None] + reach[None, :]
+    gap = np.hypot(*(centers[:, None, :] - centers[None, :, :]).transpose(2, 0, 1)) - both
+    # candidate pairs a < b: their bounding discs meet, or miss by less than 1e-6 of their size (our choice:
+    # a margin over the rounding of this distance; the exact test decides)
+    b, a = np.nonzero(np.tril(gap <= 1e-6 * both, k=-1))
+    if not len(a):
+        return
+    margin = overlap_margin([obstacles[i] for i in a], [obstacles[j] for j in b])
+    met = np.flatnonzero(margin <= TOUCH)
+    if len(met):
+        k = met[np.lexsort((a[met], b[met]))[0]]  # the lowest pair: by the later obstacle, then the earlier
+        c.fail(f"world.obstacles[{b[k]}]", f"obstacle{how} {_contact(margin[k])} world.obstacles[{a[k]}]{how} (the "
+               "navigation function needs disjoint closed obstacles)")
 
 
 def _check_source(c: _Checker, sc) -> None:
@@ -248,21 +255,69 @@ def _check_footprint(c: _Checker, sc) -> None:
             c.fail("start", f"the robot at t = 0 (centred on [{x:g}, {y:g}]) touches {where}")
 
 
+def _map_shapes(obstacle, inflation: float):
+    """(kind, shape, how) of an obstacle as the checks see it: itself, and as the map holds it once known."""
+    yield 0, obstacle, ""
+    if inflation > 0:
+        yield 1, obstacle.inflated(inflation), " inflated by navigation.inflation"
+
+
+def _inside(shape, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """``signed_distance <= 0`` at the points, computed only where beta is not clearly positive (an ellipse's
+    distance is iterative): beta above 1e-9 of its depth at the centre (our choice: far above rounding) is
+    outside for sure."""
+    out = np.zeros(len(x), dtype=bool)
+    near = np.flatnonzero(shape.beta(x, y) <= 1e-9 * abs(float(shape.beta(*shape.center))))
+    if len(near):
+        out[near] = np.asarray(shape.signed_distance(x[near], y[near])) <= 0
+    return out
+
+
 def _check_points(c: _Checker, sc) -> None:
-    """The start, the source and its waypoints lie in the free space (and outside the inflated map)."""
+    """The start, the source and its waypoints lie in the free space (and outside the inflated map), all
+    points against each obstacle at once (the first problem in the order of the points is named); then each
+    segment of the source's path."""
     world = sc.make_world()
     s = sc.source
     inflation = sc.navigation.inflation
     points = [("start", sc.start), ("source.position", s.position)]
     points += [(f"source.waypoints[{i}]", w) for i, w in enumerate(s.waypoints)]
-    for field, p in points:
-        if world.workspace.signed_distance(p[0], p[1]) <= 0:
-            c.fail(field, f"{list(p)} is outside the workspace")
-        for i, o in enumerate(world.obstacles):
-            if o.signed_distance(p[0], p[1]) <= 0:
-                c.fail(field, f"{list(p)} is inside world.obstacles[{i}]")
-            if inflation > 0 and o.inflated(inflation).beta(p[0], p[1]) <= 0:  # as the map holds it, once known
-                c.fail(field, f"{list(p)} is inside world.obstacles[{i}] inflated by navigation.inflation")
+    xy = np.array([p for _, p in points], dtype=float)
+    problems = []  # (point, obstacle (-1: the wall), kind, how): the first of each obstacle
+    outside = np.flatnonzero(world.workspace.signed_distance(xy[:, 0], xy[:, 1]) <= 0)
+    if len(outside):
+        problems.append((outside[0], -1, 0, ""))
+    for i, o in enumerate(world.obstacles):
+        for kind, shape, how in _map_shapes(o, inflation):
+            inside = shape.beta(xy[:, 0], xy[:, 1]) <= 0 if kind else _inside(shape, xy[:, 0], xy[:, 1])
+            hit = np.flatnonzero(inside)
+            if len(hit):
+                problems.append((hit[0], i, kind, how))
+    if problems:
+        p, i, _, how = min(problems)
+        field, point = points[p]
+        c.fail(field, f"{list(point)} is outside the workspace" if i < 0 else
+               f"{list(point)} is inside world.obstacles[{i}]{how}")
+    _check_path(c, world, xy[1:], inflation)
+
+
+def _check_path(c: _Checker, world, path: np.ndarray, inflation: float) -> None:
+    """Each segment of the source's polyline (from source.position through the waypoints) clear of every
+    obstacle, exactly (``segments_meet``); the workspace is convex, so segments between points inside it stay
+    inside. The first segment along the path that meets an obstacle is named, by the waypoint it leads to."""
+    if len(path) < 2:
+        return
+    starts, ends = path[:-1], path[1:]
+    problems = []
+    for i, o in enumerate(world.obstacles):
+        for kind, shape, how in _map_shapes(o, inflation):
+            hit = np.flatnonzero(shape.segments_meet(starts, ends))
+            if len(hit):
+                problems.append((hit[0], i, kind, how))
+    if problems:
+        k, i, _, how = min(problems)
+        c.fail(f"source.waypoints[{k}]", f"the source's path from {starts[k].tolist()} to {ends[k].tolist()} "
+               f"crosses world.obstacles[{i}]{how}")
 
 
 CHECKS = (_check_world, _check_source, _check_esc, _check_navigation, _check_detection, _check_run, _check_points,

@@ -54,7 +54,14 @@ def compensated_gain(omega: float, alpha: float, C: float, h: float) -> float:
 
 
 def hessian_at_source(q, beta_at_source, k) -> np.ndarray:
-    """grad^2 phi(p*) = beta(p*)^(-1/k) diag(2 q_x, 2 q_y) (f0 and grad f0 vanish at the source)."""
+    """grad^2 phi(p*) = beta(p*)^(-1/k) diag(2 q_x, 2 q_y) (f0 and grad f0 vanish at the source).
+
+    Raises:
+        ValueError: if beta(p*) <= 0: the source is not in the free space, where phi has no minimum (a
+            negative beta to the power -1/k would be a complex number).
+    """
+    if not beta_at_source > 0:
+        raise ValueError(f"beta(p*) = {beta_at_source:g} <= 0: the source is not in the free space of the map")
     return beta_at_source ** (-1.0 / k) * np.diag([2.0 * q[0], 2.0 * q[1]])
 
 

@@ -122,6 +122,26 @@ class DiscObstacle:
     def outline(self, n: int = 200) -> np.ndarray:
         return _circle(self.center, self.radius, n)
 
+    def frame(self) -> tuple[np.ndarray, np.ndarray]:
+        """(c, r I): the closed disc is {c + r u : |u| <= 1}."""
+        return np.asarray(self.center, dtype=float), self.radius * np.eye(2)
+
+    def segment_distance(self, starts, ends) -> np.ndarray:
+        """Distance from each closed segment [starts[i], ends[i]] (N x 2 each) to the disc (exact; 0 where the
+        segment meets it): the distance from the centre to the segment's nearest point, less the radius."""
+        c = np.asarray(self.center, dtype=float)
+        a = np.asarray(starts, dtype=float).reshape(-1, 2) - c
+        v = np.asarray(ends, dtype=float).reshape(-1, 2) - c - a
+        vv = np.sum(v * v, axis=1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            s = np.clip(np.where(vv > 0, -np.sum(a * v, axis=1) / vv, 0.0), 0.0, 1.0)
+        nearest = a + s[:, None] * v
+        return np.maximum(np.hypot(nearest[:, 0], nearest[:, 1]) - self.radius, 0.0)
+
+    def segments_meet(self, starts, ends) -> np.ndarray:
+        """Whether each closed segment meets the closed disc: ``segment_distance`` is 0."""
+        return self.segment_distance(starts, ends) <= 0.0
+
     def inflated(self, margin: float) -> "DiscObstacle":
         """The disc of radius r + margin (exact)."""
         return self if margin == 0.0 else dataclasses.replace(self, radius=self.radius + margin)

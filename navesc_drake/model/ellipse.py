@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 
-from .shapes import ray_quadratic_roots
+from .shapes import ray_quadratic_roots, segments_meet_frame
 
 __all__ = ["EllipseObstacle", "boundary_distance"]
 
@@ -83,6 +83,17 @@ class EllipseObstacle:
 
     def outline(self, n: int = 200) -> np.ndarray:
         return np.column_stack(self._point(np.linspace(0.0, 2.0 * np.pi, n)))
+
+    def frame(self) -> tuple[np.ndarray, np.ndarray]:
+        """(c, R(theta) diag(a, b)): the closed ellipse is {c + L u : |u| <= 1}."""
+        c, s = math.cos(self.angle), math.sin(self.angle)
+        return (np.asarray(self.center, dtype=float),
+                np.array([[c, -s], [s, c]]) @ np.diag([float(self.semi_axes[0]), float(self.semi_axes[1])]))
+
+    def segments_meet(self, starts, ends) -> np.ndarray:
+        """Whether each closed segment [starts[i], ends[i]] (N x 2 each) meets the closed ellipse (exact): the
+        segment in the ellipse's normalised frame against the unit circle."""
+        return segments_meet_frame(*self.frame(), starts, ends)
 
     def inflated(self, margin: float) -> "EllipseObstacle":
         """The ellipse with both semi-axes grown by ``margin``, which contains the margin-offset curve."""

@@ -5,15 +5,27 @@ A shape is the negative set of a function beta (positive in free space). The nav
 ``AutoDiffXd`` and ``symbolic.Expression``; clearance reports, the lidar, map updates and figures use the
 rest. A new convex shape is one module implementing ``ConvexShape`` (and one YAML registration in
 ``config.obstacles``); no system changes.
+
+The exact tests of the scenario check are written on each shape's affine frame: a disc and an ellipse are
+both the image c + L u of the closed unit disc |u| <= 1, so that whether two shapes meet is the minimum of
+one's normalised beta over the other (a convex quadratic over the unit disc, solved to rounding by
+``unit_disc_minimum``), and whether a segment meets a shape is the distance from the segment, in the shape's
+normalised frame, to the origin. ``QuadricStack`` holds many quadric betas as arrays, for the figures.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Protocol, Sequence
 
 import numpy as np
 
-__all__ = ["ConvexShape", "product_and_gradient"]
+__all__ = ["TOUCH", "ConvexShape", "QuadricStack", "containment_margin", "overlap_margin", "product_and_gradient",
+           "segments_meet_frame", "unit_disc_minimum"]
+
+# our choice: a margin (normalised beta, about 2 gap / size) at or below this is contact: well above the
+# rounding of the computation (1e-15) and far below any gap a scenario means
+TOUCH = 1e-9
 
 
 class ConvexShape(Protocol):
@@ -39,7 +51,13 @@ class ConvexShape(Protocol):
         """``signed_distance`` of one point in plain floats (a witness function's per-step call)."""
 
     def outline(self, n: int = 200) -> np.ndarray:
-        """n boundary points (n x 2), for figures and overlap checks."""
+        """n boundary points (n x 2), for figures."""
+
+    def frame(self) -> tuple[np.ndarray, np.ndarray]:
+        """(c, L): the closed shape is {c + L u : |u| <= 1} (L invertible), for the exact tests."""
+
+    def segments_meet(self, starts, ends) -> np.ndarray:
+        """Whether each closed segment [starts[i], ends[i]] (N x 2 each) meets the closed shape (exact)."""
 
     @property
     def bounding_radius(self) -> float:
@@ -101,3 +119,124 @@ def product_and_gradient(shapes: Sequence[ConvexShape], x, y):
         gx = gx + grads[j][0] * others
         gy = gy + grads[j][1] * others
     return prefix[n], (gx, gy)
+
+
+@dataclasses.dataclass(frozen=True)
+class QuadricStack:
+    """The betas of several shapes that are quadrics, as arrays: beta_i = a_i dx^2 + 2 b_i dx dy + c_i dy^2 - d_i
+    with (dx, dy) = p - center_i; ``of`` gives None if some shape's beta is not one."""
+
+    center: np.ndarray  # (n, 2)
+    coefficients: np.ndarray  # (n, 3): a, b, c
+    offset: np.ndarray  # (n,): d
+
+    @staticmethod
+    def of(shapes: Sequence[ConvexShape]) -> "QuadricStack | None":
+        forms = [s.quadric() if hasattr(s, "quadric") else None for s in shapes]
+        if any(f is None for f in forms):
+            return None
+        return QuadricStack(np.array([f[0] for f in forms], dtype=float).reshape(-1, 2),
+                            np.array([f[1] for f in forms], dtype=float).reshape(-1, 3),
+                            np.array([f[2] for f in forms], dtype=float))
+
+    def beta_and_gradient(self, x, y, with_gradient: bool = True):
+        """beta_i at the points (x, y) (1-D, P each) as a (P, n) array, and its gradient (two (P, n) arrays,
+        None without ``with_gradient``)."""
+        dx = np.asarray(x, dtype=float)[:, None] - self.center[:, 0]
+        dy = np.asarray(y, dtype=float)[:, None] - self.center[:, 1]
+        a, b, c = self.coefficients.T
+        beta = a * dx * dx + 2.0 * b * dx * dy + c * dy * dy - self.offset
+        if not with_gradient:
+            return beta, None
+        return beta, (2.0 * (a * dx + b * dy), 2.0 * (b * dx + c * dy))
+
+
+BISECTIONS = 200  # our choice: more than the 2 x 53 halvings that bring a bracket of doubles to one ulp
+
+
+def unit_disc_minimum(M, g, c, boundary: bool = False) -> np.ndarray:
+    """min of u^T M u + 2 g^T u + c over the closed unit disc |u| <= 1 (on the circle |u| = 1 with
+    ``boundary``), for a batch: M (N, 2, 2) symmetric, g (N, 2), c (N,); exact to rounding.
+
+    In M's eigenbasis (m1 <= m2, g~ = V^T g): an interior minimum u = -g~ / m where M > 0 and |u| <= 1;
+    else the minimum is on the circle, at u = -(M + lambda I)^(-1) g with lambda >= -m1 the root of
+    sum_k g~_k^2 / (m_k + lambda)^2 = 1 (decreasing on (-m1, inf), bracketed by [-m1, -m1 + |g|]), found by
+    bisection; where g~_1 vanishes (the hard case) u_1 takes what |u| = 1 leaves. The value is taken at the
+    unit vector found, where the quadratic is stationary, so an error in u costs only its square."""
+    M, g, c = np.asarray(M, dtype=float), np.asarray(g, dtype=float), np.asarray(c, dtype=float)
+    m, V = np.linalg.eigh(M)
+    gt = np.einsum("nji,nj->ni", V, g)
+    lo = -m[:, 0]
+    hi = lo + np.hypot(gt[:, 0], gt[:, 1])
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for _ in range(BISECTIONS):
+            mid = 0.5 * (lo + hi)
+            norm2 = np.sum((gt / (m + mid[:, None])) ** 2, axis=1)
+            outside = (norm2 > 1.0) | ~np.isfinite(norm2)
+            new_lo, new_hi = np.where(outside, mid, lo), np.where(outside, hi, mid)
+            if np.array_equal(new_lo, lo) and np.array_equal(new_hi, hi):
+                break
+            lo, hi = new_lo, new_hi
+        lam = hi
+        u = -gt / (m + lam[:, None])
+        u = np.where(np.isfinite(u), u, 0.0)
+        u1 = np.sqrt(np.maximum(1.0 - u[:, 1] ** 2, 0.0))
+        u[:, 0] = np.where(np.abs(u[:, 0]) < u1, np.where(gt[:, 0] > 0, -u1, u1), u[:, 0])  # the hard case
+        u /= np.maximum(np.hypot(u[:, 0], u[:, 1]), np.finfo(float).tiny)[:, None]
+        on_circle = np.sum(m * u * u, axis=1) + 2.0 * np.sum(gt * u, axis=1) + c
+        if boundary:
+            return on_circle
+        u_in = -gt / m
+        inside = (m[:, 0] > 0) & (np.sum(np.where(np.isfinite(u_in), u_in, np.inf) ** 2, axis=1) <= 1.0)
+        interior = c + np.sum(np.where(inside[:, None], gt * u_in, 0.0), axis=1)
+    return np.where(inside, np.minimum(interior, on_circle), on_circle)
+
+
+def _frames(shapes) -> tuple[np.ndarray, np.ndarray]:
+    pairs = [s.frame() for s in shapes]
+    return (np.array([p[0] for p in pairs], dtype=float).reshape(-1, 2),
+            np.array([p[1] for p in pairs], dtype=float).reshape(-1, 2, 2))
+
+
+def overlap_margin(first: Sequence[ConvexShape], second: Sequence[ConvexShape]) -> np.ndarray:
+    """For each pair (first[i], second[i]): the minimum over the closed shape first[i] of second[i]'s
+    normalised beta |L^(-1) (p - c)|^2 - 1 (0 on its boundary). Positive: the two are disjoint; 0: they touch;
+    negative: they overlap. Exact to rounding (a convex quadratic over the unit disc)."""
+    if not len(first):
+        return np.zeros(0)
+    ci, Li = _frames(first)
+    cj, Lj = _frames(second)
+    inv = np.linalg.inv(Lj)
+    d = np.einsum("nij,nj->ni", inv, ci - cj)
+    B = inv @ Li
+    M = np.swapaxes(B, 1, 2) @ B
+    g = np.einsum("nji,nj->ni", B, d)
+    return unit_disc_minimum(M, g, np.sum(d * d, axis=1) - 1.0)
+
+
+def containment_margin(shapes: Sequence[ConvexShape], center, radius: float) -> np.ndarray:
+    """For each shape: 1 - max over it of |p - center|^2 / radius^2, its margin inside the disc (center,
+    radius). Positive: strictly inside; 0: it touches the circle; negative: it leaves the disc. Exact to
+    rounding (the maximum of a quadratic over the unit disc)."""
+    if not len(shapes):
+        return np.zeros(0)
+    c, L = _frames(shapes)
+    d = (c - np.asarray(center, dtype=float)) / radius
+    B = L / radius
+    M = np.swapaxes(B, 1, 2) @ B
+    g = np.einsum("nji,nj->ni", B, d)
+    return 1.0 + unit_disc_minimum(-M, -g, -np.sum(d * d, axis=1))
+
+
+def segments_meet_frame(center, L, starts, ends) -> np.ndarray:
+    """Whether each closed segment [starts[i], ends[i]] meets {center + L u : |u| <= 1}: in the normalised
+    frame u = L^(-1) (p - center) the segment's nearest point to the origin is at most 1 away (exact)."""
+    inv = np.linalg.inv(np.asarray(L, dtype=float))
+    a = (np.asarray(starts, dtype=float).reshape(-1, 2) - center) @ inv.T
+    b = (np.asarray(ends, dtype=float).reshape(-1, 2) - center) @ inv.T
+    v = b - a
+    vv = np.sum(v * v, axis=1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = np.clip(np.where(vv > 0, -np.sum(a * v, axis=1) / vv, 0.0), 0.0, 1.0)
+    nearest = a + s[:, None] * v
+    return np.sum(nearest * nearest, axis=1) <= 1.0
