@@ -10,12 +10,14 @@ import types
 import typing
 from pathlib import Path
 
-from pydrake.common.yaml import yaml_load_data, yaml_load_typed
+import pydrake.common.yaml as drake_yaml
+import yaml
+from pydrake.common.yaml import yaml_load_typed
 
 from ..errors import ScenarioError
 from .scenario import Scenario
 from .validation import validate
-from .yaml_guard import MAX_BYTES, check_document
+from .yaml_guard import MAX_BYTES, Loader, check_document
 
 __all__ = ["SCENARIO_DIR", "bundled_scenarios", "check_node", "load_scenario", "parse_scenario",
            "read_yaml", "scenario_path"]
@@ -123,9 +125,12 @@ def _brief(node) -> str:
 
 
 def _shown(node) -> str:
-    """A YAML value as the file would write it (cut to SHOWN_CHARS)."""
-    return {True: "true", False: "false", None: "null (empty)"}.get(node, _brief(node)) if not isinstance(
-        node, (list, dict)) else _brief(node)
+    """A YAML value as the file would write it (cut to SHOWN_CHARS): true, false and null by identity, so
+    that 1 and 0 stay numbers."""
+    for value, text in ((True, "true"), (False, "false"), (None, "null (empty)")):
+        if node is value:
+            return text
+    return _brief(node)
 
 
 def _check_scalar(node, tp, fail) -> None:
@@ -190,6 +195,44 @@ def _yaml_problem(err: Exception) -> str:
     return f"YAML syntax error: {problem}"
 
 
+class _DataLoader(Loader):
+    """pydrake's reading of raw YAML (``yaml_load_data``: a variant's ``!Tag`` kept as a ``_tag`` entry of its
+    mapping), on PyYAML's C parser where it has one."""
+
+
+def _variant_mapping(loader, tag, node):
+    result = loader.construct_mapping(node)
+    result.update({"_tag": tag})
+    return result
+
+
+_DataLoader.add_multi_constructor("", _variant_mapping)
+
+
+def _load_data(text: str):
+    """The raw data of a YAML document as pydrake's ``yaml_load_data`` gives it (root keys that begin with an
+    underscore, YAML templates, dropped)."""
+    raw = yaml.load(text, Loader=_DataLoader)
+    if isinstance(raw, dict):
+        for key in [k for k in raw if isinstance(k, str) and k.startswith("_")]:
+            del raw[key]
+    return raw
+
+
+def _typed(schema, raw: dict, text: str):
+    """``yaml_load_typed(schema=schema, data=text)`` from the raw data already read: its own merge of the
+    data into the schema's defaults, without parsing the text a second time in pure Python (a 1 MB file
+    takes seconds). With a pydrake that lacks that step under this name, its public loader."""
+    merge = getattr(drake_yaml, "_merge_yaml_dict_into_target", None)
+    options = getattr(drake_yaml, "_LoadYamlOptions", None)
+    if merge is None or options is None:
+        return yaml_load_typed(schema=schema, data=text)
+    result = schema()
+    merge(options=options(allow_yaml_with_no_schema=False, allow_schema_with_no_yaml=True, retain_map_defaults=True),
+          yaml_dict=raw, target=result, target_schema=schema)
+    return result
+
+
 def read_yaml(text: str, schema, source: str, legacy=None):
     """``schema`` read from YAML ``text``, after checking the document and the raw data against it.
 
@@ -197,8 +240,8 @@ def read_yaml(text: str, schema, source: str, legacy=None):
     """
     check_document(text, source)
     try:
-        raw = yaml_load_data(data=text) if text.strip() else None
-    except Exception as err:  # PyYAML's scanner/parser errors, as raised by pydrake's loader
+        raw = _load_data(text) if text.strip() else None
+    except Exception as err:  # PyYAML's scanner/parser errors
         raise ScenarioError(_yaml_problem(err), "", source) from None
     if raw is None:
         raise ScenarioError("the file is empty (no fields); `navesc show particle_static` prints a whole one",
@@ -209,7 +252,7 @@ def read_yaml(text: str, schema, source: str, legacy=None):
         legacy(raw, source)
     check_node(raw, schema, "", source)
     try:
-        return yaml_load_typed(schema=schema, data=text)
+        return _typed(schema, raw, text)
     except Exception as err:  # the walk above should have caught it; keep the one-line promise anyway
         raise ScenarioError(str(err).splitlines()[0], "", source) from None
 
