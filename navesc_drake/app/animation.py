@@ -17,7 +17,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from ..errors import ScenarioError
-from .plotting import draw_world, phi_grid
+from .plotting import draw_world, figure_text, phi_grid
 
 __all__ = ["FORMATS", "animate", "ffmpeg_path"]
 
@@ -87,6 +87,7 @@ def animate(result, path, frames: int = 80, fps: int = 12, grid: int = 120) -> i
     idx = np.unique(np.linspace(0, len(result.t) - 1, frames).astype(int))
     fig, ax = plt.subplots(figsize=(5.6, 5.2), dpi=80)
     cache: dict[int, tuple] = {}
+    name, props = figure_text(sc.name)
 
     def draw(i):
         ax.clear()
@@ -109,7 +110,7 @@ def animate(result, path, frames: int = 80, fps: int = 12, grid: int = 120) -> i
             ax.fill(body[:, 0], body[:, 1], color="tab:orange", alpha=0.8, zorder=5)
         ax.plot(result.q[i, 0], result.q[i, 1], "o", color="tab:orange", ms=4, zorder=6)
         ax.plot(*result.source[i], "o", mfc="none", mec="tab:green", ms=9, mew=2, zorder=6)
-        ax.set_title(f"{sc.name}   t = {t:6.1f} s   k = {m.k:g}", fontsize=9)
+        ax.set_title(f"{name}   t = {t:6.1f} s   k = {m.k:g}", fontsize=9, **props)
         ax.legend(loc="upper right", fontsize=7)
 
     anim = matplotlib.animation.FuncAnimation(fig, draw, frames=idx, interval=1000 / fps)

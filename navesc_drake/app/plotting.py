@@ -4,19 +4,25 @@ for side-by-side runs, the averaged model's path and the deviation |p_hat - p_av
 
 from __future__ import annotations
 
+import functools
+
 import matplotlib
+import matplotlib.collections
+import matplotlib.font_manager
 import matplotlib.pyplot as plt
 import matplotlib.ticker
 import numpy as np
+from matplotlib.ft2font import FT2Font
 
 from ..analysis.gradient_flow import gradient_flow_path
 from ..analysis.tracking import predicted_lag
 from ..model.k_policy import local_minima
-from ..model.navigation import phi_at
+from ..model.navigation import phi_field
+from ..model.shapes import QuadricStack
 from .text import length
 
 __all__ = [
-    "draw_world", "phi_grid", "plot_continuous_vs_discrete", "plot_deviation", "plot_deviation_scaling",
+    "draw_world", "figure_text", "phi_grid", "plot_continuous_vs_discrete", "plot_deviation", "plot_deviation_scaling",
     "plot_discoveries", "plot_loops", "plot_sweep", "plot_tracking", "plot_trajectory", "plot_wheel_speeds",
     "plot_work_precision", "tracking_predictable",
 ]
@@ -30,31 +36,86 @@ def _finish(fig, path):
     return fig
 
 
+@functools.lru_cache(maxsize=None)
+def _charmap(path: str) -> frozenset:
+    try:
+        return frozenset(FT2Font(path).get_charmap())
+    except (OSError, RuntimeError, ValueError):
+        return frozenset()
+
+
+@functools.lru_cache(maxsize=None)
+def _font_with(code: int) -> str | None:
+    """An installed font family that draws the character ``code`` (not a last-resort font of placeholder
+    boxes), or None."""
+    for font in matplotlib.font_manager.fontManager.ttflist:
+        if "last resort" not in font.name.lower() and code in _charmap(font.fname):
+            return font.name
+    return None
+
+
+def figure_text(text: str) -> tuple[str, dict]:
+    """(text, Text properties) to draw a user's string (a scenario's name) legibly and without warnings:
+    '$' escaped (no mathtext), white space as spaces, a character the default font lacks drawn with an
+    installed font that has it (a fallback family), else written as its code point (U+6E90)."""
+    default = matplotlib.font_manager.findfont(matplotlib.font_manager.FontProperties())
+    have = _charmap(default)
+    families: list[str] = []
+    out = []
+    for ch in text:
+        if ch.isspace():
+            out.append(" ")
+        elif ord(ch) in have or ch == "$":
+            out.append("\\$" if ch == "$" else ch)
+        elif (font := _font_with(ord(ch))) is not None:
+            families += [font] if font not in families else []
+            out.append(ch)
+        else:
+            out.append(f"U+{ord(ch):04X}")
+    props = {"fontfamily": [*matplotlib.rcParams["font.family"], *families]} if families else {}
+    return "".join(out), props
+
+
+def _free(shapes, X, Y) -> np.ndarray:
+    """Where every shape's beta is positive, over a grid; the shapes' quadrics all at once, in chunks."""
+    stack = QuadricStack.of(shapes)
+    free = np.ones(X.shape, dtype=bool)
+    if stack is None:
+        for o in shapes:
+            free &= o.beta(X, Y) > 0
+        return free
+    xs, ys, flat = X.ravel(), Y.ravel(), free.ravel()
+    chunk = max(1, 1_000_000 // max(1, len(stack.offset)))  # our choice: a million values at once
+    for lo in range(0, xs.size, chunk):
+        beta, _ = stack.beta_and_gradient(xs[lo:lo + chunk], ys[lo:lo + chunk], with_gradient=False)
+        flat[lo:lo + chunk] = np.all(beta > 0, axis=1)
+    return flat.reshape(X.shape)
+
+
 def phi_grid(obstacle_map, field, world, n: int = 300, t: float = 0.0, mask=None):
     """phi on an n x n grid over the workspace, NaN outside the wall and the ``mask`` shapes (default:
-    every real obstacle of ``world``)."""
+    every real obstacle of ``world``); every shape evaluated at once (``phi_field``), whatever their number."""
     ws = world.workspace
     xs = np.linspace(ws.center[0] - ws.radius, ws.center[0] + ws.radius, n)
     ys = np.linspace(ws.center[1] - ws.radius, ws.center[1] + ws.radius, n)
     X, Y = np.meshgrid(xs, ys)
-    free = ws.beta(X, Y) > 0
-    for o in world.obstacles if mask is None else mask:
-        free &= o.beta(X, Y) > 0
+    free = (ws.beta(X, Y) > 0) & _free(tuple(world.obstacles if mask is None else mask), X, Y)
     with np.errstate(invalid="ignore", divide="ignore"):
-        Z = np.where(free, phi_at(obstacle_map, field, X, Y, t), np.nan)
+        Z = np.where(free, phi_field(obstacle_map, field, X, Y, t, with_gradient=False)[0], np.nan)
     return X, Y, Z
 
 
 def draw_world(ax, world, obstacle_map=None):
-    """The wall and the obstacles (known ones filled dark, unknown ones hatched)."""
+    """The wall and the obstacles (known ones filled dark, unknown ones hatched), each kind one collection
+    of polygons (one artist, however many obstacles)."""
     wall = world.workspace.outline()
     ax.plot(wall[:, 0], wall[:, 1], color="k", lw=1.5)
-    for o in world.obstacles:
-        pts = o.outline()
-        if o.known:
-            ax.fill(pts[:, 0], pts[:, 1], color="0.35", zorder=3)
-        else:
-            ax.fill(pts[:, 0], pts[:, 1], facecolor="none", edgecolor="0.35", hatch="///", zorder=3)
+    for known, style in ((True, {"facecolors": "0.35", "edgecolors": "0.35"}),
+                         (False, {"facecolors": "none", "edgecolors": "0.35", "hatch": "///"})):
+        outlines = [o.outline() for o in world.obstacles if o.known == known]
+        if outlines:
+            ax.add_collection(matplotlib.collections.PolyCollection(outlines, zorder=3, **style), autolim=True)
+    ax.autoscale_view()
     ax.set_aspect("equal")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
@@ -109,10 +170,11 @@ def plot_trajectory(result, path=None, show_robot: bool = True):
     if s.get("stop_time_s") is not None:  # ended by the CollisionMonitor
         status = f"{s['status'].replace('_', ' ')} at t = {s['stop_time_s']:.4g} s"
         ax.plot(*s["stop_position"], "*", color="red", ms=16, mec="k", zorder=7, label="stop (contact)")
+    name, props = figure_text(sc.name)
     ax.set_title(
-        f"{sc.name}: {status}, final error {length(s['final_error_m'])}, "
+        f"{name}: {status}, final error {length(s['final_error_m'])}, "
         f"min clearance {length(s['min_clearance_m'])}",
-        fontsize=10,
+        fontsize=10, **props,
     )
     ax.legend(loc="lower left", fontsize=8, framealpha=0.9)
     fig.tight_layout()
@@ -213,7 +275,8 @@ def plot_discoveries(result, path=None, max_panels: int = 8):
     _panel(axes.ravel()[n - 1], world, final, field, result.p_hat,
            f"final: k = {final.k:g}, {'reached' if s.get('reached') else 'not reached'}\n"
            f"magenta: its gradient flow; x: spurious minima", flow_from=sc.start)
-    fig.suptitle(f"{sc.name}: the path on the level sets of phi before each map update", fontsize=10)
+    name, props = figure_text(sc.name)
+    fig.suptitle(f"{name}: the path on the level sets of phi before each map update", fontsize=10, **props)
     fig.tight_layout()
     return _finish(fig, path)
 
@@ -264,7 +327,8 @@ def plot_wheel_speeds(result, path=None, window: float = 3.0):
     ax[0, 1].set_title(f"the last {window:g} s", fontsize=9)
     ax[1, 0].set_xlabel("t [s] (band: min to max over two dither periods; dashed: the limits)")
     ax[1, 1].set_xlabel("t [s]")
-    fig.suptitle(f"{sc.name}: wheel speeds and speed against the limits", fontsize=10)
+    name, props = figure_text(sc.name)
+    fig.suptitle(f"{name}: wheel speeds and speed against the limits", fontsize=10, **props)
     fig.tight_layout()
     return _finish(fig, path)
 
@@ -308,11 +372,13 @@ def plot_tracking(result, path=None):
     b.set_xlabel("t [s]")
     b.set_ylabel("distance to the source [m]")
     top = float(np.nanmax(result.error)) * 1.05
-    b.set_ylim(0, min(top, 3 * float(lag.max()) + 0.2) if len(lag) else top)
+    b.set_ylim(0, min(top, 3 * float(np.nanmax(lag)) + 0.2) if np.isfinite(lag).any() else top)
     b.grid(alpha=0.3)
     b.legend(fontsize=7, loc="upper right")
     b.set_title("tracking error against the prediction", fontsize=9)
-    fig.suptitle(f"{sc.name}: following a source that moves at {field.speed:g} m/s for {t1 - t0:.0f} s", fontsize=10)
+    name, props = figure_text(sc.name)
+    fig.suptitle(f"{name}: following a source that moves at {field.speed:g} m/s for {t1 - t0:.0f} s", fontsize=10,
+                 **props)
     fig.tight_layout()
     return _finish(fig, path)
 
@@ -337,7 +403,8 @@ def plot_continuous_vs_discrete(continuous, discrete, path=None):
     ax[1].set_xlabel("t [s]")
     ax[1].set_ylabel(r"$|\hat p_{cont} - \hat p_{disc}|$ [m]")
     ax[1].grid(alpha=0.3)
-    fig.suptitle(f"{sc.name}: continuous against discretised ESC", fontsize=10)
+    name, props = figure_text(sc.name)
+    fig.suptitle(f"{name}: continuous against discretised ESC", fontsize=10, **props)
     fig.tight_layout()
     return _finish(fig, path)
 
@@ -356,7 +423,8 @@ def plot_sweep(doc: dict, rows: list[dict], success_path=None, clearance_path=No
     ax.set_xticks(x, [p["label"].replace(", ", "\n") for p in points], fontsize=8)
     ax.set_ylim(0, 118)
     ax.set_ylabel("reached the source [%]")
-    ax.set_title(f"{doc['name']}: {points[0]['runs']} random worlds per point")
+    name, props = figure_text(doc["name"])
+    ax.set_title(f"{name}: {points[0]['runs']} random worlds per point", **props)
     horizon = doc["duration_s"]
     for i, p in enumerate(points):
         times = np.sort([r["time_to_reach_s"] for r in rows if r["point"] == p["point"] and r["reached"]])
@@ -414,7 +482,8 @@ def plot_loops(results: dict, path=None, gradient_flow: bool = False):
     ax.plot(*sc.start, "x", color="k", ms=10, mew=2.5, zorder=7, label="start")
     ax.plot(*first.source[0], "o", color="red", mfc="none", ms=10, mew=2, zorder=7, label="source")
     ax.legend(loc="lower left", fontsize=8, framealpha=0.9)
-    ax.set_title(f"{sc.name}: paths of the ESC centre on the level sets of $\\varphi$", fontsize=10)
+    name, props = figure_text(sc.name)
+    ax.set_title(f"{name}: paths of the ESC centre on the level sets of $\\varphi$", fontsize=10, **props)
     ax2.axhline(sc.goal_tolerance, color="0.5", lw=0.8, ls=":")
     ax2.set_xlabel("t [s]")
     ax2.set_ylabel(r"$|\hat p - p^*|$ [m]")

@@ -26,10 +26,11 @@ import pydrake.math as dmath
 from pydrake.symbolic import Expression, if_then_else
 
 from .disc import DiscWorkspace
-from .shapes import product_and_gradient
+from .shapes import QuadricStack, product_and_gradient
 
 __all__ = [
-    "K0_WEIGHT", "ObstacleMap", "grad_phi_at", "phi_and_gradient", "phi_at", "phi_from_f0", "phi_gap", "phi_value",
+    "K0_WEIGHT", "ObstacleMap", "grad_phi_at", "phi_and_gradient", "phi_at", "phi_field", "phi_from_f0", "phi_gap",
+    "phi_value",
 ]
 
 
@@ -64,6 +65,12 @@ class ObstacleMap:
     def beta_and_gradient(self, x, y):
         """beta and grad beta at (x, y), scalar-generic."""
         return product_and_gradient(self.shapes(), x, y)
+
+    def quadrics(self) -> "QuadricStack | None":
+        """The shapes' betas as one QuadricStack (None if some beta is not a quadric), built once."""
+        if "_quadrics" not in self.__dict__:
+            object.__setattr__(self, "_quadrics", QuadricStack.of(self.shapes()))
+        return self.__dict__["_quadrics"]
 
 
 def _is_numeric(v) -> bool:
@@ -257,6 +264,60 @@ def _phi_and_gradient_k(f0, grad_f0, beta, bx, by, k):
     scale = d ** (-1.0 - 1.0 / k)
     return (f0 * d ** (-1.0 / k), scale * (beta * grad_f0[0] - f0 * bx / k),
             scale * (beta * grad_f0[1] - f0 * by / k))
+
+
+FIELD_CHUNK = 1_000_000  # our choice: (points x shapes) values held at once by ``phi_field`` (a few tens of MB)
+
+
+def _stacked(obstacle_map: ObstacleMap, stack: QuadricStack, f0, grad_f0, x, y, with_gradient: bool):
+    """``_log_domain`` for 1-D points, every shape at once (P x n arrays)."""
+    k, w = obstacle_map.k, obstacle_map.k0_weight
+    beta, grads = stack.beta_and_gradient(x, y, with_gradient)
+    inside = np.any(beta <= 0, axis=1)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore", under="ignore"):
+        logs = np.log(np.where(beta > 0, beta, 1.0))
+        log_beta = logs.sum(axis=1)
+        log_f0 = np.log(f0)  # -inf at the source
+        if k == 0:
+            log_d = np.logaddexp(np.log(w) + log_f0, log_beta)
+            phi = np.exp(np.log(w) + log_f0 - log_d)
+            power, c1, c2 = 2.0, w, w
+        else:
+            log_d = np.logaddexp(k * log_f0, log_beta)
+            phi = np.exp(log_f0 - log_d / k)
+            power, c1, c2 = 1.0 + 1.0 / k, 1.0, 1.0 / k
+        phi = np.where(inside, 1.0, np.minimum(phi, 1.0))
+        if not with_gradient:
+            return phi, None
+        a = c1 * np.exp(log_beta - power * log_d)
+        weights = c2 * np.exp((log_f0 + log_beta - power * log_d)[:, None] - logs)
+        gx = a * grad_f0[0] - np.sum(weights * grads[0], axis=1)
+        gy = a * grad_f0[1] - np.sum(weights * grads[1], axis=1)
+    return phi, (np.where(inside, 0.0, gx), np.where(inside, 0.0, gy))
+
+
+def phi_field(obstacle_map: ObstacleMap, field, x, y, t=0.0, with_gradient: bool = True):
+    """phi (and grad phi) at many points for a source field, as ``phi_at`` and ``grad_phi_at`` give them,
+    with every shape of the map at once (its betas as one QuadricStack) in chunks of FIELD_CHUNK values:
+    the work is numpy's, whatever the number of obstacles. Returns (phi, (gx, gy) or None), shaped as x."""
+    x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+    stack = obstacle_map.quadrics()
+    if stack is None:  # a shape whose beta is not a quadric: the shapes one by one
+        f0 = field.f0(x, y, t)
+        if not with_gradient:
+            return phi_value(obstacle_map, f0, x, y), None
+        return phi_and_gradient(obstacle_map, f0, field.grad_f0(x, y, t), x, y)
+    xs, ys = x.ravel(), y.ravel()
+    phi, gx, gy = np.empty(xs.size), np.empty(xs.size), np.empty(xs.size)
+    step = max(1, FIELD_CHUNK // len(stack.offset))
+    for lo in range(0, xs.size, step):
+        cx, cy = xs[lo:lo + step], ys[lo:lo + step]
+        p, g = _stacked(obstacle_map, stack, field.f0(cx, cy, t), field.grad_f0(cx, cy, t), cx, cy, with_gradient)
+        phi[lo:lo + step] = p
+        if g is not None:
+            gx[lo:lo + step], gy[lo:lo + step] = g
+    grad = (gx.reshape(x.shape), gy.reshape(x.shape)) if with_gradient else None
+    return phi.reshape(x.shape), grad
 
 
 def phi_at(obstacle_map: ObstacleMap, field, x, y, t=0.0):
