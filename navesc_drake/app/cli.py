@@ -1,33 +1,41 @@
 """The navesc command line: list, show, run, linearize, diagram, sweep and benchmark the scenarios.
 
 Bad input gets one line on stderr naming the file, the field and the problem, exit status 2, and nothing
-written under --out. Warnings (the theorem's assumptions not holding) are printed, and the run goes on.
+written under --out; the output paths are checked before anything runs, and a closed standard output is
+refused first. Warnings (the theorem's assumptions not holding, a run predicted to take long) are printed,
+and the run goes on. SIGTERM, like Ctrl-C, stops the command and cleans up what it was staging.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import csv
 import dataclasses
 import errno
+import hashlib
 import io
 import json
 import math
 import os
 import re
+import signal
 import sys
 import tempfile
+import unicodedata
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import ScenarioError
-from .output_folder import check_output_folder, output_folder
+from .output_folder import (check_output_folder, check_output_path, clear_stale_staging, made_parents, output_folder,
+                            staging_prefix)
 from .progress import Progress
 
-__all__ = ["EXIT_BAD_INPUT", "main", "write_outputs"]
+__all__ = ["EXIT_BAD_INPUT", "EXIT_TERMINATED", "main", "safe_name", "write_outputs"]
 
 EXIT_BAD_INPUT = 2
+EXIT_TERMINATED = 128 + signal.SIGTERM  # the shell's status for a process ended by SIGTERM
 DESCRIPTION = ("Source seeking with scalar measurements among convex obstacles: navigation functions and "
                "extremum seeking as Drake systems. Commands: list, show, run, linearize, diagram, sweep, bench.")
 
@@ -125,10 +133,12 @@ def _warn(source: str, scenario) -> None:
         print(f"navesc: {kind}{source}: {w}", file=sys.stderr)
 
 
-def write_outputs(result, out: Path, html: Path | None = None, animation: Path | None = None) -> list[Path]:
+def write_outputs(result, out: Path, html: Path | None = None, animation: Path | None = None,
+                  flag: str = "--out") -> list[Path]:
     """Write trajectory.csv, summary.json and trajectory.png (and discoveries.png for an online map,
     wheel_speeds.png for a wheeled robot, tracking.png for a moving source) to ``out``, all or nothing; with ``html`` a Meshcat replay and
-    with ``animation`` a GIF or MP4, each at its own path (in ``out`` or elsewhere).
+    with ``animation`` a GIF or MP4, each at its own path (in ``out`` or elsewhere). ``flag`` names ``out``
+    in errors.
 
     Returns:
         The extra files written (the replay and the animation).
@@ -139,9 +149,9 @@ def write_outputs(result, out: Path, html: Path | None = None, animation: Path |
     from .plotting import plot_discoveries, plot_tracking, plot_trajectory, plot_wheel_speeds, tracking_predictable
 
     extras = [(p, kind) for p, kind in ((html, "html"), (animation, "animation")) if p is not None]
-    staged = []  # (temporary file beside its final path, final path, kind) of the extras outside the folder
-    try:
-        with output_folder(out, "run") as tmp:
+    with contextlib.ExitStack() as stack:  # unwinds the extras' staging files, then the folders made for them
+        staged = []  # (temporary file beside its final path, final path, kind) of the extras outside the folder
+        with output_folder(out, "run", flag) as tmp:
             cols = result.columns()
             with open(tmp / "trajectory.csv", "w", newline="") as f:
                 w = csv.writer(f)
@@ -160,15 +170,13 @@ def write_outputs(result, out: Path, html: Path | None = None, animation: Path |
                 if p.parent.resolve() == out.resolve():
                     _write_extra(result, kind, tmp / p.name)
                     continue
+                _flagged(kind, p, lambda: stack.enter_context(made_parents(p.parent)))
                 staging = _staging_file(p, kind)
-                staged.append((staging, p, kind))  # listed first: removed if the writing fails or is stopped
+                stack.callback(staging.unlink, missing_ok=True)  # removed if the writing fails or is stopped
+                staged.append((staging, p, kind))
                 _flagged(kind, p, lambda: _write_extra(result, kind, staging))
         for staging, final, kind in staged:  # the folder is in place: each extra follows, one rename
             _flagged(kind, final, lambda: os.replace(staging, final))
-        staged = []
-    finally:
-        for staging, _, _ in staged:
-            staging.unlink(missing_ok=True)
     return [p for p, _ in extras]
 
 
@@ -181,11 +189,12 @@ def _flagged(kind: str, final: Path, write):
 
 
 def _staging_file(final: Path, kind: str) -> Path:
-    """A new hidden file beside ``final`` (its folder created), with a file's usual permissions (mkstemp
-    makes it private), so that moving it there is one rename."""
+    """A new hidden file beside ``final`` (in its existing folder), with a file's usual permissions (mkstemp
+    makes it private), so that moving it there is one rename; the staging files that killed runs left for
+    ``final`` are removed first."""
     def make():
-        final.parent.mkdir(parents=True, exist_ok=True)
-        fd, name = tempfile.mkstemp(prefix=f".{final.name}.", suffix=final.suffix, dir=final.parent)
+        clear_stale_staging(final.parent, final.name)
+        fd, name = tempfile.mkstemp(prefix=staging_prefix(final.name), suffix=final.suffix, dir=final.parent)
         os.close(fd)
         umask = os.umask(0)
         os.umask(umask)
@@ -235,13 +244,23 @@ def _extra_paths(args, out: Path):
             raise ScenarioError("is the output folder itself (--out)", flag, str(p))
         if is_dir:
             raise ScenarioError("is a folder; name a file", flag, str(p))
+        if p.parent.resolve() != out.resolve():  # in the output folder: checked with it
+            check_output_path(p, flag)
     return html, animation
 
 
+NAME_BYTES = 100  # our choice: the bytes of a scenario's name kept in its folder's name (a name has at most 255)
+
+
 def safe_name(name: str) -> str:
-    """A scenario name made safe as one folder name (no separators, no leading dots)."""
-    cleaned = re.sub(r"[^A-Za-z0-9._-]+", "_", name).lstrip(".")
-    return cleaned or "scenario"
+    """A scenario name made safe as one folder name: its letters and digits (in any script), '.', '-' and
+    '_' kept, anything else (separators, spaces, leading dots) one '_', at most NAME_BYTES bytes; a name so
+    changed ends in '-' and 8 hex digits of its hash, so that two names never share a folder."""
+    cleaned = re.sub(r"[^\w.-]+", "_", unicodedata.normalize("NFC", name)).lstrip(".")
+    kept = cleaned.encode()[:NAME_BYTES].decode("utf-8", "ignore")
+    if kept == name:
+        return kept or "scenario"
+    return f"{kept or 'scenario'}-{hashlib.sha256(name.encode()).hexdigest()[:8]}"  # our choice: 8 hex digits
 
 
 def _cmd_list(args) -> int:
@@ -275,21 +294,36 @@ def _cmd_run(args) -> int:
         raise ScenarioError("the compiled path is for a continuous loop; use fast or modular for "
                             f"esc.loop: !{type(scenario.esc.loop).__name__}", "--implementation", args.scenario)
     out = _out_dir(args.out, Path("out") / safe_name(scenario.name or "scenario"))
-    check_output_folder(out, "run")
+    flag = "--out" if args.out is not None else DEFAULT_OUT
+    check_output_folder(out, "run", flag)
     html, animation = _extra_paths(args, out)
     _warn(args.scenario, scenario)
     duration = args.duration if args.duration is not None else scenario.duration
+    _warn_long_run(args.scenario, scenario, duration, args.implementation, args.with_averaged)
     bar = Progress(duration, "s", f"{scenario.name} (simulated time)", not args.quiet)
     result = (simulate_side_by_side if args.with_averaged else simulate)(
         scenario, duration=duration, implementation=args.implementation, progress=bar)
     bar.close()
     try:
-        extras = write_outputs(result, out, html, animation)
+        extras = write_outputs(result, out, html, animation, flag)
     except OSError as err:
-        raise ScenarioError(f"cannot write: {err.strerror or err}", "--out", str(out)) from None
+        raise ScenarioError(f"cannot write: {err.strerror or err}", flag, str(out)) from None
     print(f"{run_line(scenario.name, result.summary)} ({result.summary['run']['wall_time_s']:.2f} s wall) -> {out}"
           + "".join(f", {p}" for p in extras))
     return 0
+
+
+DEFAULT_OUT = "the output folder out/NAME (from the scenario's name; choose another with --out)"
+
+
+def _warn_long_run(source: str, scenario, duration: float, implementation: str, with_averaged: bool) -> None:
+    """One line on stderr, before the run, if it is predicted to take long: the estimate and its cause."""
+    from ..sim.cost import LONG_RUN_S, predict_wall_time
+
+    estimate = predict_wall_time(scenario, duration, implementation, with_averaged)
+    if estimate.seconds >= LONG_RUN_S:
+        print(f"navesc: note: {source}: {estimate.field}: this run may take {estimate.shown()} "
+              f"({estimate.reason}); running anyway", file=sys.stderr)
 
 
 def _out_dir(given, default: Path) -> Path:
@@ -449,11 +483,16 @@ def _cmd_diagram(args) -> int:
     if args.depth < 0:
         raise ScenarioError(f"must be >= 0, got {args.depth}", "--depth", "<command line>")
     scenario = load_scenario(args.scenario)
+    check_output_path(args.out, "--out")
+    try:
+        if args.out.is_dir():
+            raise ScenarioError("is a folder; name a file", "--out", str(args.out))
+    except OSError as err:
+        raise ScenarioError(f"cannot use: {err.strerror or err}", "--out", str(args.out)) from None
     diagram = (build_side_by_side if args.with_averaged else build_diagram)(scenario).diagram
     try:
-        if args.out.parent and not args.out.parent.exists():
-            args.out.parent.mkdir(parents=True)
-        render_diagram(diagram, args.out, max_depth=min(args.depth, 2**31 - 1))  # deeper than any Diagram
+        with made_parents(args.out.parent):
+            render_diagram(diagram, args.out, max_depth=min(args.depth, 2**31 - 1))  # deeper than any Diagram
     except OSError as err:
         raise ScenarioError(f"cannot write: {err.strerror or err}", "--out", str(args.out)) from None
     print(f"{scenario.name}: diagram -> {args.out}")
@@ -473,6 +512,7 @@ def _cmd_sweep(args) -> int:
     if not 0 <= args.workers <= max_workers():
         raise ScenarioError(f"must be from 0 (one per core) to {max_workers()} ({WORKERS_PER_CORE} per core of this "
                             f"machine), got {args.workers}", "--workers", args.spec)
+    _warn_sweep(args.spec, sweep)
     t0 = time.perf_counter()
     rows = execute(sweep, scheduler=args.scheduler, workers=args.workers, progress=not args.quiet)
     summary = summarize_rows(sweep, rows)
@@ -494,6 +534,18 @@ def _cmd_sweep(args) -> int:
     return 0
 
 
+def _warn_sweep(source: str, sweep) -> None:
+    """The warnings ``navesc run`` prints, for the runs of a sweep: each distinct one once, from the first world
+    of every grid point checked at load."""
+    from ..config.sweep_spec import MAX_CHECKED_POINTS
+
+    scenarios = [sweep.scenario(params, sweep.seeds[0]) for params in (sweep.points or [{}])[:MAX_CHECKED_POINTS]]
+    lines = dict.fromkeys(w for sc in scenarios for w in sc.warnings())
+    for w in lines:
+        kind = "" if w.startswith("note: ") else "warning: "
+        print(f"navesc: {kind}{source}: {w}", file=sys.stderr)
+
+
 def _silence_stdout() -> None:
     try:
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
@@ -501,10 +553,57 @@ def _silence_stdout() -> None:
         pass
 
 
+class _Terminated(BaseException):
+    """SIGTERM, raised where the program is when it arrives, so that every cleanup runs (as for Ctrl-C)."""
+
+
+def _on_sigterm(signum, frame):
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)  # a second one does not interrupt the cleanup
+    raise _Terminated()
+
+
+def _open_closed_streams() -> None:
+    """Put /dev/null on standard input and error if the caller closed them (``<&-``, ``2>&-``), so that no
+    file navesc opens takes their descriptor (and a library's message to stderr cannot land in an output)."""
+    for fd, name, mode in ((0, "stdin", "r"), (2, "stderr", "w")):
+        if getattr(sys, name) is None:
+            null = os.open(os.devnull, os.O_RDWR)
+            if null != fd:
+                os.dup2(null, fd)
+                os.close(null)
+            setattr(sys, name, open(fd, mode, closefd=False))
+
+
+def _handle_sigterm():
+    """Install the SIGTERM handler; return how to restore the previous one (nothing off the main thread)."""
+    try:
+        previous = signal.signal(signal.SIGTERM, _on_sigterm)
+    except ValueError:  # not the main thread: signals are not ours to handle
+        return lambda: None
+    return lambda: signal.signal(signal.SIGTERM, previous)
+
+
 def main(argv=None) -> int:
     """The ``navesc`` command: run ``argv`` (default: the process's) and return the exit status (0; 2 for
-    bad input, with one line on stderr; 130 when interrupted)."""
+    bad input, with one line on stderr; 130 when interrupted, 143 when terminated)."""
+    _open_closed_streams()
+    if sys.stdout is None:  # `navesc ... >&-`: nothing could be printed
+        print("navesc: error: standard output: is closed; to discard it, send it to /dev/null (>/dev/null)",
+              file=sys.stderr)
+        return EXIT_BAD_INPUT
     args = _parser().parse_args(argv)
+    restore = _handle_sigterm()
+    try:
+        return _dispatch(args)
+    except _Terminated:
+        print("navesc: terminated", file=sys.stderr)
+        return EXIT_TERMINATED
+    finally:
+        restore()
+
+
+def _dispatch(args) -> int:
+    """Run the command, its failures as one line and an exit status."""
     command = {
         "list": _cmd_list,
         "show": _cmd_show,

@@ -10,7 +10,7 @@ import json
 import os
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
-from multiprocessing import get_context
+from multiprocessing import active_children, get_context
 from pathlib import Path
 
 from ..config.loading import parse_scenario
@@ -80,13 +80,23 @@ def _run_on_dask(sweep: Sweep, args: list, scheduler: str, progress: bool, conne
 
 
 def _run_locally(args: list, workers: int, progress: bool) -> list:
+    """Every run in a pool of local processes; stopped (Ctrl-C, SIGTERM), the queued runs are dropped and
+    the workers ended, rather than waited for."""
     results: list = [None] * len(args)
     bar = Progress(len(args), "runs", f"sweep on {workers} local processes", progress)
-    with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
+    before = set(active_children())
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn"))
+    try:
         futures = {pool.submit(run_one, *a): i for i, a in enumerate(args)}
         for done, future in enumerate(as_completed(futures), 1):
             results[futures[future]] = future.result()
             bar.update_to(done)
+    except BaseException:
+        pool.shutdown(wait=False, cancel_futures=True)
+        for worker in set(active_children()) - before:
+            worker.terminate()
+        raise
+    pool.shutdown()
     bar.close()
     return results
 

@@ -47,7 +47,8 @@ from .fast_path import fast_diagram, fast_signals
 from .reach_watch import ReachWatch
 from .result import Result, summarize
 
-__all__ = ["IMPLEMENTATIONS", "Result", "simulate", "simulate_continuous_and_discrete", "simulate_side_by_side"]
+__all__ = ["IMPLEMENTATIONS", "Result", "implementation_for", "simulate", "simulate_continuous_and_discrete",
+           "simulate_side_by_side"]
 
 IMPLEMENTATIONS = ("fast", "compiled", "modular")
 
@@ -159,6 +160,12 @@ def _path_for(scenario, implementation: str) -> str:
     if implementation == "compiled" and (scenario.has_online_map or scenario.is_wheeled or scenario.source.noise_std > 0):
         return "modular"
     return implementation
+
+
+def implementation_for(scenario, implementation: str) -> str:
+    """The implementation that will run ``scenario`` when ``implementation`` is asked for (before any
+    fallback)."""
+    return _path_for(scenario, implementation)
 
 
 def run_diagram(build, scenario, duration: float, implementation: str = "compiled", progress=None):
