@@ -11,10 +11,10 @@ worlds:
     workspace_radius: 2.2  # paper: the omni workspace radius [m]
     obstacles: 5  # paper: five obstacles
     radius_min: 0.1  # our choice [m] (the paper's are 0.13 m)
-    radius_max: 0.2  # our choice [m]
+    radius_max: 0.15  # our choice [m]
     start_radius: 1.6  # our choice: the start on this circle [m]
     source_half_width: 0.7  # our choice: the source in the central 1.4 m square [m]
-    gap: 0.6  # our choice: room for the robot between inflated obstacles (2 x 0.2 m and 0.2 m) [m]
+    gap: 0.45  # our choice: room for the robot between inflated obstacles (2 x 0.2 m and 0.05 m) [m]
     point_clearance: 0.5  # our choice: an inflated obstacle (0.2 m) clear of the start and the source [m]
     unknown: true  # our choice: every obstacle unknown, to be discovered
 grid:
