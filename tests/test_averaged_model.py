@@ -16,6 +16,7 @@ def side_by_side(static_scenario):
     return simulate_side_by_side(static_scenario, duration=40.0)
 
 
+@pytest.mark.slow
 def test_true_loop_stays_within_1cm_of_the_averaged_model(side_by_side):
     r = side_by_side
     assert r.t[-1] == pytest.approx(40.0)

@@ -59,6 +59,7 @@ def test_a_near_miss_is_no_contact_and_its_least_clearance_is_the_closed_form_wi
     assert gap - 1e-12 <= result.minimum[0] <= gap + 1e-8
 
 
+@pytest.mark.slow
 def test_the_interpolant_never_moves_faster_than_its_bound():
     rng = np.random.default_rng(1)
     t = np.cumsum(np.r_[0.0, rng.uniform(0.01, 0.02, 60)])

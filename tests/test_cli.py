@@ -124,6 +124,7 @@ def test_unknown_scenario_name(capsys):
     assert code == 2 and "particle_statik: not a bundled scenario" in err
 
 
+@pytest.mark.slow
 def test_warning_and_run(tmp_path, capsys):
     path = tmp_path / "hot.yaml"
     path.write_text(GOOD + "esc: {C: -30}\n")
@@ -175,6 +176,7 @@ def test_diagram_svg(tmp_path, capsys):
     assert code == 2 and len(err.strip().splitlines()) == 1
 
 
+@pytest.mark.slow
 def test_python_dash_m_and_console_script(tmp_path):
     """The installed entry points: a bad file through `python -m navesc_drake` gives no traceback."""
     path = tmp_path / "bad.yaml"
@@ -188,6 +190,7 @@ def test_python_dash_m_and_console_script(tmp_path):
     assert p.returncode == 0 and "particle_static" in p.stdout
 
 
+@pytest.mark.slow
 def test_run_with_averaged(tmp_path, capsys):
     out = tmp_path / "avg"
     code, _, _ = run_cli(capsys, "run", "particle_static", "--duration", "3", "--with-averaged", "--out", out)
@@ -205,11 +208,13 @@ def test_run_with_averaged(tmp_path, capsys):
     assert summary["averaged_model"]["max_deviation_m"] == pytest.approx(dev.max(), abs=1e-7)
 
 
+@pytest.mark.slow
 def test_linearize_text(capsys):
     code, out, _ = run_cli(capsys, "linearize", "particle_static")
     assert code == 0 and "Floquet exponents" in out and "closed form" in out
 
 
+@pytest.mark.slow
 def test_bench_quick(tmp_path, capsys):
     """`navesc bench --quick` runs the whole table (Drake paths, scipy, the discretised ESC) and writes its files;
     the numbers are the benchmark's, not asserted here, except what must hold whatever the machine."""
@@ -238,6 +243,7 @@ def test_binary_file_is_one_line(tmp_path, capsys):
     assert not (tmp_path / "out").exists()
 
 
+@pytest.mark.slow
 def test_too_many_obstacles_is_one_line(tmp_path, capsys):
     xs = np.arange(-2.4, 2.41, 0.1)
     discs = [f"{{center: [{x:.2f}, {y:.2f}], radius: 0.01}}" for x in xs for y in xs if np.hypot(x, y) < 2.0][:501]
@@ -247,6 +253,7 @@ def test_too_many_obstacles_is_one_line(tmp_path, capsys):
     assert code == 2 and "world.obstacles: at most 500 obstacles, got 501" in err
 
 
+@pytest.mark.slow
 def test_a_name_never_leaves_out(tmp_path):
     (tmp_path / "evil.yaml").write_text("name: ../../../evil/x\n")
     p = subprocess.run([sys.executable, "-m", "navesc_drake", "run", "evil.yaml", "--duration", "1", "--quiet"],
@@ -261,11 +268,13 @@ def test_out_must_name_a_folder(tmp_path, capsys):
     assert code == 2 and "--out: must name a folder" in err
 
 
+@pytest.mark.slow
 def test_a_closed_pipe_is_no_traceback():
     p = subprocess.run(f"{sys.executable} -m navesc_drake list | head -1", shell=True, capture_output=True, text=True)
     assert p.stdout.count("\n") == 1 and "Traceback" not in p.stderr and "Error" not in p.stderr
 
 
+@pytest.mark.slow
 def test_an_output_folder_keeps_what_navesc_did_not_write(tmp_path, capsys):
     out = tmp_path / "d"
     out.mkdir()
@@ -292,6 +301,7 @@ def test_an_output_folder_of_another_command_is_refused_before_the_run(tmp_path,
     assert sorted(p.name for p in out.iterdir()) == [name]
 
 
+@pytest.mark.slow
 def test_a_folder_in_the_way_stops_the_commit_before_any_file_moves(tmp_path, capsys):
     out = tmp_path / "d"
     assert run_cli(capsys, "run", "particle_static", "--duration", "1", "--quiet", "--out", out)[0] == 0
@@ -310,6 +320,7 @@ def test_the_replay_may_not_be_the_output_folder(tmp_path, capsys):
     assert code == 2 and "--html: is the output folder itself (--out)" in err and not out.exists()
 
 
+@pytest.mark.slow
 def test_paths_the_system_refuses_are_one_line(tmp_path):
     long_name = "w" * 300 + ".yaml"
     p = subprocess.run([sys.executable, "-m", "navesc_drake", "show", long_name], cwd=tmp_path, capture_output=True,
@@ -321,6 +332,7 @@ def test_paths_the_system_refuses_are_one_line(tmp_path):
     assert p.returncode == 2 and "No space left on device" in p.stderr and p.stderr.count("\n") == 1
 
 
+@pytest.mark.slow
 def test_nesting_and_misplaced_tags_are_named(tmp_path, capsys):
     for text, expected in [
         ("start: " + "[" * 70 + "]" * 70 + "\n", "nested more than 64 levels deep"),
@@ -346,6 +358,7 @@ def test_linearize_leaves_the_noise_out_and_names_a_small_k(tmp_path, capsys):
     assert code == 2 and "navigation.k: k = 0.5 < 1" in err
 
 
+@pytest.mark.slow
 def test_extras_outside_the_folder_arrive_whole_with_the_usual_permissions(tmp_path, capsys):
     out, elsewhere = tmp_path / "o", tmp_path / "extras" / "deep"
     code, _, err = run_cli(capsys, "run", "particle_static", "--duration", "1", "--quiet", "--out", out,
@@ -364,6 +377,7 @@ def test_a_name_too_long_for_the_system_names_its_flag(tmp_path, capsys):
     assert code == 2 and "--out: cannot use: File name too long" in err
 
 
+@pytest.mark.slow
 def test_a_long_value_is_quoted_short_and_a_huge_file_is_refused_unread(tmp_path, capsys):
     path = tmp_path / "s.yaml"
     path.write_text("name: [" + ", ".join(["1"] * 100_000) + "]\n")

@@ -15,6 +15,8 @@ from navesc_drake.model.averaging import averaged_gain, averaged_matrix, compens
 from navesc_drake.model.navigation import ObstacleMap, grad_phi_at
 from navesc_drake.systems import AveragedModel
 
+pytestmark = pytest.mark.slow  # the whole module: a run of the full suite, not the fast tier
+
 
 def test_compensated_averaged_matrix_is_a_pure_gain():
     omega, alpha, C, h = 40.0, 0.07, -10.0, 20.0

@@ -19,6 +19,8 @@ from navesc_drake.wiring.map_slots import QuadricSlot, map_parameters, symbolic_
 from navesc_drake.model.navigation import ObstacleMap
 from navesc_drake.wiring.vectorized import vectorize
 
+pytestmark = pytest.mark.slow  # the whole module: a run of the full suite, not the fast tier
+
 WINDOW_S = 3.5  # long enough for every bundled scenario's first discovery (the latest is at 2.6 s)
 
 

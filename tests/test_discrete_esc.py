@@ -33,6 +33,7 @@ def test_discrete_filter_is_the_exact_zoh_discretisation():
     assert eta == pytest.approx(1.0 - math.exp(-h * 11 * Ts), rel=1e-12)  # updates at t = 0, Ts, ..., 10 Ts
 
 
+@pytest.mark.slow
 def test_discrete_esc_reaches_the_source_collision_free(static_scenario):
     r = simulate(with_ratio(static_scenario, 10))
     assert r.summary["reached"] and r.summary["final_error_m"] < 0.05
@@ -58,6 +59,7 @@ def test_particle_follows_the_held_reference(static_scenario):
     assert np.hypot(*(q[:, -1] - q[:, 0])) > 0.05
 
 
+@pytest.mark.slow
 def test_discrete_path_approaches_the_continuous_one_as_the_ratio_grows(static_scenario):
     cont = simulate(static_scenario, duration=60.0)
     devs = []
@@ -70,6 +72,7 @@ def test_discrete_path_approaches_the_continuous_one_as_the_ratio_grows(static_s
     assert -1.3 < slope < -0.7, (slope, devs)
 
 
+@pytest.mark.slow
 def test_continuous_and_discrete_side_by_side_in_one_diagram(static_scenario):
     """Both loops in one Diagram give the same trajectories as each run alone."""
     from navesc_drake.wiring.diagrams import build_continuous_and_discrete

@@ -9,6 +9,8 @@ from pydrake.systems.analysis import SimulatorConfig
 from navesc_drake.config.esc import Paper, Sampled
 from navesc_drake import simulate
 
+pytestmark = pytest.mark.slow  # the whole module: a run of the full suite, not the fast tier
+
 
 def tight(scenario):
     return dataclasses.replace(

@@ -16,6 +16,7 @@ def floquet(static_scenario):
     return floquet_analysis(static_scenario)
 
 
+@pytest.mark.slow
 def test_shooting_finds_a_periodic_orbit(static_scenario, floquet):
     pm = PeriodMap(static_scenario, t0=0.0)
     x0 = floquet.orbit_initial_state
@@ -50,6 +51,7 @@ def test_floquet_exponents_match_averaging(static_scenario, floquet):
         assert abs(s - a) <= 0.02 * abs(a)
 
 
+@pytest.mark.slow
 def test_cli_json_reports_the_same_numbers(floquet):
     p = subprocess.run([sys.executable, "-m", "navesc_drake", "linearize", "particle_static", "--json"],
                        capture_output=True, text=True, check=True)

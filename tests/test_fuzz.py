@@ -106,6 +106,7 @@ def _within(seconds, call):
         signal.signal(signal.SIGALRM, old)
 
 
+@pytest.mark.slow
 @FUZZ
 @given(name=st.sampled_from(SCENARIOS), mutation=mutations, extra=st.booleans())
 def test_mutated_scenarios_run_or_give_one_line(tmp_path_factory, capsys, name, mutation, extra):

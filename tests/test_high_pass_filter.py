@@ -31,6 +31,7 @@ def steady_state_response(h, omega):
     return np.hypot(a, b), np.arctan2(b, a)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("h, omega", [(20.0, 40.0), (2.5 * np.pi / 2, 2.5 * np.pi), (5.0, 80.0)])
 def test_gain_and_phase_at_omega(h, omega):
     gain, phase = steady_state_response(h, omega)

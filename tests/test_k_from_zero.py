@@ -106,6 +106,7 @@ WORLDS_BEFORE = {  # seed: how it ended before (200 s, k from 0), measured with 
 }
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("seed", sorted(WORLDS_BEFORE))
 def test_unknown_worlds_that_failed_now_reach(seed):
     sweep = load_sweep("unknown_worlds")

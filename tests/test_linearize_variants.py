@@ -15,6 +15,8 @@ from navesc_drake.analysis.linearization import linearization_map, linearize_ave
 from navesc_drake.config.esc import Sampled
 from navesc_drake.config.loading import load_scenario
 
+pytestmark = pytest.mark.slow  # the whole module: a run of the full suite, not the fast tier
+
 
 def _slow(exponents, h):
     """The two exponents other than the filter's (the one nearest -h) and, for the normalized loop, -omega_l."""

@@ -17,6 +17,8 @@ from navesc_drake.model.averaging import default_s0
 from navesc_drake.config.loading import load_scenario
 from navesc_drake.sim.simulation import simulate, simulate_side_by_side
 
+pytestmark = pytest.mark.slow  # the whole module: a run of the full suite, not the fast tier
+
 
 @pytest.fixture(scope="module")
 def stall_runs():

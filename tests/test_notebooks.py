@@ -6,6 +6,8 @@ import nbformat
 import pytest
 from nbclient import NotebookClient
 
+pytestmark = pytest.mark.slow  # the whole module: a run of the full suite, not the fast tier
+
 NOTEBOOKS = Path(__file__).resolve().parent.parent / "notebooks"
 
 

@@ -51,6 +51,7 @@ def test_agrees_with_an_independent_integration_to_1cm(static_scenario, static_r
     assert np.hypot(*(static_run.q[: len(t)] - q_ref).T).max() < 0.01
 
 
+@pytest.mark.slow
 def test_compiled_and_modular_paths_agree(static_scenario):
     a = simulate(static_scenario, duration=20.0, implementation="compiled")
     b = simulate(static_scenario, duration=20.0, implementation="modular")
@@ -85,6 +86,7 @@ def test_epsilon_and_assumptions_reported(static_run):
     assert all(s["theorem_assumptions"].values())
 
 
+@pytest.mark.slow
 def test_measurement_noise_seeded_and_still_reaching(static_scenario):
     """Gaussian noise of std 1e-3 on the sensed f0 (held 5 ms): the particle still ends within 0.1 m of
     the source, and the run is reproducible from its seed (and differs with another seed)."""

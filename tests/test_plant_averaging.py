@@ -19,6 +19,8 @@ from navesc_drake.analysis.plant_averaging import (
     tracking_matrix,
 )
 
+pytestmark = pytest.mark.slow  # the whole module: a run of the full suite, not the fast tier
+
 
 def test_without_a_plant_the_numerical_average_is_the_papers_averaged_model():
     """The particle reads at its probe reference: averaging the true loop over a period with p_hat frozen

@@ -14,6 +14,8 @@ from PIL import Image
 from navesc_drake import load_scenario, simulate
 from navesc_drake.app.cli import main
 
+pytestmark = pytest.mark.slow  # the whole module: a run of the full suite, not the fast tier
+
 
 @pytest.fixture(scope="module")
 def replayed(tmp_path_factory):

@@ -11,6 +11,7 @@ def test_fit_loglog_slope_recovers_a_power_law():
     assert fit_loglog_slope(x, 3.0 * x**1.5) == pytest.approx(1.5)
 
 
+@pytest.mark.slow
 def test_deviation_is_order_epsilon(static_scenario):
     out = deviation_scaling(static_scenario)
     for sweep in ("omega_sweep", "alpha_sweep"):
@@ -21,6 +22,7 @@ def test_deviation_is_order_epsilon(static_scenario):
         assert all(d < e for d, e in zip(dev, eps))  # below epsilon itself for these gains
 
 
+@pytest.mark.slow
 def test_residual_neighbourhood(static_scenario):
     rows = residual_neighbourhood(static_scenario)["rows"]
     res = np.array([r["residual_m"] for r in rows])

@@ -16,6 +16,8 @@ from navesc_drake.sim.simulation import simulate
 from navesc_drake.app.sweep import execute
 from navesc_drake.config.sweep_spec import load_sweep
 
+pytestmark = pytest.mark.slow  # the whole module: a run of the full suite, not the fast tier
+
 NORMALIZED = "normalized(speed=0.1, speed_filter=4)"  # a loop's label: its name and fields
 SPEC = """
 name: tiny

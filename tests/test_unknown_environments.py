@@ -231,6 +231,7 @@ def test_hit_clusters_leave_the_degenerate_cases_to_the_rule():
     assert all(np.array_equal(a, b, equal_nan=True) for a, b in zip(again.clusters, with_nan.clusters))
 
 
+@pytest.mark.slow
 def test_lidar_run_maps_every_obstacle_and_reaches(tmp_path, capsys):
     """particle_lidar through `navesc run`: the final map has each obstacle once, within 2 cm (after the
     5 cm inflation is taken off), and the summary and the discovery figure are written."""

@@ -11,6 +11,8 @@ from navesc_drake.model.mecanum import mecanum_geometry
 from navesc_drake.systems import BaseCommand, WheeledPlant
 from navesc_drake.model.omni import omni_geometry
 
+pytestmark = pytest.mark.slow  # the whole module: a run of the full suite, not the fast tier
+
 
 @pytest.mark.parametrize("make", [mecanum_geometry, omni_geometry])
 def test_forward_of_inverse_is_identity(make, rng):
