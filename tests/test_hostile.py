@@ -430,3 +430,27 @@ def test_a_sweep_of_undiscoverable_worlds_warns_once(tmp_path, capsys, monkeypat
     assert code == 0, err
     assert err.strip().splitlines() == [
         f"navesc: warning: {spec}: some obstacles are unknown and detection is !NoDetection: they are never discovered"]
+
+
+def test_a_thin_obstacle_crossed_within_one_step_is_a_collision(tmp_path, capsys):
+    # the probe circles p_hat = (0, 2.5) at alpha = 0.07 and is at its top, (0, 2.57), at omega t = pi; an
+    # ellipse 1 mm wide there, unknown to the agent, is crossed in 0.4 ms, inside one 20 ms step
+    path = tmp_path / "thin.yaml"
+    path.write_text("name: thin\nworld:\n  obstacles:\n"
+                    "    - !Ellipse {center: [0.0, 2.57], semi_axes: [0.0005, 0.02], known: false}\n"
+                    "start: [0.0, 2.5]\nduration: 0.5\n")
+    code, out, err = run_cli(capsys, "run", path, "--quiet", "--out", tmp_path / "o")
+    assert code == 0 and "thick" not in err  # a result, not an error, and no warning about thin shapes
+    s = json.loads((tmp_path / "o" / "summary.json").read_text())
+    entry = (math.pi - math.asin(0.0005 / 0.07)) / 40.0  # where the probe's x falls to the ellipse's half-width
+    assert s["status"] == "collided" and s["collided"] and s["min_clearance_m"] <= 1e-9
+    assert abs(s["stop_time_s"] - entry) < 2e-4  # the centre drifts a little in 78 ms
+
+
+def test_maps_grown_from_k0_take_the_k1_function_by_default_and_the_paper_scenarios_say_0_1():
+    from navesc_drake import load_scenario, parse_scenario
+
+    assert parse_scenario("navigation: {k: 0.0, k_policy: !Adaptive {}}\n").make_obstacle_map().k0_weight == 1.0
+    for name in ("mecanum_unknown", "mecanum_unknown_sampled", "omni_unknown", "omni_unknown_increment",
+                 "particle_unknown"):
+        assert load_scenario(name).navigation.k0_weight == 0.1, name

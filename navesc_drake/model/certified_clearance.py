@@ -11,7 +11,12 @@ point lies from the centre). Then, on the step,
            >= (c_i(t_j) + c_i(t_{j+1}) - L_j (t_{j+1} - t_j)) / 2 =: b_ij,
 
 so a step with b_ij > 0 for every shape is free of contact, whatever the path does inside it, and no
-point of it is closer than b_ij. ``search`` halves the steps that this does not clear (branch and bound on
+point of it is closer than b_ij. Where c_i is also known to bend down no faster than A_ij (c_i'' >= -A_ij:
+the distance to a convex obstacle is a convex function of the position, so A_ij = sup |q''| for a point
+robot; the wall's distance bends the other way, by at most |q'|^2 / rho at a distance rho from its
+centre), the step's least value is also at least min(c_i(t_j), c_i(t_{j+1})) - A_ij h_j^2 / 8, which
+tightens much faster as the step is halved: the least clearance is then found within ``tol`` after a few
+halvings near each approach, not after tens. ``search`` halves the steps that this does not clear (branch and bound on
 the evaluated path) until each is cleared, or a contact is found (some c_i <= 0 at a point: the first
 crossing is then located by Brent's method between that point and the free point before it), or (for
 the least clearance) until every part of the path is known to lie within ``tol`` of the least value
@@ -19,8 +24,8 @@ found. A crossing and recrossing within one step, which a sign test at step ends
 a grazing pass), is found this way.
 
 ``speed_bounds`` gives sup |x'| over each step of a piecewise polynomial from its values at equally
-spaced points of the step: the polynomial's derivative in the Bernstein basis, whose coefficients bound
-it (the convex hull property). Pure numpy.
+spaced points of the step (and ``acceleration_bounds`` sup |x''|): the polynomial's derivative in the
+Bernstein basis, whose coefficients bound it (the convex hull property). Pure numpy.
 """
 
 from __future__ import annotations
@@ -32,7 +37,8 @@ import math
 import numpy as np
 from scipy.optimize import brentq
 
-__all__ = ["ClearanceSearch", "bernstein_derivative_matrix", "search", "speed_bounds"]
+__all__ = ["ClearanceSearch", "acceleration_bounds", "bernstein_derivative_matrix", "point_bending", "search",
+           "speed_bounds"]
 
 TOUCH_M = 1e-10  # our choice: a part of a step whose bound b falls short of 0 by less than this is not
 # halved further (a grazing contact within 1e-10 m counts as no contact: below the integrator's accuracy)
@@ -87,11 +93,28 @@ def speed_bounds(values: np.ndarray, h: np.ndarray) -> np.ndarray:
     return np.max(np.linalg.norm(control, axis=2), axis=1) / np.maximum(np.asarray(h, dtype=float), 1e-300)
 
 
-def _bounds(ca, cb, L, h, J):
-    return 0.5 * (ca + cb - L[None, :] * h[None, :]) - J[None, :]
+def acceleration_bounds(values: np.ndarray, h: np.ndarray) -> np.ndarray:
+    """sup |x''(t)| over each step of a piecewise polynomial (``values`` and ``h`` as for ``speed_bounds``):
+    the largest norm of the second derivative's Bernstein coefficients, over h^2."""
+    values = np.asarray(values, dtype=float)
+    degree = values.shape[1] - 1
+    if degree < 2:
+        return np.zeros(len(values))
+    D = bernstein_derivative_matrix(degree)
+    first = np.einsum("kj,mjd->mkd", D, values)  # (m, degree, d): the derivative's coefficients
+    second = (degree - 1) * np.diff(first, axis=1)
+    h = np.maximum(np.asarray(h, dtype=float), 1e-300)
+    return np.max(np.linalg.norm(second, axis=2), axis=1) / (h * h)
 
 
-def search(t, c, lipschitz, clearance_at, tol: float | None = None, jumps=0.0) -> ClearanceSearch:
+def _bounds(ca, cb, L, h, J, A):
+    first = 0.5 * (ca + cb - L[None, :] * h[None, :])
+    if A is not None:
+        first = np.maximum(first, np.minimum(ca, cb) - A * (h * h)[None, :] / 8.0)
+    return first - J[None, :]
+
+
+def search(t, c, lipschitz, clearance_at, tol: float | None = None, jumps=0.0, bending=None) -> ClearanceSearch:
     """The first contact and the least clearances of a path on [t_0, t_n].
 
     Args:
@@ -103,6 +126,9 @@ def search(t, c, lipschitz, clearance_at, tol: float | None = None, jumps=0.0) -
             value among the points evaluated for it).
         jumps: (n,) how far the clearance may jump inside each step besides (an interpolant made of
             polynomials that meet with a small gap), or one number: the bound b above less the jump.
+        bending: None, or ends -> (rows, m) the bounds A on c'' over steps given by their ends' clearances
+            ``ends`` = (c at the start (rows, m), c at the end, the steps' indices into the n steps, their
+            lengths): the second-order bound above (inf where none holds).
     Returns:
         The ClearanceSearch.
     """
@@ -112,21 +138,26 @@ def search(t, c, lipschitz, clearance_at, tol: float | None = None, jumps=0.0) -
     J = np.broadcast_to(np.asarray(jumps, dtype=float), (len(t) - 1,)).copy()
     T, C = [t], [c]  # every point evaluated
     a, b, ca, cb = t[:-1], t[1:], c[:, :-1], c[:, 1:]
+    step = np.arange(len(t) - 1)  # the step each part lies in
     first = _first_contact_time(t, c)
     evaluations = 0
     for _ in range(MAX_ROUNDS):
         keep = a < first  # parts after a contact found do not matter
-        a, b, ca, cb, L, J = a[keep], b[keep], ca[:, keep], cb[:, keep], L[keep], J[keep]
+        a, b, ca, cb, L, J, step = a[keep], b[keep], ca[:, keep], cb[:, keep], L[keep], J[keep], step[keep]
         h = b - a
-        lb = _bounds(ca, cb, L, h, J)
+        A = None if bending is None else bending(ca, cb, step, h)
+        lb = _bounds(ca, cb, L, h, J, A)
         free = (ca > 0).all(axis=0) & (cb > 0).all(axis=0)
         split = free & (lb.min(axis=0) <= 0) & (L * h > TOUCH_M)
         if tol is not None and not np.isfinite(first):
             best = np.min(np.hstack(C), axis=1)
-            split |= (lb < best[:, None] - tol).any(axis=0) & (L * h > tol)
+            coarse = (L * h > tol) & (J < tol)  # a part that halving can still tighten to tol
+            if A is not None:
+                coarse &= np.max(A, axis=0) * h * h / 8 > tol
+            split |= (lb < best[:, None] - tol).any(axis=0) & coarse
         if not split.any():
             break
-        a, b, ca, cb, L, J = a[split], b[split], ca[:, split], cb[:, split], L[split], J[split]
+        a, b, ca, cb, L, J, step = a[split], b[split], ca[:, split], cb[:, split], L[split], J[split], step[split]
         mid = 0.5 * (a + b)
         cm = np.atleast_2d(np.asarray(clearance_at(mid), dtype=float))
         evaluations += len(mid)
@@ -135,7 +166,7 @@ def search(t, c, lipschitz, clearance_at, tol: float | None = None, jumps=0.0) -
         first = min(first, _first_contact_time(mid, cm))
         a, b = np.r_[a, mid], np.r_[mid, b]
         ca, cb = np.hstack([ca, cm]), np.hstack([cm, cb])
-        L, J = np.r_[L, L], np.r_[J, J]
+        L, J, step = np.r_[L, L], np.r_[J, J], np.r_[step, step]
     T, C = np.concatenate(T), np.hstack(C)
     order = np.argsort(T, kind="stable")
     T, C = T[order], C[:, order]
@@ -170,3 +201,22 @@ def _locate(T, C, clearance_at) -> tuple[float, int]:
         if best is None or root < best[0]:
             best = (float(root), int(r))
     return best
+
+
+def point_bending(wall_radius: float | None, curvature_radii, speed: np.ndarray, accel: np.ndarray):
+    """``search``'s ``bending`` for a point robot whose rows are the wall, then the obstacles, on steps with
+    bounds ``speed`` on |q'| and ``accel`` on |q''|. c = d(q) has c'' = q'^T H q' + grad d . q'' with H the
+    distance's Hessian: outside a convex obstacle whose boundary's radius of curvature is at least rho,
+    H <= 1 / (rho + c), so c'' <= |q''| + |q'|^2 / (rho + c) (inf where c may reach 0 on the part); inside
+    a disc workspace R - |q - c| is concave, so c'' <= |q''| for the wall (inf for a wall of another shape,
+    ``wall_radius`` None)."""
+    radii = np.asarray(list(curvature_radii), dtype=float)
+
+    def bending(ca, cb, step, h):
+        low = 0.5 * (ca[1:] + cb[1:] - speed[step][None, :] * h[None, :])  # the least c on each part, at least
+        with np.errstate(divide="ignore", invalid="ignore"):
+            obstacles = np.where(low > 0, accel[step][None, :] + speed[step][None, :] ** 2 / (radii[:, None] + low),
+                                 np.inf)
+        wall = accel[step] if wall_radius is not None else np.full(len(step), np.inf)
+        return np.vstack([wall[None, :], obstacles])
+    return bending

@@ -112,6 +112,10 @@ class DiscObstacle:
     def inradius(self) -> float:
         return self.radius
 
+    @property
+    def curvature_radius(self) -> float:
+        return self.radius
+
     def signed_distance(self, x, y):
         return np.hypot(np.asarray(x) - self.center[0], np.asarray(y) - self.center[1]) - self.radius
 

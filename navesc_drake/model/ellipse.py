@@ -43,6 +43,11 @@ class EllipseObstacle:
     def inradius(self) -> float:
         return min(self.semi_axes)
 
+    @property
+    def curvature_radius(self) -> float:
+        """b^2 / a, at the ends of the major axis (a >= b the semi-axes)."""
+        return min(self.semi_axes) ** 2 / max(self.semi_axes)
+
     def beta(self, x, y):
         a, b, c = self._coefficients
         dx = x - self.center[0]

@@ -67,6 +67,11 @@ class ConvexShape(Protocol):
     def inradius(self) -> float:
         """Radius of the largest disc about ``center`` inside the shape."""
 
+    @property
+    def curvature_radius(self) -> float:
+        """The smallest radius of curvature of the boundary: the distance from outside bends at most
+        1 / (curvature_radius + distance) (the certified clearance's second-order bound)."""
+
     def inflated(self, margin: float) -> "ConvexShape":
         """The shape grown by ``margin`` (shrunk for a negative one); contains the margin-offset curve."""
 

@@ -22,7 +22,7 @@ import numpy as np
 from pydrake.systems.analysis import InitializeParams
 from pydrake.systems.framework import Diagram, EventStatus
 
-from ..model.certified_clearance import ClearanceSearch, search, speed_bounds
+from ..model.certified_clearance import ClearanceSearch, acceleration_bounds, point_bending, search, speed_bounds
 
 __all__ = ["DenseContact", "continuous_offset"]
 
@@ -138,17 +138,22 @@ class DenseContact:
         coefficients, h = _polynomials(t, X, V, cut)
         s = np.linspace(0.0, 1.0, 4)
         values = np.stack([_evaluate(coefficients, np.full(len(h), sj)) for sj in s], axis=1)
+        bending = None
         if self.limits is not None:  # the robot's own
             speed = np.full(len(h), self.limits[0] + self.heading_radius * self.limits[1])
         else:
             speed = speed_bounds(values[:, :, :2], h) + self.extra_speed
             if self.heading_radius > 0:
                 speed += self.heading_radius * speed_bounds(values[:, :, 2:3], h)
+            elif self.extra_speed == 0:  # a point robot: the second-order bound of ``point_bending``
+                radii = [getattr(o, "curvature_radius", 0.0) for o in self.world.obstacles]
+                bending = point_bending(getattr(self.world.workspace, "radius", None), radii, speed,
+                                        acceleration_bounds(values[:, :, :2], h))
 
         def at(times):
             j = np.clip(np.searchsorted(t, times, side="right") - 1, 0, len(h) - 1)
             return self._rows(_evaluate(coefficients[j], (times - t[j]) / np.maximum(h[j], 1e-300)))
-        return search(t, self._rows(X), speed, at, tol)
+        return search(t, self._rows(X), speed, at, tol, 0.0, bending)
 
     def check(self, simulator, saved, stop_time: float | None) -> tuple[float, int] | None:
         """After a chunk from the Context ``saved`` (run to its end, or to ``stop_time`` where the run

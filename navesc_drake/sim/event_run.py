@@ -46,8 +46,8 @@ import numpy as np
 from pydrake.systems.analysis import ApplySimulatorConfig, InitializeParams, Simulator
 from scipy.optimize import brentq
 
-from ..model.certified_clearance import ClearanceSearch, search
-from .hermite import sample, step_speed_bounds
+from ..model.certified_clearance import ClearanceSearch, point_bending, search
+from .hermite import sample, stencil_switches, step_speed_bounds
 from ..wiring.map_slots import SlotOverflow
 from ..wiring.compiled_loop import build_compiled_loop, runs_probe_loop
 from ..wiring.names import Port, System
@@ -57,6 +57,7 @@ from .trajectory import Piece, Trajectory, held
 __all__ = ["CHUNK_S", "chunk_ends", "log_times", "run_compiled_loop"]
 
 TOUCH_M = 1e-9  # the robot touches a shape when its clearance is within 1e-9 m of 0
+SWITCH_GAP_S = 1e-9  # our choice: a stencil switch is bracketed this close (a part that short moves < 1e-8 m)
 CLEARANCE_TOL_M = 5e-7  # our choice: the run's least clearance is found within 5e-7 m of the interpolated
 # path's (the interpolant itself is within the integrator's error of the solution, about 1e-6 m by default)
 MAX_BATCH = 8  # our choice: at most 8 chunks (4 s) integrated before one look for events (measured: 60 s of
@@ -225,21 +226,32 @@ class _Runner:
         heading = np.zeros(len(q)) if pose is None else pose[:, 2]
         return self.footprint.clearance_rows(self.world, q[:, 0], q[:, 1], heading)
 
-    def _lipschitz(self, B, X, F, starts) -> tuple[np.ndarray, np.ndarray]:
-        """(bounds on |c'|, jumps of c) of every clearance c on each interval of the interpolant: the
-        position's speed (the robot's limit, or the interpolant's own plus the motion that is no state) and
-        the heading's rate times the footprint's turn radius."""
+    def _lipschitz(self, B, X, F, starts) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+        """(bounds on |c'|, jumps of c, bounds on |q''| or None) of every clearance c on each interval of the
+        interpolant: the position's speed (the robot's limit, or the interpolant's own plus the motion that
+        is no state) and the heading's rate times the footprint's turn radius; a point robot's acceleration
+        (the interpolant's own plus the dither's alpha omega^2) for the second-order bound."""
+        n = max(len(B) - 1, 0)
         if self.motion.limits is not None:  # the robot's own: the same on every step
             speed, turn = self.motion.limits
             radius = 0.0 if self.heading is None else self.heading[1]
-            return np.full(max(len(B) - 1, 0), speed + radius * turn), np.zeros(max(len(B) - 1, 0))
-        speed, jump = step_speed_bounds(B, X, F, starts, self.position_columns)
+            return np.full(n, speed + radius * turn), np.zeros(n), None
+        speed, jump, accel = step_speed_bounds(B, X, F, starts, self.position_columns)
         speed = speed + self.motion.extra_speed
         if self.heading is not None:
             column, radius = self.heading
-            turn, turn_jump = step_speed_bounds(B, X, F, starts, [column])
-            speed, jump = speed + radius * turn, jump + radius * turn_jump
-        return speed, jump
+            turn, turn_jump, _ = step_speed_bounds(B, X, F, starts, [column])
+            return speed + radius * turn, jump + radius * turn_jump, None
+        omega = self.scenario.esc.omega if self.motion.extra_speed > 0 else 0.0
+        return speed, jump, accel + self.motion.extra_speed * omega
+
+    def _bending(self, speed, accel):
+        """A point robot's second-order bound for ``search`` (None for a footprint that turns or a robot
+        bounded by its own limits)."""
+        if accel is None:
+            return None
+        radii = [getattr(o, "curvature_radius", 0.0) for o in self.world.obstacles]
+        return point_bending(getattr(self.world.workspace, "radius", None), radii, speed, accel)
 
     def _certified(self, piece: Piece, tol: float | None = None) -> ClearanceSearch:
         """The certified clearance search (``model.certified_clearance``) on ``piece``'s interpolant:
@@ -247,20 +259,38 @@ class _Runner:
         if piece.interpolant is None:
             piece.interpolant = self.trajectory.interpolant([piece])
         B, X, F, starts = piece.interpolant
-        speed, jump = self._lipschitz(B, X, F, starts)
+        speed, jump, _ = self._lipschitz(B, X, F, starts)
         c = self._clearance_rows(self.positions(B, X))
-        return search(B, c, speed, lambda t: self._clearance_rows(self._positions(piece, t)), tol,
-                      jump)
+        return search(B, c, speed, lambda t: self._clearance_rows(self._positions(piece, t)), tol, jump)
 
     def clearance_minimum(self) -> ClearanceSearch:
-        """The certified least clearance to each real shape over the whole run, within CLEARANCE_TOL_M."""
+        """The certified least clearance to each real shape over the whole run, within CLEARANCE_TOL_M.
+        The interpolant changes stencil inside a step, with a small jump: each switch is bracketed by two
+        step ends of the search a hair apart, so that every other part is one polynomial (no jump, no
+        kink) and the jump is a part of its own."""
         B, X, F, starts = self.trajectory.full_interpolant()
-        speed, jump = self._lipschitz(B, X, F, starts)
-        c = self._clearance_rows(self.positions(B, X))
+        speed, jump, accel = self._lipschitz(B, X, F, starts)
 
         def at(t):
             return self._clearance_rows(self.positions(t, sample(B, X, F, t, starts)))
-        return search(B, c, speed, at, CLEARANCE_TOL_M, jump)
+        switches, within = stencil_switches(B, starts)
+        gap = np.minimum(switches - B[within], B[within + 1] - switches)
+        eps = np.minimum(SWITCH_GAP_S, gap / 4)
+        extra = np.concatenate([switches - eps, switches + eps])
+        nodes = np.concatenate([B, extra])
+        order = np.argsort(nodes, kind="stable")
+        nodes = nodes[order]
+        c = np.hstack([self._clearance_rows(self.positions(B, X)), at(extra)])[:, order]
+        step = np.concatenate([np.arange(len(B)), within, within])[order][:-1]  # the step of each part
+        step = np.minimum(step, max(len(B) - 2, 0))
+        is_switch = np.concatenate([np.zeros(len(B), bool), np.ones(len(switches), bool),
+                                    np.zeros(len(switches), bool)])[order][:-1]  # the part from s - eps
+        speed = speed[step]
+        # the switch's own part: the clearances' jump there, and what either side moves in eps
+        part_jump = np.where(is_switch, np.abs(np.diff(c, axis=1)).max(axis=0, initial=0.0) + speed * SWITCH_GAP_S,
+                             0.0)
+        accel = None if accel is None else accel[step]
+        return search(nodes, c, speed, at, CLEARANCE_TOL_M, part_jump, self._bending(speed, accel))
 
     def _end_clearance(self, piece: Piece) -> float:
         """The robot's least clearance [m] at the end of ``piece`` (exact, also for a point robot)."""

@@ -15,9 +15,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..model.certified_clearance import speed_bounds
+from ..model.certified_clearance import acceleration_bounds, speed_bounds
 
-__all__ = ["sample", "step_speed_bounds"]
+__all__ = ["sample", "stencil_switches", "step_speed_bounds"]
 
 
 def _first(breaks, lo, hi, t, width) -> np.ndarray:
@@ -100,9 +100,9 @@ def sample(breaks, values, derivatives, t, starts=None) -> np.ndarray:
     return out
 
 
-def step_speed_bounds(breaks, values, derivatives, starts, columns) -> tuple[np.ndarray, np.ndarray]:
+def step_speed_bounds(breaks, values, derivatives, starts, columns) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """sup |x_columns'(t)| over each interval [breaks[i], breaks[i + 1]] of the interpolant of ``sample``,
-    and the jump of x_columns inside it.
+    the jump of x_columns inside it, and sup |x_columns''(t)|.
 
     Within a step ``sample`` uses one of two stencils (the step and its left or its right neighbour), each
     a polynomial of degree 5 (3 on a piece of two step ends); the speed bound holds for both. It is the
@@ -115,7 +115,7 @@ def step_speed_bounds(breaks, values, derivatives, starts, columns) -> tuple[np.
         breaks, values, derivatives, starts: as for ``sample``.
         columns: the components whose speed (their vector's norm) is bounded.
     Returns:
-        (bounds, jumps), each (len(breaks) - 1,).
+        (bounds, jumps, accelerations), each (len(breaks) - 1,).
     """
     breaks = np.asarray(breaks, dtype=float)
     columns = np.asarray(columns, dtype=int)
@@ -124,6 +124,7 @@ def step_speed_bounds(breaks, values, derivatives, starts, columns) -> tuple[np.
     starts = np.array([0] if starts is None else starts, dtype=int)
     ends = np.r_[starts[1:] - 1, len(breaks) - 1]
     bounds, jumps = np.zeros(max(len(breaks) - 1, 0)), np.zeros(max(len(breaks) - 1, 0))
+    accelerations = np.zeros(max(len(breaks) - 1, 0))
     counts = np.maximum(ends - starts, 0)
     lo_all, hi_all = np.repeat(starts, counts), np.repeat(ends, counts)
     steps = np.concatenate([np.arange(a, b) for a, b in zip(starts, ends)] + [np.zeros(0)]).astype(int)
@@ -144,7 +145,26 @@ def step_speed_bounds(breaks, values, derivatives, starts, columns) -> tuple[np.
             coefficients, nodes = _coefficients(breaks[idx], values[idx], derivatives[idx])
             v = np.stack([_horner(coefficients, nodes, breaks[i] + sj * h[rows]) for sj in s], axis=1)
             bounds[i] = np.maximum(bounds[i], speed_bounds(v, h[rows]))
+            accelerations[i] = np.maximum(accelerations[i], acceleration_bounds(v, h[rows]))
             at_switch.append(_horner(coefficients, nodes, switch))
         if len(at_switch) == 2:
             jumps[i] = np.linalg.norm(at_switch[0] - at_switch[1], axis=1)
-    return bounds, jumps
+    return bounds, jumps, accelerations
+
+
+def stencil_switches(breaks, starts=None) -> tuple[np.ndarray, np.ndarray]:
+    """Where ``sample`` changes stencil inside a step: (the times, the index of the step each lies in). On
+    a step i of a piece of three or more step ends, between the stencils that start at i - 1 and at i,
+    at the middle of the outer neighbours, (breaks[i - 1] + breaks[i + 2]) / 2, where that lies inside the
+    step. Between two switches the interpolant is one polynomial."""
+    breaks = np.asarray(breaks, dtype=float)
+    starts = np.array([0] if starts is None else starts, dtype=int)
+    ends = np.r_[starts[1:] - 1, len(breaks) - 1]
+    counts = np.maximum(ends - starts, 0)
+    lo, hi = np.repeat(starts, counts), np.repeat(ends, counts)
+    steps = np.concatenate([np.arange(a, b) for a, b in zip(starts, ends)] + [np.zeros(0)]).astype(int)
+    inner = (steps - 1 >= lo) & (steps + 2 <= hi)
+    steps = steps[inner]
+    switch = 0.5 * (breaks[steps - 1] + breaks[steps + 2])
+    inside = (switch > breaks[steps]) & (switch < breaks[steps + 1])
+    return switch[inside], steps[inside]
