@@ -144,17 +144,8 @@ def search(t, c, lipschitz, clearance_at, tol: float | None = None, jumps=0.0, b
     for _ in range(MAX_ROUNDS):
         keep = a < first  # parts after a contact found do not matter
         a, b, ca, cb, L, J, step = a[keep], b[keep], ca[:, keep], cb[:, keep], L[keep], J[keep], step[keep]
-        h = b - a
-        A = None if bending is None else bending(ca, cb, step, h)
-        lb = _bounds(ca, cb, L, h, J, A)
-        free = (ca > 0).all(axis=0) & (cb > 0).all(axis=0)
-        split = free & (lb.min(axis=0) <= 0) & (L * h > TOUCH_M)
-        if tol is not None and not np.isfinite(first):
-            best = np.min(np.hstack(C), axis=1)
-            coarse = (L * h > tol) & (J < tol)  # a part that halving can still tighten to tol
-            if A is not None:
-                coarse &= np.max(A, axis=0) * h * h / 8 > tol
-            split |= (lb < best[:, None] - tol).any(axis=0) & coarse
+        best = np.min(np.hstack(C), axis=1) if tol is not None and not np.isfinite(first) else None
+        split = _to_split(ca, cb, L, b - a, J, None if bending is None else bending(ca, cb, step, b - a), best, tol)
         if not split.any():
             break
         a, b, ca, cb, L, J, step = a[split], b[split], ca[:, split], cb[:, split], L[split], J[split], step[split]
@@ -167,7 +158,26 @@ def search(t, c, lipschitz, clearance_at, tol: float | None = None, jumps=0.0, b
         a, b = np.r_[a, mid], np.r_[mid, b]
         ca, cb = np.hstack([ca, cm]), np.hstack([cm, cb])
         L, J, step = np.r_[L, L], np.r_[J, J], np.r_[step, step]
-    T, C = np.concatenate(T), np.hstack(C)
+    return _found(np.concatenate(T), np.hstack(C), first, clearance_at, evaluations)
+
+
+def _to_split(ca, cb, L, h, J, A, best, tol) -> np.ndarray:
+    """The parts to halve: free at both ends with a lower bound at or below 0 (a contact not ruled out), and
+    with ``best`` (the least value of each row so far) those whose bound lies more than ``tol`` below it
+    and that halving can still tighten."""
+    lb = _bounds(ca, cb, L, h, J, A)
+    free = (ca > 0).all(axis=0) & (cb > 0).all(axis=0)
+    split = free & (lb.min(axis=0) <= 0) & (L * h > TOUCH_M)
+    if best is not None:
+        coarse = (L * h > tol) & (J < tol)
+        if A is not None:
+            coarse &= np.max(A, axis=0) * h * h / 8 > tol
+        split |= (lb < best[:, None] - tol).any(axis=0) & coarse
+    return split
+
+
+def _found(T, C, first, clearance_at, evaluations) -> ClearanceSearch:
+    """The ClearanceSearch of the points evaluated: the first contact located, the least values before it."""
     order = np.argsort(T, kind="stable")
     T, C = T[order], C[:, order]
     contact = None
