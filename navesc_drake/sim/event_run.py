@@ -50,6 +50,7 @@ from ..model.certified_clearance import ClearanceSearch, point_bending, search
 from .hermite import sample, stencil_switches, step_speed_bounds
 from ..wiring.map_slots import SlotOverflow
 from ..wiring.compiled_loop import build_compiled_loop, runs_probe_loop
+from ..wiring.loops import loop_builder
 from ..wiring.names import Port, System
 from ..wiring.robots import motion
 from .trajectory import Piece, Trajectory, held
@@ -57,6 +58,7 @@ from .trajectory import Piece, Trajectory, held
 __all__ = ["CHUNK_S", "chunk_ends", "log_times", "run_compiled_loop"]
 
 TOUCH_M = 1e-9  # the robot touches a shape when its clearance is within 1e-9 m of 0
+LOOP_SPEED_MARGIN = 1.01  # our choice: the interpolant may outrun the loop's bound by its own error (1e-6)
 SWITCH_GAP_S = 1e-9  # our choice: a stencil switch is bracketed this close (a part that short moves < 1e-8 m)
 CLEARANCE_TOL_M = 5e-7  # our choice: the run's least clearance is found within 5e-7 m of the interpolated
 # path's (the interpolant itself is within the integrator's error of the solution, about 1e-6 m by default)
@@ -256,12 +258,35 @@ class _Runner:
     def _certified(self, piece: Piece, tol: float | None = None) -> ClearanceSearch:
         """The certified clearance search (``model.certified_clearance``) on ``piece``'s interpolant:
         its first contact with a real shape, between step ends too."""
+        def at(t):
+            return self._clearance_rows(self._positions(piece, t))
+        if self.motion.limits is not None:  # the robot's own bound: no interpolant unless a step needs halving
+            B = piece.breaks
+            speed, jump, _ = self._lipschitz(B, None, None, None)
+            return search(B, at(B), speed, at, tol, jump)
+        speed = self._loop_speed(piece)
+        if speed is not None:  # the loop's own bound: no interpolant unless a step needs halving
+            return search(piece.breaks, at(piece.breaks), speed, at, tol)
         if piece.interpolant is None:
             piece.interpolant = self.trajectory.interpolant([piece])
         B, X, F, starts = piece.interpolant
         speed, jump, _ = self._lipschitz(B, X, F, starts)
-        c = self._clearance_rows(self.positions(B, X))
-        return search(B, c, speed, lambda t: self._clearance_rows(self._positions(piece, t)), tol, jump)
+        return search(B, self._clearance_rows(self.positions(B, X)), speed, at, tol, jump)
+
+    def _loop_speed(self, piece: Piece) -> float | None:
+        """A bound on the probe's speed over ``piece`` from the loop's own equations, where they give one:
+        the paper's loop (in phase or compensated) without noise measures y = phi - offset with phi in
+        [0, 1] (f0 >= 0; 1 outside the map's free space), so y stays in [-offset, 1 - offset] while the
+        map holds, the filter's eta in the hull of eta(t_0) and y, and |p_hat'| = |C| |y - eta| <= |C| E,
+        E = max(1 - offset, eta(t_0)) - min(-offset, eta(t_0)); the dither adds alpha omega. None for the
+        barrier's loop (psi reaches -log delta), noise, the sampled ESC and the robots."""
+        sc = self.scenario
+        if self.motion.extra_speed == 0 or sc.source.noise_std > 0 or loop_builder(sc.esc.loop).uses_barrier:
+            return None
+        eta = float(piece.X[0, self.loop.compiled.continuous_offset[System.HIGH_PASS_FILTER]])
+        offset = 0.0 if self.state is None else float(self.state.map.offset)
+        span = max(1.0 - offset, eta) - min(-offset, eta)
+        return LOOP_SPEED_MARGIN * (abs(sc.esc.C) * span + self.motion.extra_speed)
 
     def clearance_minimum(self) -> ClearanceSearch:
         """The certified least clearance to each real shape over the whole run, within CLEARANCE_TOL_M.
