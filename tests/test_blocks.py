@@ -409,7 +409,7 @@ def test_detector_lidar_scan_maps_the_fitted_circle():
     system, context, sim = _lidar_scan(q, inflation)
     s = system.map_state(context)
     assert len(s.log) == 1 and s.log[0]["event"] == "discovered" and s.discovered == (0,)
-    (fit,) = s.cluster_fit
+    (fit,) = [c.fit for c in s.clusters.clusters]
     assert isinstance(fit, DiscObstacle)
     assert math.hypot(fit.center[0] - 1.0, fit.center[1]) < 1e-6
     assert abs(fit.radius - 0.25) < 1e-6

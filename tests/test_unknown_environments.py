@@ -113,122 +113,32 @@ def test_without_the_reset_a_large_gain_throws_the_robot_out():
 
 @pytest.mark.parametrize("shape", ["disc", "ellipse"])
 def test_lidar_estimates_noise_free(shape):
-    """Scans from a few poses around each obstacle, clustered and fitted: discs within 2 cm, ellipses 5 cm."""
-    from navesc_drake.model.lidar import HitClusters, estimate, scan
+    """Scans from a few poses around each obstacle, placed by the map rule: one cluster per obstacle, its
+    accepted fit within 1e-6 m of the true shape (noise-free hits lie on it)."""
+    from navesc_drake.model.lidar import cast
+    from navesc_drake.model.lidar_map import HitClusters, LidarMapRule
 
     name = "particle_lidar" if shape == "disc" else "particle_lidar_ellipses"
     world = load_scenario(name).make_world()
-    kind = "circle" if shape == "disc" else "ellipse"
-    clusters, fits = HitClusters(), []
+    rule = LidarMapRule(180, 1.5, fit="circle" if shape == "disc" else "ellipse")
+    clusters = HitClusters()
     for o in world.obstacles:
         for ang in np.linspace(0, 2 * np.pi, 5, endpoint=False):
             pose = np.array(o.center) + 0.7 * np.array([np.cos(ang), np.sin(ang)])
             if world.clearance(*pose) > 0.05:
-                pts, _, _ = scan(world, pose, 180, 1.5)
-                clusters, _ = clusters.add(pts, fits)  # as the detector does: hits near a fit join it
-                fits = [estimate(c, kind) if len(c) >= 8 else None for c in clusters.clusters]
+                clusters, _ = rule.update(clusters, cast(world, pose, 180, 1.5))
     assert len(clusters.clusters) == len(world.obstacles)
-    tol = 0.02 if shape == "disc" else 0.05
-    for hits in clusters.clusters:
-        est = estimate(hits, kind)
+    for c in clusters.clusters:
+        est = c.fit
         true = min(world.obstacles, key=lambda o: np.hypot(*(np.array(o.center) - est.center)))
-        assert np.hypot(*(np.array(est.center) - true.center)) < tol
+        assert type(est) is type(true)
+        assert np.hypot(*(np.array(est.center) - true.center)) < 1e-6
         if shape == "disc":
-            assert abs(est.radius - true.radius) < tol
+            assert abs(est.radius - true.radius) < 1e-6
         else:
-            assert np.abs(np.sort(est.semi_axes) - np.sort(true.semi_axes)).max() < tol
-            # the same ellipse: boundary points of the estimate lie on the true one
-            pts = est.outline(90)
-            assert np.abs(true.signed_distance(pts[:, 0], pts[:, 1])).max() < tol
-
-
-def _clusters_hit_by_hit(clusters, points, fits, join, resolution):
-    """HitClusters.add's rule written out plainly, one hit at a time (the reference)."""
-    from navesc_drake.model.lidar import _from_largest_gap, _near_boundary_all
-
-    clusters, changed = [np.asarray(c) for c in clusters], set()
-    pts = _from_largest_gap(np.asarray(points, dtype=float))
-    on_fit = [None if f is None else _near_boundary_all(f, pts, join) for f in fits]
-    for j, p in enumerate(pts):
-        raw = [float(np.min(np.hypot(c[:, 0] - p[0], c[:, 1] - p[1]))) for c in clusters]
-        d = [min(r, resolution * 1.0001) if i < len(on_fit) and on_fit[i] is not None and on_fit[i][j] else r
-             for i, r in enumerate(raw)]
-        best = int(np.argmin(d)) if d and min(d) < join else None
-        if best is None:
-            clusters.append(p[None, :])
-            changed.add(len(clusters) - 1)
-        elif raw[best] > resolution:
-            clusters[best] = np.vstack([clusters[best], p])
-            changed.add(best)
-    return clusters, changed
-
-
-def test_hit_clusters_follow_the_rule_hit_by_hit():
-    """HitClusters.add (one distance matrix kept current, and no loop for a scan that adds nothing)
-    gives exactly the clusters of the plain hit-by-hit rule, on noisy scans from random poses among
-    ellipses with the fits fed back; the range pre-filter of the detector's scan drops no hit."""
-    from dataclasses import replace
-
-    from navesc_drake.model.lidar import HitClusters, estimate, scan
-
-    world = load_scenario("particle_lidar_ellipses").make_world()
-    rng = np.random.default_rng(3)
-    clusters, fits, reference, unchanged = HitClusters(), [], [], 0
-    for n in range(60):
-        pose = rng.uniform(-2.5, 2.5, 2)
-        if world.clearance(*pose) < 0.05:
-            continue
-        noise = 0.01 * (n % 2)  # every other scan noise-free, and then taken twice: the second adds nothing
-        pts, _, _ = scan(world, pose, 180, 1.5, noise, np.random.default_rng(n))
-        within = tuple(o for o in world.obstacles if np.hypot(*(pose - o.center)) - o.bounding_radius <= 1.5)
-        near_only, _, _ = scan(replace(world, obstacles=within), pose, 180, 1.5, noise, np.random.default_rng(n))
-        assert np.array_equal(pts, near_only)
-        for _ in range(1 if noise else 2):
-            clusters, changed = clusters.add(pts, fits)
-            reference, expected = _clusters_hit_by_hit(reference, pts, fits, clusters.join_distance,
-                                                       clusters.resolution)
-            assert changed == expected
-            assert len(clusters.clusters) == len(reference)
-            assert all(np.array_equal(a, b) for a, b in zip(clusters.clusters, reference))
-            unchanged += len(pts) > 0 and not changed
-            fits = [estimate(c, "auto") if len(c) >= 8 else None for c in clusters.clusters]
-    assert len(clusters.clusters) >= len(world.obstacles) and unchanged > 5
-
-
-def test_hit_clusters_decide_a_hit_at_the_resolution_on_exact_distances():
-    """A scan is seen already when every hit lies within ``resolution`` of a held point (found with a
-    k-d tree): at exactly the resolution it is (<=), one ulp beyond it is not and the hit is added, as
-    the hit-by-hit rule decides on np.hypot."""
-    from navesc_drake.model.lidar import HitClusters
-
-    held = np.array([[0.5, 0.25], [0.75, 0.25]])  # binary fractions: the distances below are exact
-    clusters, _ = HitClusters(join_distance=0.5, resolution=0.125).add(held)
-    assert len(clusters.clusters) == 1 and len(clusters.clusters[0]) == 2
-    same, changed = clusters.add(np.array([[0.5, 0.375], [0.75, 0.125]]))  # 0.125 from a held point
-    assert changed == set() and same.clusters is clusters.clusters
-    hits = np.array([[0.5, np.nextafter(0.375, 1.0)], [0.75, 0.125]])
-    grown, changed = clusters.add(hits)
-    assert changed == {0} and len(grown.clusters[0]) == 3
-    reference, expected = _clusters_hit_by_hit(clusters.clusters, hits, [], 0.5, 0.125)
-    assert expected == changed and all(np.array_equal(a, b) for a, b in zip(grown.clusters, reference))
-
-
-def test_hit_clusters_leave_the_degenerate_cases_to_the_rule():
-    """Resolution 0 (a hit on a fitted boundary joins that cluster, though it lies on a point of
-    another) and non-finite hits (kept, not an error) are decided hit by hit, as the rule does."""
-    from navesc_drake.model.lidar import HitClusters
-
-    held = (np.array([[0.0, 0.0]]), np.array([[0.05, 0.0]]))
-    fits = (DiscObstacle((0.0, 0.0), 0.05), None)
-    hit = np.array([[0.05, 0.0]])
-    clusters, changed = HitClusters(held, 0.15, 0.0).add(hit, fits)
-    reference, expected = _clusters_hit_by_hit(list(held), hit, list(fits), 0.15, 0.0)
-    assert changed == expected == {0} and all(np.array_equal(a, b) for a, b in zip(clusters.clusters, reference))
-    with_nan, changed = HitClusters(held).add(np.array([[np.nan, 0.0]]))
-    assert changed == {2} and np.isnan(with_nan.clusters[2]).any()
-    again, changed = with_nan.add(np.array([[0.0, 0.0]]))  # a held non-finite point: no k-d tree, the rule
-    assert changed == set() and len(again.clusters) == 3
-    assert all(np.array_equal(a, b, equal_nan=True) for a, b in zip(again.clusters, with_nan.clusters))
+            assert np.abs(np.sort(est.semi_axes) - np.sort(true.semi_axes)).max() < 1e-6
+            pts = est.outline(90)  # the same ellipse: boundary points of the estimate lie on the true one
+            assert np.abs(true.signed_distance(pts[:, 0], pts[:, 1])).max() < 1e-6
 
 
 def test_lidar_run_maps_every_obstacle_and_reaches(tmp_path, capsys):

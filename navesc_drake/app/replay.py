@@ -97,7 +97,7 @@ def _record_hits(meshcat: Meshcat, result) -> None:
     """The lidar's hits at the end of the run (every cluster, thinned to 40 points), shown from the first
     lidar discovery on."""
     s = result.map_state
-    clusters = getattr(getattr(s, "clusters", None), "clusters", ()) if s is not None else ()
+    clusters = [c.points for c in getattr(getattr(s, "clusters", None), "clusters", ())] if s is not None else ()
     first = {}
     for record in (s.log if s is not None else ()):
         first.setdefault(record["obstacle"], float(record["time_s"]))

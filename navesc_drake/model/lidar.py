@@ -1,32 +1,73 @@
-"""A simulated 2-D range scanner and the estimation of obstacles from its hits.
+"""A simulated 2-D range scanner and the estimation of one obstacle from its hits.
 
-``scan`` ray-casts ``beams`` rays over 360 degrees from the robot against the true obstacles and the wall
-(each shape's own closed-form ray intersection), with optional Gaussian range noise. Hits on
-obstacles (not on the wall) are returned as points; ``HitClusters`` groups them by proximity (a new hit
-joins a cluster if it lies within ``join_distance`` of one of its points), and each cluster is fitted:
+``cast`` ray-casts ``beams`` rays over 360 degrees from the robot against the true obstacles and the wall
+(each shape's own closed-form ray intersection), with optional Gaussian range noise, and returns every beam
+(``Scan``): its measured range, and whether it returned from an obstacle within ``max_range``. A beam
+that returned nothing (or the wall) saw free space up to its range; one that hit an obstacle saw free space
+up to the hit. ``scan`` gives the obstacle hits alone, as points.
+
+The fits of a set of hits:
 
 * circle: the algebraic (Kasa) fit, least squares on x^2 + y^2 + D x + E y + F = 0;
 * ellipse: the direct least-squares ellipse fit (Fitzgibbon, Pilu & Fisher 1999, in the numerically
   stable form of Halir & Flusser 1998), converted to centre, semi-axes and rotation;
 * auto: the ellipse fit, replaced by the circle fit when its semi-axes differ by less than 5 %.
+
+How well the hits determine a fit: ``boundary_uncertainty`` propagates a range noise through the fit's
+least-squares problem (first order, in the fit's geometric distance) to the standard error of the fitted
+boundary's position all around it, seen and unseen. Which hits are one obstacle and
+which fits enter the map is ``lidar_map``'s rule.
 """
 
 from __future__ import annotations
 
-import functools
+import dataclasses
 import math
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from .disc import DiscObstacle
 from .ellipse import EllipseObstacle
 
-__all__ = ["HitClusters", "estimate", "fit_circle", "fit_ellipse", "scan"]
+__all__ = ["Scan", "boundary_uncertainty", "cast", "estimate", "fit_circle", "fit_ellipse", "refine", "residuals", "scan"]
 
 
-def scan(world, origin, beams: int, max_range: float, noise_std: float = 0.0, rng=None):
-    """One 360-degree scan: (hit points (N x 2), index of the obstacle each hit, ranges of all beams)."""
+@dataclasses.dataclass(frozen=True)
+class Scan:
+    """One 360-degree scan: every beam, in beam order (beam j at angle 2 pi j / beams)."""
+
+    origin: np.ndarray  # (2,) where the scan was taken
+    directions: np.ndarray  # (B, 2) unit directions
+    ranges: np.ndarray  # (B,) measured ranges (noise included), to an obstacle, the wall, or beyond max_range
+    obstacle: np.ndarray  # (B,) bool: the beam returned from an obstacle within max_range
+    max_range: float
+    noise_std: float = 0.0
+
+    @property
+    def beam_step(self) -> float:
+        """The angle between two consecutive beams [rad]."""
+        return 2.0 * math.pi / len(self.ranges)
+
+    @property
+    def hit_beams(self) -> np.ndarray:
+        """The indices of the beams that returned from an obstacle, in beam order."""
+        return np.flatnonzero(self.obstacle)
+
+    @property
+    def points(self) -> np.ndarray:
+        """The obstacle hits (N x 2), in beam order."""
+        j = self.hit_beams
+        return self.origin + self.ranges[j, None] * self.directions[j]
+
+    @property
+    def free_ends(self) -> np.ndarray:
+        """Where each beam's free space ends (B x 2): at its measured range, at most ``max_range``."""
+        reach = np.clip(self.ranges, 0.0, self.max_range)
+        return self.origin + reach[:, None] * self.directions
+
+
+def _cast(world, origin: np.ndarray, beams: int, max_range: float, noise_std: float, rng):
+    """(the Scan, the index of the obstacle each beam returned from, -1 for the wall)."""
     ang = np.linspace(0.0, 2.0 * np.pi, beams, endpoint=False)
     d = np.column_stack([np.cos(ang), np.sin(ang)])
     best = world.workspace.ray_distances(origin, d)
@@ -39,9 +80,20 @@ def scan(world, origin, beams: int, max_range: float, noise_std: float = 0.0, rn
     ranges = best.copy()
     if noise_std > 0:
         ranges = ranges + (rng if rng is not None else np.random.default_rng()).normal(0.0, noise_std, beams)
-    keep = (which >= 0) & (best <= max_range)
-    pts = np.asarray(origin, dtype=float) + ranges[keep, None] * d[keep]
-    return pts, which[keep], ranges
+    hit = (which >= 0) & (best <= max_range)
+    return Scan(origin, d, ranges, hit, float(max_range), float(noise_std)), which
+
+
+def cast(world, origin, beams: int, max_range: float, noise_std: float = 0.0, rng=None) -> Scan:
+    """One 360-degree scan of ``world`` from ``origin``: a beam returns from an obstacle when the nearest
+    shape along it is an obstacle within ``max_range`` (true range); its measured range carries the noise."""
+    return _cast(world, np.asarray(origin, dtype=float), beams, max_range, noise_std, rng)[0]
+
+
+def scan(world, origin, beams: int, max_range: float, noise_std: float = 0.0, rng=None):
+    """One 360-degree scan: (hit points (N x 2), index of the obstacle each hit, ranges of all beams)."""
+    s, which = _cast(world, np.asarray(origin, dtype=float), beams, max_range, noise_std, rng)
+    return s.points, which[s.obstacle], s.ranges
 
 
 def fit_circle(points) -> tuple[tuple[float, float], float]:
@@ -106,116 +158,130 @@ def estimate(points, fit: str = "auto"):
     return DiscObstacle(center, radius)
 
 
-@functools.lru_cache(maxsize=512)
-def _band(shape, margin: float) -> tuple:
-    """The shape grown and shrunk by ``margin`` (None if it has no inside left): built once per fit, which
-    every later scan reads (cached for the 512 latest fits, keyed by the shape's value: the frozen shapes
-    that ``estimate`` returns)."""
-    return shape.inflated(margin), None if shape.inradius <= margin else shape.inflated(-margin)
+def _circle_distance(params: np.ndarray, points: np.ndarray, jacobian: bool = False):
+    """Distance of each point to the circle (cx, cy, r), positive outside (and its Jacobian, N x 3)."""
+    dx, dy = points[:, 0] - params[0], points[:, 1] - params[1]
+    rho = np.hypot(dx, dy)
+    if not jacobian:
+        return rho - params[2]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        J = np.column_stack([-dx / rho, -dy / rho, -np.ones(len(rho))])
+    return rho - params[2], J
 
 
-def _near_boundary_all(shape, points: np.ndarray, margin: float) -> np.ndarray:
-    """Whether each point lies in the band between the shape shrunk and grown by ``margin`` (cheap, no
-    distance)."""
-    x, y = points[:, 0], points[:, 1]
-    grown, shrunk = _band(shape, float(margin))
-    outside = (np.asarray(shape.beta(x, y)) > 0) & (np.asarray(grown.beta(x, y)) > 0)
-    if shrunk is None:
-        return ~outside
-    return ~outside & (np.asarray(shrunk.beta(x, y)) >= 0)
+def _ellipse_distance(params: np.ndarray, points: np.ndarray, jacobian: bool = False):
+    """First-order (Sampson) distance of each point to the ellipse (p - c)^T [[A, B], [B, C]] (p - c) = 1,
+    params (cx, cy, A, B, C): F / |grad F|, exact to first order near the boundary, and smooth in the
+    parameters for every ellipse, a circle included (where a rotation angle would not be); with its
+    Jacobian (N x 5)."""
+    cx, cy, A, B, C = params
+    ux, uy = points[:, 0] - cx, points[:, 1] - cy
+    wx, wy = A * ux + B * uy, B * ux + C * uy  # grad F / 2
+    F = ux * wx + uy * wy - 1.0
+    g = 2.0 * np.hypot(wx, wy)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        d = F / g
+        if not jacobian:
+            return d
+        dF = [-2.0 * wx, -2.0 * wy, ux * ux, 2.0 * ux * uy, uy * uy]
+        dw = [(-A, -B), (-B, -C), (ux, 0.0), (uy, ux), (0.0, uy)]  # d(wx, wy) / d params
+        dg = [4.0 * (wx * ex + wy * ey) / g for ex, ey in dw]
+        J = np.column_stack([(f * g - F * h) / (g * g) for f, h in zip(dF, dg)])
+    return d, J
 
 
-def _from_largest_gap(points: np.ndarray) -> np.ndarray:
-    """A scan's hits (in beam order, around the circle) starting after the largest jump between
-    consecutive hits, the last to the first included: an obstacle seen across the beam at angle 0 is then
-    one contiguous run of hits, not two runs that would start two clusters."""
-    if len(points) < 3:
-        return points
-    jumps = np.hypot(*(np.roll(points, -1, axis=0) - points).T)
-    return np.roll(points, -(int(np.argmax(jumps)) + 1), axis=0)
+def _model(shape) -> tuple:
+    """(the distance function of the shape's fit model, its parameters)."""
+    if isinstance(shape, DiscObstacle):
+        return _circle_distance, np.array([*shape.center, shape.radius], dtype=float)
+    a, b, c = shape.quadric()[1]
+    return _ellipse_distance, np.array([*shape.center, a, b, c], dtype=float)
 
 
-class HitClusters:
-    """Lidar hits grouped by proximity; immutable (``add`` returns a new object). A hit within
-    ``resolution`` of a point already in its cluster adds nothing (the same surface seen again), which
-    bounds a cluster by its perimeter / resolution."""
+def _shape(model, params: np.ndarray):
+    """The shape of a model's parameters (None for a matrix that is not positive definite)."""
+    if model is _circle_distance:
+        return DiscObstacle((float(params[0]), float(params[1])), float(params[2])) if params[2] > 0 else None
+    evals, evecs = np.linalg.eigh(np.array([[params[2], params[3]], [params[3], params[4]]]))
+    if not np.all(evals > 0):
+        return None
+    axes = 1.0 / np.sqrt(evals)  # the first (smaller eigenvalue) is the major semi-axis
+    return EllipseObstacle((float(params[0]), float(params[1])), (float(axes[0]), float(axes[1])),
+                           float(math.atan2(evecs[1, 0], evecs[0, 0])))
 
-    def __init__(self, clusters: tuple = (), join_distance: float = 0.15, resolution: float = 0.01):
-        self.clusters = clusters  # tuple of (N_i x 2) arrays
-        self.join_distance = join_distance
-        self.resolution = resolution
-        self._tree = None  # a k-d tree of every cluster's points, once needed
 
-    def _all_seen(self, pts: np.ndarray) -> bool:
-        """Whether every hit lies within ``resolution`` (and ``join_distance``) of a point some cluster
-        holds. Exactly then ``add`` changes nothing, whatever the fits: a hit's nearest cluster by the
-        rule (at most ``resolution`` * 1.0001 on a fitted boundary, more than ``resolution`` when that is
-        positive) is then one of the clusters nearest to it, so it joins a cluster with a point within
-        ``resolution`` and adds nothing; a hit farther than ``resolution`` from every point adds itself
-        somewhere. Non-finite hits are left to the rule."""
-        if not self.resolution > 0 or not np.isfinite(pts).all():
-            return False  # (at resolution 0 a hit on a fitted boundary may join a farther cluster)
-        if self._tree is None:
-            held = np.vstack(self.clusters)
-            self._tree = cKDTree(held) if np.isfinite(held).all() else False
-        if self._tree is False:  # a cluster holds a non-finite hit: the rule decides hit by hit
-            return False
-        nearest, _ = self._tree.query(pts, k=1)
-        # the tree's distance may differ from np.hypot's (which the loop in ``add`` uses) in the last bits:
-        # a hit that close to a threshold is decided on np.hypot's distances to every held point
-        unsure = np.flatnonzero(np.minimum(np.abs(nearest - self.resolution), np.abs(nearest - self.join_distance))
-                                <= 1e-9 * self.join_distance)
-        if len(unsure):
-            held = self._tree.data
-            nearest[unsure] = np.hypot(pts[unsure, None, 0] - held[None, :, 0],
-                                       pts[unsure, None, 1] - held[None, :, 1]).min(axis=1)
-        return bool(np.all((nearest <= self.resolution) & (nearest < self.join_distance)))
+def refine(shape, points, tolerance: float = 0.0, iterations: int = 30):
+    """The fit moved to the least squares of its geometric distances (exact for a circle, Sampson's
+    first order for an ellipse), by Levenberg-Marquardt from ``shape``: the algebraic fits are biased on
+    a short noisy arc (measured: a direct ellipse fit of 52 hits with 2.2 times the squared residuals of
+    the true ellipse), while noise-free hits keep them where they are (their residuals are rounding).
 
-    def add(self, points, fits=()) -> tuple["HitClusters", set[int]]:
-        """The clusters with ``points`` added, and the indices of the clusters that changed. ``fits``
-        gives, per cluster, its fitted shape (or None): a hit within ``join_distance`` of that shape's
-        boundary joins the cluster too, so the far side of an obstacle seen later is not a new one.
+    A step solves (J^T J + lambda diag(J^T J)) dp = -J^T r and is kept only if it lowers the sum of
+    squares (lambda / 10), else lambda x 10; it ends after ``iterations`` tries, or once a kept step gains
+    less than ``tolerance`` or 1e-6 of the sum (our choice: well below what a test on the sum can tell).
+    On a short arc the sum's valley is flat and the parameters creep along it: a caller that tests the
+    sum against a noise variance gives a tenth of it as ``tolerance``."""
+    pts = np.asarray(points, dtype=float)
+    model, params = _model(shape)
+    r, J = model(params, pts, jacobian=True)
+    rss, lam = float(r @ r), 1e-3
+    for _ in range(iterations):
+        if not (np.isfinite(rss) and np.isfinite(J).all()) or rss == 0.0:
+            break
+        JtJ, g = J.T @ J, J.T @ r
+        try:
+            step = np.linalg.solve(JtJ + lam * np.diag(np.diag(JtJ)), -g)
+        except np.linalg.LinAlgError:
+            break
+        trial = params + step
+        r_t, J_t = model(trial, pts, jacobian=True)
+        rss_t = float(r_t @ r_t)
+        if not (rss_t < rss and _shape(model, trial) is not None):
+            lam *= 10.0
+            if lam > 1e8:
+                break
+            continue
+        done = rss - rss_t <= max(tolerance, 1e-6 * rss)
+        params, r, J, rss, lam = trial, r_t, J_t, rss_t, max(lam / 10.0, 1e-12)
+        if done:
+            break
+    out = _shape(model, params)
+    return shape if out is None else out
 
-        The hits join one at a time, in order (a hit may join a cluster that an earlier hit of the same
-        scan started). A hit joins the cluster nearest to it (its distance to the cluster's points, or
-        at most ``resolution`` on the cluster's fitted boundary) if that is within ``join_distance``,
-        and adds a point only if none of that cluster lies within ``resolution``; else it starts a
-        cluster. The distances of every hit to every cluster are one matrix, kept current as points are
-        added; a scan whose every hit is already seen changes nothing and needs no loop (``_all_seen``)."""
-        pts = _from_largest_gap(np.asarray(points, dtype=float))
-        clusters = list(self.clusters)
-        n, m = len(pts), len(clusters)
-        if m and n and self._all_seen(pts):
-            same = HitClusters(self.clusters, self.join_distance, self.resolution)
-            same._tree = self._tree
-            return same, set()
-        near = np.zeros((n, m), dtype=bool)
-        for i, shape in enumerate(fits[:m]):
-            if shape is not None:
-                near[:, i] = _near_boundary_all(shape, pts, self.join_distance)
-        raw = np.full((n, m), np.inf)
-        for i, c in enumerate(clusters):
-            raw[:, i] = np.hypot(pts[:, None, 0] - c[None, :, 0], pts[:, None, 1] - c[None, :, 1]).min(axis=1)
-        joined = self.resolution * 1.0001  # on the fitted obstacle: joins
-        added: dict[int, list] = {}  # cluster -> the hits it gains, in order
-        near_rows = near.tolist()
-        for j, p in enumerate(pts):
-            r = raw[j].tolist()  # the decision in plain floats: a handful of clusters
-            d = [min(v, joined) if on else v for v, on in zip(r, near_rows[j])]
-            best = min(range(len(d)), key=d.__getitem__) if d and min(d) < self.join_distance else None
-            if best is not None and r[best] <= self.resolution:
-                continue  # the same surface seen again
-            later = np.hypot(pts[j + 1 :, 0] - p[0], pts[j + 1 :, 1] - p[1])
-            if best is None:
-                best = len(clusters)
-                clusters.append(np.zeros((0, 2)))
-                column = np.full(n, np.inf)
-                column[j + 1 :] = later
-                raw = np.column_stack([raw, column])
-                near_rows = [row + [False] for row in near_rows]
-            else:
-                raw[j + 1 :, best] = np.minimum(raw[j + 1 :, best], later)
-            added.setdefault(best, []).append(p)
-        for c, hits in added.items():
-            clusters[c] = np.vstack([clusters[c], hits])
-        return HitClusters(tuple(clusters), self.join_distance, self.resolution), set(added)
+
+def residuals(shape, points) -> np.ndarray:
+    """The distance of each point to the fitted boundary (positive outside): exact for a circle, to first
+    order (F / |grad F|, Sampson) for an ellipse, which is what the fits' tests need near the boundary
+    and costs no root-finding."""
+    model, params = _model(shape)
+    return model(params, np.asarray(points, dtype=float))
+
+
+def boundary_uncertainty(shape, points, noise_std: float, samples: int = 72) -> tuple[np.ndarray, np.ndarray]:
+    """(``samples`` points of the fitted boundary (K x 2), the standard error [m] of the boundary's normal
+    position at each), when the hits ``points`` carry independent errors of ``noise_std`` along the
+    boundary's normal; inf everywhere where the hits do not determine the fit's parameters.
+
+    First order: the residuals r(p) of the fit's geometric distance, J = dr/dp at the hits, the parameters'
+    covariance noise_std^2 (J^T J)^-1, and at each boundary point b the normal shift g(b) = dr(b)/dp, whose
+    variance is g^T cov g. Circle: p = (cx, cy, r); ellipse: p = (cx, cy, A, B, C) of its matrix, which
+    stays smooth as the ellipse becomes a circle. The columns are scaled to unit norm, and a J^T J with a
+    condition number beyond 1e10 counts as undetermined (our choice: far beyond the conditioning of any
+    fit the hits constrain, and far from rounding, about 1e-16 relative)."""
+    pts = np.asarray(points, dtype=float)
+    model, params = _model(shape)
+    outline = shape.outline(samples + 1)[:-1]
+    undetermined = outline, np.full(samples, math.inf)
+    if len(pts) < len(params) or not np.isfinite(pts).all():
+        return undetermined
+    J = model(params, pts, jacobian=True)[1]
+    G = model(params, outline, jacobian=True)[1]
+    norms = np.linalg.norm(J, axis=0)
+    if not (np.isfinite(J).all() and np.all(norms > 0)):
+        return undetermined
+    J, G = J / norms, G / norms
+    JtJ = J.T @ J
+    if not np.linalg.cond(JtJ) <= 1e10:
+        return undetermined
+    variance = np.einsum("kj,jk->k", G, np.linalg.solve(JtJ, G.T))
+    return outline, noise_std * np.sqrt(np.maximum(variance, 0.0))

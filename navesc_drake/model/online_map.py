@@ -7,8 +7,12 @@ inflation, bumpless transfer); its ``MapState`` is immutable and every update re
 * proximity: obstacle i is discovered exactly when the robot comes within ``range`` of its boundary,
   i.e. when its margin m_i(q) = d_i(q) - range (d_i: signed distance to the boundary) turns non-positive;
   ``margins`` gives m_i for the undiscovered obstacles, so that a simulator can locate the crossing;
-* lidar: a scan ray-casts against the true obstacles (``lidar.scan``), clusters the hits, and maps each
-  cluster with enough hits by its fitted circle or ellipse, refitting it as hits arrive.
+* lidar: a scan ray-casts against the true obstacles (``lidar.cast``); ``lidar_map.LidarMapRule`` places
+  its hits in clusters (one per obstacle: a scan's hits merged with the clusters they overlap and are one
+  obstacle with) and accepts or refuses each cluster's fit. The map follows the clusters: one entry per
+  cluster with an accepted fit, added ("discovered", k by the policy), moved ("refined", when it moves by
+  a millimetre or by the fit's own standard error, whichever is more), removed when its cluster merges
+  into another ("merged", k kept) or when a beam crosses it ("withdrawn", k kept).
 
 Every map entry is inflated by ``inflation``. After a discovery k follows the policy (``k_policy``'s
 ``next_k``; the adaptive policy reads the true source field, an oracle the agent itself would not have).
@@ -31,7 +35,7 @@ import dataclasses
 
 import numpy as np
 
-from . import lidar
+from . import lidar, lidar_map
 from .detection import Lidar, Proximity
 from .k_policy import Increment
 from .log_barrier import psi
@@ -48,9 +52,8 @@ class MapState:
     discovered: tuple  # indices (into the true world) of discovered obstacles, in order
     log: tuple  # one dict per map update
     entries: tuple = ()  # for each map obstacle beyond the initial ones: the world index it came from
-    clusters: object = None  # lidar.HitClusters
-    cluster_entry: tuple = ()  # for each cluster: index into map.obstacles, or -1 if not mapped yet
-    cluster_fit: tuple = ()  # for each cluster: its fitted shape (not inflated), or None
+    clusters: object = None  # lidar_map.HitClusters (each cluster's hits and accepted fit)
+    cluster_entry: tuple = ()  # for each cluster: index into map.obstacles, or -1 if not mapped
     history: tuple = ()  # the map after each update, in the order of ``log``
 
 
@@ -83,6 +86,7 @@ class OnlineMap:
         self.barrier = bool(barrier)
         self.unknown = tuple(i for i, o in enumerate(world.obstacles) if not o.known)
         self._unknown_world = dataclasses.replace(world, obstacles=tuple(world.obstacles[i] for i in self.unknown))
+        self.lidar_rule = None if self.is_proximity else lidar_map.LidarMapRule.of(detection)
 
     @property
     def is_proximity(self) -> bool:
@@ -91,20 +95,22 @@ class OnlineMap:
 
     @property
     def max_entries(self) -> int:
-        """An upper bound on the map entries beyond the initial ones that a run can add: one per unknown
-        obstacle by proximity; for the lidar, a cluster per obstacle and as many again for split ones."""
+        """An upper bound on the map entries beyond the initial ones that a run usually holds at once: one
+        per unknown obstacle by proximity; for the lidar one per obstacle, and as many again for clusters
+        of one obstacle not merged yet (a map beyond it runs on the modular path)."""
         return len(self.unknown) * (1 if self.is_proximity else 2)
 
     @property
     def likely_entries(self) -> int:
-        """The entries a run usually adds (at most ``max_entries``): by proximity all of them; for the
-        lidar one per obstacle and one more, a split cluster (a compiled map holds this many slots first:
-        every slot costs each evaluation, and is built again with ``max_entries`` if the map outgrows it)."""
+        """The entries a run usually holds (at most ``max_entries``): by proximity all of them; for the
+        lidar one per obstacle and one more, a cluster not merged yet (a compiled map holds this many slots
+        first: every slot costs each evaluation, and is built again with ``max_entries`` if the map
+        outgrows it)."""
         return self.max_entries if self.is_proximity else min(len(self.unknown) + 1, self.max_entries)
 
     def initial(self) -> MapState:
         """The state at t = 0, before any discovery."""
-        return MapState(self.initial_map, (), (), (), lidar.HitClusters(), ())
+        return MapState(self.initial_map, (), (), (), lidar_map.HitClusters(), ())
 
     def margins(self, s: MapState, x, y) -> np.ndarray:
         """m_i = d_i(q) - range for each undiscovered unknown obstacle i (rows), at the points (x, y)
@@ -163,10 +169,12 @@ class OnlineMap:
         return int(np.argmin(d))
 
     def scan(self, s: MapState, t: float, q, f0: float) -> MapState:
-        """``s`` after the lidar scan taken at time t from q (the same object if the scan saw nothing).
+        """``s`` after the lidar scan taken at time t from q (the same object if the scan saw nothing new;
+        a state with the same ``map`` object if it changed only the clusters).
 
         The range noise of scan n = round(t rate) is drawn from a generator seeded by (seed, n):
-        reproducible, and independent of when or how often the scan is computed."""
+        reproducible, and independent of when or how often the scan is computed. The clusters follow
+        ``lidar_map.LidarMapRule.update``; the map follows the clusters (``_follow_clusters``)."""
         cfg = self.detection
         n = int(round(t * cfg.rate))
         rng = np.random.default_rng([cfg.seed, n])
@@ -179,40 +187,65 @@ class OnlineMap:
         if not within:
             return s
         world = dataclasses.replace(self._unknown_world, obstacles=within)
-        pts, _, _ = lidar.scan(world, q, cfg.beams, cfg.max_range, cfg.noise_std, rng)
-        if len(pts) == 0:
+        clusters, change = self.lidar_rule.update(s.clusters, lidar.cast(world, q, cfg.beams, cfg.max_range,
+                                                                          cfg.noise_std, rng))
+        if change is None:
             return s
-        clusters, changed = s.clusters.add(pts, s.cluster_fit)
-        grown = len(clusters.clusters) - len(s.cluster_entry)
-        cluster_entry = list(s.cluster_entry) + [-1] * grown
-        cluster_fit = list(s.cluster_fit) + [None] * grown
-        s = dataclasses.replace(s, clusters=clusters)
-        for c in sorted(changed):
-            s = self._map_cluster(s, c, clusters.clusters[c], cluster_entry, cluster_fit, t, q, f0)
-        return dataclasses.replace(s, cluster_entry=tuple(cluster_entry), cluster_fit=tuple(cluster_fit))
+        return self._follow_clusters(dataclasses.replace(s, clusters=clusters), change, t, q, f0)
 
-    def _map_cluster(self, s, c, hits, cluster_entry, cluster_fit, t, q, f0) -> MapState:
-        """``s`` with cluster c (``hits``) mapped or refined, if it has enough hits and its fit moved."""
-        cfg = self.detection
-        if len(hits) < cfg.min_hits:
-            return s
-        fit = lidar.estimate(hits, cfg.fit)
-        cluster_fit[c] = fit
-        est = fit.inflated(self.inflation)
-        world_index = self._nearest_world_obstacle(est)
-        entry = cluster_entry[c]
+    def _follow_clusters(self, s: MapState, change, t, q, f0) -> MapState:
+        """The map after the clusters changed: one entry per cluster with a fit, inflated. Where clusters
+        merged, the entry of the earliest stays and the others leave the map ("merged", k kept); a changed
+        cluster's fit enters the map ("discovered", k by the policy) or moves its entry ("refined") when
+        it differs from the entry by a millimetre or more. One log record per change, in that order."""
+        sources, changed = change
+        held = [sorted(e for e in (s.cluster_entry[i] for i in src) if e >= 0) for src in sources]
+        gone = sorted((g, h[0]) for h in held for g in h[1:])  # (entry leaving, the entry it merges into)
+        for g, kept in reversed(gone):  # from the last entry down: the indices below stay valid
+            s = self._remove_entry(s, g, kept, t, q, f0)
+        removed = [g for g, _ in gone]
+        entry = [h[0] - sum(g < h[0] for g in removed) if h else -1 for h in held]
+        for c in sorted(changed):
+            if s.clusters.clusters[c].fit is not None:
+                s, entry[c] = self._map_fit(s, s.clusters.clusters[c], entry[c], t, q, f0)
+            elif entry[c] >= 0:  # its fit is no longer borne out: the entry leaves the map
+                s = self._remove_entry(s, entry[c], None, t, q, f0)
+                entry = [-1 if e == entry[c] else e - 1 if e > entry[c] else e for e in entry]
+        return dataclasses.replace(s, cluster_entry=tuple(entry))
+
+    def _remove_entry(self, s: MapState, gone: int, kept, t, q, f0) -> MapState:
+        """``s`` without map entry ``gone``: merged into entry ``kept`` (their clusters are one now), or
+        withdrawn (``kept`` None: its cluster's hits no longer bear its fit out)."""
+        n0 = len(self.initial_map.obstacles)
+        obstacles = s.map.obstacles[:gone] + s.map.obstacles[gone + 1:]
+        kind, world_index = ("withdrawn", s.entries[gone - n0]) if kept is None else ("merged", s.entries[kept - n0])
+        new, record = self._with_obstacles(s, obstacles, kind, world_index, t, q, f0,
+                                           removed=s.map.obstacles[gone].describe())
+        entries = s.entries[:gone - n0] + s.entries[gone - n0 + 1:]
+        return dataclasses.replace(s, map=new, log=s.log + (record,), history=s.history + (new,),
+                                   entries=entries, discovered=entries)
+
+    def _map_fit(self, s: MapState, cluster, entry: int, t, q, f0):
+        """(``s`` with the cluster's fit in the map at ``entry`` (-1: a new entry), the entry's index). An
+        entry moves only when the fit differs from it by a millimetre, or by the fit's own standard error
+        if that is more: a refit within its uncertainty is no news."""
+        est = cluster.fit.inflated(self.inflation)
         obstacles = list(s.map.obstacles)
-        if entry >= 0 and obstacles[entry].same_as(est, 1e-3):
-            return s  # the refit moved nothing by a millimetre: keep the map
+        if entry >= 0 and obstacles[entry].same_as(est, max(1e-3, cluster.fit_error)):
+            return s, entry
+        world_index = self._nearest_world_obstacle(est)
+        n0 = len(self.initial_map.obstacles)
+        entries = list(s.entries)
         if entry < 0:
             obstacles.append(est)
-            kind = "discovered"
-            cluster_entry[c] = len(obstacles) - 1
+            entries.append(world_index)
+            kind, entry = "discovered", len(obstacles) - 1
         else:
             obstacles[entry] = est
+            entries[entry - n0] = world_index
             kind = "refined"
         new, record = self._with_obstacles(s, tuple(obstacles), kind, world_index, t, q, f0,
-                                           hits=int(len(hits)), estimate=est.describe())
-        found = (world_index,) if kind == "discovered" else ()
+                                           hits=int(len(cluster.points)), estimate=est.describe())
+        entries = tuple(entries)
         return dataclasses.replace(s, map=new, log=s.log + (record,), history=s.history + (new,),
-                                   discovered=s.discovered + found, entries=s.entries + found)
+                                   entries=entries, discovered=entries), entry

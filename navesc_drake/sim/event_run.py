@@ -8,7 +8,7 @@ chunk:
 * a proximity discovery: some margin m_i(q) = d_i(q) - range of an undiscovered obstacle turns
   non-positive (``OnlineMap.margins``);
 * a collision: the footprint's clearance to the wall or to a real obstacle turns non-positive;
-* a lidar scan that changes the map (scans at t = n / rate; those that only add hits to clusters are
+* a lidar scan that changes the map (scans at t = n / rate; those that change only the clusters are
   applied as they come).
 
 Looking costs about as much for eight chunks as for one (it is Python, called once), so on a fixed map,
@@ -431,8 +431,8 @@ def run_compiled_loop(scenario, duration: float, progress=None, watch_factory=No
         (simulator, log times, signals dict with ``map_state``, ``stop`` and ``watch`` where they apply,
         (steps, derivative evaluations) of the whole run).
 
-    The loop is compiled with the map slots a run usually needs; a map that outgrows them (a lidar
-    cluster split more than once) is run again from t = 0 with every slot it could need, the same
+    The loop is compiled with the map slots a run usually needs; a map that outgrows them (a lidar map
+    holding two or more clusters of one obstacle at once) is run again from t = 0 with every slot it could need, the same
     equations (an empty slot is beta_i = 1): the signals then hold ``recompiled`` (why, and when), the
     work counts both runs, and ``progress`` starts again from 0. SlotOverflow only if even those slots do
     not suffice.

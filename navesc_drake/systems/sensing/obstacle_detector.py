@@ -8,9 +8,9 @@ that apply the rules of ``model.online_map.OnlineMap``:
   undiscovered obstacle has a witness function w_i(q) = d_i(q) - range (d_i: signed distance to the
   boundary), positive then non-positive, so the simulator isolates the crossing time; obstacles already
   within range at t = 0 are discovered by an initialization event.
-* lidar: a periodic update at the scan rate ray-casts against the true obstacles (``lidar.scan``), clusters
-  the hits, and maps each cluster with enough hits by its fitted circle or ellipse, refitting it as hits
-  arrive. Clusters are associated with true obstacles only for the log (nearest centre), never for the fit.
+* lidar: a periodic update at the scan rate ray-casts against the true obstacles (``lidar.cast``) and
+  applies the map rule of ``model.lidar_map`` (one cluster per obstacle, each cluster's fit accepted or
+  refused). Clusters are associated with true obstacles only for the log (nearest centre), never for the fit.
 
 Every map entry is inflated by ``inflation`` (robot radius + guard). After an update, k follows the
 policy (a ``model.k_policy`` variant's ``next_k``; the adaptive policy checks phi with the true source potential, an oracle the
