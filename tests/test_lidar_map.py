@@ -9,6 +9,7 @@ a fit must show to be accepted, what counts as a hit seen again).
 import dataclasses
 import functools
 import math
+import types
 
 import numpy as np
 import pytest
@@ -308,3 +309,48 @@ def test_a_hit_seen_again_is_dropped_whatever_its_range_error(monkeypatch):
     spread = float(np.mean(disc.signed_distance(*by_distance.clusters[0].points.T) ** 2)) / 0.01**2
     assert spread > 1.2
 
+
+# ---- the sweep's map columns ---------------------------------------------------------------------------
+
+
+def test_a_sweep_run_reports_its_map_against_the_true_obstacles():
+    """``run_one`` on a lidar base: the row holds the final map's entries, the unknown obstacles, those
+    matched, duplicates and phantoms (entries = matched + duplicates + phantoms), as ``map_accuracy``
+    gives for that run; a known map has none of them; and the totals per grid point add the rows up."""
+    from navesc_drake.app.sweep import MAP_FIELDS, run_one, summarize_rows
+    from navesc_drake.config.random_worlds import RandomWorldConfig, random_world
+    from navesc_drake.config.sweep_spec import apply
+
+    base = load_scenario("particle_lidar")
+    generator = dataclasses.asdict(RandomWorldConfig(unknown=True))
+    row = run_one(base.to_yaml(), generator, {"lidar_noise": 0.01}, 3, 30.0)
+    sc = dataclasses.replace(random_world(apply(base, {"lidar_noise": 0.01}), RandomWorldConfig(unknown=True), 3),
+                             duration=30.0)
+    assert sc.detection.noise_std == 0.01
+    r = simulate(sc)
+    acc = map_accuracy(sc.make_world(), r.final_map, 0, sc.navigation.inflation)
+    assert {field: row[field] for field in MAP_FIELDS} == {field: acc[key] for field, key in MAP_FIELDS.items()}
+    assert row["map_entries"] == row["obstacles_matched"] + row["duplicates"] + row["phantoms"] >= 1
+    assert row["unknown_obstacles"] == 5
+    known = run_one(load_scenario("particle_static").to_yaml(), dataclasses.asdict(RandomWorldConfig()), {}, 3, 5.0)
+    assert all(known[field] is None for field in MAP_FIELDS)
+
+    sweep = types.SimpleNamespace(points=[{}], base=base)  # the two attributes summarize_rows reads
+    (total,) = summarize_rows(sweep, [dict(row, point=0), dict(row, point=0)])
+    assert all(total[field] == 2 * row[field] for field in MAP_FIELDS)
+
+
+def test_the_bundled_lidar_noise_sweep_and_its_grid_field(tmp_path):
+    """lidar_noise: four range noise levels on 20 unknown worlds of particle_lidar; the grid field sets
+    the lidar's noise_std, and on a base without a lidar it is a one-line error naming the field."""
+    from navesc_drake.config.sweep_spec import load_sweep
+    from navesc_drake.errors import ScenarioError
+
+    sweep = load_sweep("lidar_noise")
+    assert sweep.varied == ["lidar_noise"] and sweep.spec.worlds.count == 20 and len(sweep.runs()) == 80
+    assert [sweep.scenario(p, 0).detection.noise_std for p in sweep.points] == [0.0, 0.01, 0.02, 0.03]
+    spec = tmp_path / "bad.yaml"
+    spec.write_text("base: particle_static\nworlds: {count: 2}\ngrid:\n  lidar_noise: [0.01]\n")
+    with pytest.raises(ScenarioError) as err:
+        load_sweep(spec)
+    assert err.value.field == "grid.lidar_noise" and "\n" not in str(err.value)

@@ -490,6 +490,9 @@ def _cmd_sweep(args) -> int:
               f"{p['collisions']:>8} {med:>9} {length(p['min_clearance_m']):>10}")
         if p["errors"]:
             print(f"  {p['errors']} run(s) failed; see the status column of results.csv")
+        if p["map_entries"] is not None:
+            print(f"  map: {p['map_entries']} entries for {p['unknown_obstacles']} obstacles, "
+                  f"{p['obstacles_matched']} matched, {p['duplicates']} duplicates, {p['phantoms']} phantoms")
     print(f"-> {args.out}")
     return 0
 

@@ -1,6 +1,8 @@
 """Running a sweep: each (grid point, seed) simulated in its own process (``simulate``, the fast path where
 it applies), on all local cores by default, or on a Dask cluster given its scheduler address; one CSV row
-per run, a summary per grid point, and two plots."""
+per run, a summary per grid point, and two plots. A run with an online map also reports its final map
+against the true obstacles (``analysis.map_accuracy``): entries, obstacles matched, duplicates (an entry
+matched to an obstacle already matched), phantoms (an entry matched to none)."""
 
 from __future__ import annotations
 
@@ -20,17 +22,21 @@ from ..errors import ScenarioError
 from .output_folder import output_folder
 from .progress import Progress
 
-__all__ = ["RESULT_FIELDS", "execute", "label", "run_one", "summarize_rows", "write"]
+__all__ = ["MAP_FIELDS", "RESULT_FIELDS", "execute", "label", "run_one", "summarize_rows", "write"]
 
 RESULT_FIELDS = (
     "reached", "time_to_reach_s", "final_error_m", "min_clearance_m", "collided", "status",
     "implementation", "wall_time_s", "simulated_s",
+    "unknown_obstacles", "map_entries", "obstacles_matched", "duplicates", "phantoms",
 )
+MAP_FIELDS = {"unknown_obstacles": "obstacles", "map_entries": "entries", "obstacles_matched": "matched",
+              "duplicates": "duplicates", "phantoms": "phantoms"}  # row field -> ``map_accuracy`` key
 
 
 def run_one(base_yaml: str, generator: dict, params: dict, seed: int, duration: float,
             stop_when_reached: bool = False) -> dict:
     """Simulate one world (in a worker process): the CSV row's results."""
+    from ..analysis.map_accuracy import map_accuracy
     from ..sim.simulation import simulate
 
     t0 = time.perf_counter()
@@ -38,11 +44,17 @@ def run_one(base_yaml: str, generator: dict, params: dict, seed: int, duration: 
         base = parse_scenario(base_yaml)
         sc = random_world(apply(base, params), RandomWorldConfig(**generator), seed)
         sc = dataclasses.replace(sc, duration=duration, stop_when_reached=sc.stop_when_reached or stop_when_reached)
-        s = simulate(sc).summary
+        result = simulate(sc)
+        s = result.summary
     except Exception as err:  # one failed world is a row, not the end of the sweep
         return {"reached": False, "time_to_reach_s": None, "final_error_m": None, "min_clearance_m": None,
                 "collided": False, "status": "error: " + (str(err).splitlines() or [type(err).__name__])[0][:200],
-                "implementation": "", "wall_time_s": round(time.perf_counter() - t0, 3), "simulated_s": None}
+                "implementation": "", "wall_time_s": round(time.perf_counter() - t0, 3), "simulated_s": None,
+                **dict.fromkeys(MAP_FIELDS)}
+    accuracy = {}
+    if result.map_state is not None:  # an online map: its entries against the true obstacles
+        accuracy = map_accuracy(sc.make_world(), result.final_map, len(sc.make_obstacle_map().obstacles),
+                                sc.navigation.inflation)
     return {
         "reached": s["reached"],
         "time_to_reach_s": s["time_to_reach_s"],
@@ -53,6 +65,7 @@ def run_one(base_yaml: str, generator: dict, params: dict, seed: int, duration: 
         "implementation": s["run"]["implementation"],
         "wall_time_s": round(time.perf_counter() - t0, 3),
         "simulated_s": float(s["run"]["duration_s"] if s["stopped_when_reached_s"] is None else s["stopped_when_reached_s"]),
+        **{field: accuracy.get(key) for field, key in MAP_FIELDS.items()},
     }
 
 
@@ -124,8 +137,19 @@ def execute(sweep: Sweep, scheduler: str = "", workers: int = 0, progress: bool 
     return rows
 
 
+def _map_totals(rows: list[dict]) -> dict:
+    """The map fields summed over ``rows`` (None where no row has an online map)."""
+    out = {}
+    for field in MAP_FIELDS:
+        values = [r.get(field) for r in rows if r.get(field) is not None]
+        out[field] = sum(values) if values else None
+    return out
+
+
 def summarize_rows(sweep: Sweep, rows: list[dict]) -> list[dict]:
-    """Per grid point: runs, reached, success rate, collisions, time-to-reach and clearance statistics."""
+    """Per grid point: runs, reached, success rate, collisions, time-to-reach and clearance statistics, and
+    for online maps the totals of ``MAP_FIELDS`` (entries, true obstacles matched, duplicates, phantoms:
+    ``analysis.map_accuracy``)."""
     out = []
     for i, params in enumerate(sweep.points or [{}]):
         mine = [r for r in rows if r["point"] == i]
@@ -144,6 +168,7 @@ def summarize_rows(sweep: Sweep, rows: list[dict]) -> list[dict]:
             "errors": sum(str(r["status"]).startswith("error") for r in mine),
             "wall_time_s": round(sum(r["wall_time_s"] for r in mine), 2),
             "simulated_s": round(sum(r.get("simulated_s") or 0.0 for r in mine), 2),
+            **_map_totals(mine),
         })
     return out
 

@@ -11,6 +11,7 @@ grid times the seeds.
     loop         esc.loop (!Paper {}, !Normalized {...}, ...)   speed  esc.loop.speed (normalized loops)
     k_policy     navigation.k_policy (!Fixed {}, !Increment {}, !Adaptive {...})
     k0_weight    navigation.k0_weight (phi_0's weight while k = 0)
+    lidar_noise  detection.noise_std (the lidar's range noise; a base with detection: !Lidar only)
 """
 
 
@@ -22,6 +23,7 @@ import typing
 from pathlib import Path
 
 from ..errors import ScenarioError
+from ..model.detection import Lidar
 from ..model.k_policy import KPolicy
 from .esc import LoopSpec
 from .loading import bundled_scenarios, load_scenario, read_text, read_yaml
@@ -65,6 +67,7 @@ class GridConfig:
     speed: list[float] = dataclasses.field(default_factory=list)
     k_policy: list[KPolicy] = dataclasses.field(default_factory=list)
     k0_weight: list[float] = dataclasses.field(default_factory=list)
+    lidar_noise: list[float] = dataclasses.field(default_factory=list)
 
 
 @dataclasses.dataclass
@@ -86,6 +89,11 @@ def _set_speed(sc: Scenario, v: float) -> None:
         sc.esc = dataclasses.replace(sc.esc, loop=dataclasses.replace(sc.esc.loop, speed=v))
 
 
+def _set_lidar_noise(sc: Scenario, v: float) -> None:
+    if isinstance(sc.detection, Lidar):  # a range noise exists only for a lidar (the grid check says so)
+        sc.detection = dataclasses.replace(sc.detection, noise_std=v)
+
+
 def _setter(section: str, field: str):
     def set_value(sc: Scenario, v) -> None:
         setattr(sc, section, dataclasses.replace(getattr(sc, section), **{field: v}))
@@ -104,6 +112,7 @@ GRID_FIELDS = {
     "speed": (lambda sc: getattr(sc.esc.loop, "speed", None), _set_speed),
     "k_policy": (lambda sc: sc.navigation.k_policy.name, _setter("navigation", "k_policy")),
     "k0_weight": (lambda sc: sc.navigation.k0_weight, _setter("navigation", "k0_weight")),
+    "lidar_noise": (lambda sc: sc.detection.noise_std if isinstance(sc.detection, Lidar) else None, _set_lidar_noise),
 }
 
 
@@ -256,6 +265,8 @@ def _check_grid_values(sweep: Sweep, fail) -> None:
     loops = sweep.spec.grid.loop or [sweep.base.esc.loop]
     if sweep.spec.grid.speed and not any(loop.normalized for loop in loops):
         fail("grid.speed", "a speed applies to a normalized loop (esc.loop: !Normalized) only")
+    if sweep.spec.grid.lidar_noise and not isinstance(sweep.base.detection, Lidar):
+        fail("grid.lidar_noise", "a lidar noise applies to a base scenario with detection: !Lidar only")
 
 
 def load_sweep(path: typing.Union[str, Path]) -> Sweep:
