@@ -26,6 +26,9 @@ esc:
   h: 20.0                   # paper: h = 20 rad/s
 navigation:
   k: 0.0                    # paper (mecanum run): k = 0 while no obstacle is known
+  k0_weight: 0.1            # paper (mecanum run): phi_0 = 0.1 f0 / (0.1 f0 + beta_0), as in
+                            # particle_lidar_ellipses (where with w = 1 the faster particle meets an
+                            # obstacle the noisy lidar has not yet fitted)
   k_policy: !Adaptive       # our choice: the smallest k with no spurious minimum and k >= n + 1 (k_policy.py)
     k_max: 30               # our choice
     k_above_obstacles: true # our choice: below n + 1, phi is a plateau beyond the n mapped obstacles
