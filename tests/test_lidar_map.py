@@ -55,6 +55,7 @@ def _ellipse_world_run(noise: float = 0.0, min_hits: int = 8):
     return sc, simulate(sc)
 
 
+@pytest.mark.slow
 def test_the_ellipse_world_maps_five_obstacles_once_each():
     """particle_lidar_ellipses, 150 s, noise-free: five entries for the five obstacles, each the true
     ellipse (inflated) to 1e-6 m, and k = n + 1 = 6 for the adaptive policy (two fits of obstacle 0 from
@@ -72,6 +73,7 @@ def test_the_ellipse_world_maps_five_obstacles_once_each():
     assert r.summary["reached"] and not r.summary["collided"]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("noise", [0.005, 0.01, 0.02])
 def test_range_noise_gives_no_phantom_and_no_duplicate(noise):
     """The ellipse world with range noise of 5 mm to 2 cm (up to 13 % of the thinnest semi-axis): still
@@ -90,6 +92,7 @@ def test_range_noise_gives_no_phantom_and_no_duplicate(noise):
     assert r.summary["reached"] and not r.summary["collided"]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("noise", [0.0, 0.01])
 def test_min_hits_one_gives_no_phantom_and_no_duplicate(noise):
     """min_hits: 1 (a fit from any cluster): a fit still needs one hit more than its parameters and must
@@ -108,6 +111,7 @@ def test_min_hits_one_gives_no_phantom_and_no_duplicate(noise):
         assert all(h["phantoms"] == h["duplicates"] == 0 for h in history) and r.summary["map"]["k"] == 6.0
 
 
+@pytest.mark.slow
 def test_the_modular_detector_and_the_fast_runner_build_the_same_map():
     """The ObstacleDetector (modular path) and the event runner (fast path) apply the same rule: over the
     first 15 s of the ellipse world (which hold the scan that used to split obstacle 0) the same map
@@ -313,6 +317,7 @@ def test_a_hit_seen_again_is_dropped_whatever_its_range_error(monkeypatch):
 # ---- the sweep's map columns ---------------------------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_a_sweep_run_reports_its_map_against_the_true_obstacles():
     """``run_one`` on a lidar base: the row holds the final map's entries, the unknown obstacles, those
     matched, duplicates and phantoms (entries = matched + duplicates + phantoms), as ``map_accuracy``
@@ -340,6 +345,7 @@ def test_a_sweep_run_reports_its_map_against_the_true_obstacles():
     assert all(total[field] == 2 * row[field] for field in MAP_FIELDS)
 
 
+@pytest.mark.slow
 def test_the_bundled_lidar_noise_sweep_and_its_grid_field(tmp_path):
     """lidar_noise: four range noise levels on 20 unknown worlds of particle_lidar; the grid field sets
     the lidar's noise_std, and on a base without a lidar it is a one-line error naming the field."""
