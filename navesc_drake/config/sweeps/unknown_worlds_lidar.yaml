@@ -18,6 +18,7 @@ worlds:
     point_clearance: 0.3  # our choice: obstacle to start and to source [m]
     unknown: true  # our choice: every obstacle unknown, to be discovered
 grid:
+  k0_weight: [1.0]  # the default (navigation.k0_weight), not the base's paper value 0.1
   C: [-10.0]  # paper: the particle run's C (the base's -50 is for its own world and loop)
   loop: [!Normalized {}]  # our choice: the LogBarrier + speed-normalised ESC
   k_policy: [!Adaptive {k_max: 30, k_above_obstacles: true}]  # our choice: the smallest k with no spurious
