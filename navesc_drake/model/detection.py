@@ -27,9 +27,14 @@ class Proximity:
 
 @dataclasses.dataclass
 class Lidar:
-    """A 2-D range scanner ray-cast against the true obstacles; hits clustered and fitted.
+    """A 2-D range scanner ray-cast against the true obstacles; hits clustered and fitted by the map rule
+    of ``model.lidar_map`` (one entry per obstacle, phantom fits refused).
 
-    ``fit``: circle, ellipse, or auto (the ellipse when its fitted axes differ by more than 5 %).
+    ``fit``: circle; ellipse (the ellipse fit where it explains the hits better than a circle by more than
+    chance and the hits determine it, else the circle); or auto (as ellipse, and the circle when the
+    ellipse's semi-axes differ by less than 5 %). ``min_hits``: hits a cluster needs before its fit may
+    enter the map (and at least one more than the fit's parameters: 4 for a circle, 6 for an ellipse).
+    ``noise_std``: also what the map rule takes the range noise to be.
     """
 
     name = "lidar"

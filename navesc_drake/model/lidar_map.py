@@ -37,9 +37,13 @@ is (one or two hits always are): two obstacles side by side, or one behind anoth
    obstacles seen from different sides, which no beam refutes, is no one ellipse; one stray hit of the
    next obstacle, which a sum over many hits would hide, is no hit of it;
 3. or, where one of them has an accepted fit (the *strong* test: the union must be shown to be one),
-   the hits lie on one of those fits (chi^2 with N degrees of freedom), or have an accepted fit of their
-   own (conditions 2 to 4 below). A short arc fits ellipses of many shapes, one of which may pass near
-   a few hits of the next obstacle: only a shape the hits determine may take hits in.
+   the hits lie on one of those fits (the residual tests of 2. with N degrees of freedom), or have an
+   accepted fit of their own (conditions 2 to 4 below), or come from two clusters whose accepted fits,
+   each shrunk by 3 standard errors of its boundary (3. below), still overlap, and pass 2.: obstacles
+   are disjoint, so two such entries cannot both be right (a circle standing in for an ellipse, and a
+   few hits of the same ellipse that the circle does not explain). A short arc fits ellipses of many
+   shapes, one of which may pass near a few hits of the next obstacle: only a shape the hits determine
+   may take hits in.
 
 **Placing a piece.** The clusters a piece *overlaps*: those holding a hit within the reach
 R = 2 max_range sin(dphi) + 3 sqrt(2) sigma of one of its hits (two beams' spacing at the largest range:
@@ -82,11 +86,15 @@ determined) stays: it still covers the obstacle, and withdrawing it would leave 
 (measured: a collision on the bundled ellipse world at sigma = 1 cm).
 
 Every number here that is not the user's (``beams``, ``max_range``, ``noise_std``, ``min_hits``,
-``fit``) is a constant below, marked "our choice" with its reason. Limits, measured on random worlds of
-five discs and ellipses (semi-axes 0.05 to 0.45 m) toured at 0.35 m, 180 beams, 1.5 m: no phantom and
-no duplicate from sigma = 0 to 2 cm; from 3 cm on (a few times the thinner obstacles' half-thickness
-over 3 sigma) the tests cannot always tell close obstacles apart, and some obstacles stay unmapped
-(refused) rather than mapped wrong.
+``fit``) is a constant below, marked "our choice" with its reason.
+
+Limits, measured on seeded random worlds of five discs and ellipses (semi-axes 0.05 to 0.45 m, aspect up
+to 3, gaps 3 to 30 cm) toured at 0.35 m from every obstacle, 180 beams, 1.5 m, fit auto, 200 obstacles:
+no phantom, no duplicate and none unmapped at sigma = 0, 5 mm and 1 cm (with ``min_hits`` 8 or 1; with
+360 or 720 beams on 100 of them); at 2 cm 2 duplicates and 1 unmapped; at 3 cm (3 sigma is then the
+half-thickness of the thinner ellipses) 5 phantoms, 7 duplicates and 7 unmapped: the tests can no longer
+tell the hits of close or thin obstacles apart. With 90 beams (4 degrees) at 1 cm: 3 duplicates in 100 obstacles. Disc
+worlds with circle fits: clean to 2 cm, at 3 cm 3 phantoms and 2 duplicates in 200 obstacles.
 """
 
 from __future__ import annotations

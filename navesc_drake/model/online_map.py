@@ -95,9 +95,9 @@ class OnlineMap:
 
     @property
     def max_entries(self) -> int:
-        """An upper bound on the map entries beyond the initial ones that a run usually holds at once: one
-        per unknown obstacle by proximity; for the lidar one per obstacle, and as many again for clusters
-        of one obstacle not merged yet (a map beyond it runs on the modular path)."""
+        """The most map entries beyond the initial ones that a compiled run holds slots for: one per unknown
+        obstacle by proximity; for the lidar one per obstacle, and as many again for clusters of one
+        obstacle not merged yet, or phantoms (a map beyond it runs on the modular path)."""
         return len(self.unknown) * (1 if self.is_proximity else 2)
 
     @property
@@ -196,8 +196,9 @@ class OnlineMap:
     def _follow_clusters(self, s: MapState, change, t, q, f0) -> MapState:
         """The map after the clusters changed: one entry per cluster with a fit, inflated. Where clusters
         merged, the entry of the earliest stays and the others leave the map ("merged", k kept); a changed
-        cluster's fit enters the map ("discovered", k by the policy) or moves its entry ("refined") when
-        it differs from the entry by a millimetre or more. One log record per change, in that order."""
+        cluster's fit enters the map ("discovered", k by the policy) or moves its entry ("refined", see
+        ``_map_fit``); a cluster whose fit a beam crossed leaves it ("withdrawn", k kept). One log record
+        per change, in that order."""
         sources, changed = change
         held = [sorted(e for e in (s.cluster_entry[i] for i in src) if e >= 0) for src in sources]
         gone = sorted((g, h[0]) for h in held for g in h[1:])  # (entry leaving, the entry it merges into)
