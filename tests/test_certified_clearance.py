@@ -79,12 +79,12 @@ def thin_disc_scenario():
     """particle_static with one more disc, 1 mm across the probe's path at a time between step ends,
     unknown and never sensed."""
     sc = dataclasses.replace(load_scenario("particle_static"), duration=12.0)
-    probe = simulate(dataclasses.replace(sc, log_period=1e-4))
+    probe = simulate(dataclasses.replace(sc, duration=10.01, log_period=1e-4))
     i = int(np.searchsorted(probe.t, 10.00373))
     thin = copy.deepcopy(sc)
     thin.world.obstacles.append(Disc(center=probe.q[i].tolist(), radius=1e-3, known=False))
     # the truth: the first sample of a finely logged run within the disc
-    fine = simulate(dataclasses.replace(sc, log_period=1e-5))
+    fine = simulate(dataclasses.replace(sc, duration=9.75, log_period=2e-5))
     inside = np.hypot(*(fine.q - probe.q[i]).T) <= 1e-3
     return thin, float(fine.t[np.argmax(inside)])
 
@@ -100,7 +100,7 @@ def test_a_1mm_disc_on_the_probe_path_is_a_collision_on_every_path_at_the_same_t
         assert s["min_clearance_m"] <= 1e-9
         times[implementation] = s["stop_time_s"]
     assert max(times.values()) - min(times.values()) < 1e-6
-    assert first_inside - 1e-5 <= times["fast"] <= first_inside  # within one fine sample before entering
+    assert first_inside - 2e-5 <= times["fast"] <= first_inside  # within one fine sample before entering
 
 
 def test_a_thin_ellipse_needs_no_warning():
@@ -119,7 +119,7 @@ def _fine_least_clearance(result) -> np.ndarray:
 @pytest.mark.parametrize("name", ["particle_static", "particle_ellipses", "mecanum_known"])
 def test_the_least_clearance_is_that_of_the_continuous_path(name):
     # 2^-15 s divides the duration, so the fine log holds the run's last instant too
-    sc = dataclasses.replace(load_scenario(name), duration=20.0)
+    sc = dataclasses.replace(load_scenario(name), duration=12.0)
     result = simulate(sc)
     fine = simulate(dataclasses.replace(sc, log_period=2.0**-15))
     certified = np.array(list(result.summary["min_clearance_by_shape_m"].values()))

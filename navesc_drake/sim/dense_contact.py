@@ -27,6 +27,7 @@ from ..model.certified_clearance import ClearanceSearch, acceleration_bounds, po
 __all__ = ["DenseContact", "continuous_offset"]
 
 TOUCH_M = 1e-9  # the robot touches a shape when its clearance is within 1e-9 m of 0
+NEWTON_S = 1e-9  # our choice: the contact's time is taken as found once a Newton step would move it less
 MAX_REDOS = 6  # our choice: Newton steps on the redo's end clearance (each one integration of a chunk)
 _NOTHING = EventStatus.DidNothing()
 
@@ -176,9 +177,10 @@ class DenseContact:
             P = np.asarray(self.x[-1])[None, :]
             c = float(self._rows(P)[row, 0])
             slope = float(np.dot(_gradient(self._rows, P, row), self.v[-1]))
-            if abs(c) <= TOUCH_M or not slope < 0 or not math.isfinite(c):
-                break
-            time_s -= c / slope
+            if abs(c) <= TOUCH_M or not slope < 0 or not math.isfinite(c) or abs(c / slope) < NEWTON_S:
+                break  # touching, or the next step would move the time by less than NEWTON_S (a redo to a
+                # time a rounding error from a periodic event's makes Drake's integrator step a sliver)
+            time_s = max(time_s - c / slope, saved.get_time() + NEWTON_S)
         return time_s, row
 
     def minimum(self, tol: float) -> ClearanceSearch | None:
