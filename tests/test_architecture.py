@@ -12,7 +12,8 @@ import pytest
 import navesc_drake
 
 PACKAGE = Path(navesc_drake.__file__).parent
-LAYERS = ["model", "systems", "config", "wiring", "sim", "analysis", "app"]  # each may import only those before it
+LAYERS = ["model", "systems", "config", "compiler", "wiring", "sim", "analysis", "app"]  # each may import only
+# those before it; the compiler, Drake-generic, imports none of them
 MODULES = sorted(p for p in PACKAGE.rglob("*.py"))
 
 
@@ -49,6 +50,12 @@ def test_each_layer_imports_only_the_layers_below_it(path):
     mine = LAYERS.index(_layer(path))
     above = {layer for layer in _imported_layers(path) if LAYERS.index(layer) > mine}
     assert not above, f"{path.relative_to(PACKAGE)} ({LAYERS[mine]}) imports {sorted(above)}"
+
+
+@pytest.mark.parametrize("path", [p for p in MODULES if _layer(p) == "compiler"], ids=lambda p: p.name)
+def test_the_compiler_is_drake_generic(path):
+    """The compiler knows nothing of the project: it imports no other part of the package."""
+    assert not (_imported_layers(path) - {"compiler"}), f"{path.name} imports {sorted(_imported_layers(path))}"
 
 
 @pytest.mark.parametrize("path", [p for p in MODULES if _layer(p) == "model"], ids=lambda p: p.name)

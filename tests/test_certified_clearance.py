@@ -93,7 +93,7 @@ def thin_disc_scenario():
 def test_a_1mm_disc_on_the_probe_path_is_a_collision_on_every_path_at_the_same_time(thin_disc_scenario):
     thin, first_inside = thin_disc_scenario
     times = {}
-    for implementation in ("fast", "compiled", "modular"):
+    for implementation in ("fast", "modular"):
         s = simulate(thin, implementation=implementation).summary
         assert s["status"] == "collided" and s["collided"], implementation
         assert s["run"]["implementation"] == implementation and "fallback" not in s["run"]

@@ -17,7 +17,7 @@ from navesc_drake.model.ellipse import EllipseObstacle
 from navesc_drake.sim.hermite import sample
 from navesc_drake.wiring.map_slots import QuadricSlot, map_parameters, symbolic_map
 from navesc_drake.model.navigation import ObstacleMap
-from navesc_drake.wiring.vectorized import vectorize
+from navesc_drake.compiler.vectorize import vectorize
 
 pytestmark = pytest.mark.slow  # the whole module: a run of the full suite, not the fast tier
 
@@ -156,7 +156,7 @@ def test_vectorized_tape_computes_a_repeated_subexpression_once():
     """A subexpression that recurs (here beta = (x - 1)^2 + y^2 - 0.25 in three expressions) takes one
     place on the tape, the values are still every expression's own, and constants that differ only in
     sign (0.0 and -0.0) or are NaN are not merged."""
-    from navesc_drake.wiring.vectorized import _CONST, _Tape
+    from navesc_drake.compiler.vectorize import _CONST, _Tape
 
     x, y = Variable("x"), Variable("y")
     beta = (x - 1.0) ** 2 + y**2 - 0.25

@@ -1,4 +1,4 @@
-"""The fast path (the loop compiled in two C++ SymbolicVectorSystems) is the same model as the modular Diagram."""
+"""The fast path (the Diagram with its groups compiled into C++ SymbolicVectorSystems) is the same model as the modular Diagram."""
 
 import dataclasses
 
@@ -54,8 +54,8 @@ def test_discrete_fast_path_matches_the_modular_diagram(static_scenario):
     ref = simulate(sc, duration=10.0, implementation="modular")
     assert np.abs(fast.p_hat - ref.p_hat).max() < 1e-9
     assert np.abs(fast.q - ref.q).max() < 1e-9
-    with pytest.raises(ValueError, match="continuous"):
-        simulate(sc, duration=1.0, implementation="compiled")
+    with pytest.raises(ValueError, match="implementation must be one of"):
+        simulate(sc, duration=1.0, implementation="compiled")  # two ways through the house, no third
 
 
 def test_moving_source_fast_path_matches_the_modular_diagram():
@@ -72,27 +72,22 @@ def test_moving_source_fast_path_matches_the_modular_diagram():
 
 
 @pytest.mark.parametrize("sample_ratio,noise_std", [(0.0, 0.0), (10.0, 0.0), (0.0, 1e-3)])
-def test_unlogged_fast_diagram_integrates_the_same_state(static_scenario, sample_ratio, noise_std):
-    """The benchmark's Diagram (no loggers, the controller exporting q alone, with noise the measurement
-    reading [q, noise]) steps the same equations: its final p_hat, read back through the controller stage's own DemodulatorIntegrator, is the logged
-    run's to rounding."""
-    from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
-
-    from navesc_drake.sim.fast_path import fast_diagram
+def test_the_benchmarks_unlogged_diagram_integrates_the_same_state(static_scenario, sample_ratio, noise_std):
+    """The benchmark times the compiled Diagram under Drake's Simulator alone (no runner, no log); its
+    final p_hat, read from the Context, is the simulated run's on the same fixed steps to 1e-9 m."""
+    from navesc_drake.analysis.benchmark import _build
 
     sc = dataclasses.replace(static_scenario, esc=dataclasses.replace(static_scenario.esc, loop=Sampled(sample_ratio) if sample_ratio else Paper()),
                              source=dataclasses.replace(static_scenario.source, noise_std=noise_std))
     config = SimulatorConfig(integration_scheme="runge_kutta5", max_step_size=0.005, use_error_control=False)
-    final = {}
-    for logged in (True, False):
-        loop = fast_diagram(sc, logged=logged)
-        assert (loop.controller_log is None) == (not logged)
-        simulator = Simulator(loop.diagram, loop.context)
-        ApplySimulatorConfig(config, simulator)
-        simulator.AdvanceTo(5.0)
-        final[logged] = loop.p_hat(simulator.get_context())
-        if logged:
-            logged_p_hat = loop.controller_log.FindLog(simulator.get_context()).data()[loop.layout.slice("p_hat"), -1]
-            assert np.abs(final[logged] - logged_p_hat).max() < 1e-12
-    assert np.hypot(*(final[True] - np.array(sc.start))) > 0.01
-    assert np.abs(final[True] - final[False]).max() < 1e-12
+    sc = dataclasses.replace(sc, simulator=config)
+    diagram, context, read = _build(sc, "fast")
+    from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
+
+    simulator = Simulator(diagram, context)
+    ApplySimulatorConfig(config, simulator)
+    simulator.AdvanceTo(5.0)
+    final = np.asarray(read(simulator.get_context()))
+    ref = simulate(sc, duration=5.0)
+    assert np.hypot(*(final - np.array(sc.start))) > 0.01
+    assert np.abs(final - ref.p_hat[-1]).max() < 1e-9

@@ -52,14 +52,17 @@ def test_agrees_with_an_independent_integration_to_1cm(static_scenario, static_r
 
 
 @pytest.mark.slow
-def test_compiled_and_modular_paths_agree(static_scenario):
-    a = simulate(static_scenario, duration=20.0, implementation="compiled")
-    b = simulate(static_scenario, duration=20.0, implementation="modular")
-    assert a.t.shape == b.t.shape
-    assert np.abs(a.p_hat - b.p_hat).max() < 1e-6
-    assert np.abs(a.q - b.q).max() < 1e-6
-    assert np.abs(a.phi - b.phi).max() < 1e-9
-    assert np.abs(a.e - b.e).max() < 1e-9
+def test_side_by_side_averaged_model_is_the_same_on_both_paths(static_scenario):
+    """The averaged model, a group of its own on the compiled path, follows the modular Diagram's to
+    1e-9 m (its own smooth flow, integrated on the loop's steps)."""
+    from navesc_drake import simulate_side_by_side
+
+    a = simulate_side_by_side(static_scenario, duration=20.0)
+    b = simulate_side_by_side(static_scenario, duration=20.0, implementation="modular")
+    assert a.summary["run"]["implementation"] == "fast" and a.t.shape == b.t.shape
+    assert np.hypot(*(a.p_av[-1] - a.p_av[0])) > 0.5
+    assert np.abs(a.p_av - b.p_av).max() < 1e-9
+    assert abs(a.summary["averaged_model"]["max_deviation_m"] - b.summary["averaged_model"]["max_deviation_m"]) < 1e-5
 
 
 def test_probe_sits_on_the_dither_circle(static_run, static_scenario):

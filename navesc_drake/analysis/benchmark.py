@@ -5,9 +5,10 @@ coded directly; ``scipy_problem`` is exactly that (plain Python floats, no packa
 integrates particle_static over the same span from the same initial state; the error is the distance of the
 final ESC centre p_hat(T) to a tight reference (scipy DOP853 at rtol 1e-11). Times are integration wall
 times, the best of ``repeats`` runs in this process; the one-off cost of building and compiling a Diagram
-is reported separately ("setup"). The fast path is timed as ``fast_diagram(logged=False)``: its two
-compiled stages and nothing else, the final p_hat read from the Context (scipy, likewise, returns only its
-steps; Drake's loggers cost about 20 % even when they never fire).
+is reported separately ("setup"). The fast path is timed as its compiled Diagram (``build_compiled_loop``:
+the measurement group and the controller group) under Drake's Simulator and nothing else, the final p_hat
+read from the Context (scipy, likewise, returns only its steps; Drake's loggers cost about 20 % even when
+they never fire).
 
 The headline is the ratio of scipy's best time to the project's best time at equal error: for each method,
 the shortest time among its runs whose error is <= 1e-4 m.
@@ -28,10 +29,9 @@ from ..config.loading import load_scenario
 from ..config.obstacles import Disc
 from ..config.validation import validate
 from ..sim.event_run import log_times
-from ..sim.fast_path import fast_diagram
-from ..wiring.compiled import compile_diagram
+from ..wiring.compiled_loop import build_compiled_loop
 from ..wiring.esc_loop import add_esc_loop
-from ..wiring.names import Port
+from ..wiring.names import Port, System
 
 __all__ = ["TARGET_ERROR", "TIGHT_ERROR", "logged_comparison", "reference_final", "run_benchmark", "scenario_rates",
            "scipy_problem"]
@@ -106,16 +106,11 @@ def _build(scenario, implementation: str):
     """(diagram, context, read p_hat from a context) with no per-step logging."""
     quiet = dataclasses.replace(scenario, log_period=1e6)
     if implementation == "fast":
-        loop = fast_diagram(quiet, logged=False)
-        return loop.diagram, loop.context, loop.p_hat
+        loop = build_compiled_loop(quiet)
+        return loop.diagram, loop.context, lambda c: loop.state_of(System.DEMODULATOR_INTEGRATOR, c)[:2]  # p_hat
     builder = DiagramBuilder()
     esc = add_esc_loop(builder, quiet).esc
     loop = builder.Build()
-    if implementation == "compiled":
-        system, x0 = compile_diagram(loop, [(esc.get_name(), Port.P_HAT)])
-        context = system.CreateDefaultContext()
-        context.SetContinuousState(x0)
-        return system, context, lambda c: system.get_output_port().Eval(c)
     context = loop.CreateDefaultContext()
     return loop, context, lambda c: esc.GetOutputPort(Port.P_HAT).Eval(esc.GetMyContextFromRoot(c))
 
@@ -157,8 +152,6 @@ def plan(quick: bool, omega: float):
         rows.append(("drake fast RK5 fixed", f"step T/{n:g}", ("fast", _config("runge_kutta5", None, T / n))))
     for acc in (1e-6,) if quick else (3e-6, 1e-6, 3e-7):
         rows.append(("drake fast RK3", f"accuracy {acc:g}", ("fast", _config("runge_kutta3", acc, 0.05))))
-    for acc in (1e-6,) if quick else (3e-6, 1e-6, 3e-7):
-        rows.append(("drake compiled RK5", f"accuracy {acc:g}", ("compiled", _config("runge_kutta5", acc, 0.05))))
     for acc in () if quick else (1e-7,):
         rows.append(("drake modular RK5", f"accuracy {acc:g}, max step 0.02", ("modular", _config("runge_kutta5", acc, 0.02))))
     scipy_rtols = {

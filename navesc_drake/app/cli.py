@@ -79,10 +79,10 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--out", type=str, help="output folder (default: out/SCENARIO_NAME)")
     run.add_argument(
         "--implementation",
-        choices=("fast", "compiled", "modular"),
+        choices=("fast", "modular"),
         default="fast",
-        help="fast (default): the loop compiled in two C++ SymbolicVectorSystems; compiled: the whole "
-        "Diagram in one; modular: the Python LeafSystems themselves",
+        help="fast (default): the Diagram with its groups of LeafSystems compiled into C++ "
+        "SymbolicVectorSystems; modular: the Python LeafSystems themselves",
     )
     run.add_argument(
         "--with-averaged",
@@ -290,9 +290,6 @@ def _cmd_run(args) -> int:
     scenario = load_scenario(args.scenario)
     if args.duration is not None:  # the run's limits hold for the duration given here too
         scenario = validate(dataclasses.replace(scenario, duration=args.duration), "--duration")
-    if args.implementation == "compiled" and scenario.esc.is_discrete:
-        raise ScenarioError("the compiled path is for a continuous loop; use fast or modular for "
-                            f"esc.loop: !{type(scenario.esc.loop).__name__}", "--implementation", args.scenario)
     out = _out_dir(args.out, Path("out") / safe_name(scenario.name or "scenario"))
     flag = "--out" if args.out is not None else DEFAULT_OUT
     check_output_folder(out, "run", flag)

@@ -23,7 +23,7 @@ LONG_RUN_S = 60.0  # our choice: a run predicted to take a minute or more says s
 STEPS_PER_PERIOD = 8.0  # measured: RK5 at the default accuracy takes about 8 steps a dither period
 STABLE_STEP_LAGS = 3.0  # RK5's stability interval on a first-order lag is about 3.3 time constants; 3, rounded
 # measured: seconds a step, (base, per obstacle), by implementation; a wheeled robot's fast path costs more
-STEP_COST = {"fast": (3.5e-5, 1.5e-6), "compiled": (4e-5, 1.5e-6), "modular": (8e-4, 1.7e-5)}
+STEP_COST = {"fast": (3.5e-5, 1.5e-6), "modular": (8e-4, 1.7e-5)}
 WHEELED_FAST_STEP = 2e-4  # measured [s]
 SETUP_PER_OBSTACLE_SQUARED = 4e-5  # measured [s]: building the symbolic loop, 10 s for 500 obstacles
 
@@ -76,8 +76,6 @@ def predict_wall_time(scenario, duration: float | None = None, implementation: s
     from .simulation import implementation_for
 
     duration = scenario.duration if duration is None else float(duration)
-    if with_averaged and implementation == "fast":
-        implementation = "modular" if scenario.esc.is_discrete else "compiled"
     used = implementation_for(scenario, implementation)
     n = len(scenario.world.obstacles)
     steps, field, how = max(_step_drivers(scenario, duration, used))

@@ -512,7 +512,7 @@ def _joined(pieces) -> Piece:
     return Piece(breaks, np.vstack([pieces[0].X] + [p.X[1:] for p in pieces[1:]]), pieces[0].params)
 
 
-def run_compiled_loop(scenario, duration: float, progress=None, watch_factory=None):
+def run_compiled_loop(scenario, duration: float, progress=None, watch_factory=None, averaged: bool = False):
     """Run ``scenario``'s compiled loop for ``duration`` seconds.
 
     Args:
@@ -520,6 +520,7 @@ def run_compiled_loop(scenario, duration: float, progress=None, watch_factory=No
         duration: simulated seconds.
         progress: called with the fraction done after every chunk.
         watch_factory: given a function returning (t, p_hat) logged so far, returns a ReachWatch (or None).
+        averaged: with the averaged model beside the loop (the signals then hold p_av).
     Returns:
         (simulator, log times, signals dict with ``map_state``, ``stop`` and ``watch`` where they apply,
         (steps, derivative evaluations) of the whole run).
@@ -530,14 +531,14 @@ def run_compiled_loop(scenario, duration: float, progress=None, watch_factory=No
     work counts both runs, and ``progress`` starts again from 0. SlotOverflow only if even those slots do
     not suffice.
     """
-    loop = build_compiled_loop(scenario)
+    loop = build_compiled_loop(scenario, averaged=averaged)
     try:
         return _run_loop(scenario, loop, duration, progress, watch_factory)
     except SlotOverflow as err:
         if loop.rules is None or loop.n_slots >= loop.rules.max_entries:
             raise
         first, why = err.work, f"{err}: run again from t = 0 with {loop.rules.max_entries} slots"
-    simulator, times, signals, work = _run_loop(scenario, build_compiled_loop(scenario, loop.rules.max_entries),
+    simulator, times, signals, work = _run_loop(scenario, build_compiled_loop(scenario, loop.rules.max_entries, averaged),
                                                 duration, progress, watch_factory)
     signals["recompiled"] = why
     return simulator, times, signals, (work[0] + first[0], work[1] + first[1])

@@ -3,23 +3,24 @@
 ``simulate(scenario)`` runs the loop with the scenario's SimulatorConfig and returns a Result: the logged
 arrays (t, q, p_hat, phi, e, the source position) and a summary (``result.summarize``).
 
-Three implementations of the same model, all built from the same LeafSystems:
+Two ways through the same LeafSystems:
 
-* ``"fast"`` (default): the modular Diagram's LeafSystems compiled group by group into C++
-  SymbolicVectorSystems (``wiring.compiled_loop``) and run by the event-driven runner (``event_run``):
-  C++ between events, the map updates, lidar scans and the collision check in Python at the events, the
-  log interpolated between the recorded steps. A scenario whose shapes have no compiled form runs
-  modular, and says so on stderr, once;
-* ``"compiled"``: the whole Diagram compiled into one SymbolicVectorSystem (known maps, the particle);
-* ``"modular"``: the Diagram of Python LeafSystems with loggers, witness functions for the discoveries
-  and a CollisionMonitor.
+* ``"fast"`` (default): the modular Diagram with its groups of LeafSystems replaced by their compiled
+  form (``wiring.compiled_loop``: one C++ SymbolicVectorSystem per group, wired as the Diagram is), run
+  by the event runner (``event_run``): C++ between events, the map's rules (discoveries, lidar scans, k)
+  and the collision check in Python at the events, the log computed afterwards from the recorded steps;
+* ``"modular"``: the Diagram of LeafSystems itself, with loggers and the ObstacleDetector's witnesses and
+  events: the reference, what a user renders, rewires and debugs.
 
-They integrate the same equations from the same initial state, and every one checks collisions with the
-same certified rule (``model.certified_clearance``: the exact clearance at the step ends and a bound on
-its rate between them), on the runner's interpolant or on the integrator's dense output
-(``dense_contact``), so a thin obstacle crossed within one step is a collision on every path, and the
-least clearance is that of the continuous path. A compiled run that fails or yields non-finite values is
-run again on the modular path. ``simulate_side_by_side`` adds the averaged model to the same Diagram.
+Which scenarios the compiled path takes is one table, ``CAPABILITIES``; a scenario it cannot take runs
+modular and says why on stderr, once. Both paths integrate the same equations from the same initial
+state, apply the same rule objects (``model.online_map``, ``model.k_policy``) and check collisions with
+the same certified rule (``model.certified_clearance``: the exact clearance at the step ends and a bound
+on its rate between them), on the runner's interpolant or on the integrator's steps (``dense_contact``),
+so a thin obstacle crossed within one step is a collision on both, and the least clearance is that of
+the continuous path. A compiled run that fails in the integrator, outgrows its map slots or yields
+non-finite values is run again on the modular path, with a warning. ``simulate_side_by_side`` adds the
+averaged model to the same Diagram (a group of its own on the compiled path).
 """
 
 from __future__ import annotations
@@ -31,11 +32,8 @@ from typing import Callable
 import numpy as np
 from pydrake.common import RandomGenerator
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorStatus
-from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import LogVectorOutput
 
 from ..config.validation import ensure_valid
-from ..wiring.compiled import compile_diagram
 from ..wiring.diagrams import (
     build_continuous_and_discrete,
     build_diagram,
@@ -43,7 +41,6 @@ from ..wiring.diagrams import (
     variants_continuous_and_discrete,
 )
 from ..wiring.names import Port
-from ..wiring.stages import Layout
 from ..wiring.map_slots import SlotOverflow
 from ..wiring.compiled_loop import can_compile
 from ..wiring.robots import motion
@@ -52,12 +49,17 @@ from .event_run import CLEARANCE_TOL_M, chunk_ends, run_compiled_loop
 from .reach_watch import ReachWatch
 from .result import Result, summarize
 
-__all__ = ["IMPLEMENTATIONS", "Result", "implementation_for", "simulate", "simulate_continuous_and_discrete",
-           "simulate_side_by_side"]
+__all__ = ["CAPABILITIES", "IMPLEMENTATIONS", "Result", "implementation_for", "simulate",
+           "simulate_continuous_and_discrete", "simulate_side_by_side"]
 
-IMPLEMENTATIONS = ("fast", "compiled", "modular")
+IMPLEMENTATIONS = ("fast", "modular")
 
-
+# The one table that decides the path: what the compiled path needs of a scenario, each a check that returns
+# why the scenario fails it (None: it passes). Every robot, ESC loop, demodulation, k policy, detection
+# model, moving source and measurement noise compiles; a shape compiles when its beta evaluates on
+# symbolic Expressions (``can_compile``). Two loops in one Diagram (``simulate_continuous_and_discrete``)
+# run modular.
+CAPABILITIES = {"fast": (can_compile,), "modular": ()}
 
 
 def _run(simulator, duration: float, progress: Callable[[float], None] | None, watch=None, contact=None):
@@ -95,13 +97,10 @@ def _watch(scenario, read):
     return ReachWatch(scenario, read) if scenario.stop_when_reached else None
 
 
-def _contact(scenario, diagram, simulated=None) -> DenseContact:
-    """The certified collision check of a run of ``diagram`` (the modular Diagram), or of ``simulated``,
-    its compiled form, whose continuous state is in the same order."""
+def _contact(scenario, diagram) -> DenseContact:
+    """The certified collision check of a run of ``diagram`` (the modular Diagram)."""
     moving = motion(scenario.robot, scenario.esc)
     first = continuous_offset(diagram, moving.leaf)
-    if simulated is not None:  # C++: the whole derivative costs little
-        return DenseContact(scenario, moving, first, lambda c: simulated.EvalTimeDerivatives(c).CopyToVector())
     plant, n = diagram.GetSubsystemByName(moving.leaf), diagram.num_continuous_states()
 
     def derivative(context):  # the plant's own (the rest of the Diagram is Python: not needed)
@@ -141,62 +140,32 @@ def _log_arrays(logger, context, columns=slice(None)):
     return log.sample_times(), log.data().T[:, columns]
 
 
-def _run_compiled(build, scenario, duration, progress):
-    if scenario.esc.is_discrete:
-        raise ValueError("the 'compiled' path is for the continuous ESC; use 'fast' or 'modular'")
-    built = build(scenario, with_loggers=False)
-    ports = built.signals()
-    layout = Layout(tuple((name, port.size()) for name, port in ports.items()))
-    names = [(port.get_system().get_name(), port.get_name()) for port in ports.values()]
-    system, x0 = compile_diagram(built.diagram, names)
-    builder = DiagramBuilder()
-    builder.AddSystem(system)
-    logger = LogVectorOutput(system.get_output_port(), builder, scenario.log_period)
-    simulator = Simulator(builder.Build())
-    simulator.get_mutable_context().SetContinuousState(x0)
-    ApplySimulatorConfig(scenario.simulator, simulator)
-    watch = _watch(scenario, lambda: _log_arrays(logger, simulator.get_context(), layout.slice(Port.P_HAT)))
-    contact = _contact(scenario, built.diagram, simulator.get_system())
-    stop = _run(simulator, duration, progress, watch, contact)
-    if stop is not None:  # log the state at the contact itself
-        simulator.get_system().ForcedPublish(simulator.get_context())
-    log = logger.FindLog(simulator.get_context())
-    signals = layout.split(log.data().T) | {"watch": watch, "clearance": contact.minimum(CLEARANCE_TOL_M)}
-    if stop is not None:
-        signals["stop"] = stop
-    return simulator, log.sample_times(), signals
-
-
 def _run_fast(build, scenario, duration, progress):
     simulator, t, signals, work = run_compiled_loop(scenario, duration, progress,
-                                                   (lambda read: _watch(scenario, read)))
+                                                   (lambda read: _watch(scenario, read)),
+                                                   averaged=build is build_side_by_side)
     signals["work"] = work
     return simulator, t, signals
 
 
-RUNNERS = {"fast": _run_fast, "compiled": _run_compiled, "modular": _run_modular}
+RUNNERS = {"fast": _run_fast, "modular": _run_modular}
 
 
 _SAID: set = set()  # the reasons already given on stderr for a run off the compiled path
 
 
 def _path_for(scenario, implementation: str) -> str:
-    """The implementation that can run ``scenario``: the fast path compiles every loop whose shapes have a
-    compiled form (``can_compile``; a scenario that has none runs modular, and says why on stderr, once);
-    the whole-Diagram compilation needs a known map, the particle and no measurement noise. Everything
-    else runs modular."""
+    """The implementation that runs ``scenario`` when ``implementation`` is asked for: the compiled path
+    if the scenario passes its checks in ``CAPABILITIES`` (else modular, saying why on stderr, once)."""
     if implementation not in IMPLEMENTATIONS:
         raise ValueError(f"implementation must be one of {IMPLEMENTATIONS}, got {implementation!r}")
-    if implementation == "fast":
-        reason = can_compile(scenario)
-        if reason is not None and reason not in _SAID:
-            _SAID.add(reason)
-            print(f"navesc: {scenario.name}: runs on the modular path: {reason}", file=sys.stderr)
-        return "fast" if reason is None else "modular"
-    if implementation == "compiled" and scenario.esc.is_discrete:
-        raise ValueError("the 'compiled' path is for the continuous ESC; use 'fast' or 'modular'")
-    if implementation == "compiled" and (scenario.has_online_map or scenario.is_wheeled or scenario.source.noise_std > 0):
-        return "modular"
+    for check in CAPABILITIES[implementation]:
+        reason = check(scenario)
+        if reason is not None:
+            if reason not in _SAID:
+                _SAID.add(reason)
+                print(f"navesc: {scenario.name}: runs on the modular path: {reason}", file=sys.stderr)
+            return "modular"
     return implementation
 
 
@@ -206,7 +175,7 @@ def implementation_for(scenario, implementation: str) -> str:
     return _path_for(scenario, implementation)
 
 
-def run_diagram(build, scenario, duration: float, implementation: str = "compiled", progress=None):
+def run_diagram(build, scenario, duration: float, implementation: str = "fast", progress=None):
     """Simulate ``build(scenario, ...)`` on an implementation; returns (t, {signal: array}, stats)."""
     if not duration > 0:
         raise ValueError(f"duration must be positive, got {duration}")
@@ -284,7 +253,7 @@ def simulate(scenario, duration: float | None = None, implementation: str = "fas
     Args:
         scenario: a Scenario (validated here unless it was already, unchanged).
         duration: simulated seconds (default: ``scenario.duration``).
-        implementation: "fast", "compiled" or "modular" (see the module docstring).
+        implementation: "fast" or "modular" (see the module docstring).
         progress: called with the fraction done, every 0.5 s of simulated time.
     Returns:
         The Result, its ``summary`` filled in.
@@ -298,9 +267,8 @@ def simulate_side_by_side(scenario, duration: float | None = None, implementatio
                           progress: Callable[[float], None] | None = None) -> Result:
     """The ESC loop and the averaged model in one Diagram, from the same start.
 
-    The Result carries p_av, the deviation |p_hat - p_av|(t), and its maximum in the summary. The fast
-    path has no averaged model: "fast" runs the monolithic compiled Diagram (the modular one for the
-    sampled ESC).
+    The Result carries p_av, the deviation |p_hat - p_av|(t), and its maximum in the summary. On the
+    compiled path the averaged model is a group of its own beside the loop's.
 
     Args:
         scenario, duration, implementation, progress: as ``simulate``.
@@ -308,8 +276,6 @@ def simulate_side_by_side(scenario, duration: float | None = None, implementatio
         The Result, with ``p_av`` and ``summary["averaged_model"]``.
     """
     ensure_valid(scenario)
-    if implementation == "fast":
-        implementation = "modular" if scenario.esc.is_discrete else "compiled"
     duration = scenario.duration if duration is None else float(duration)
     return _simulate_with_fallback(build_side_by_side, scenario, duration, implementation, progress)
 

@@ -1,5 +1,5 @@
 """The whole closed loop in C++: the modular Diagram's LeafSystems compiled in groups
-(``grouped.compile_groups``), the agent's map a parameter vector, for every robot and every map.
+(``compiler.compile_groups``), the agent's map a parameter vector, for every robot and every map.
 
 Groups (each one SymbolicVectorSystem):
 
@@ -34,10 +34,10 @@ from pydrake.systems.primitives import RandomSource, TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
 from .map_slots import flag_parameters, map_parameters, symbolic_map
-from .diagrams import build_diagram, build_probe_loop
-from .grouped import CompiledGroups, compile_groups
+from .diagrams import build_diagram, build_probe_loop, build_side_by_side
+from ..compiler.groups import CompiledGroups, compile_groups
 from .names import System
-from .vectorized import vectorize
+from ..compiler.vectorize import vectorize
 
 __all__ = ["CompiledLoop", "build_compiled_loop", "can_compile", "runs_probe_loop"]
 
@@ -63,18 +63,26 @@ def _groups(scenario, names: set) -> list:
     measurement = [n for n in (System.SOURCE_SENSOR, System.NOISE_GAIN, System.NOISY_F0, System.NAVIGATION_FUNCTION,
                                System.LOG_BARRIER) if n in names]
     controller = [System.HIGH_PASS_FILTER, System.DEMODULATOR_INTEGRATOR]
+    averaged = [n for n in (System.SOURCE_SENSOR, System.NAVIGATION_FUNCTION, System.LOG_BARRIER, System.AVERAGED_MODEL)
+                if System.AVERAGED_PREFIX + n in names]
+    extra = [[System.AVERAGED_PREFIX + n for n in averaged]] if averaged else []
     if scenario.is_wheeled:
-        return [measurement, controller, [System.TRACKING_CONTROLLER, System.BASE_COMMAND], [scenario.robot.name]]
+        return [measurement, controller, [System.TRACKING_CONTROLLER, System.BASE_COMMAND], [scenario.robot.name]] + extra
     if runs_probe_loop(scenario):
-        return [measurement, controller]  # the particle: the probe loop, q = p_hat + alpha z exactly
-    return [measurement, controller, [System.PARTICLE]]  # the sampled ESC's held command, integrated
+        return [measurement, controller] + extra  # the particle: the probe loop, q = p_hat + alpha z exactly
+    return [measurement, controller, [System.PARTICLE]] + extra  # the sampled ESC's held command, integrated
 
 
-def _initialized_modular(scenario):
+def _initialized_modular(scenario, averaged: bool = False):
     """The modular Diagram (for the velocity-actuated particle the probe loop: it sits on its reference
-    q = p_hat + alpha z exactly) and its Context after the initialization events (eta(0) = y(0),
-    discoveries within range at t = 0), with the scenario's noise seed."""
-    built = build_probe_loop(scenario) if runs_probe_loop(scenario) else build_diagram(scenario, with_loggers=False)
+    q = p_hat + alpha z exactly; with ``averaged`` the averaged model beside it) and its Context after the
+    initialization events (eta(0) = y(0), discoveries within range at t = 0), with the scenario's noise
+    seed."""
+    probe = runs_probe_loop(scenario)
+    if averaged:
+        built = build_side_by_side(scenario, with_loggers=False, with_plant=not probe)
+    else:
+        built = build_probe_loop(scenario) if probe else build_diagram(scenario, with_loggers=False)
     context = built.diagram.CreateDefaultContext()
     if scenario.source.noise_std > 0:
         built.diagram.SetRandomContext(context, RandomGenerator(scenario.source.noise_seed))
@@ -117,6 +125,20 @@ class CompiledLoop:
         if self.rules.is_proximity:
             return flag_parameters(map_state.map, [i in map_state.discovered for i in self.rules.unknown])
         return map_parameters(map_state.map, self.n_fixed, self.n_slots)
+
+    def state_of(self, leaf: str, context: Context) -> np.ndarray:
+        """The state of the LeafSystem ``leaf`` in a Context of the compiled Diagram (continuous, or a
+        discrete group's held state)."""
+        compiled = self.compiled
+        n = len(compiled.forms[leaf].state)
+        if leaf in compiled.continuous_offset:
+            i = compiled.continuous_offset[leaf]
+            return context.get_continuous_state_vector().CopyToVector()[i : i + n]
+        g = compiled.group_of(leaf)
+        members = compiled.groups[g]
+        i = sum(len(compiled.forms[m].state) for m in members[: members.index(leaf)])
+        held = compiled.built[g].hold.GetMyContextFromRoot(context).get_discrete_state_vector().CopyToVector()
+        return held[i : i + n]
 
     # -- signals on a trajectory -------------------------------------------------------------------
     def _expressions(self, leaf: str, j) -> list:
@@ -180,7 +202,7 @@ class CompiledLoop:
 
 def _signal_ports(built) -> dict:
     out = {}
-    for name, p in built.loop.signals().items():
+    for name, p in built.signals().items():
         out[name] = (p.get_system().get_name(), int(p.get_index()))
     return out
 
@@ -191,11 +213,12 @@ def _slot_count(rules, slots) -> int:
     return rules.likely_entries if slots is None else max(1, min(int(slots), rules.max_entries))
 
 
-def build_compiled_loop(scenario, slots: int | None = None) -> CompiledLoop:
+def build_compiled_loop(scenario, slots: int | None = None, averaged: bool = False) -> CompiledLoop:
     """The compiled loop of ``scenario`` (see ``can_compile``), ready to simulate from t = 0.
 
     Args:
         scenario: a validated Scenario.
+        averaged: with the averaged model beside the loop (its own group; signal p_av).
         slots: for a lidar map, the slots for the obstacles a run may add (default: the detector's
             ``likely_entries``; between 1 and its ``max_entries``). A proximity map has one slot per
             unknown obstacle, each holding that obstacle's shape.
@@ -205,7 +228,7 @@ def build_compiled_loop(scenario, slots: int | None = None) -> CompiledLoop:
     reason = can_compile(scenario)
     if reason is not None:
         raise ValueError(f"no compiled loop for {scenario.name}: {reason}")
-    modular, modular_context = _initialized_modular(scenario)
+    modular, modular_context = _initialized_modular(scenario, averaged)
     detector = modular.loop.detector
     map_state = None if detector is None else detector.map_state(detector.GetMyContextFromRoot(modular_context))
     n_fixed = len(scenario.make_obstacle_map().obstacles)

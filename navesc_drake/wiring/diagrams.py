@@ -103,18 +103,20 @@ def build_probe_loop(scenario, with_loggers: bool = False) -> Built:
     return _build(builder, loop, f"navesc_{scenario.name}_probe_loop", scenario, with_loggers, False)
 
 
-def build_side_by_side(scenario, with_loggers: bool = True, with_monitor: bool = False) -> Built:
+def build_side_by_side(scenario, with_loggers: bool = True, with_monitor: bool = False,
+                       with_plant: bool = True) -> Built:
     """One Diagram holding the ESC loop and the averaged model from the same start, logged together
     (loggers q, p_hat, phi, e and p_av).
 
     Args:
         scenario: a validated Scenario.
         with_loggers, with_monitor: as ``build_diagram``.
+        with_plant: False for the probe loop beside the averaged model (as ``build_probe_loop``).
     Returns:
         A Built with ``averaged`` set.
     """
     builder = DiagramBuilder()
-    loop = add_esc_loop(builder, scenario)
+    loop = add_esc_loop(builder, scenario, with_plant=with_plant)
     averaged = add_averaged_model(builder, scenario)
     return _build(builder, loop, f"navesc_{scenario.name}_side_by_side", scenario, with_loggers, with_monitor,
                   averaged)

@@ -1,4 +1,4 @@
-"""A Diagram of the project's LeafSystems compiled group by group into C++ SymbolicVectorSystems, with the
+"""A Diagram of LeafSystems compiled group by group into C++ SymbolicVectorSystems, with the
 Diagram's own wiring.
 
 Each LeafSystem is converted with ``ToSymbolic()`` and its equations (time derivatives or periodic
@@ -10,14 +10,13 @@ original systems were (Multiplexer / Demultiplexer where a group reads or export
 
 Why groups: a SymbolicVectorSystem evaluates each expression on its own, with no common subexpressions,
 so a quantity that several equations read is computed once per evaluation only if it crosses a group
-boundary (Drake caches each output port). phi belongs in a group of its own, and so does a wheeled
-robot's velocity command, which every wheel's equation reads many times over; grouping the filter, the
-integrator and the particle together costs nothing.
+boundary (Drake caches each output port). A measurement that several state equations read belongs in a
+group of its own; grouping a filter, an integrator and a plant together costs nothing.
 
 Leaves outside every group are either replaced (a factory makes a new system, e.g. Drake's RandomSource,
-which has no symbolic form) or dropped (the ObstacleDetector, whose map the runner writes into the
-NavigationFunction's group as parameters). ``LeafForm``s also evaluate any output port on a whole
-logged trajectory afterwards (``vectorized``).
+which has no symbolic form) or dropped (a system with abstract state whose effect a runner applies as
+parameters of a compiled group). ``LeafForm``s also evaluate any output port on a whole logged trajectory
+afterwards (``vectorize``).
 """
 
 from __future__ import annotations
@@ -162,16 +161,23 @@ def _substitute_group(members, forms, sources):
 
     def port_values(leaf, j):
         if (leaf, j) not in done:
-            done[(leaf, j)] = [e.Substitute(substitutions(leaf)) for e in forms[leaf].outputs[j]]
+            exprs = forms[leaf].outputs[j]
+            read = {v.get_id() for e in exprs for v in e.GetVariables()}
+            done[(leaf, j)] = [e.Substitute(substitutions(leaf, read)) for e in exprs]
         return done[(leaf, j)]
 
-    def substitutions(leaf):
+    def substitutions(leaf, read=None):
+        """The in-group inputs of ``leaf`` replaced by their sources' expressions (for an output, only the
+        inputs it reads, ``read``: an output of state alone, such as an integrator's, closes a loop
+        inside a group without an algebraic cycle)."""
         subs = {}
         for i, u in enumerate(forms[leaf].inputs):
             if u is None or (leaf, i) not in sources:
                 continue
             src = sources[(leaf, i)]
             if src[0] in inside:
+                if read is not None and not any(v.get_id() in read for v in u):
+                    continue
                 values = port_values(*src)
             else:
                 if src not in external:
