@@ -25,6 +25,7 @@ class Particle:
     name = "particle"
     footprint = Point()
     anti_windup = False
+    follows_reference = True  # q' = u sits on its reference q = p_hat + alpha z exactly (the probe loop)
 
     def geometry(self) -> None:
         """The robot's WheelGeometry (None for the particle)."""

@@ -28,6 +28,7 @@ import dataclasses
 
 import numpy as np
 from pydrake.common import RandomDistribution, RandomGenerator
+from pydrake.symbolic import Expression, Variable
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import Context, Diagram
 from pydrake.systems.primitives import RandomSource, TrajectorySource
@@ -45,32 +46,48 @@ DYNAMICS = "dynamics"  # the key of a leaf's state equations beside its output p
 
 
 def runs_probe_loop(scenario) -> bool:
-    """Whether the compiled loop is the probe loop: the velocity-actuated particle under a continuous ESC
-    sits on its reference q = p_hat + alpha z exactly, so its plant adds no state. Under the sampled ESC
-    its command is held between samples, and the plant q' = u is a state of its own."""
-    return not scenario.is_wheeled and not scenario.esc.is_discrete
+    """Whether the compiled loop is the probe loop: a robot that sits on its reference q = p_hat + alpha z
+    exactly (its spec's ``follows_reference``, the velocity-actuated particle's) under a continuous ESC
+    adds no state. Under the sampled ESC its command is held between samples, and q' = u is a state of
+    its own."""
+    return bool(getattr(scenario.robot, "follows_reference", False)) and not scenario.esc.is_discrete
 
 
 def can_compile(scenario) -> str | None:
-    """Why ``scenario`` has no compiled loop (None if it has one): map shapes without a quadric form."""
-    for o in scenario.make_obstacle_map().obstacles + tuple(scenario.make_world().obstacles):
-        if not hasattr(o, "quadric") or o.quadric() is None:
-            return f"the {type(o).__name__} shape has no quadric form for a compiled map slot"
+    """Why ``scenario`` has no compiled loop (None if it has one): a shape the agent's map may hold whose
+    beta does not evaluate on symbolic Expressions (the known obstacles, and those a proximity sensor
+    adds, inflated; a lidar adds its own fits, discs and ellipses). The world's shapes are otherwise read
+    in Python only (the collision check, the lidar's rays)."""
+    shapes = list(scenario.make_obstacle_map().obstacles)
+    if scenario.detection.name == "proximity":  # it adds the true obstacles, inflated
+        inflation = scenario.navigation.inflation
+        shapes += [o.inflated(inflation) for o in scenario.make_world().obstacles if not o.known]
+    x, y = Expression(Variable("x")), Expression(Variable("y"))
+    for shape in shapes:
+        try:
+            values = [shape.beta(x, y), *shape.grad_beta(x, y)]
+        except (TypeError, ValueError, AttributeError, RuntimeError) as err:
+            return f"the {type(shape).__name__} shape's beta is not scalar-generic ({type(err).__name__}: {err})"
+        if not all(isinstance(v, (Expression, Variable, float, int)) for v in values):
+            return f"the {type(shape).__name__} shape's beta is not scalar-generic (it gave {type(values[0]).__name__})"
     return None
 
 
-def _groups(scenario, names: set) -> list:
+def _groups(built, names: set) -> list:
+    """The groups, from the Built's handles: the measurement (phi once per evaluation), the controller
+    (filter and integrator), the robot's tracking controller and base command (every wheel's equation
+    reads the body twist many times over), its plant, and the averaged model."""
     measurement = [n for n in (System.SOURCE_SENSOR, System.NOISE_GAIN, System.NOISY_F0, System.NAVIGATION_FUNCTION,
                                System.LOG_BARRIER) if n in names]
-    controller = [System.HIGH_PASS_FILTER, System.DEMODULATOR_INTEGRATOR]
-    averaged = [n for n in (System.SOURCE_SENSOR, System.NAVIGATION_FUNCTION, System.LOG_BARRIER, System.AVERAGED_MODEL)
-                if System.AVERAGED_PREFIX + n in names]
-    extra = [[System.AVERAGED_PREFIX + n for n in averaged]] if averaged else []
-    if scenario.is_wheeled:
-        return [measurement, controller, [System.TRACKING_CONTROLLER, System.BASE_COMMAND], [scenario.robot.name]] + extra
-    if runs_probe_loop(scenario):
-        return [measurement, controller] + extra  # the particle: the probe loop, q = p_hat + alpha z exactly
-    return [measurement, controller, [System.PARTICLE]] + extra  # the sampled ESC's held command, integrated
+    groups = [measurement, [built.loop.filter.get_name(), built.loop.esc.get_name()]]
+    plant = built.loop.plant  # None in the probe loop
+    if plant is not None:
+        control = [s.get_name() for s in (plant.tracker, plant.command) if s is not None]
+        groups += ([control] if control else []) + [[plant.plant.get_name()]]
+    averaged = [System.AVERAGED_PREFIX + n for n in (System.SOURCE_SENSOR, System.NAVIGATION_FUNCTION,
+                                                     System.LOG_BARRIER, System.AVERAGED_MODEL)]
+    averaged = [n for n in averaged if n in names]
+    return groups + ([averaged] if averaged else [])
 
 
 def _initialized_modular(scenario, averaged: bool = False):
@@ -253,7 +270,7 @@ def build_compiled_loop(scenario, slots: int | None = None, averaged: bool = Fal
         times, points = field.breakpoints()
         replace[System.SOURCE_TRAJECTORY] = (
             lambda: TrajectorySource(PiecewisePolynomial.FirstOrderHold(times, points.T)), 0.0)
-    compiled = compile_groups(modular.diagram, modular_context, _groups(scenario, names), replace, parameters)
+    compiled = compile_groups(modular.diagram, modular_context, _groups(modular, names), replace, parameters)
     diagram = compiled.diagram
     context = diagram.CreateDefaultContext()
     if scenario.source.noise_std > 0:

@@ -1,6 +1,6 @@
 """The ESC loop variants' builders: for each ``config.esc`` loop type, what feeds the high-pass filter and
-which filter and integrator systems it uses. One registration per loop in ``LOOP_BUILDERS``; an
-unregistered loop type is an error."""
+which filter and integrator systems it uses. A new loop is its spec class and one ``register_loop`` call
+(its YAML tag and its builder); an unregistered loop type is an error."""
 
 from __future__ import annotations
 
@@ -10,6 +10,7 @@ from typing import Callable
 from pydrake.systems.framework import DiagramBuilder
 
 from ..config.esc import Normalized, Paper, Sampled
+from ..config.variants import register_variant
 from ..systems.esc.demodulator_integrator import DemodulatorIntegrator
 from ..systems.esc.discrete_demodulator_integrator import DiscreteDemodulatorIntegrator
 from ..systems.esc.discrete_high_pass_filter import DiscreteHighPassFilter
@@ -18,7 +19,7 @@ from ..systems.esc.normalized_demodulator_integrator import NormalizedDemodulato
 from ..systems.sensing.log_barrier import LogBarrier
 from .names import Port, System
 
-__all__ = ["LOOP_BUILDERS", "LoopBuilder", "loop_builder"]
+__all__ = ["LOOP_BUILDERS", "LoopBuilder", "loop_builder", "register_loop"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -58,6 +59,14 @@ LOOP_BUILDERS: dict[type, LoopBuilder] = {
     Sampled: LoopBuilder(_sampled),
     Normalized: LoopBuilder(_normalized, uses_barrier=True),
 }
+
+
+def register_loop(spec: type, builder: LoopBuilder) -> type:
+    """Register the ESC loop ``spec`` (a dataclass with ``name``, ``discrete``, ``normalized`` and
+    ``problems()``): its YAML tag ``!{spec.__name__}`` in ``esc.loop`` and its ``builder``. Returns ``spec``."""
+    register_variant("loop", spec)
+    LOOP_BUILDERS[spec] = builder
+    return spec
 
 
 def loop_builder(loop) -> LoopBuilder:

@@ -13,7 +13,8 @@ and the bumpless offset are parameters too. A map update then changes values, ne
 Layout of the parameter vector: [k, offset, then per slot (c_x, c_y, a, b, c, d, s)]. Where the shapes a
 run may add are known in advance (proximity detection adds the true obstacles, inflated), each slot holds
 its shape as constants and only its flag s is a parameter: [k, offset, s_1, ..., s_n], which a compiled
-system evaluates faster (fewer variables to look up).
+system evaluates faster (fewer variables to look up). Such a slot holds any shape whose beta is
+scalar-generic (``FlagSlot``: beta_slot = s beta_i(p) + (1 - s)), a quadric one in its quadric form.
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ from pydrake.symbolic import Expression, MakeVectorContinuousVariable
 
 from ..model.navigation import ObstacleMap
 
-__all__ = ["HEADER", "SLOT_SIZE", "QuadricSlot", "SlotOverflow", "flag_parameters", "map_parameters",
+__all__ = ["HEADER", "SLOT_SIZE", "FlagSlot", "QuadricSlot", "SlotOverflow", "flag_parameters", "map_parameters",
            "parameter_count", "symbolic_map"]
 
 HEADER = 2  # k, offset
@@ -61,6 +62,26 @@ class QuadricSlot:
         cx, cy, a, b, c, _, s = self.values
         dx, dy = x - cx, y - cy
         return s * 2.0 * (a * dx + b * dy), s * 2.0 * (b * dx + c * dy)
+
+
+@dataclasses.dataclass(frozen=True)
+class FlagSlot:
+    """One map slot holding a fixed shape whose beta is not a quadric, and its flag s (a Variable):
+    beta_slot = s beta(p) + (1 - s), so s = 0 contributes 1 and s = 1 the shape's own beta."""
+
+    shape: object
+    flag: object
+
+    @property
+    def center(self):
+        return self.shape.center
+
+    def beta(self, x, y):
+        return self.flag * self.shape.beta(x, y) + (1.0 - self.flag)
+
+    def grad_beta(self, x, y):
+        gx, gy = self.shape.grad_beta(x, y)
+        return self.flag * gx, self.flag * gy
 
 
 def _slot_numbers(shape) -> list[float]:
@@ -99,11 +120,18 @@ def symbolic_map(initial_map: ObstacleMap, n_slots: int, shapes=None):
         p = MakeVectorContinuousVariable(parameter_count(n_slots), "map")
         values = [tuple(Expression(v) for v in p[HEADER + SLOT_SIZE * j: HEADER + SLOT_SIZE * (j + 1)])
                   for j in range(n_slots)]
+        slots = tuple(QuadricSlot(v) for v in values)
     else:
         p = MakeVectorContinuousVariable(HEADER + n_slots, "map")
-        values = [tuple(Expression(v) for v in _slot_numbers(shape)[:-1]) + (Expression(p[HEADER + j]),)
-                  for j, shape in enumerate(shapes)]
-    slots = tuple(QuadricSlot(v) for v in values)
+        slots = tuple(_flag_slot(shape, Expression(p[HEADER + j])) for j, shape in enumerate(shapes))
     m = dataclasses.replace(initial_map, obstacles=tuple(initial_map.obstacles) + slots,
                             k=Expression(p[0]), offset=Expression(p[1]))
     return m, p
+
+
+def _flag_slot(shape, flag):
+    """A slot holding ``shape`` as constants: in its quadric form where it has one, else its own beta."""
+    form = shape.quadric() if hasattr(shape, "quadric") else None
+    if form is None:
+        return FlagSlot(shape, flag)
+    return QuadricSlot(tuple(Expression(v) for v in _slot_numbers(shape)[:-1]) + (flag,))

@@ -10,13 +10,14 @@ import math
 from pydrake.systems.framework import DiagramBuilder
 
 from ..config.robots import Mecanum, Omni, Particle
+from ..config.variants import register_variant
 from ..systems.plants.base_command import BaseCommand
 from ..systems.plants.particle_plant import ParticlePlant
 from ..systems.plants.tracking_controller import TrackingController
 from ..systems.plants.wheeled_plant import WheeledPlant
 from .names import Port, System
 
-__all__ = ["MOTIONS", "Motion", "Plant", "ROBOT_BUILDERS", "add_plant", "motion"]
+__all__ = ["MOTIONS", "Motion", "Plant", "ROBOT_BUILDERS", "add_plant", "motion", "register_robot"]
 
 
 @dataclasses.dataclass
@@ -82,6 +83,17 @@ def _wheeled_motion(robot, esc, probe_loop: bool, prefix: str = "") -> Motion:
 
 
 MOTIONS = {Particle: _particle_motion, Mecanum: _wheeled_motion, Omni: _wheeled_motion}
+
+
+def register_robot(spec: type, add, moving) -> type:
+    """Register the robot ``spec`` (a dataclass with ``name``, ``footprint``, ``anti_windup`` and
+    ``geometry()``): its YAML tag ``!{spec.__name__}`` in ``robot``, its builder ``add(builder, robot,
+    integrator, q0, prefix) -> Plant`` and ``moving(robot, esc, probe_loop, prefix) -> Motion``. Returns
+    ``spec``."""
+    register_variant("robot", spec)
+    ROBOT_BUILDERS[spec] = add
+    MOTIONS[spec] = moving
+    return spec
 
 
 def motion(robot, esc, probe_loop: bool = False, prefix: str = "") -> Motion:
