@@ -25,12 +25,6 @@ class System:
     NOISY_F0 = "noisy_f0"
     AVERAGED_PREFIX = "averaged_"
     AVERAGED_MODEL = "model"  # under AVERAGED_PREFIX: "averaged_model"
-    NOISE_SPLIT = "split"  # the noisy measurement stage's Demultiplexer of [controller output, noise]
-    NOISE_MUX = "q_and_noise"  # the fast path's Multiplexer of the same
-    MEASUREMENT_STAGE = "measurement"
-    CONTROLLER_STAGE = "controller"
-    COMPILED_CONTROLLER = "controller_compiled"
-    COMPILED_MEASUREMENT = "measurement_compiled"
 
 
 class Port:
@@ -58,7 +52,6 @@ class Port:
     REFERENCE = "reference"
     REFERENCE_VELOCITY = "reference_velocity"
     P_AV = "p_av"
-    Q_AND_NOISE = "q_and_noise"
 
 
 def logger_name(signal: str, prefix: str = "") -> str:
