@@ -94,7 +94,9 @@ def test_a_1mm_disc_on_the_probe_path_is_a_collision_on_every_path_at_the_same_t
     thin, first_inside = thin_disc_scenario
     times = {}
     for implementation in ("fast", "modular"):
-        s = simulate(thin, implementation=implementation).summary
+        r = simulate(thin, implementation=implementation)
+        s = r.summary
+        assert np.all(np.diff(r.t) > 0), implementation  # the redo to the contact logs no sample twice
         assert s["status"] == "collided" and s["collided"], implementation
         assert s["run"]["implementation"] == implementation and "fallback" not in s["run"]
         assert s["min_clearance_m"] <= 1e-9

@@ -1,8 +1,7 @@
 """The ESC loop's gains and its variant, ``esc.loop``: ``!Paper {}`` (the paper's continuous loop),
 ``!Sampled {sample_ratio}`` (the same loop sampled at omega_s = sample_ratio omega, as in the paper's robot
 runs) or ``!Normalized {speed, speed_filter}`` (the non-stalling loop: a LogBarrier before the filter and a
-speed-normalised integrator). A new loop is a spec here, its systems, and one entry in ``LoopSpec`` and in
-``wiring.loops``. ``esc.demodulation``: ``!InPhase {}`` (the paper's) or ``!PhaseCompensated {}``, which
+speed-normalised integrator). A new loop is a spec, its systems, and one ``wiring.loops.register_loop`` call. ``esc.demodulation``: ``!InPhase {}`` (the paper's) or ``!PhaseCompensated {}``, which
 demodulates with z(omega t + atan(h/omega)) and so removes the averaged field's skew term."""
 
 

@@ -1,7 +1,7 @@
 """Obstacle shapes as YAML variants: ``!Disc {center, radius, known}`` and ``!Ellipse {center, semi_axes,
 angle_deg, known}`` (an untagged entry is a Disc). The centre and the size are required; a shape is
 known to the agent unless ``known: false``. Each spec builds its ``model`` shape; a new shape is a
-model module, a spec here and one entry in ``ObstacleSpec``."""
+model class and a spec (or one class that is both) registered with ``config.variants.register_variant``."""
 
 
 import dataclasses

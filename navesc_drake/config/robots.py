@@ -1,7 +1,7 @@
 """Robot models as YAML variants of ``robot``: ``!Particle {}`` (the velocity-actuated probe itself),
 ``!Mecanum {...}`` (the MPO-500) and ``!Omni {...}`` (the triple-omniwheel robot). A wheeled robot follows
 the probe reference with v = v_ref + tracking_gain (q_ref - q) within its limits; ``geometry()`` gives its
-kinematics. A new robot is a spec here (and its geometry in ``model``) and one entry in ``RobotSpec``."""
+kinematics. A new robot is a spec and one ``wiring.robots.register_robot`` call."""
 
 
 import dataclasses

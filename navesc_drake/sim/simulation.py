@@ -124,7 +124,10 @@ def _run_modular(build, scenario, duration, progress):
     if stop is not None:  # log the state at the stop itself, the touching point
         built.diagram.ForcedPublish(simulator.get_context())
     logs = {n: lg.FindLog(simulator.get_context()) for n, lg in built.loggers.items()}
-    signals = {n: log.data().T for n, log in logs.items()}
+    t = logs[Port.P_HAT].sample_times()
+    # a contact redo rewinds to a chunk start, which the loggers then sample again: each time once
+    once = np.r_[np.diff(t) > 0, True] if len(t) else np.zeros(0, bool)
+    signals = {n: log.data().T[once] for n, log in logs.items()}
     if built.loop.detector is not None:
         detector = built.loop.detector
         signals["map_state"] = detector.map_state(detector.GetMyContextFromRoot(simulator.get_context()))
@@ -132,7 +135,7 @@ def _run_modular(build, scenario, duration, progress):
         signals["stop"] = stop
     signals["watch"] = watch
     signals["clearance"] = contact.minimum(CLEARANCE_TOL_M)
-    return simulator, logs[Port.P_HAT].sample_times(), signals
+    return simulator, t[once], signals
 
 
 def _log_arrays(logger, context, columns=slice(None)):
