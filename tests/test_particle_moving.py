@@ -28,8 +28,8 @@ def test_polyline_source_moves_at_constant_speed():
     assert f.source_position(2.0 + 1.0 / 0.5) == pytest.approx((1.0, 0.0))
     assert f.source_position(2.0 + 1.5 / 0.5) == pytest.approx((1.0, 0.5))
     assert f.arrival_time() == pytest.approx(6.0)
-    assert f.f0(1.0, 1.0, 100.0) == 0.0
-    assert f.f0(2.0, 2.0, 100.0) == pytest.approx(1.0 + 2.0)
+    assert f.f0(1.0, 1.0, t=100.0) == 0.0
+    assert f.f0(2.0, 2.0, t=100.0) == pytest.approx(1.0 + 2.0)
 
 
 def test_tracks_to_the_final_position_collision_free(moving_run):

@@ -67,7 +67,7 @@ def demodulation_equilibrium(scenario, n: int = 256, iterations: int = 20) -> np
     zx, zy = np.sin(tau), -np.cos(tau)
 
     def g(p):
-        v = phi_at(m, f, p[0] + a * zx, p[1] + a * zy, t)
+        v = phi_at(m, f, p[0] + a * zx, p[1] + a * zy, t=t)
         return np.array([np.mean(zx * v), np.mean(zy * v)])
 
     p = np.array(f.source_position(t), dtype=float)

@@ -52,9 +52,9 @@ def gradient_flow_path(
 
     def direction(p):
         if few:
-            g = np.array(grad_phi_at(obstacle_map, field, p[0], p[1], t), dtype=float)
+            g = np.array(grad_phi_at(obstacle_map, field, p[0], p[1], t=t), dtype=float)
         else:
-            _, (gx, gy) = phi_field(obstacle_map, field, p[0], p[1], t)
+            _, (gx, gy) = phi_field(obstacle_map, field, p[0], p[1], t=t)
             g = np.array([float(gx), float(gy)])
         n = np.hypot(g[0], g[1])
         return -g / n if n > 0 else np.zeros(2)

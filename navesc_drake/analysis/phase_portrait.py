@@ -41,7 +41,7 @@ def averaged_field(scenario, obstacle_map=None, n: int = 60, t: float = 0.0):
     for o in m.obstacles:
         free &= o.beta(X, Y) > 0
     with np.errstate(all="ignore"):
-        gx, gy = grad_phi_at(m, scenario.make_source_field(), X, Y, t)
+        gx, gy = grad_phi_at(m, scenario.make_source_field(), X, Y, t=t)
     M = averaged_matrix(e.omega, e.alpha, e.C, e.h, e.demodulation_phase)
     U = np.where(free, M[0, 0] * gx + M[0, 1] * gy, np.nan)
     V = np.where(free, M[1, 0] * gx + M[1, 1] * gy, np.nan)
@@ -51,7 +51,7 @@ def averaged_field(scenario, obstacle_map=None, n: int = 60, t: float = 0.0):
 def _hessian(m, field, p, t, d: float = 1e-6) -> np.ndarray:
     H = np.zeros((2, 2))
     for j, e in enumerate(np.eye(2)):
-        H[:, j] = (np.array(grad_phi_at(m, field, *(p + d * e), t)) - np.array(grad_phi_at(m, field, *(p - d * e), t))) / (2 * d)
+        H[:, j] = (np.array(grad_phi_at(m, field, *(p + d * e), t=t)) - np.array(grad_phi_at(m, field, *(p - d * e), t=t))) / (2 * d)
     return 0.5 * (H + H.T)
 
 
@@ -59,7 +59,7 @@ def _newton(m, field, p, t, iterations: int = 60):
     """Newton on grad phi = 0 with a step capped at 0.05 R; None if it leaves the free space or stalls."""
     cap = 0.05 * m.workspace.radius
     for _ in range(iterations):
-        g = np.array(grad_phi_at(m, field, *p, t))
+        g = np.array(grad_phi_at(m, field, *p, t=t))
         H = _hessian(m, field, p, t)
         try:
             step = np.linalg.solve(H, g)
@@ -71,7 +71,7 @@ def _newton(m, field, p, t, iterations: int = 60):
             return None
         if norm < 1e-12:
             return p
-    g = np.array(grad_phi_at(m, field, *p, t))
+    g = np.array(grad_phi_at(m, field, *p, t=t))
     return p if np.hypot(*g) < 1e-9 * max(1.0, np.abs(_hessian(m, field, p, t)).max()) else None
 
 

@@ -101,7 +101,7 @@ def phi_grid(obstacle_map, field, world, n: int = 300, t: float = 0.0, mask=None
     X, Y = np.meshgrid(xs, ys)
     free = (ws.beta(X, Y) > 0) & _free(tuple(world.obstacles if mask is None else mask), X, Y)
     with np.errstate(invalid="ignore", divide="ignore"):
-        Z = np.where(free, phi_field(obstacle_map, field, X, Y, t, with_gradient=False)[0], np.nan)
+        Z = np.where(free, phi_field(obstacle_map, field, X, Y, t=t, with_gradient=False)[0], np.nan)
     return X, Y, Z
 
 

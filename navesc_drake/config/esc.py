@@ -104,6 +104,13 @@ class EscConfig:
         """The phase of the demodulation direction z(omega t + phase) [rad]."""
         return self.demodulation.phase(self.omega, self.h)
 
+    def demodulation_phases(self, n: int = 2) -> tuple:
+        """The demodulation phase of each dither frequency: the planar pair's at omega, and in space the
+        third axis's at omega_3 (``model.dither``)."""
+        from ..model.dither import dither_frequencies
+
+        return tuple(self.demodulation.phase(w, self.h) for w in dither_frequencies(self.omega, n)[1:])
+
     @property
     def is_normalized(self) -> bool:
         """The loop caps the centre's speed (the loop type's ``normalized``)."""

@@ -1,5 +1,6 @@
-"""Obstacle shapes as YAML variants: ``!Disc {center, radius, known}`` and ``!Ellipse {center, semi_axes,
-angle_deg, known}`` (an untagged entry is a Disc). The centre and the size are required; a shape is
+"""Obstacle shapes as YAML variants: in the plane ``!Disc {center, radius, known}`` and ``!Ellipse {center,
+semi_axes, angle_deg, known}`` (an untagged entry is a Disc); in space ``!Sphere {center, radius, known}`` and
+``!Ellipsoid {center, semi_axes, rpy_deg, known}``. The centre and the size are required; a shape is
 known to the agent unless ``known: false``. Each spec builds its ``model`` shape; a new shape is a
 model class and a spec (or one class that is both) registered with ``config.variants.register_variant``."""
 
@@ -10,8 +11,14 @@ import typing
 
 from ..model.disc import DiscObstacle
 from ..model.ellipse import EllipseObstacle
+from ..model.ellipsoid import EllipsoidObstacle
 
-__all__ = ["Disc", "Ellipse", "ObstacleSpec", "spec_of"]
+__all__ = ["Disc", "Ellipse", "Ellipsoid", "ObstacleSpec", "Sphere", "spec_of"]
+
+
+def _size_problems(name: str, values) -> list[tuple[str, str]]:
+    return [(f"{name}[{i}]" if len(values) > 1 else name, f"must be from 1e-6 to 1e4 m, got {a:g}")
+            for i, a in enumerate(values) if not (math.isfinite(a) and 1e-6 <= a <= 1e4)]
 
 
 @dataclasses.dataclass
@@ -19,6 +26,7 @@ class Disc:
     """A disc obstacle, beta_i = |p - center|^2 - radius^2. ``known``: in the agent's map from the start."""
 
     REQUIRED = ("center", "radius")  # a YAML entry must give them (the defaults serve Python only)
+    DIMENSION = 2
     center: list[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0])
     radius: float = 0.25
     known: bool = True
@@ -38,6 +46,7 @@ class Ellipse:
     """An ellipse obstacle, beta_i = (p - c)^T A (p - c) - 1, semi-axes [a, b] rotated by ``angle_deg``."""
 
     REQUIRED = ("center", "semi_axes")
+    DIMENSION = 2
     center: list[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0])
     semi_axes: list[float] = dataclasses.field(default_factory=lambda: [0.3, 0.2])
     angle_deg: float = 0.0
@@ -57,12 +66,60 @@ class Ellipse:
         return out
 
 
-ObstacleSpec = typing.Union[Disc, Ellipse]
+@dataclasses.dataclass
+class Sphere:
+    """A sphere obstacle in space, beta_i = |p - center|^2 - radius^2. ``known``: in the agent's map from
+    the start."""
+
+    REQUIRED = ("center", "radius")
+    DIMENSION = 3
+    center: list[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0, 0.0])
+    radius: float = 0.25
+    known: bool = True
+
+    def build(self) -> DiscObstacle:
+        """The model shape this spec describes (a ball in R^3)."""
+        return DiscObstacle(tuple(self.center), self.radius, self.known)
+
+    def problems(self) -> list[tuple[str, str]]:
+        return _size_problems("radius", [self.radius])
+
+
+@dataclasses.dataclass
+class Ellipsoid:
+    """An ellipsoid obstacle in space, beta_i = (p - c)^T A (p - c) - 1, semi-axes [a, b, c] along its body
+    axes, turned by ``rpy_deg`` (roll, pitch, yaw [deg]: R = Rz(yaw) Ry(pitch) Rx(roll))."""
+
+    REQUIRED = ("center", "semi_axes")
+    DIMENSION = 3
+    center: list[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0, 0.0])
+    semi_axes: list[float] = dataclasses.field(default_factory=lambda: [0.3, 0.2, 0.2])
+    rpy_deg: list[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0, 0.0])
+    known: bool = True
+
+    def build(self) -> EllipsoidObstacle:
+        """The model shape this spec describes."""
+        return EllipsoidObstacle(tuple(self.center), tuple(self.semi_axes),
+                                 tuple(math.radians(a) for a in self.rpy_deg), self.known)
+
+    def problems(self) -> list[tuple[str, str]]:
+        if len(self.semi_axes) != 3:
+            return [("semi_axes", f"expected 3 numbers [a, b, c], got {len(self.semi_axes)}")]
+        if len(self.rpy_deg) != 3:
+            return [("rpy_deg", f"expected 3 angles [roll, pitch, yaw], got {len(self.rpy_deg)}")]
+        out = _size_problems("semi_axes", self.semi_axes)
+        if not all(math.isfinite(a) for a in self.rpy_deg):
+            out.append(("rpy_deg", "must be finite"))
+        return out
+
+
+ObstacleSpec = typing.Union[Disc, Ellipse, Sphere, Ellipsoid]
 
 
 _SPEC_OF = {  # model shape -> its spec, known to the agent
-    DiscObstacle: lambda o: Disc(list(o.center), float(o.radius), True),
+    DiscObstacle: lambda o: (Disc if o.dimension == 2 else Sphere)(list(o.center), float(o.radius), True),
     EllipseObstacle: lambda o: Ellipse(list(o.center), list(o.semi_axes), math.degrees(o.angle), True),
+    EllipsoidObstacle: lambda o: Ellipsoid(list(o.center), list(o.semi_axes), [math.degrees(a) for a in o.rpy], True),
 }
 
 

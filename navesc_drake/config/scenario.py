@@ -133,6 +133,11 @@ class Scenario:
         return self.robot.geometry()
 
     @property
+    def dimension(self) -> int:
+        """n: 2 for a planar world, 3 for a world in space (the workspace centre's length)."""
+        return len(self.world.workspace.center)
+
+    @property
     def is_wheeled(self) -> bool:
         """Whether the robot is a wheeled base (it has a WheelGeometry)."""
         return self.make_geometry() is not None

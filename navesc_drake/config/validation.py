@@ -17,6 +17,7 @@ from pydrake.systems.analysis import GetIntegrationSchemes
 
 from ..errors import ScenarioError
 from ..model.detection import LIDAR_FITS, Lidar, Proximity
+from ..model.footprint import clearance_rows_of
 from ..model.shapes import TOUCH, containment_margin, overlap_margin
 
 __all__ = ["K_MAX", "MAX_LENGTH", "MIN_POSITIVE", "MAX_OBSTACLES", "MAX_PERIODS", "MAX_SAMPLES", "ensure_valid", "validate"]
@@ -45,9 +46,10 @@ class _Checker:
     def fail(self, field: str, problem: str):
         raise ScenarioError(problem, field, self.source)
 
-    def vec2(self, field: str, v) -> None:
-        if len(v) != 2:
-            self.fail(field, f"expected 2 numbers [x, y], got {len(v)}")
+    def vec2(self, field: str, v, n: int = 2) -> None:
+        """A point of the scenario's dimension n (2: [x, y]; 3: [x, y, z]), finite and in range."""
+        if len(v) != n:
+            self.fail(field, f"expected {n} numbers {'[x, y]' if n == 2 else '[x, y, z]'}, got {len(v)}")
         if not all(math.isfinite(c) for c in v):
             self.fail(field, "must be finite")
         if max(abs(c) for c in v) > MAX_LENGTH:
@@ -81,12 +83,21 @@ def _contact(margin: float) -> str:
 
 def _check_world(c: _Checker, sc) -> None:
     ws = sc.world.workspace
-    c.vec2("world.workspace.center", ws.center)
+    if len(ws.center) not in (2, 3):
+        c.fail("world.workspace.center", f"expected [x, y] (a planar world) or [x, y, z] (a world in space), "
+               f"got {len(ws.center)} numbers")
+    n = len(ws.center)
+    c.vec2("world.workspace.center", ws.center, n)
     c.positive("world.workspace.radius", ws.radius)
     if len(sc.world.obstacles) > MAX_OBSTACLES:
         c.fail("world.obstacles", f"at most {MAX_OBSTACLES} obstacles, got {len(sc.world.obstacles)}")
     for i, o in enumerate(sc.world.obstacles):
-        c.vec2(f"world.obstacles[{i}].center", o.center)
+        c.vec2(f"world.obstacles[{i}].center", o.center, n)
+        planar = getattr(type(o), "DIMENSION", n)
+        if planar != n:
+            c.fail(f"world.obstacles[{i}]", f"!{type(o).__name__} is a shape {'in the plane' if planar == 2 else 'in space'}, "
+                   f"the world is {'planar' if n == 2 else 'in space'}: "
+                   + ("write !Sphere or !Ellipsoid" if n == 3 else "write !Disc or !Ellipse"))
         c.problems(f"world.obstacles[{i}]", o.problems())
     world = sc.make_world()
     _check_disjoint(c, world.workspace, world.obstacles, "")
@@ -127,11 +138,13 @@ def _check_disjoint(c: _Checker, workspace, obstacles, how: str) -> None:
 
 def _check_source(c: _Checker, sc) -> None:
     s = sc.source
-    if len(s.q) != 2:
-        c.fail("source.q", f"expected 2 numbers [q_x, q_y], got {len(s.q)}")
-    c.vec2("source.position", s.position)
+    n = len(sc.world.workspace.center)
+    if len(s.q) != n:
+        c.fail("source.q", f"expected {n} numbers {'[q_x, q_y]' if n == 2 else '[q_x, q_y, q_z]'} (one per axis of "
+               f"the world), got {len(s.q)}")
+    c.vec2("source.position", s.position, n)
     for i, w in enumerate(s.waypoints):
-        c.vec2(f"source.waypoints[{i}]", w)
+        c.vec2(f"source.waypoints[{i}]", w, n)
     if s.waypoints:
         c.positive("source.speed", s.speed)
     c.non_negative("source.noise_std", s.noise_std)
@@ -139,7 +152,7 @@ def _check_source(c: _Checker, sc) -> None:
     c.non_negative("source.start_time", s.start_time)
     if not 0 <= s.noise_seed < 2**32:
         c.fail("source.noise_seed", f"must be from 0 to 2^32 - 1, got {s.noise_seed}")
-    for i in range(2):
+    for i in range(n):
         c.positive(f"source.q[{i}]", s.q[i])
 
 
@@ -207,7 +220,7 @@ def _check_run(c: _Checker, sc) -> None:
             c.positive(f"robot.{name}", getattr(sc.robot, name))
     if hasattr(sc.robot, "tracking_gain"):  # 0: feed-forward only, the ESC's velocity sent as cmd_vel
         c.non_negative("robot.tracking_gain", sc.robot.tracking_gain, " (0: feed-forward only)")
-    c.vec2("start", sc.start)
+    c.vec2("start", sc.start, len(sc.world.workspace.center))
     c.positive("duration", sc.duration)
     c.positive("goal_tolerance", sc.goal_tolerance)
     c.positive("reach_hold_s", sc.reach_hold_s, high=LIMITS["duration"])
@@ -246,13 +259,13 @@ def _check_simulator(c: _Checker, sc) -> None:
 def _check_footprint(c: _Checker, sc) -> None:
     """The robot's real footprint at t = 0 (centred on q(0) = start + alpha z(0)) clear of everything."""
     world = sc.make_world()
-    x, y = sc.start[0], sc.start[1] - sc.esc.alpha
+    q0 = [sc.start[0], sc.start[1] - sc.esc.alpha] + list(sc.start[2:])
     heading = math.radians(getattr(sc.robot, "heading_deg", 0.0))
-    clearance = sc.make_footprint().clearances(world, x, y, heading)
-    for shape, d in clearance.items():
-        if float(np.min(d)) <= 0:
-            where = "the wall" if shape == "wall" else f"world.obstacles[{shape.split('_')[1]}]"
-            c.fail("start", f"the robot at t = 0 (centred on [{x:g}, {y:g}]) touches {where}")
+    rows = clearance_rows_of(sc.make_footprint(), world, np.array([q0]), np.array([heading]))
+    for row, d in enumerate(rows[:, 0]):
+        if d <= 0:
+            where = "the wall" if row == 0 else f"world.obstacles[{row - 1}]"
+            c.fail("start", f"the robot at t = 0 (centred on [{', '.join(f'{v:g}' for v in q0)}]) touches {where}")
 
 
 def _map_shapes(obstacle, inflation: float):
@@ -262,14 +275,14 @@ def _map_shapes(obstacle, inflation: float):
         yield 1, obstacle.inflated(inflation), " inflated by navigation.inflation"
 
 
-def _inside(shape, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+def _inside(shape, *p: np.ndarray) -> np.ndarray:
     """``signed_distance <= 0`` at the points, computed only where beta is not clearly positive (an ellipse's
     distance is iterative): beta above 1e-9 of its depth at the centre (our choice: far above rounding) is
     outside for sure."""
-    out = np.zeros(len(x), dtype=bool)
-    near = np.flatnonzero(shape.beta(x, y) <= 1e-9 * abs(float(shape.beta(*shape.center))))
+    out = np.zeros(len(p[0]), dtype=bool)
+    near = np.flatnonzero(shape.beta(*p) <= 1e-9 * abs(float(shape.beta(*shape.center))))
     if len(near):
-        out[near] = np.asarray(shape.signed_distance(x[near], y[near])) <= 0
+        out[near] = np.asarray(shape.signed_distance(*(c[near] for c in p))) <= 0
     return out
 
 
@@ -284,12 +297,12 @@ def _check_points(c: _Checker, sc) -> None:
     points += [(f"source.waypoints[{i}]", w) for i, w in enumerate(s.waypoints)]
     xy = np.array([p for _, p in points], dtype=float)
     problems = []  # (point, obstacle (-1: the wall), kind, how): the first of each obstacle
-    outside = np.flatnonzero(world.workspace.signed_distance(xy[:, 0], xy[:, 1]) <= 0)
+    outside = np.flatnonzero(world.workspace.signed_distance(*xy.T) <= 0)
     if len(outside):
         problems.append((outside[0], -1, 0, ""))
     for i, o in enumerate(world.obstacles):
         for kind, shape, how in _map_shapes(o, inflation):
-            inside = shape.beta(xy[:, 0], xy[:, 1]) <= 0 if kind else _inside(shape, xy[:, 0], xy[:, 1])
+            inside = shape.beta(*xy.T) <= 0 if kind else _inside(shape, *xy.T)
             hit = np.flatnonzero(inside)
             if len(hit):
                 problems.append((hit[0], i, kind, how))
@@ -320,8 +333,21 @@ def _check_path(c: _Checker, world, path: np.ndarray, inflation: float) -> None:
                f"crosses world.obstacles[{i}]{how}")
 
 
-CHECKS = (_check_world, _check_source, _check_esc, _check_navigation, _check_detection, _check_run, _check_points,
-          _check_footprint)
+def _check_space(c: _Checker, sc) -> None:
+    """What a world in space runs today: the velocity-actuated particle (or a registered robot with no
+    wheels) under the paper's continuous loop, with proximity detection or none; the rest is planar."""
+    if sc.dimension == 2:
+        return
+    if sc.make_geometry() is not None:
+        c.fail("robot", f"!{type(sc.robot).__name__} is a planar wheeled base; in space the robot is !Particle {{}}")
+    if sc.esc.is_discrete or sc.esc.is_normalized:
+        c.fail("esc.loop", f"!{type(sc.esc.loop).__name__} is planar for now; in space the loop is !Paper {{}}")
+    if isinstance(sc.detection, Lidar):
+        c.fail("detection", "the !Lidar is a planar scanner; in space detection is !Proximity {range} or !NoDetection {}")
+
+
+CHECKS = (_check_world, _check_source, _check_esc, _check_navigation, _check_detection, _check_run, _check_space,
+          _check_points, _check_footprint)
 
 
 def validate(scenario, source: str = "<scenario>"):

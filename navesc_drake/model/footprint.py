@@ -15,12 +15,26 @@ import dataclasses
 
 import numpy as np
 
-__all__ = ["Circle", "Footprint", "Point", "Rectangle"]
+__all__ = ["Circle", "Footprint", "Point", "Rectangle", "clearance_rows_of"]
 
 
 def _place(points: np.ndarray, x, y, theta) -> np.ndarray:
     c, s = np.cos(theta), np.sin(theta)
     return np.column_stack([x + c * points[:, 0] - s * points[:, 1], y + s * points[:, 0] + c * points[:, 1]])
+
+
+def clearance_rows_of(footprint, world, P, heading=None) -> np.ndarray:
+    """(1 + obstacles, m): the footprint's clearance to the wall and to each obstacle at the positions P
+    (m, n), with the heading (m,) in the plane. In space the footprint is a point or a ball (no heading):
+    each shape's signed distance less its radius."""
+    P = np.asarray(P, dtype=float)
+    if P.shape[1] == 2:
+        return footprint.clearance_rows(world, P[:, 0], P[:, 1], np.zeros(len(P)) if heading is None else heading)
+    if footprint.turn_radius > 0:
+        raise ValueError(f"a {type(footprint).__name__} footprint is planar; in space a robot is a point or a circle")
+    shapes = (world.workspace,) + tuple(world.obstacles)
+    return np.array([np.asarray(s.signed_distance(*P.T), dtype=float).reshape(len(P)) - footprint.radius
+                     for s in shapes])
 
 
 def _arrays(*values):

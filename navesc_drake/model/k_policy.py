@@ -48,16 +48,16 @@ def local_minima(obstacle_map: ObstacleMap, field, t: float = 0.0, grid: int = 3
     p = p[_free(obstacle_map, p[:, 0], p[:, 1], margin=1e-3)]
     step = np.full(len(p), 0.05 * ws.radius)
     with np.errstate(all="ignore"):
-        val = phi_at(obstacle_map, field, p[:, 0], p[:, 1], t)
+        val = phi_at(obstacle_map, field, p[:, 0], p[:, 1], t=t)
         for _ in range(iterations):
             active = step > 1e-10
             if not active.any():
                 break
-            gx, gy = grad_phi_at(obstacle_map, field, p[:, 0], p[:, 1], t)
+            gx, gy = grad_phi_at(obstacle_map, field, p[:, 0], p[:, 1], t=t)
             n = np.hypot(gx, gy)
             n = np.where(n > 0, n, 1.0)
             cand = p - (step / n)[:, None] * np.column_stack([gx, gy])
-            cv = phi_at(obstacle_map, field, cand[:, 0], cand[:, 1], t)
+            cv = phi_at(obstacle_map, field, cand[:, 0], cand[:, 1], t=t)
             better = active & _free(obstacle_map, cand[:, 0], cand[:, 1]) & (cv < val)
             p = np.where(better[:, None], cand, p)
             val = np.where(better, cv, val)
@@ -76,11 +76,11 @@ def local_minima(obstacle_map: ObstacleMap, field, t: float = 0.0, grid: int = 3
 def _is_minimum(obstacle_map, field, q, t, d: float = 1e-6) -> bool:
     H = np.zeros((2, 2))
     for j, e in enumerate(np.eye(2)):
-        gp = np.array(grad_phi_at(obstacle_map, field, *(q + d * e), t))
-        gm = np.array(grad_phi_at(obstacle_map, field, *(q - d * e), t))
+        gp = np.array(grad_phi_at(obstacle_map, field, *(q + d * e), t=t))
+        gm = np.array(grad_phi_at(obstacle_map, field, *(q - d * e), t=t))
         H[:, j] = (gp - gm) / (2 * d)
     H = 0.5 * (H + H.T)
-    grad = np.array(grad_phi_at(obstacle_map, field, *q, t))
+    grad = np.array(grad_phi_at(obstacle_map, field, *q, t=t))
     scale = np.abs(H).max()
     return bool(scale > 0 and np.all(np.linalg.eigvalsh(H) > 1e-9 * scale)
                 and np.hypot(*grad) < 1e-6 * max(scale, 1e-300) ** 0.5 + 1e-9)

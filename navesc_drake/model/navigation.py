@@ -5,7 +5,9 @@ grad phi(p) = (f0^k + beta)^(-1-1/k) (beta grad f0 - f0 grad beta / k),
 
 with beta = beta_0 prod_{i in K} beta_i over the obstacles K known to the agent. phi is 0 at the source, in
 [0, 1) on the free space and 1 on its boundary. The functions here are plain arithmetic, so one code path
-serves the LeafSystems (float, AutoDiffXd, Expression), the figures (numpy grids) and the tests.
+serves the LeafSystems (float, AutoDiffXd, Expression), the figures (numpy grids) and the tests. They hold in
+R^n (n = 2 or 3, the workspace's): a point is its n coordinates (``phi_at(map, field, *p, t=t)``), and a
+gradient has n components.
 
 Unknown worlds (the paper's mecanum run): with no obstacle known the agent starts from k = 0 and
 phi_0 = w f0 / (w f0 + beta_0), grad phi_0 = w (beta_0 grad f0 - f0 grad beta_0) / (w f0 + beta_0)^2, with the
@@ -66,13 +68,17 @@ class ObstacleMap:
         """The workspace and the obstacles of K, in the order beta multiplies them."""
         return (self.workspace,) + tuple(self.obstacles)
 
-    def beta(self, x, y):
-        """beta = beta_0 prod_{i in K} beta_i at (x, y), scalar-generic."""
-        return product_and_gradient(self.shapes(), x, y)[0]
+    @property
+    def dimension(self) -> int:
+        return len(self.workspace.center)
 
-    def beta_and_gradient(self, x, y):
-        """beta and grad beta at (x, y), scalar-generic."""
-        return product_and_gradient(self.shapes(), x, y)
+    def beta(self, *p):
+        """beta = beta_0 prod_{i in K} beta_i at the point p, scalar-generic."""
+        return product_and_gradient(self.shapes(), *p)[0]
+
+    def beta_and_gradient(self, *p):
+        """beta and grad beta at the point p, scalar-generic."""
+        return product_and_gradient(self.shapes(), *p)
 
     def quadrics(self) -> "QuadricStack | None":
         """The shapes' betas as one QuadricStack (None if some beta is not a quadric), built once."""
@@ -117,7 +123,7 @@ def _outside_free_space(beta, value, boundary_value):
     return value
 
 
-def _log_domain(obstacle_map: ObstacleMap, f0, grad_f0, x, y, with_gradient: bool):
+def _log_domain(obstacle_map: ObstacleMap, f0, grad_f0, p, with_gradient: bool):
     """phi (and grad phi) in floats without over- or underflow, for any k and any number of obstacles.
 
     With D = f0^k + beta, log D = logaddexp(k log f0, log beta), log beta = sum_i log beta_i, and
@@ -130,7 +136,7 @@ def _log_domain(obstacle_map: ObstacleMap, f0, grad_f0, x, y, with_gradient: boo
     cutting into an inflated obstacle reads a saturated measurement, never NaN."""
     k, w = obstacle_map.k, obstacle_map.k0_weight
     shapes = obstacle_map.shapes()
-    betas = [np.asarray(sh.beta(x, y), dtype=float) for sh in shapes]
+    betas = [np.asarray(sh.beta(*p), dtype=float) for sh in shapes]
     # np.broadcast takes at most 64 arrays: fold the shapes pairwise (any number of obstacles)
     shape = functools.reduce(np.broadcast_shapes, [np.shape(b) for b in betas], np.shape(f0))
     inside = np.zeros(shape, dtype=bool)
@@ -155,18 +161,15 @@ def _log_domain(obstacle_map: ObstacleMap, f0, grad_f0, x, y, with_gradient: boo
         if not with_gradient:
             return phi, None
         a = c1 * np.exp(log_beta - power * log_d)
-        gx = a * grad_f0[0]
-        gy = a * grad_f0[1]
+        g = [a * gi for gi in grad_f0]
         for sh, lb in zip(shapes, logs):
-            bx, by = sh.grad_beta(x, y)
+            bg = sh.grad_beta(*p)
             w = c2 * np.exp(log_f0 + log_beta - lb - power * log_d)
-            gx = gx - w * bx
-            gy = gy - w * by
-        gx = np.where(inside, 0.0, gx)
-        gy = np.where(inside, 0.0, gy)
+            g = [gi - w * bi for gi, bi in zip(g, bg)]
+        g = [np.where(inside, 0.0, gi) for gi in g]
     if np.ndim(phi) == 0:
-        return float(phi), (float(gx), float(gy))
-    return phi, (gx, gy)
+        return float(phi), tuple(float(gi) for gi in g)
+    return phi, tuple(g)
 
 
 def _logaddexp(a: float, b: float) -> float:
@@ -178,14 +181,14 @@ def _logaddexp(a: float, b: float) -> float:
     return m + math.log1p(math.exp(-abs(a - b)))
 
 
-def _log_domain_scalar(obstacle_map: ObstacleMap, f0, grad_f0, x, y, with_gradient: bool):
+def _log_domain_scalar(obstacle_map: ObstacleMap, f0, grad_f0, p, with_gradient: bool):
     """``_log_domain`` for one point, in plain floats (the modular path's per-step call)."""
     k, w = obstacle_map.k, obstacle_map.k0_weight
-    x, y, f0 = float(x), float(y), float(f0)
+    p, f0 = tuple(float(c) for c in p), float(f0)
     shapes = obstacle_map.shapes()
-    betas = [float(sh.beta(x, y)) for sh in shapes]
+    betas = [float(sh.beta(*p)) for sh in shapes]
     if min(betas) <= 0.0:
-        return 1.0, (0.0, 0.0)
+        return 1.0, (0.0,) * len(p)
     logs = [math.log(b) for b in betas]
     log_beta = math.fsum(logs)
     log_f0 = math.log(f0) if f0 > 0.0 else -math.inf
@@ -201,32 +204,44 @@ def _log_domain_scalar(obstacle_map: ObstacleMap, f0, grad_f0, x, y, with_gradie
     if not with_gradient:
         return phi, None
     a = c1 * math.exp(log_beta - power * log_d)
-    gx, gy = a * float(grad_f0[0]), a * float(grad_f0[1])
+    g = [a * float(gi) for gi in grad_f0]
     if log_f0 > -math.inf:
         for sh, lb in zip(shapes, logs):
-            bx, by = sh.grad_beta(x, y)
+            bg = sh.grad_beta(*p)
             w = c2 * math.exp(log_f0 + log_beta - lb - power * log_d)
-            gx -= w * float(bx)
-            gy -= w * float(by)
-    return phi, (gx, gy)
+            for i, bi in enumerate(bg):
+                g[i] -= w * float(bi)
+    return phi, tuple(g)
 
 
-def phi_value(obstacle_map: ObstacleMap, f0, x, y):
-    """phi at (x, y) given the measured f0 there: the log domain for floats, the formula otherwise."""
-    if _is_numeric(f0) and _is_numeric(x):
-        if np.ndim(f0) == 0 and np.ndim(x) == 0 and np.ndim(y) == 0:
-            return _log_domain_scalar(obstacle_map, f0, None, x, y, with_gradient=False)[0]
-        return _log_domain(obstacle_map, f0, None, x, y, with_gradient=False)[0]
-    return phi_from_f0(f0, obstacle_map.beta(x, y), obstacle_map.k, obstacle_map.k0_weight)
+def _check(obstacle_map: ObstacleMap, p) -> None:
+    if len(p) != obstacle_map.dimension:
+        raise ValueError(f"a point of {len(p)} coordinates for a map in R^{obstacle_map.dimension} "
+                         "(give the time as t=...)")
 
 
-def phi_gap(obstacle_map: ObstacleMap, f0, x, y) -> float:
+def _scalars(f0, p) -> bool:
+    return np.ndim(f0) == 0 and all(np.ndim(c) == 0 for c in p)
+
+
+def phi_value(obstacle_map: ObstacleMap, f0, *p):
+    """phi at the point p given the measured f0 there: the log domain for floats, the formula otherwise."""
+    _check(obstacle_map, p)
+    if _is_numeric(f0) and _is_numeric(p[0]):
+        if _scalars(f0, p):
+            return _log_domain_scalar(obstacle_map, f0, None, p, with_gradient=False)[0]
+        return _log_domain(obstacle_map, f0, None, p, with_gradient=False)[0]
+    return phi_from_f0(f0, obstacle_map.beta(*p), obstacle_map.k, obstacle_map.k0_weight)
+
+
+def phi_gap(obstacle_map: ObstacleMap, f0, *p) -> float:
     """1 - phi at one point, in floats without cancellation: 1 - phi = -expm1(-softplus(L) / k) with
     L = log beta - k log f0. Positive on the free space even where phi itself rounds to 1
     (1 - phi < 1.1e-16, e.g. far from the source for large k), 0 on the boundary and inside obstacles."""
     k = obstacle_map.k
-    x, y, f0 = float(x), float(y), float(f0)
-    betas = [float(sh.beta(x, y)) for sh in obstacle_map.shapes()]
+    _check(obstacle_map, p)
+    p, f0 = tuple(float(c) for c in p), float(f0)
+    betas = [float(sh.beta(*p)) for sh in obstacle_map.shapes()]
     if min(betas) <= 0.0:
         return 0.0
     if f0 <= 0.0:
@@ -239,39 +254,38 @@ def phi_gap(obstacle_map: ObstacleMap, f0, x, y) -> float:
     return -math.expm1(-softplus / (1.0 if k == 0 else k))
 
 
-def phi_and_gradient(obstacle_map: ObstacleMap, f0, grad_f0, x, y):
-    """phi and its closed-form gradient at (x, y), given f0 and grad f0 there."""
-    if _is_numeric(f0) and _is_numeric(x):
-        if np.ndim(f0) == 0 and np.ndim(x) == 0 and np.ndim(y) == 0 and np.ndim(grad_f0[0]) == 0:
-            return _log_domain_scalar(obstacle_map, f0, grad_f0, x, y, with_gradient=True)
-        return _log_domain(obstacle_map, f0, grad_f0, x, y, with_gradient=True)
+def phi_and_gradient(obstacle_map: ObstacleMap, f0, grad_f0, *p):
+    """phi and its closed-form gradient (n components) at the point p, given f0 and grad f0 there."""
+    _check(obstacle_map, p)
+    if _is_numeric(f0) and _is_numeric(p[0]):
+        if _scalars(f0, p) and np.ndim(grad_f0[0]) == 0:
+            return _log_domain_scalar(obstacle_map, f0, grad_f0, p, with_gradient=True)
+        return _log_domain(obstacle_map, f0, grad_f0, p, with_gradient=True)
     k, w = obstacle_map.k, obstacle_map.k0_weight
-    beta, (bx, by) = obstacle_map.beta_and_gradient(x, y)
+    beta, grad_beta = obstacle_map.beta_and_gradient(*p)
     beta_true, beta = beta, _free(beta)
     if isinstance(k, Expression):  # k a parameter of a compiled map: both forms, chosen by its value
-        zero, positive = _phi_and_gradient_k0(f0, grad_f0, beta, bx, by, w), _phi_and_gradient_k(f0, grad_f0, beta, bx, by, k)
-        phi, gx, gy = (if_then_else(k > 0.0, a, b) for a, b in zip(positive, zero))
+        zero, positive = _phi_and_gradient_k0(f0, grad_f0, beta, grad_beta, w), _phi_and_gradient_k(f0, grad_f0, beta, grad_beta, k)
+        phi, *g = (if_then_else(k > 0.0, a, b) for a, b in zip(positive, zero))
     elif k == 0:
-        phi, gx, gy = _phi_and_gradient_k0(f0, grad_f0, beta, bx, by, w)
+        phi, *g = _phi_and_gradient_k0(f0, grad_f0, beta, grad_beta, w)
     else:
-        phi, gx, gy = _phi_and_gradient_k(f0, grad_f0, beta, bx, by, k)
-    return (_outside_free_space(beta_true, phi, 1.0),
-            (_outside_free_space(beta_true, gx, 0.0), _outside_free_space(beta_true, gy, 0.0)))
+        phi, *g = _phi_and_gradient_k(f0, grad_f0, beta, grad_beta, k)
+    return _outside_free_space(beta_true, phi, 1.0), tuple(_outside_free_space(beta_true, gi, 0.0) for gi in g)
 
 
-def _phi_and_gradient_k0(f0, grad_f0, beta, bx, by, w):
-    """phi_0 = w f0 / (w f0 + beta) and its gradient (the plain formula)."""
+def _phi_and_gradient_k0(f0, grad_f0, beta, grad_beta, w):
+    """phi_0 = w f0 / (w f0 + beta) and its gradient (the plain formula): (phi, g_1, ..., g_n)."""
     d = w * f0 + beta
     scale = w / (d * d)
-    return w * f0 / d, scale * (beta * grad_f0[0] - f0 * bx), scale * (beta * grad_f0[1] - f0 * by)
+    return (w * f0 / d,) + tuple(scale * (beta * gf - f0 * gb) for gf, gb in zip(grad_f0, grad_beta))
 
 
-def _phi_and_gradient_k(f0, grad_f0, beta, bx, by, k):
-    """phi = f0 / (f0^k + beta)^(1/k) and its gradient (the plain formula)."""
+def _phi_and_gradient_k(f0, grad_f0, beta, grad_beta, k):
+    """phi = f0 / (f0^k + beta)^(1/k) and its gradient (the plain formula): (phi, g_1, ..., g_n)."""
     d = f0**k + beta
     scale = d ** (-1.0 - 1.0 / k)
-    return (f0 * d ** (-1.0 / k), scale * (beta * grad_f0[0] - f0 * bx / k),
-            scale * (beta * grad_f0[1] - f0 * by / k))
+    return (f0 * d ** (-1.0 / k),) + tuple(scale * (beta * gf - f0 * gb / k) for gf, gb in zip(grad_f0, grad_beta))
 
 
 FIELD_CHUNK = 1_000_000  # our choice: (points x shapes) values held at once by ``phi_field`` (a few tens of MB)
@@ -304,35 +318,39 @@ def _stacked(obstacle_map: ObstacleMap, stack: QuadricStack, f0, grad_f0, x, y, 
     return phi, (np.where(inside, 0.0, gx), np.where(inside, 0.0, gy))
 
 
-def phi_field(obstacle_map: ObstacleMap, field, x, y, t=0.0, with_gradient: bool = True):
+def phi_field(obstacle_map: ObstacleMap, field, *p, t=0.0, with_gradient: bool = True):
     """phi (and grad phi) at many points for a source field, as ``phi_at`` and ``grad_phi_at`` give them,
-    with every shape of the map at once (its betas as one QuadricStack) in chunks of FIELD_CHUNK values:
-    the work is numpy's, whatever the number of obstacles. Returns (phi, (gx, gy) or None), shaped as x."""
-    x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
-    stack = obstacle_map.quadrics()
-    if stack is None:  # a shape whose beta is not a quadric: the shapes one by one
-        f0 = field.f0(x, y, t)
+    with every shape of a planar map at once (its betas as one QuadricStack) in chunks of FIELD_CHUNK
+    values: the work is numpy's, whatever the number of obstacles. Returns (phi, gradient components or
+    None), shaped as the coordinates."""
+    _check(obstacle_map, p)
+    p = np.broadcast_arrays(*[np.asarray(c, dtype=float) for c in p])
+    stack = obstacle_map.quadrics() if len(p) == 2 else None
+    if stack is None:  # a shape whose beta is not a planar quadric: the shapes one by one
+        f0 = field.f0(*p, t=t)
         if not with_gradient:
-            return phi_value(obstacle_map, f0, x, y), None
-        return phi_and_gradient(obstacle_map, f0, field.grad_f0(x, y, t), x, y)
+            return phi_value(obstacle_map, f0, *p), None
+        return phi_and_gradient(obstacle_map, f0, field.grad_f0(*p, t=t), *p)
+    x, y = p
     xs, ys = x.ravel(), y.ravel()
     phi, gx, gy = np.empty(xs.size), np.empty(xs.size), np.empty(xs.size)
     step = max(1, FIELD_CHUNK // len(stack.offset))
     for lo in range(0, xs.size, step):
         cx, cy = xs[lo:lo + step], ys[lo:lo + step]
-        p, g = _stacked(obstacle_map, stack, field.f0(cx, cy, t), field.grad_f0(cx, cy, t), cx, cy, with_gradient)
-        phi[lo:lo + step] = p
+        f0, g0 = field.f0(cx, cy, t=t), field.grad_f0(cx, cy, t=t)
+        values, g = _stacked(obstacle_map, stack, f0, g0, cx, cy, with_gradient)
+        phi[lo:lo + step] = values
         if g is not None:
             gx[lo:lo + step], gy[lo:lo + step] = g
     grad = (gx.reshape(x.shape), gy.reshape(x.shape)) if with_gradient else None
     return phi.reshape(x.shape), grad
 
 
-def phi_at(obstacle_map: ObstacleMap, field, x, y, t=0.0):
-    """phi(p) for a source field (float or numpy arrays): the value the agent would compute at p."""
-    return phi_value(obstacle_map, field.f0(x, y, t), x, y)
+def phi_at(obstacle_map: ObstacleMap, field, *p, t=0.0):
+    """phi at the point p for a source field (float or numpy arrays): the value the agent would compute there."""
+    return phi_value(obstacle_map, field.f0(*p, t=t), *p)
 
 
-def grad_phi_at(obstacle_map: ObstacleMap, field, x, y, t=0.0):
-    """grad phi(p) for a source field: the true gradient that the ESC loop never measures."""
-    return phi_and_gradient(obstacle_map, field.f0(x, y, t), field.grad_f0(x, y, t), x, y)[1]
+def grad_phi_at(obstacle_map: ObstacleMap, field, *p, t=0.0):
+    """grad phi at the point p for a source field: the true gradient that the ESC loop never measures."""
+    return phi_and_gradient(obstacle_map, field.f0(*p, t=t), field.grad_f0(*p, t=t), *p)[1]

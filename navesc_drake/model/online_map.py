@@ -112,12 +112,12 @@ class OnlineMap:
         """The state at t = 0, before any discovery."""
         return MapState(self.initial_map, (), (), (), lidar_map.HitClusters(), ())
 
-    def margins(self, s: MapState, x, y) -> np.ndarray:
-        """m_i = d_i(q) - range for each undiscovered unknown obstacle i (rows), at the points (x, y)
-        (columns; scalars give one column). Empty rows when nothing is left to discover."""
-        x, y = np.atleast_1d(np.asarray(x, dtype=float)), np.atleast_1d(np.asarray(y, dtype=float))
-        rows = [self.world.obstacles[i].signed_distance(x, y) - self.detection.range for i in self.undiscovered(s)]
-        return np.array(rows).reshape(len(rows), len(x))
+    def margins(self, s: MapState, *p) -> np.ndarray:
+        """m_i = d_i(q) - range for each undiscovered unknown obstacle i (rows), at the points of
+        coordinates p (columns; scalars give one column). Empty rows when nothing is left to discover."""
+        p = tuple(np.atleast_1d(np.asarray(c, dtype=float)) for c in p)
+        rows = [self.world.obstacles[i].signed_distance(*p) - self.detection.range for i in self.undiscovered(s)]
+        return np.array(rows).reshape(len(rows), len(p[0]))
 
     def mapped_shape(self, i: int):
         """The map entry of world obstacle i once discovered by proximity: the true shape, inflated."""
@@ -125,7 +125,7 @@ class OnlineMap:
 
     def margin(self, i: int, q) -> float:
         """m_i(q) = d_i(q) - range for world obstacle i at one point, in floats."""
-        return float(self.world.obstacles[i].signed_distance(q[0], q[1])) - self.detection.range
+        return float(self.world.obstacles[i].signed_distance(*q)) - self.detection.range
 
     def undiscovered(self, s: MapState) -> tuple:
         """The world indices of the unknown obstacles not discovered yet."""
@@ -140,7 +140,7 @@ class OnlineMap:
         offset = old.offset
         if self.bumpless:
             signal = (lambda v: float(psi(v))) if self.barrier else (lambda v: v)
-            offset += signal(phi_value(new, f0, q[0], q[1])) - signal(phi_value(old, f0, q[0], q[1]))
+            offset += signal(phi_value(new, f0, *q)) - signal(phi_value(old, f0, *q))
         new = dataclasses.replace(new, offset=float(offset))
         record = {"time_s": float(t), "event": kind, "obstacle": int(world_index), "k_after": float(k),
                   "q": [float(v) for v in q], **extra}
@@ -161,7 +161,7 @@ class OnlineMap:
 
     def within_range(self, s: MapState, q) -> list:
         """The undiscovered obstacles whose margin at q is already non-positive (at t = 0)."""
-        m = self.margins(s, q[0], q[1])[:, 0]
+        m = self.margins(s, *q)[:, 0]
         return [i for i, mi in zip(self.undiscovered(s), m) if mi <= 0.0]
 
     def _nearest_world_obstacle(self, shape) -> int:

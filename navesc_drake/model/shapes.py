@@ -103,13 +103,14 @@ def ray_quadratic_roots(a, b, c):
     return np.where(ok, r, np.full(np.shape(b), np.inf))
 
 
-def product_and_gradient(shapes: Sequence[ConvexShape], x, y):
-    """beta = prod_j beta_j and grad beta = sum_j grad beta_j prod_{l != j} beta_l, scalar-generic.
+def product_and_gradient(shapes: Sequence[ConvexShape], *p):
+    """beta = prod_j beta_j and grad beta = sum_j grad beta_j prod_{l != j} beta_l at the point p (its n
+    coordinates), scalar-generic.
 
     Prefix and suffix products keep it O(n) and exact on a boundary (no division by beta_j).
     """
-    betas = [s.beta(x, y) for s in shapes]
-    grads = [s.grad_beta(x, y) for s in shapes]
+    betas = [s.beta(*p) for s in shapes]
+    grads = [s.grad_beta(*p) for s in shapes]
     n = len(betas)
     prefix = [1.0] * (n + 1)
     for j in range(n):
@@ -117,13 +118,12 @@ def product_and_gradient(shapes: Sequence[ConvexShape], x, y):
     suffix = [1.0] * (n + 1)
     for j in range(n - 1, -1, -1):
         suffix[j] = suffix[j + 1] * betas[j]
-    gx = 0.0
-    gy = 0.0
+    grad = [0.0] * len(p)
     for j in range(n):
         others = prefix[j] * suffix[j + 1]
-        gx = gx + grads[j][0] * others
-        gy = gy + grads[j][1] * others
-    return prefix[n], (gx, gy)
+        for i in range(len(p)):
+            grad[i] = grad[i] + grads[j][i] * others
+    return prefix[n], tuple(grad)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -171,8 +171,9 @@ def unit_disc_minimum(M, g, c, boundary: bool = False) -> np.ndarray:
     M, g, c = np.asarray(M, dtype=float), np.asarray(g, dtype=float), np.asarray(c, dtype=float)
     m, V = np.linalg.eigh(M)
     gt = np.einsum("nji,nj->ni", V, g)
+    planar = gt.shape[1] == 2
     lo = -m[:, 0]
-    hi = lo + np.hypot(gt[:, 0], gt[:, 1])
+    hi = lo + (np.hypot(gt[:, 0], gt[:, 1]) if planar else np.linalg.norm(gt, axis=1))
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         for _ in range(BISECTIONS):
             mid = 0.5 * (lo + hi)
@@ -185,9 +186,10 @@ def unit_disc_minimum(M, g, c, boundary: bool = False) -> np.ndarray:
         lam = hi
         u = -gt / (m + lam[:, None])
         u = np.where(np.isfinite(u), u, 0.0)
-        u1 = np.sqrt(np.maximum(1.0 - u[:, 1] ** 2, 0.0))
+        u1 = np.sqrt(np.maximum(1.0 - (u[:, 1] ** 2 if planar else np.sum(u[:, 1:] ** 2, axis=1)), 0.0))
         u[:, 0] = np.where(np.abs(u[:, 0]) < u1, np.where(gt[:, 0] > 0, -u1, u1), u[:, 0])  # the hard case
-        u /= np.maximum(np.hypot(u[:, 0], u[:, 1]), np.finfo(float).tiny)[:, None]
+        norm = np.hypot(u[:, 0], u[:, 1]) if planar else np.linalg.norm(u, axis=1)
+        u /= np.maximum(norm, np.finfo(float).tiny)[:, None]
         on_circle = np.sum(m * u * u, axis=1) + 2.0 * np.sum(gt * u, axis=1) + c
         if boundary:
             return on_circle
@@ -199,8 +201,9 @@ def unit_disc_minimum(M, g, c, boundary: bool = False) -> np.ndarray:
 
 def _frames(shapes) -> tuple[np.ndarray, np.ndarray]:
     pairs = [s.frame() for s in shapes]
-    return (np.array([p[0] for p in pairs], dtype=float).reshape(-1, 2),
-            np.array([p[1] for p in pairs], dtype=float).reshape(-1, 2, 2))
+    n = len(pairs[0][0])
+    return (np.array([p[0] for p in pairs], dtype=float).reshape(-1, n),
+            np.array([p[1] for p in pairs], dtype=float).reshape(-1, n, n))
 
 
 def overlap_margin(first: Sequence[ConvexShape], second: Sequence[ConvexShape]) -> np.ndarray:
@@ -237,8 +240,9 @@ def segments_meet_frame(center, L, starts, ends) -> np.ndarray:
     """Whether each closed segment [starts[i], ends[i]] meets {center + L u : |u| <= 1}: in the normalised
     frame u = L^(-1) (p - center) the segment's nearest point to the origin is at most 1 away (exact)."""
     inv = np.linalg.inv(np.asarray(L, dtype=float))
-    a = (np.asarray(starts, dtype=float).reshape(-1, 2) - center) @ inv.T
-    b = (np.asarray(ends, dtype=float).reshape(-1, 2) - center) @ inv.T
+    n = len(inv)
+    a = (np.asarray(starts, dtype=float).reshape(-1, n) - center) @ inv.T
+    b = (np.asarray(ends, dtype=float).reshape(-1, n) - center) @ inv.T
     v = b - a
     vv = np.sum(v * v, axis=1)
     with np.errstate(divide="ignore", invalid="ignore"):

@@ -1,6 +1,9 @@
-"""The source and the scalar potential it induces (the paper's Eq. (J)).
+"""The source and the scalar potential it induces (the paper's Eq. (J)), in R^n (n = 2 or 3, the length of
+``q`` and of the position):
 
-f0(p, t) = q_x (x - x_s(t))^2 + q_y (y - y_s(t))^2,   grad f0 = (2 q_x (x - x_s), 2 q_y (y - y_s)).
+f0(p, t) = sum_i q_i (p_i - p_s,i(t))^2,   grad f0 = (2 q_i (p_i - p_s,i(t)))_i,
+
+in the plane q_x (x - x_s)^2 + q_y (y - y_s)^2. A point is given by its n coordinates (``f0(*p, t=t)``).
 
 The source p_s(t) stays at ``position`` until ``start_time``, then moves along the polyline through
 ``waypoints`` at constant ``speed`` and stops at the last waypoint (the paper's moving run: static for 10 s,
@@ -31,11 +34,15 @@ def _clamp(v, lo, hi):
 class SourceField:
     """A quadratic potential centred on a static or moving source."""
 
-    q: tuple[float, float]
-    position: tuple[float, float]
-    waypoints: tuple[tuple[float, float], ...] = ()
+    q: tuple
+    position: tuple
+    waypoints: tuple = ()
     speed: float = 0.0
     start_time: float = 0.0
+
+    @property
+    def dimension(self) -> int:
+        return len(self.position)
 
     @property
     def is_static(self) -> bool:
@@ -56,7 +63,7 @@ class SourceField:
         segs = []
         s0 = 0.0
         for a, b in zip(pts[:-1], pts[1:]):
-            length = float(np.hypot(b[0] - a[0], b[1] - a[1]))
+            length = float(np.hypot(b[0] - a[0], b[1] - a[1])) if len(a) == 2 else float(np.linalg.norm(np.subtract(b, a)))
             if length > 0.0:
                 segs.append((s0, length, a, b))
                 s0 += length
@@ -73,20 +80,19 @@ class SourceField:
         return self.start_time + self.path_length / self.speed
 
     def source_position(self, t):
-        """p_s(t), scalar-generic in t."""
+        """p_s(t), scalar-generic in t (n coordinates)."""
         if self.is_static:
-            return (self.position[0], self.position[1])
+            return tuple(self.position)
         s = self.speed * (t - self.start_time)
-        xs = self.position[0]
-        ys = self.position[1]
+        out = list(self.position)
         for s0, length, a, b in self._segments():
             frac = _clamp((s - s0) / length, 0.0, 1.0)
-            xs = xs + (b[0] - a[0]) * frac
-            ys = ys + (b[1] - a[1]) * frac
-        return (xs, ys)
+            for i in range(len(out)):
+                out[i] = out[i] + (b[i] - a[i]) * frac
+        return tuple(out)
 
     def breakpoints(self) -> tuple[np.ndarray, np.ndarray]:
-        """(times (n,), positions (n, 2)): p_s(t) is the linear interpolation of these, held before the
+        """(times (m,), positions (m, n)): p_s(t) is the linear interpolation of these, held before the
         first and after the last (a static source: one point)."""
         if self.is_static:
             return np.array([self.start_time]), np.array([self.position], dtype=float)
@@ -96,22 +102,29 @@ class SourceField:
             points.append(tuple(b))
         return np.array(times), np.array(points, dtype=float)
 
-    def f0(self, x, y, t=0.0):
-        """f0(p, t) = q_x (x - x_s(t))^2 + q_y (y - y_s(t))^2, scalar-generic."""
-        return self.f0_from(x, y, self.source_position(t))
+    def _check(self, p) -> None:
+        if len(p) != len(self.position):
+            raise ValueError(f"a point of {len(p)} coordinates for a source in R^{len(self.position)} "
+                             "(give the time as t=...)")
 
-    def grad_f0(self, x, y, t=0.0):
-        """grad f0 = (2 q_x (x - x_s(t)), 2 q_y (y - y_s(t))), scalar-generic."""
-        return self.grad_f0_from(x, y, self.source_position(t))
+    def f0(self, *p, t=0.0):
+        """f0(p, t) = sum_i q_i (p_i - p_s,i(t))^2 at the point of coordinates ``p``, scalar-generic."""
+        return self.f0_from(*p, source=self.source_position(t))
 
-    def f0_from(self, x, y, source):
-        """f0 with the source at ``source`` = (x_s, y_s), scalar-generic."""
-        xs, ys = source
-        dx = x - xs
-        dy = y - ys
-        return self.q[0] * dx * dx + self.q[1] * dy * dy
+    def grad_f0(self, *p, t=0.0):
+        """grad f0 = (2 q_i (p_i - p_s,i(t)))_i, scalar-generic."""
+        return self.grad_f0_from(*p, source=self.source_position(t))
 
-    def grad_f0_from(self, x, y, source):
+    def f0_from(self, *p, source):
+        """f0 with the source at ``source`` (n coordinates), scalar-generic."""
+        self._check(p)
+        out = None
+        for qi, pi, si in zip(self.q, p, source):
+            d = pi - si
+            out = qi * d * d if out is None else out + qi * d * d
+        return out
+
+    def grad_f0_from(self, *p, source):
         """grad f0 with the source at ``source``, scalar-generic."""
-        xs, ys = source
-        return (2.0 * self.q[0] * (x - xs), 2.0 * self.q[1] * (y - ys))
+        self._check(p)
+        return tuple(2.0 * qi * (pi - si) for qi, pi, si in zip(self.q, p, source))

@@ -23,16 +23,20 @@ class World:
         """The obstacles the agent knows from the start (the paper's initial K)."""
         return tuple(o for o in self.obstacles if o.known)
 
-    def clearance(self, x, y) -> np.ndarray:
-        """Smallest signed distance from the points (x, y) to the wall and to every real obstacle."""
-        d = self.workspace.signed_distance(x, y)
+    @property
+    def dimension(self) -> int:
+        return len(self.workspace.center)
+
+    def clearance(self, *p) -> np.ndarray:
+        """Smallest signed distance from the points of coordinates p to the wall and to every real obstacle."""
+        d = self.workspace.signed_distance(*p)
         for o in self.obstacles:
-            d = np.minimum(d, o.signed_distance(x, y))
+            d = np.minimum(d, o.signed_distance(*p))
         return d
 
-    def clearances(self, x, y) -> dict[str, float]:
+    def clearances(self, *p) -> dict[str, float]:
         """Minimum over the points of the distance to the wall and to each obstacle (for reports)."""
-        out = {"wall": float(np.min(self.workspace.signed_distance(x, y)))}
+        out = {"wall": float(np.min(self.workspace.signed_distance(*p)))}
         for i, o in enumerate(self.obstacles):
-            out[f"obstacle_{i}"] = float(np.min(o.signed_distance(x, y)))
+            out[f"obstacle_{i}"] = float(np.min(o.signed_distance(*p)))
         return out

@@ -23,6 +23,7 @@ from pydrake.systems.analysis import InitializeParams
 from pydrake.systems.framework import Diagram, EventStatus
 
 from ..model.certified_clearance import ClearanceSearch, acceleration_bounds, point_bending, search, speed_bounds
+from ..model.footprint import clearance_rows_of
 
 __all__ = ["DenseContact", "continuous_offset"]
 
@@ -84,7 +85,8 @@ class DenseContact:
         self.extra_speed = motion.extra_speed
         turn = self.footprint.turn_radius
         self.heading_radius = turn if motion.heading and turn > 0 else 0.0
-        self.columns = [first, first + 1] + ([first + 2] if motion.heading else [])
+        self.dimension = motion.dimension
+        self.columns = list(range(first, first + motion.dimension)) + ([first + 2] if motion.heading else [])
         self.derivative = derivative
         self.limits = motion.limits
         self.t: list = []
@@ -130,8 +132,8 @@ class DenseContact:
         del self.t[keep:], self.x[keep:], self.v[keep:], self.cut[keep:]
 
     def _rows(self, P: np.ndarray) -> np.ndarray:
-        heading = P[:, 2] if P.shape[1] > 2 else np.zeros(len(P))
-        return self.footprint.clearance_rows(self.world, P[:, 0], P[:, 1], heading)
+        n = self.dimension
+        return clearance_rows_of(self.footprint, self.world, P[:, :n], P[:, n] if P.shape[1] > n else None)
 
     def _search(self, lo: int, tol=None) -> ClearanceSearch:
         t = np.asarray(self.t[lo:])
@@ -143,13 +145,14 @@ class DenseContact:
         if self.limits is not None:  # the robot's own
             speed = np.full(len(h), self.limits[0] + self.heading_radius * self.limits[1])
         else:
-            speed = speed_bounds(values[:, :, :2], h) + self.extra_speed
+            n = self.dimension
+            speed = speed_bounds(values[:, :, :n], h) + self.extra_speed
             if self.heading_radius > 0:
-                speed += self.heading_radius * speed_bounds(values[:, :, 2:3], h)
+                speed += self.heading_radius * speed_bounds(values[:, :, n:n + 1], h)
             elif self.extra_speed == 0:  # a point robot: the second-order bound of ``point_bending``
                 radii = [getattr(o, "curvature_radius", 0.0) for o in self.world.obstacles]
                 bending = point_bending(getattr(self.world.workspace, "radius", None), radii, speed,
-                                        acceleration_bounds(values[:, :, :2], h))
+                                        acceleration_bounds(values[:, :, :n], h))
 
         def at(times):
             j = np.clip(np.searchsorted(t, times, side="right") - 1, 0, len(h) - 1)

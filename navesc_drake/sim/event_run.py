@@ -47,6 +47,8 @@ from pydrake.systems.analysis import ApplySimulatorConfig, InitializeParams, Sim
 from scipy.optimize import brentq
 
 from ..model.certified_clearance import ClearanceSearch, point_bending, search
+from ..model.dither import max_dither_norm
+from ..model.footprint import clearance_rows_of
 from .hermite import sample, stencil_switches, step_speed_bounds
 from ..wiring.map_slots import SlotOverflow
 from ..wiring.compiled_loop import build_compiled_loop, runs_probe_loop
@@ -109,9 +111,10 @@ class _Runner:
         self.field = scenario.make_source_field()
         self.world = scenario.make_world()
         self.footprint = scenario.make_footprint()
-        self.motion = motion(scenario.robot, scenario.esc, probe_loop=runs_probe_loop(scenario))
+        self.motion = motion(scenario.robot, scenario.esc, probe_loop=runs_probe_loop(scenario),
+                             dimension=scenario.dimension)
         first = loop.compiled.continuous_offset[self.motion.leaf]
-        self.position_columns = [first, first + 1]
+        self.position_columns = list(range(first, first + self.motion.dimension))
         turn = self.footprint.turn_radius
         self.heading = (first + 2, turn) if self.motion.heading and turn > 0 else None
 
@@ -181,7 +184,7 @@ class _Runner:
         return {Port.Q: out[Port.Q], Port.POSE: out.get(Port.POSE)}
 
     def _f0(self, t: float, q) -> float:
-        f0 = float(self.field.f0(q[0], q[1], t))
+        f0 = float(self.field.f0(*q, t=t))
         if self.loop.noise_log is not None:
             f0 += self.scenario.source.noise_std * self._noise(np.array([t]))[0]
         return f0
@@ -218,15 +221,14 @@ class _Runner:
         """Proximity margins of the undiscovered obstacles (rows): at the step ends, and at the times t."""
         def at(t):
             q = self._positions(piece, t)[Port.Q]
-            return self.rules.margins(self.state, q[:, 0], q[:, 1])
+            return self.rules.margins(self.state, *q.T)
         return at(piece.breaks), at
 
     def _clearance_rows(self, p: dict) -> np.ndarray:
         """The footprint's clearance to each real shape (rows: the wall, then the obstacles) at the
         positions ``p`` ({q, pose}): signed distances, which change no faster than the footprint moves."""
         q, pose = p[Port.Q], p[Port.POSE]
-        heading = np.zeros(len(q)) if pose is None else pose[:, 2]
-        return self.footprint.clearance_rows(self.world, q[:, 0], q[:, 1], heading)
+        return clearance_rows_of(self.footprint, self.world, q, None if pose is None else pose[:, 2])
 
     def _lipschitz(self, B, X, F, starts) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
         """(bounds on |c'|, jumps of c, bounds on |q''| or None) of every clearance c on each interval of the
@@ -244,8 +246,7 @@ class _Runner:
             column, radius = self.heading
             turn, turn_jump, _ = step_speed_bounds(B, X, F, starts, [column])
             return speed + radius * turn, jump + radius * turn_jump, None
-        omega = self.scenario.esc.omega if self.motion.extra_speed > 0 else 0.0
-        return speed, jump, accel + self.motion.extra_speed * omega
+        return speed, jump, accel + self.motion.extra_acceleration
 
     def _bending(self, speed, accel):
         """A point robot's second-order bound for ``search`` (None for a footprint that turns or a robot
@@ -286,7 +287,7 @@ class _Runner:
         eta = float(piece.X[0, self.loop.compiled.continuous_offset[System.HIGH_PASS_FILTER]])
         offset = 0.0 if self.state is None else float(self.state.map.offset)
         span = max(1.0 - offset, eta) - min(-offset, eta)
-        return LOOP_SPEED_MARGIN * (abs(sc.esc.C) * span + self.motion.extra_speed)
+        return LOOP_SPEED_MARGIN * (abs(sc.esc.C) * max_dither_norm(sc.dimension) * span + self.motion.extra_speed)
 
     def clearance_minimum(self) -> ClearanceSearch:
         """The certified least clearance to each real shape over the whole run, within CLEARANCE_TOL_M.
@@ -362,7 +363,7 @@ class _Runner:
         where = self._positions(piece, times)[Port.Q]  # one interpolation, one noise look-up for all
         noise = self._noise(times) if self.loop.noise_log is not None else np.zeros(len(times))
         for (n, t), q, w in zip(due, where, noise):
-            f0 = float(self.field.f0(q[0], q[1], t)) + self.scenario.source.noise_std * w
+            f0 = float(self.field.f0(*q, t=t)) + self.scenario.source.noise_std * w
             new = self.rules.scan(self.state, t, q, f0)
             if new.map is not self.state.map:
                 return _Event(t, "scan", n)
@@ -558,7 +559,7 @@ def _run_chunks(scenario, runner, duration, progress, watch_factory):
     grid = log_times(duration, scenario.log_period)
     watch, now = None, [0.0]  # now: the chunk end being reported (a look ahead may have integrated further)
     if watch_factory is not None:
-        logged = {"t": np.zeros(0), "p_hat": np.zeros((0, 2))}
+        logged = {"t": np.zeros(0), "p_hat": np.zeros((0, scenario.dimension))}
 
         def read():  # p_hat at the log times since the last call, appended
             t = grid[(grid > (logged["t"][-1] if len(logged["t"]) else -1.0)) & (grid <= now[0] + 1e-12)]

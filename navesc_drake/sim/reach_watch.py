@@ -32,8 +32,12 @@ class ReachWatch:
         new_t, new_p = t[self.checked :], p_hat[self.checked :]
         self.checked = len(t)
         if len(new_t):
-            sx, sy = self.field.source_position(np.asarray(new_t, dtype=float))
-            inside = (np.hypot(new_p[:, 0] - sx, new_p[:, 1] - sy) <= self.tolerance) & (new_t >= self.rest)
+            source = self.field.source_position(np.asarray(new_t, dtype=float))
+            if len(source) == 2:
+                distance = np.hypot(new_p[:, 0] - source[0], new_p[:, 1] - source[1])
+            else:
+                distance = np.sqrt(sum((new_p[:, i] - c) ** 2 for i, c in enumerate(source)))
+            inside = (distance <= self.tolerance) & (new_t >= self.rest)
             for ti, ok in zip(new_t, inside):  # the last entry into the goal region
                 if not ok:
                     self.inside_since = None

@@ -15,13 +15,13 @@ class Result:
 
     scenario: object  # the Scenario
     t: np.ndarray  # (N,)
-    q: np.ndarray  # (N, 2) robot (probe) position
-    p_hat: np.ndarray  # (N, 2) ESC centre
+    q: np.ndarray  # (N, n) robot (probe) position, n = 2 or 3
+    p_hat: np.ndarray  # (N, n) ESC centre
     phi: np.ndarray  # (N,) measured navigation function
     e: np.ndarray  # (N,) high-passed measurement
-    source: np.ndarray  # (N, 2) source position p_s(t)
+    source: np.ndarray  # (N, n) source position p_s(t)
     summary: dict
-    p_av: np.ndarray | None = None  # (N, 2) averaged model, from simulate_side_by_side
+    p_av: np.ndarray | None = None  # (N, n) averaged model, from simulate_side_by_side
     pose: np.ndarray | None = None  # (N, 3) a wheeled robot's pose (x, y, theta)
     wheel_speeds: np.ndarray | None = None  # (N, n) its wheel speeds [rad/s]
     map_state: object = None  # the ObstacleDetector's final MapState, for runs with an online map
@@ -36,21 +36,25 @@ class Result:
     @property
     def error(self) -> np.ndarray:
         """|p_hat - p_s(t)|, the distance from the ESC centre to the (current) source."""
-        return np.hypot(*(self.p_hat - self.source).T)
+        return _norms(self.p_hat - self.source)
 
     @property
     def deviation(self) -> np.ndarray | None:
         """|p_hat - p_av|(t), the distance between the ESC centre and the averaged model."""
-        return None if self.p_av is None else np.hypot(*(self.p_hat - self.p_av).T)
+        return None if self.p_av is None else _norms(self.p_hat - self.p_av)
 
     def columns(self) -> dict[str, np.ndarray]:
         """The CSV columns, in order."""
-        cols = {
-            "t": self.t, "x": self.q[:, 0], "y": self.q[:, 1], "px": self.p_hat[:, 0], "py": self.p_hat[:, 1],
-            "phi": self.phi, "e": self.e, "sx": self.source[:, 0], "sy": self.source[:, 1], "error": self.error,
-        }
+        axes = "xyz"[: self.q.shape[1]]
+        cols = {"t": self.t}
+        cols.update({a: self.q[:, i] for i, a in enumerate(axes)})
+        cols.update({f"p{a}": self.p_hat[:, i] for i, a in enumerate(axes)})
+        cols.update({"phi": self.phi, "e": self.e})
+        cols.update({f"s{a}": self.source[:, i] for i, a in enumerate(axes)})
+        cols["error"] = self.error
         if self.p_av is not None:
-            cols.update(px_av=self.p_av[:, 0], py_av=self.p_av[:, 1], deviation=self.deviation)
+            cols.update({f"p{a}_av": self.p_av[:, i] for i, a in enumerate(axes)})
+            cols["deviation"] = self.deviation
         if self.pose is not None:
             cols["heading"] = self.pose[:, 2]
             for i in range(self.wheel_speeds.shape[1]):
@@ -83,7 +87,12 @@ def _clearance(result: Result):
         x, y, th = result.pose.T
         shapes = result.scenario.make_footprint().clearances(world, x, y, th)
         return np.min(np.vstack(list(shapes.values())), axis=0), {k: float(np.min(v)) for k, v in shapes.items()}
-    return world.clearance(result.q[:, 0], result.q[:, 1]), world.clearances(result.q[:, 0], result.q[:, 1])
+    return world.clearance(*result.q.T), world.clearances(*result.q.T)
+
+
+def _norms(v: np.ndarray) -> np.ndarray:
+    """|v| of each row: hypot in the plane (as always), the 2-norm in space."""
+    return np.hypot(v[:, 0], v[:, 1]) if v.shape[1] == 2 else np.linalg.norm(v, axis=1)
 
 
 def _robot_summary(result: Result) -> dict:

@@ -99,7 +99,7 @@ def _watch(scenario, read):
 
 def _contact(scenario, diagram) -> DenseContact:
     """The certified collision check of a run of ``diagram`` (the modular Diagram)."""
-    moving = motion(scenario.robot, scenario.esc)
+    moving = motion(scenario.robot, scenario.esc, dimension=scenario.dimension)
     first = continuous_offset(diagram, moving.leaf)
     plant, n = diagram.GetSubsystemByName(moving.leaf), diagram.num_continuous_states()
 
@@ -204,8 +204,7 @@ def run_diagram(build, scenario, duration: float, implementation: str = "fast", 
 
 def _result(scenario, t, signals, stats) -> Result:
     field = scenario.make_source_field()
-    sx, sy = field.source_position(np.asarray(t, dtype=float))
-    source = np.column_stack([np.broadcast_to(sx, t.shape), np.broadcast_to(sy, t.shape)])
+    source = np.column_stack([np.broadcast_to(c, t.shape) for c in field.source_position(np.asarray(t, dtype=float))])
     result = Result(
         scenario=scenario, t=t, q=signals[Port.Q], p_hat=signals[Port.P_HAT], phi=signals[Port.PHI][:, 0],
         e=signals[Port.E][:, 0], source=source, summary={}, p_av=signals.get(Port.P_AV),

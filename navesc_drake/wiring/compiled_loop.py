@@ -62,10 +62,10 @@ def can_compile(scenario) -> str | None:
     if scenario.detection.name == "proximity":  # it adds the true obstacles, inflated
         inflation = scenario.navigation.inflation
         shapes += [o.inflated(inflation) for o in scenario.make_world().obstacles if not o.known]
-    x, y = Expression(Variable("x")), Expression(Variable("y"))
+    p = [Expression(Variable(name)) for name in "xyz"[: len(scenario.world.workspace.center)]]
     for shape in shapes:
         try:
-            values = [shape.beta(x, y), *shape.grad_beta(x, y)]
+            values = [shape.beta(*p), *shape.grad_beta(*p)]
         except (TypeError, ValueError, AttributeError, RuntimeError) as err:
             return f"the {type(shape).__name__} shape's beta is not scalar-generic ({type(err).__name__}: {err})"
         if not all(isinstance(v, (Expression, Variable, float, int)) for v in values):

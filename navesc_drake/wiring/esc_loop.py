@@ -140,8 +140,9 @@ def add_esc_loop(builder: DiagramBuilder, scenario, prefix: str = "", with_plant
     hpf, esc = add_controller(builder, e, scenario.start, anti_windup_limit(scenario), prefix)
     plant = None
     if with_plant:
-        # q(0) = p_hat(0) + alpha z(0), z(0) = (sin 0, -cos 0) = (0, -1): the robot starts on the reference.
-        q0 = (scenario.start[0], scenario.start[1] - e.alpha)
+        # q(0) = p_hat(0) + alpha z(0), z(0) = (sin 0, -cos 0) = (0, -1) (and 0 on a third axis): the robot
+        # starts on the reference
+        q0 = (scenario.start[0], scenario.start[1] - e.alpha) + tuple(scenario.start[2:])
         plant = add_plant(builder, scenario.robot, esc, q0, prefix)
         position = plant.q
     else:

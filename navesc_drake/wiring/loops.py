@@ -37,7 +37,8 @@ class LoopBuilder:
 
 def _paper(esc, start, max_speed):
     return HighPassFilter(esc.h), DemodulatorIntegrator(esc.omega, esc.alpha, esc.C, tuple(start), max_speed,
-                                                        phase=esc.demodulation_phase)
+                                                        phase=esc.demodulation_phase,
+                                                        phase3=esc.demodulation_phases(len(start))[-1])
 
 
 def _sampled(esc, start, max_speed):

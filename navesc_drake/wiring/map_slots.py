@@ -76,12 +76,11 @@ class FlagSlot:
     def center(self):
         return self.shape.center
 
-    def beta(self, x, y):
-        return self.flag * self.shape.beta(x, y) + (1.0 - self.flag)
+    def beta(self, *p):
+        return self.flag * self.shape.beta(*p) + (1.0 - self.flag)
 
-    def grad_beta(self, x, y):
-        gx, gy = self.shape.grad_beta(x, y)
-        return self.flag * gx, self.flag * gy
+    def grad_beta(self, *p):
+        return tuple(self.flag * g for g in self.shape.grad_beta(*p))
 
 
 def _slot_numbers(shape) -> list[float]:

@@ -11,6 +11,7 @@ from pydrake.systems.framework import DiagramBuilder
 
 from ..config.robots import Mecanum, Omni, Particle
 from ..config.variants import register_variant
+from ..model.dither import max_dither_acceleration, max_dither_speed
 from ..systems.plants.base_command import BaseCommand
 from ..systems.plants.particle_plant import ParticlePlant
 from ..systems.plants.tracking_controller import TrackingController
@@ -70,15 +71,18 @@ class Motion:
     heading: bool = False
     extra_speed: float = 0.0
     limits: tuple[float, float] | None = None
+    dimension: int = 2  # the position's components (3 in space)
+    extra_acceleration: float = 0.0  # the bound on |q''| of the motion that is no state (alpha omega^2 in the plane)
 
 
-def _particle_motion(robot, esc, probe_loop: bool, prefix: str = "") -> Motion:
+def _particle_motion(robot, esc, probe_loop: bool, prefix: str = "", dimension: int = 2) -> Motion:
     if probe_loop:  # the probe loop has no plant: q = p_hat + alpha z(omega t) exactly
-        return Motion(prefix + System.DEMODULATOR_INTEGRATOR, False, esc.alpha * esc.omega)
-    return Motion(prefix + System.PARTICLE)
+        return Motion(prefix + System.DEMODULATOR_INTEGRATOR, False, max_dither_speed(esc.omega, esc.alpha, dimension),
+                      dimension=dimension, extra_acceleration=max_dither_acceleration(esc.omega, esc.alpha, dimension))
+    return Motion(prefix + System.PARTICLE, dimension=dimension)
 
 
-def _wheeled_motion(robot, esc, probe_loop: bool, prefix: str = "") -> Motion:
+def _wheeled_motion(robot, esc, probe_loop: bool, prefix: str = "", dimension: int = 2) -> Motion:
     return Motion(prefix + robot.name, True, 0.0, robot.geometry().speed_limits())
 
 
@@ -96,15 +100,17 @@ def register_robot(spec: type, add, moving) -> type:
     return spec
 
 
-def motion(robot, esc, probe_loop: bool = False, prefix: str = "") -> Motion:
+def motion(robot, esc, probe_loop: bool = False, prefix: str = "", dimension: int = 2) -> Motion:
     """The Motion of ``robot``'s position in a Diagram built by ``add_plant`` (or, with ``probe_loop``, in
-    the probe loop of the velocity-actuated particle, which has no plant)."""
+    the probe loop of the velocity-actuated particle, which has no plant), in a world of ``dimension``."""
     try:
         make = MOTIONS[type(robot)]
     except KeyError:
         raise TypeError(f"no motion for robot {robot!r}; registered: "
                         + ", ".join(t.__name__ for t in MOTIONS)) from None
-    return make(robot, esc, probe_loop, prefix)
+    if dimension == 2:
+        return make(robot, esc, probe_loop, prefix)
+    return make(robot, esc, probe_loop, prefix, dimension=dimension)
 
 
 def add_plant(builder: DiagramBuilder, robot, integrator, q0, prefix: str = "") -> Plant:

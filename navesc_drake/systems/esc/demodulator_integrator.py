@@ -1,4 +1,5 @@
-"""DemodulatorIntegrator: the dither, the demodulation and the integrator of the 2-D ESC loop.
+"""DemodulatorIntegrator: the dither, the demodulation and the integrator of the ESC loop, in the plane or
+in space (n = len(p_hat0); in space the third axis is dithered at omega_3, ``model.dither``).
 
 With the dither phase tau = omega t and dither direction z(tau) = (sin tau, -cos tau):
 
@@ -9,8 +10,8 @@ With the dither phase tau = omega t and dither direction z(tau) = (sin tau, -cos
 C < 0 descends (the paper's experiments use C = -10, -200, -20; its appendix writes the loop with -C, C > 0).
 Anti-windup (``max_speed``, for a robot that cannot follow a fast centre): p_hat' = C z e / max(1, |C z e| / v_max).
 
-Ports: input ``e`` (1, the high-passed measurement); outputs ``p_hat`` (2, state only), ``reference`` (2,
-state and time) and ``reference_velocity`` (2, feedthrough from e).
+Ports: input ``e`` (1, the high-passed measurement); outputs ``p_hat`` (n, state only), ``reference`` (n,
+state and time) and ``reference_velocity`` (n, feedthrough from e).
 """
 
 from __future__ import annotations
@@ -36,33 +37,37 @@ def DemodulatorIntegrator_(T):
             p_hat0: p_hat(0), the start.
             max_speed: anti-windup cap on |p_hat'| [m/s] (None: no cap).
             phase: the demodulation's phase: p_hat' = C z(omega t + phase) e (0: the paper's loop).
+            phase3: in space, the third axis's demodulation phase (at omega_3).
         Ports:
-            input ``e`` (1); outputs ``p_hat`` (2), ``reference`` (2), ``reference_velocity`` (2).
+            input ``e`` (1); outputs ``p_hat`` (n), ``reference`` (n), ``reference_velocity`` (n).
         """
 
-        def _construct(self, omega, alpha, C, p_hat0=(0.0, 0.0), max_speed=None, phase=0.0, converter=None):
+        def _construct(self, omega, alpha, C, p_hat0=(0.0, 0.0), max_speed=None, phase=0.0, phase3=0.0,
+                       converter=None):
             LeafSystem_[T].__init__(self, converter)
             self._phase = float(phase)
+            self._phase3 = float(phase3)
             self._omega = float(omega)
             self._alpha = float(alpha)
             self._C = float(C)
             self._max_speed = None if max_speed is None else float(max_speed)
-            self._p_hat0 = (float(p_hat0[0]), float(p_hat0[1]))
+            self._p_hat0 = tuple(float(v) for v in p_hat0)
+            n = len(self._p_hat0)
             self.DeclareContinuousState(basic_vector(T, self._p_hat0))
             e = self.DeclareVectorInputPort("e", 1)
             state = {self.all_state_ticket()}
             self.DeclareVectorOutputPort(
-                "p_hat", 2, self._calc_p_hat, prerequisites_of_calc=state
+                "p_hat", n, self._calc_p_hat, prerequisites_of_calc=state
             )
             self.DeclareVectorOutputPort(
                 "reference",
-                2,
+                n,
                 self._calc_reference,
                 prerequisites_of_calc=state | {self.time_ticket()},
             )
             self.DeclareVectorOutputPort(
                 "reference_velocity",
-                2,
+                n,
                 self._calc_reference_velocity,
                 prerequisites_of_calc={self.time_ticket(), e.ticket()} | state,
             )
@@ -70,7 +75,7 @@ def DemodulatorIntegrator_(T):
         def _construct_copy(self, other, converter=None):
             Impl._construct(
                 self, other._omega, other._alpha, other._C, other._p_hat0, other._max_speed, other._phase,
-                converter=converter,
+                other._phase3, converter=converter,
             )
 
         omega = property(lambda self: self._omega)
@@ -78,9 +83,9 @@ def DemodulatorIntegrator_(T):
         C = property(lambda self: self._C)
 
         def _p_hat_dot(self, context):
-            zx, zy = dither(self._omega, context.get_time(), self._phase)
+            z = dither(self._omega, context.get_time(), self._phase, len(self._p_hat0), self._phase3)
             e = self.get_input_port(0).Eval(context)[0]
-            return capped(self._C * zx * e, self._C * zy * e, self._max_speed)
+            return capped(*(self._C * zi * e for zi in z), max_speed=self._max_speed)
 
         def DoCalcTimeDerivatives(self, context, derivatives):
             set_vector(derivatives.get_mutable_vector(), self._p_hat_dot(context))

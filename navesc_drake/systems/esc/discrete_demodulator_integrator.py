@@ -82,7 +82,7 @@ def DiscreteDemodulatorIntegrator_(T):
             zx, zy = dither(self._omega, t)
             dx, dy = (zx, zy) if self._phase == 0.0 else dither(self._omega, t, self._phase)
             # anti-windup (max_speed): the centre moves no faster than v_max
-            ux, uy = capped(self._C * dx * e, self._C * dy * e, self._max_speed)
+            ux, uy = capped(self._C * dx * e, self._C * dy * e, max_speed=self._max_speed)
             nx = x[0] + self._period * ux
             ny = x[1] + self._period * uy
             wx, wy = dither(self._omega, t + self._period)

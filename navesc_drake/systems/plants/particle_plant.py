@@ -2,7 +2,7 @@
 
     q' = u
 
-Ports: input ``velocity`` (2, the command u); output ``q`` (2, the position, state only). Commanded with
+Ports: input ``velocity`` (n, the command u); output ``q`` (n, the position, state only); n = len(q0), 2 or 3. Commanded with
 the ESC reference velocity u = p_hat' + alpha omega (cos omega t, sin omega t) from q(0) = p_hat(0) + alpha z(0),
 it sits exactly at q = p_hat + alpha z(omega t).
 """
@@ -25,16 +25,16 @@ def ParticlePlant_(T):
         Args:
             q0: q(0).
         Ports:
-            input ``velocity`` (2); output ``q`` (2).
+            input ``velocity`` (n); output ``q`` (n).
         """
 
         def _construct(self, q0=(0.0, 0.0), converter=None):
             LeafSystem_[T].__init__(self, converter)
-            self._q0 = (float(q0[0]), float(q0[1]))
+            self._q0 = tuple(float(v) for v in q0)
             self.DeclareContinuousState(basic_vector(T, self._q0))
-            self.DeclareVectorInputPort("velocity", 2)
+            self.DeclareVectorInputPort("velocity", len(self._q0))
             self.DeclareVectorOutputPort(
-                "q", 2, self._calc_q, prerequisites_of_calc={self.all_state_ticket()}
+                "q", len(self._q0), self._calc_q, prerequisites_of_calc={self.all_state_ticket()}
             )
 
         def _construct_copy(self, other, converter=None):

@@ -6,7 +6,7 @@ non-positive; its event ends the simulation (EventStatus.ReachedTermination), so
 isolated crossing time, before any NaN can come out of phi. The obstacles checked are the real ones (known
 or not, not inflated): a collision is a result of the run, not an error.
 
-Port: input ``q`` (2) for a point footprint, or ``pose`` (3: x, y, theta) for a circle or a rectangle.
+Port: input ``q`` (n, the world's dimension) for a point footprint, or ``pose`` (3: x, y, theta) for a circle or a rectangle.
 Float only (events).
 """
 
@@ -32,7 +32,7 @@ class CollisionMonitor(LeafSystem):
         self._world = world
         self._footprint = None if footprint is None or type(footprint) is Point else footprint
         if self._footprint is None:
-            self.DeclareVectorInputPort("q", 2)
+            self.DeclareVectorInputPort("q", len(world.workspace.center))
         else:
             self.DeclareVectorInputPort("pose", 3)
         shapes = [("the wall", world.workspace)] + [(f"obstacle {i}", o) for i, o in enumerate(world.obstacles)]
@@ -50,7 +50,7 @@ class CollisionMonitor(LeafSystem):
         """The witness of ``shape``: beta(q) for a point, the footprint's signed clearance otherwise."""
         q = self.get_input_port(0).Eval(context)
         if self._footprint is None:
-            return float(shape.beta(q[0], q[1]))
+            return float(shape.beta(*q))
         return self._footprint.clearance_at(shape, float(q[0]), float(q[1]), float(q[2]))
 
     def DoGetWitnessFunctions(self, context):

@@ -8,8 +8,8 @@ Context (an abstract parameter), never on ``self``: ``set_obstacle_map(context, 
 When the optional abstract input ``obstacle_map`` is connected (an ObstacleDetector's online map), that map
 is used instead.
 
-Ports: inputs ``q`` (2), ``f0`` (1), ``grad_f0`` (2, needed only by ``grad_phi``) and ``obstacle_map``
-(abstract, optional); outputs ``phi`` (1), ``grad_phi`` (2), ``offset`` (1, the map's bumpless offset: 0 for a
+Ports: inputs ``q`` (n: 2, or 3 in space), ``f0`` (1), ``grad_f0`` (n, needed only by ``grad_phi``) and
+``obstacle_map`` (abstract, optional); outputs ``phi`` (1), ``grad_phi`` (n), ``offset`` (1, the map's bumpless offset: 0 for a
 fixed map) and ``y`` (1): phi - offset, the measurement the paper's high-pass filter reads, continuous at map
 updates (a LogBarrier reads ``phi`` and ``offset`` instead: its offset is a jump of psi).
 """
@@ -34,17 +34,18 @@ def NavigationFunction_(T):
         Args:
             obstacle_map: the default ObstacleMap (workspace, known obstacles, k), held in the Context.
         Ports:
-            inputs ``q`` (2), ``f0`` (1), ``grad_f0`` (2), ``obstacle_map`` (abstract, optional);
-            outputs ``phi`` (1), ``grad_phi`` (2), ``offset`` (1), ``y`` (1, phi - offset).
+            inputs ``q`` (n, the map's dimension), ``f0`` (1), ``grad_f0`` (n), ``obstacle_map`` (abstract,
+            optional); outputs ``phi`` (1), ``grad_phi`` (n), ``offset`` (1), ``y`` (1, phi - offset).
         """
 
         def _construct(self, obstacle_map: ObstacleMap, converter=None):
             LeafSystem_[T].__init__(self, converter)
             self._default_map = obstacle_map
             self._map_index = self.DeclareAbstractParameter(Value[object](obstacle_map))
-            q = self.DeclareVectorInputPort("q", 2)
+            n = obstacle_map.dimension
+            q = self.DeclareVectorInputPort("q", n)
             f0 = self.DeclareVectorInputPort("f0", 1)
-            g = self.DeclareVectorInputPort("grad_f0", 2)
+            g = self.DeclareVectorInputPort("grad_f0", n)
             self._map_port = self.DeclareAbstractInputPort("obstacle_map", Value[object](obstacle_map))
             base = {
                 q.ticket(),
@@ -55,7 +56,7 @@ def NavigationFunction_(T):
             self.DeclareVectorOutputPort("phi", 1, self._calc_phi, prerequisites_of_calc=base)
             self.DeclareVectorOutputPort(
                 "grad_phi",
-                2,
+                n,
                 self._calc_grad_phi,
                 prerequisites_of_calc=base | {g.ticket()},
             )
@@ -83,13 +84,13 @@ def NavigationFunction_(T):
             m = self.get_obstacle_map(context)
             q = self.get_input_port(0).Eval(context)
             f0 = self.get_input_port(1).Eval(context)[0]
-            output.SetAtIndex(0, phi_value(m, f0, q[0], q[1]))
+            output.SetAtIndex(0, phi_value(m, f0, *q))
 
         def _calc_y(self, context, output):
             m = self.get_obstacle_map(context)
             q = self.get_input_port(0).Eval(context)
             f0 = self.get_input_port(1).Eval(context)[0]
-            output.SetAtIndex(0, phi_value(m, f0, q[0], q[1]) - m.offset)
+            output.SetAtIndex(0, phi_value(m, f0, *q) - m.offset)
 
         def _calc_offset(self, context, output):
             output.SetAtIndex(0, self.get_obstacle_map(context).offset)
@@ -99,7 +100,7 @@ def NavigationFunction_(T):
             q = self.get_input_port(0).Eval(context)
             f0 = self.get_input_port(1).Eval(context)[0]
             g = self.get_input_port(2).Eval(context)
-            set_vector(output, phi_and_gradient(m, f0, (g[0], g[1]), q[0], q[1])[1])
+            set_vector(output, phi_and_gradient(m, f0, tuple(g), *q)[1])
 
     return Impl
 

@@ -64,7 +64,7 @@ class ObstacleDetector(LeafSystem):
         except TypeError as err:
             raise TypeError(str(err).replace("OnlineMap", "ObstacleDetector")) from None
         self._state = self.DeclareAbstractState(Value[object](self._rules.initial()))
-        self.DeclareVectorInputPort("q", 2)
+        self.DeclareVectorInputPort("q", len(world.workspace.center))
         self.DeclareVectorInputPort("f0", 1)
         self.DeclareAbstractOutputPort(
             "obstacle_map",

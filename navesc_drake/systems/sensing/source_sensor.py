@@ -1,10 +1,10 @@
 """SourceSensor: the scalar measurement of the source potential at the robot.
 
-    f0(q, t) = q_x (x - x_s(t))^2 + q_y (y - y_s(t))^2        (the paper's Eq. (J))
+    f0(q, t) = sum_i q_i (q_i - p_s,i(t))^2        (the paper's Eq. (J), in R^n: n = 2 or 3, the field's)
 
-Ports: input ``q`` (robot position, 2), and with ``source_input`` ``source_position`` (2, p_s(t) from a
+Ports: input ``q`` (robot position, n), and with ``source_input`` ``source_position`` (n, p_s(t) from a
 SourceTrajectory; without it the sensor evaluates p_s(t) itself); outputs ``f0`` (1), the only thing the
-agent measures, and ``grad_f0`` (2), the true gradient, which the ESC loop never uses; it serves the
+agent measures, and ``grad_f0`` (n), the true gradient, which the ESC loop never uses; it serves the
 averaged model, the true gradient flow and the analysis.
 """
 
@@ -28,22 +28,23 @@ def SourceSensor_(T):
             field: the SourceField.
             source_input: read p_s from the input ``source_position`` instead of evaluating it.
         Ports:
-            inputs ``q`` (2) and, with ``source_input``, ``source_position`` (2); outputs ``f0`` (1),
-            ``grad_f0`` (2, the truth, for analysis only).
+            inputs ``q`` (n) and, with ``source_input``, ``source_position`` (n); outputs ``f0`` (1),
+            ``grad_f0`` (n, the truth, for analysis only).
         """
 
         def _construct(self, field: SourceField, source_input: bool = False, converter=None):
             LeafSystem_[T].__init__(self, converter)
             self._field = field
             self._source_input = bool(source_input)
-            q = self.DeclareVectorInputPort("q", 2)
+            n = field.dimension
+            q = self.DeclareVectorInputPort("q", n)
             q_ticket = {q.ticket(), self.time_ticket()}
             if self._source_input:
-                self._source_port = self.DeclareVectorInputPort("source_position", 2)
+                self._source_port = self.DeclareVectorInputPort("source_position", n)
                 q_ticket.add(self._source_port.ticket())
             self.DeclareVectorOutputPort("f0", 1, self._calc_f0, prerequisites_of_calc=q_ticket)
             self.DeclareVectorOutputPort(
-                "grad_f0", 2, self._calc_grad_f0, prerequisites_of_calc=q_ticket
+                "grad_f0", n, self._calc_grad_f0, prerequisites_of_calc=q_ticket
             )
 
         def _construct_copy(self, other, converter=None):
@@ -55,17 +56,16 @@ def SourceSensor_(T):
 
         def _source(self, context):
             if self._source_input:
-                p = self._source_port.Eval(context)
-                return (p[0], p[1])
+                return tuple(self._source_port.Eval(context))
             return self._field.source_position(context.get_time())
 
         def _calc_f0(self, context, output):
             q = self.get_input_port(0).Eval(context)
-            output.SetAtIndex(0, self._field.f0_from(q[0], q[1], self._source(context)))
+            output.SetAtIndex(0, self._field.f0_from(*q, source=self._source(context)))
 
         def _calc_grad_f0(self, context, output):
             q = self.get_input_port(0).Eval(context)
-            set_vector(output, self._field.grad_f0_from(q[0], q[1], self._source(context)))
+            set_vector(output, self._field.grad_f0_from(*q, source=self._source(context)))
 
     return Impl
 

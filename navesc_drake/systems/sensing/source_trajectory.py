@@ -30,13 +30,13 @@ def SourceTrajectory_(T):
         Args:
             field: the SourceField.
         Ports:
-            output ``p_s`` (2).
+            output ``p_s`` (n, the field's dimension).
         """
 
         def _construct(self, field: SourceField, converter=None):
             LeafSystem_[T].__init__(self, converter)
             self._field = field
-            self.DeclareVectorOutputPort("p_s", 2, self._calc, prerequisites_of_calc={self.time_ticket()})
+            self.DeclareVectorOutputPort("p_s", field.dimension, self._calc, prerequisites_of_calc={self.time_ticket()})
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, other._field, converter=converter)

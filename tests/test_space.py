@@ -1,0 +1,203 @@
+"""The loop in space (n = 3): sphere and ellipsoid obstacles, the third dither axis, the 3-D navigation
+function, checked against closed forms and against an independent integration of the equations written
+here from the paper (numpy and scipy only, no package code)."""
+
+import math
+
+import numpy as np
+import pytest
+from pydrake.autodiffutils import InitializeAutoDiff
+from pydrake.systems.analysis import SimulatorConfig
+from scipy.integrate import solve_ivp
+
+from navesc_drake import parse_scenario, simulate
+from navesc_drake.errors import ScenarioError
+from navesc_drake.model.disc import DiscObstacle, DiscWorkspace
+from navesc_drake.model.dither import THIRD_AXIS_RATIO, dither
+from navesc_drake.model.ellipsoid import EllipsoidObstacle, rotation_rpy
+from navesc_drake.model.navigation import ObstacleMap, grad_phi_at, phi_at
+from navesc_drake.model.source_field import SourceField
+
+WORLD = """
+name: space
+world:
+  workspace: {center: [0.0, 0.0, 0.0], radius: 3.0}
+  obstacles:
+    - !Sphere {center: [-1.0, 0.0, 0.2], radius: 0.25}
+    - !Sphere {center: [-0.2, 1.2, -0.3], radius: 0.25}
+    - !Ellipsoid {center: [0.8, 1.1, 0.3], semi_axes: [0.4, 0.25, 0.2], rpy_deg: [10.0, 0.0, 30.0]}
+source: {position: [0.0, 0.0, 0.0], q: [1.0, 1.0, 1.0]}
+esc: {omega: 40.0, alpha: 0.07, C: -10.0, h: 20.0}
+navigation: {k: 3.0}
+start: [0.6, 1.9, 0.5]
+duration: 60.0
+"""
+
+
+def _ellipsoid():
+    return EllipsoidObstacle((0.8, 1.1, 0.3), (0.4, 0.25, 0.2), tuple(math.radians(a) for a in (10.0, 0.0, 30.0)))
+
+
+# -- the shapes ------------------------------------------------------------------------------------------
+
+
+def test_a_sphere_and_an_ellipsoid_have_their_closed_forms():
+    s = DiscObstacle((1.0, -0.5, 0.25), 0.4)
+    p = np.array([0.3, 0.2, -0.6])
+    assert s.beta(*p) == pytest.approx(np.sum((p - s.center) ** 2) - 0.16, rel=1e-15)
+    assert s.signed_distance(*p) == pytest.approx(np.linalg.norm(p - s.center) - 0.4, rel=1e-15)
+    assert s.distance_at(*p) == pytest.approx(float(s.signed_distance(*p)), rel=1e-15)
+    e = _ellipsoid()
+    R = rotation_rpy(*e.rpy)
+    assert np.allclose(R @ R.T, np.eye(3), atol=1e-15) and np.linalg.det(R) == pytest.approx(1.0)
+    u = R.T @ (p - e.center)  # body coordinates
+    assert e.beta(*p) == pytest.approx(np.sum((u / e.semi_axes) ** 2) - 1.0, rel=1e-13)
+    # grad beta against AutoDiffXd of beta itself
+    x = InitializeAutoDiff(p).flatten()
+    for shape in (s, e, DiscWorkspace((0.0, 0.0, 0.0), 3.0)):
+        ad = shape.beta(*x)
+        assert np.allclose(ad.derivatives(), shape.grad_beta(*p), rtol=1e-13)
+
+
+def test_the_ellipsoid_distance_is_exact_against_its_surface():
+    """The signed distance equals the least distance to a dense sampling of the surface (outside and
+    inside, near the axes too), and is 0 on it."""
+    e = _ellipsoid()
+    a, b, c = e.semi_axes
+    th, ph = np.meshgrid(np.linspace(0, np.pi, 361), np.linspace(0, 2 * np.pi, 721), indexing="ij")
+    body = np.stack([a * np.sin(th) * np.cos(ph), b * np.sin(th) * np.sin(ph), c * np.cos(th)], -1).reshape(-1, 3)
+    surface = body @ e.rotation.T + e.center
+    rng = np.random.default_rng(3)
+    points = np.vstack([e.center + rng.normal(scale=0.5, size=(40, 3)),
+                        e.center + rng.normal(scale=0.08, size=(20, 3)),  # inside, mostly
+                        e.center + e.rotation @ np.array([0.1, 0.0, 0.0]),  # on a body axis, inside
+                        e.center + e.rotation @ np.array([0.0, 0.0, 0.5])])  # on the minor axis, outside
+    d = e.signed_distance(*points.T)
+    brute = np.min(np.linalg.norm(points[:, None, :] - surface[None], axis=2), axis=1)
+    inside = np.array([e.beta(*p) < 0 for p in points])
+    assert inside.sum() > 10 and (~inside).sum() > 10
+    assert np.abs(np.abs(d) - brute).max() < 5e-4  # the sampling's own spacing, about 8.7e-3 rad x 0.4 m
+    assert np.all(np.abs(d) <= brute + 1e-12)  # never farther than a surface point
+    assert np.all((d < 0) == inside)
+    assert np.abs(e.signed_distance(*surface[::997].T)).max() < 1e-12
+
+
+def test_rays_and_segments_meet_the_shapes_where_they_should():
+    e, s = _ellipsoid(), DiscObstacle((0.0, 0.0, 1.0), 0.5)
+    o = np.array([0.0, 0.0, 0.0])
+    d = np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])
+    assert s.ray_distances(o, d) == pytest.approx([0.5, np.inf])
+    toward = (np.array(e.center) - o) / np.linalg.norm(e.center)
+    r = e.ray_distances(o, toward[None])[0]
+    assert abs(e.beta(*(o + r * toward))) < 1e-12
+    assert e.segments_meet(o[None], np.array(e.center)[None])[0]
+    assert not e.segments_meet(o[None], -np.array(e.center)[None])[0]
+
+
+# -- the navigation function in space --------------------------------------------------------------------
+
+
+def test_phi_in_space_is_zero_at_the_source_one_on_the_boundary_and_its_gradient_is_exact():
+    ws = DiscWorkspace((0.0, 0.0, 0.0), 3.0)
+    m = ObstacleMap(ws, (DiscObstacle((-1.0, 0.0, 0.2), 0.25), _ellipsoid()), 3.0)
+    f = SourceField((1.0, 2.0, 0.5), (0.1, -0.2, 0.3))
+    assert phi_at(m, f, 0.1, -0.2, 0.3) == 0.0
+    assert phi_at(m, f, 0.0, 0.0, 3.0) == pytest.approx(1.0, abs=1e-12)  # the wall
+    assert phi_at(m, f, -1.0, 0.25, 0.2) == pytest.approx(1.0, abs=1e-12)  # the sphere's surface
+    p = np.array([0.4, 0.6, -0.5])
+    x = InitializeAutoDiff(p).flatten()
+    f0 = sum(qi * (xi - si) ** 2 for qi, xi, si in zip(f.q, x, f.position))
+    ad = f0 * (f0 ** 3 + m.beta(*x)) ** (-1.0 / 3.0)
+    assert np.allclose(ad.derivatives(), grad_phi_at(m, f, *p), rtol=1e-10)
+    with pytest.raises(ValueError, match="a point of 2 coordinates for a source in R\\^3"):
+        phi_at(m, f, 0.1, 0.2)
+
+
+def test_the_third_dither_axis_is_uncorrelated_with_the_pair_and_their_products():
+    """Over the common period 4 pi / omega, each component is orthogonal to every other and to every
+    product of two (the averaging's conditions)."""
+    omega = 40.0
+    t = np.linspace(0.0, 4 * np.pi / omega, 4001)[:-1]
+    z = np.array([dither(omega, ti, n=3) for ti in t]).T
+    assert THIRD_AXIS_RATIO == 1.5
+    for i in range(3):
+        for j in range(3):
+            if i != j:
+                assert abs(np.mean(z[i] * z[j])) < 1e-12
+            for k in range(3):
+                assert abs(np.mean(z[i] * z[j] * z[k])) < 1e-12
+
+
+# -- the loop in space against an independent integration -----------------------------------------------
+
+
+def _independent(duration: float):
+    """The appendix system in (p_hat, eta), in space, written from the paper: the probe at
+    p_hat + alpha z(t), z = (sin wt, -cos wt, sin 1.5 wt); phi = f0 / (f0^k + beta)^(1/k) with
+    beta = (R^2 - |q|^2) prod_i beta_i; eta' = h (phi - eta), p_hat' = C z (phi - eta)."""
+    om, al, C, h, k = 40.0, 0.07, -10.0, 20.0, 3.0
+    spheres = [(np.array([-1.0, 0.0, 0.2]), 0.25), (np.array([-0.2, 1.2, -0.3]), 0.25)]
+    cr, sr, cy, sy, = math.cos(math.radians(10)), math.sin(math.radians(10)), math.cos(math.radians(30)), \
+        math.sin(math.radians(30))
+    R = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]]) @ np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]])
+    A = R @ np.diag(1 / np.array([0.4, 0.25, 0.2]) ** 2) @ R.T
+    ce = np.array([0.8, 1.1, 0.3])
+
+    def phi(q):
+        f0 = q @ q
+        b = 9.0 - q @ q
+        for c, r in spheres:
+            b *= (q - c) @ (q - c) - r * r
+        b *= (q - ce) @ A @ (q - ce) - 1.0
+        return f0 / (f0 ** k + b) ** (1 / k)
+
+    def z(t):
+        return np.array([math.sin(om * t), -math.cos(om * t), math.sin(1.5 * om * t)])
+
+    def rhs(t, s):
+        e = phi(s[:3] + al * z(t)) - s[3]
+        return np.r_[C * z(t) * e, h * e]
+
+    p0 = np.array([0.6, 1.9, 0.5])
+    return solve_ivp(rhs, (0.0, duration), np.r_[p0, phi(p0 + al * z(0.0))], method="DOP853", rtol=1e-12,
+                     atol=1e-14, dense_output=True)
+
+
+@pytest.mark.slow
+def test_the_loop_in_space_agrees_with_an_independent_integration_to_1e6_over_60_s():
+    sc = parse_scenario(WORLD, "space.yaml")
+    import dataclasses
+
+    tight = SimulatorConfig(integration_scheme="runge_kutta5", accuracy=1e-11, max_step_size=0.005)
+    r = simulate(dataclasses.replace(sc, simulator=tight))
+    assert r.summary["run"]["implementation"] == "fast" and r.q.shape[1] == 3
+    ref = _independent(60.0)
+    p = ref.sol(r.t)[:3].T
+    assert np.linalg.norm(r.p_hat[-1] - r.p_hat[0]) > 0.5  # it moved, in all three axes
+    assert np.all(np.abs(r.p_hat[-1] - r.p_hat[0]) > 0.05)
+    assert np.abs(r.p_hat - p).max() < 1e-6
+    assert r.summary["min_clearance_m"] > 0 and not r.summary["collided"]
+
+
+@pytest.mark.slow
+def test_the_modular_diagram_in_space_is_the_compiled_one():
+    import dataclasses
+
+    sc = dataclasses.replace(parse_scenario(WORLD, "space.yaml"), simulator=SimulatorConfig(
+        integration_scheme="runge_kutta5", accuracy=1e-10, max_step_size=0.005))
+    fast, modular = simulate(sc, 5.0), simulate(sc, 5.0, implementation="modular")
+    assert fast.summary["run"]["implementation"] == "fast"
+    assert np.abs(fast.p_hat - modular.p_hat).max() < 1e-6
+    assert list(fast.columns())[:10] == ["t", "x", "y", "z", "px", "py", "pz", "phi", "e", "sx"]
+
+
+def test_a_planar_shape_in_space_and_the_planar_variants_are_refused_in_one_line():
+    with pytest.raises(ScenarioError, match=r"world.obstacles\[0\]: !Disc is a shape in the plane, the world is in "
+                                            r"space: write !Sphere or !Ellipsoid"):
+        parse_scenario(WORLD.replace("!Sphere {center: [-1.0, 0.0, 0.2]", "!Disc {center: [-1.0, 0.0, 0.2]"), "s.yaml")
+    with pytest.raises(ScenarioError, match=r"start: expected 3 numbers \[x, y, z\], got 2"):
+        parse_scenario(WORLD.replace("start: [0.6, 1.9, 0.5]", "start: [0.6, 1.9]"), "s.yaml")
+    with pytest.raises(ScenarioError, match=r"robot: !Mecanum is a planar wheeled base"):
+        parse_scenario(WORLD + "robot: !Mecanum {}\n", "s.yaml")
+    with pytest.raises(ScenarioError, match=r"esc.loop: !Sampled is planar for now"):
+        parse_scenario(WORLD.replace("h: 20.0}", "h: 20.0, loop: !Sampled {}}"), "s.yaml")
