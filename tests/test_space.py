@@ -201,3 +201,36 @@ def test_a_planar_shape_in_space_and_the_planar_variants_are_refused_in_one_line
         parse_scenario(WORLD + "robot: !Mecanum {}\n", "s.yaml")
     with pytest.raises(ScenarioError, match=r"esc.loop: !Sampled is planar for now"):
         parse_scenario(WORLD.replace("h: 20.0}", "h: 20.0, loop: !Sampled {}}"), "s.yaml")
+
+
+@pytest.mark.slow
+def test_the_averaged_model_in_space_matches_drakes_linearize_and_the_floquet_exponents():
+    """A = blockdiag(K [I + (h/omega) J], K_3) grad^2 phi(p*): Drake's Linearize of the AveragedModel is the
+    closed form, and its eigenvalues are the true loop's Floquet exponents (period 4 pi / omega) to 2 %."""
+    from navesc_drake.analysis.floquet import floquet_analysis
+    from navesc_drake.analysis.linearization import linearize_averaged
+
+    sc = parse_scenario(WORLD, "space.yaml")
+    lin = linearize_averaged(sc)
+    assert lin.A.shape == (3, 3) and lin.relative_error < 1e-12
+    e = sc.esc
+    w3 = 1.5 * e.omega
+    K3 = e.C * e.alpha * w3**2 / (2 * (w3**2 + e.h**2))
+    beta = sc.make_obstacle_map().beta(0.0, 0.0, 0.0)
+    assert lin.A[2, 2] == pytest.approx(K3 * 2.0 * beta ** (-1 / 3), rel=1e-12)  # q_z = 1, k = 3
+    fl = floquet_analysis(sc)
+    assert fl.period == pytest.approx(4 * np.pi / e.omega) and fl.state_names == ["eta", "p_hat_x", "p_hat_y", "p_hat_z"]
+    slow = np.sort_complex(fl.exponents[np.abs(fl.exponents) < 1.0])
+    averaged = np.sort_complex(lin.eigenvalues)
+    assert np.all(np.abs(slow - averaged) / np.abs(averaged) < 0.02)
+
+
+@pytest.mark.slow
+def test_the_averaged_model_in_space_follows_the_loop_side_by_side():
+    from navesc_drake import simulate_side_by_side
+
+    sc = parse_scenario(WORLD, "space.yaml")
+    r = simulate_side_by_side(sc, 20.0)
+    assert r.summary["run"]["implementation"] == "fast" and r.p_av.shape[1] == 3
+    assert np.linalg.norm(r.p_av[-1] - r.p_av[0]) > 1.0  # it travels a metre, and stays within
+    assert r.summary["averaged_model"]["max_deviation_m"] < sc.epsilon  # O(epsilon): 5.7 mm for epsilon 17.5 mm

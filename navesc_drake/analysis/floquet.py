@@ -31,18 +31,19 @@ from pydrake.systems.analysis import (
 )
 
 from ..model.detection import NoDetection
-from ..model.dither import dither
+from ..model.dither import dither, loop_period
 from ..wiring.diagrams import build_diagram, build_probe_loop
 from .linearization import source_time_and_position
 
 __all__ = ["FloquetAnalysis", "PeriodMap", "floquet_analysis"]
 
 
+_SPACE = ["p_hat_x", "p_hat_y", "p_hat_z"]  # the integrator's state in space
 _LABELS = {1: ["eta"], 2: ["p_hat_x", "p_hat_y"], 3: ["p_hat_x", "p_hat_y", "s"],
            # the sampled integrator also holds, for the plant, its last command, reference and sample time
            7: ["p_hat_x", "p_hat_y", "v_x", "v_y", "r_x", "r_y", "t_n"]}
 # the loop's own state (the plant's too, where it is in the Diagram); the sampled integrator's memory is not
-CORE = ("eta", "p_hat_x", "p_hat_y", "s", "x", "y", "theta") + tuple(f"w_{i}" for i in range(8))
+CORE = ("eta", "p_hat_x", "p_hat_y", "p_hat_z", "s", "x", "y", "theta") + tuple(f"w_{i}" for i in range(8))
 
 
 def _state_values(context):
@@ -69,13 +70,13 @@ def _initialized(diagram, context) -> np.ndarray:
     return _state_values(context)
 
 
-def _state_names(built) -> list[str]:
+def _state_names(built, dimension: int = 2) -> list[str]:
     """Name of each state of the probe loop, in the Diagram's order."""
     ctx = built.diagram.CreateDefaultContext()
     n = len(_state_values(ctx))
     names = [""] * n
     _set_state(ctx, np.arange(n, dtype=float))
-    systems = [(built.loop.filter, None), (built.loop.esc, None)]
+    systems = [(built.loop.filter, None), (built.loop.esc, _SPACE if dimension == 3 else None)]
     if built.loop.plant is not None and built.loop.plant.pose is not None:
         n_wheels = built.loop.plant.wheel_speeds.size()
         systems.append((built.loop.plant.plant, ["x", "y", "theta"] + [f"w_{i}" for i in range(n_wheels)]))
@@ -100,7 +101,7 @@ class PeriodMap:
     def __init__(self, scenario, t0: float = 0.0, steps_per_period: int = 400,
                  scheme: str = "runge_kutta3", obstacle_map=None):
         self.scenario = scenario
-        self.T = 2.0 * np.pi / scenario.esc.omega
+        self.T = loop_period(scenario.esc.omega, scenario.dimension)
         self.t0 = t0
         self.config = SimulatorConfig(
             integration_scheme=scheme, max_step_size=self.T / steps_per_period, use_error_control=False
@@ -113,7 +114,7 @@ class PeriodMap:
         self.built = build_diagram(fixed, with_loggers=False) if self.with_plant else build_probe_loop(fixed)
         self.diagram = self.built.diagram
         self.diagram_ad = self.diagram.ToAutoDiffXd()
-        self.state_names = _state_names(self.built)
+        self.state_names = _state_names(self.built, scenario.dimension)
         self._sim = Simulator(self.diagram)
         ApplySimulatorConfig(self.config, self._sim)
         self._sim_ad = Simulator_[AutoDiffXd](self.diagram_ad)
@@ -167,8 +168,8 @@ class PeriodMap:
         sample before t0 (its reference there r, its held command v, that sample's time): made
         consistent with p_hat, so that the probe is at p_hat + alpha z(omega t0) at t0."""
         if n != 7:
-            return np.r_[p_hat, np.zeros(n - 2)] if isinstance(p_hat[0], float) else \
-                np.r_[p_hat, [AutoDiffXd(0.0)] * (n - 2)]
+            return np.r_[p_hat, np.zeros(n - len(p_hat))] if isinstance(p_hat[0], float) else \
+                np.r_[p_hat, [AutoDiffXd(0.0)] * (n - len(p_hat))]
         e = self.scenario.esc
         Ts, a = e.sample_period, e.alpha
         z0 = np.array(dither(e.omega, self.t0 - Ts))
@@ -238,7 +239,7 @@ def floquet_analysis(scenario, tol: float = 1e-12, max_iter: int = 12,
         The FloquetAnalysis.
     """
     t0, source = source_time_and_position(scenario)
-    T = 2.0 * np.pi / scenario.esc.omega
+    T = loop_period(scenario.esc.omega, scenario.dimension)
     t0 = np.ceil(t0 / T) * T  # whole periods: the loop is periodic in t with period T from here on
     pm = PeriodMap(scenario, t0, steps_per_period, obstacle_map=obstacle_map)
     x = pm.initial_guess(source)

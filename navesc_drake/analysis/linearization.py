@@ -64,7 +64,7 @@ def linearize_averaged(scenario, obstacle_map=None) -> AveragedLinearization:
     averaged.navigation.set_obstacle_map(averaged.navigation.GetMyMutableContextFromRoot(context), nav_map)
     t, source = source_time_and_position(scenario)
     context.SetTime(t)
-    context.SetContinuousState(np.r_[source, np.zeros(context.num_continuous_states() - 2)])  # s* = 0
+    context.SetContinuousState(np.r_[source, np.zeros(context.num_continuous_states() - len(source))])  # s* = 0
     lin = Linearize(
         diagram,
         context,
@@ -74,8 +74,8 @@ def linearize_averaged(scenario, obstacle_map=None) -> AveragedLinearization:
     A = np.array(lin.A())
     e = scenario.esc
     A_cf = averaged_jacobian_at_source(
-        e.omega, e.alpha, e.C, e.h, scenario.source.q, nav_map.beta(*source), nav_map.k, e.demodulation_phase
-    )
+        e.omega, e.alpha, e.C, e.h, scenario.source.q, nav_map.beta(*source), nav_map.k, e.demodulation_phase,
+        e.demodulation_phases(len(source))[-1])
     if e.is_normalized:  # grad psi = grad phi / (1 - phi + delta) with phi(p*) = 0; s decays at omega_l
         A_cf = np.block([[A_cf / (1.0 + BARRIER_DELTA), np.zeros((2, 1))], [np.zeros((1, 2)), -e.loop.speed_filter]])
     order = lambda v: v[np.lexsort((v.imag, v.real))]  # noqa: E731
@@ -104,6 +104,8 @@ def models_used(scenario) -> dict:
     elif e.is_discrete:
         averaged = (f"the continuous loop's averaged model (the sampled ESC at omega_s = "
                     f"{e.loop.sample_ratio:g} omega averages to it)")
+    elif scenario.dimension == 3:
+        averaged = "the averaged model p_av' = blockdiag(K [I + (h/omega) J], K_3) grad phi"
     else:
         averaged = "the averaged model p_av' = K [I + (h/omega) J] grad phi"
     floquet = "the probe loop (the probe at p_hat + alpha z)"

@@ -26,7 +26,7 @@ import math
 
 import pydrake.math as dmath
 
-__all__ = ["THIRD_AXIS_RATIO", "capped", "dither", "dither_frequencies", "max_dither_acceleration",
+__all__ = ["THIRD_AXIS_RATIO", "capped", "dither", "dither_frequencies", "loop_period", "max_dither_acceleration",
            "max_dither_norm", "max_dither_speed", "reference", "reference_velocity"]
 
 THIRD_AXIS_RATIO = 1.5  # our choice: omega_3 / omega in space (see the module's docstring)
@@ -40,6 +40,12 @@ def dither_frequencies(omega: float, n: int = 2) -> tuple:
 def max_dither_speed(omega: float, alpha: float, n: int = 2) -> float:
     """max_t |alpha dz/dt|: alpha omega in the plane, alpha sqrt(omega^2 + omega_3^2) in space."""
     return alpha * omega if n == 2 else alpha * math.hypot(omega, THIRD_AXIS_RATIO * omega)
+
+
+def loop_period(omega: float, n: int = 2) -> float:
+    """The period of the dither (and of the loop): 2 pi / omega in the plane, 4 pi / omega in space (the
+    common period of omega and omega_3 = 1.5 omega)."""
+    return 2.0 * math.pi / omega if n == 2 else 4.0 * math.pi / omega
 
 
 def max_dither_acceleration(omega: float, alpha: float, n: int = 2) -> float:

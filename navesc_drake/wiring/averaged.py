@@ -47,7 +47,7 @@ def add_averaged_model(builder: DiagramBuilder, scenario, prefix: str = System.A
         if e.is_normalized else {}
     model = builder.AddNamedSystem(
         prefix + System.AVERAGED_MODEL, AveragedModel(e.omega, e.alpha, e.C, e.h, p_av0=tuple(scenario.start), phase=e.demodulation_phase,
-                                        **speed)
+                                                       phase3=e.demodulation_phases(scenario.dimension)[-1], **speed)
     )
     p_av = model.GetOutputPort(Port.P_AV)
     builder.Connect(p_av, sensor.GetInputPort(Port.Q))

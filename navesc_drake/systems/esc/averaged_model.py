@@ -18,7 +18,10 @@ The non-stalling loop (LogBarrier + NormalizedDemodulatorIntegrator, ``speed`` V
 with g = grad psi on the input port: s_av is the average of the integrator's low-passed e^2, and the
 right-hand side is the paper's averaged field times a positive scalar.
 
-Ports: input ``grad_phi`` (2; grad psi for the non-stalling loop); output ``p_av`` (2, state only).
+In space (p_av0 of length 3) M = blockdiag(M_pair, K_3) (``model.averaging.averaged_matrix``); the
+non-stalling loop's model is planar.
+
+Ports: input ``grad_phi`` (n; grad psi for the non-stalling loop); output ``p_av`` (n, state only).
 """
 
 from __future__ import annotations
@@ -47,29 +50,34 @@ def AveragedModel_(T):
             phase: the loop's demodulation phase: M = (C alpha |H| / 2) R(phase - atan(h/omega))
                 (``model.averaging.averaged_matrix``; the paper's phase 0 gives K [I + (h/omega) J]).
         Ports:
-            input ``grad_phi`` (2); output ``p_av`` (2).
+            input ``grad_phi`` (n); output ``p_av`` (n), n = len(p_av0).
         """
 
         def _construct(self, omega, alpha, C, h, p_av0=(0.0, 0.0), speed=None, speed_filter=4.0, s0=None,
-                       phase=0.0, converter=None):
+                       phase=0.0, phase3=0.0, converter=None):
             LeafSystem_[T].__init__(self, converter)
             self._args = (float(omega), float(alpha), float(C), float(h))
             self._phase = float(phase)
-            self._p_av0 = (float(p_av0[0]), float(p_av0[1]))
-            self._M = averaged_matrix(*self._args, self._phase)
+            self._p_av0 = tuple(float(v) for v in p_av0)
+            self._phase3 = float(phase3)
+            n = len(self._p_av0)
+            if n != 2 and speed is not None:
+                raise ValueError("the non-stalling loop's averaged model is planar")
+            self._M = averaged_matrix(*self._args, self._phase, n, self._phase3)
             self._speed = None if speed is None else float(speed)
             self._omega_l = float(speed_filter)
             self._s0 = default_s0(float(alpha)) if s0 is None else float(s0)
             x0 = self._p_av0 if self._speed is None else self._p_av0 + (self._s0,)
             self.DeclareContinuousState(basic_vector(T, x0))
-            self.DeclareVectorInputPort("grad_phi", 2)
+            self.DeclareVectorInputPort("grad_phi", n)
             self.DeclareVectorOutputPort(
-                "p_av", 2, self._calc_p_av, prerequisites_of_calc={self.all_state_ticket()}
+                "p_av", n, self._calc_p_av, prerequisites_of_calc={self.all_state_ticket()}
             )
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, *other._args, p_av0=other._p_av0, speed=other._speed,
-                            speed_filter=other._omega_l, s0=other._s0, phase=other._phase, converter=converter)
+                            speed_filter=other._omega_l, s0=other._s0, phase=other._phase, phase3=other._phase3,
+                            converter=converter)
 
         @property
         def gain(self) -> float:
@@ -79,6 +87,8 @@ def AveragedModel_(T):
             g = self.get_input_port(0).Eval(context)
             M = self._M
             v = (M[0, 0] * g[0] + M[0, 1] * g[1], M[1, 0] * g[0] + M[1, 1] * g[1])
+            if len(g) == 3:
+                v = v + (M[2, 2] * g[2],)
             if self._speed is None:
                 set_vector(derivatives.get_mutable_vector(), v)
                 return
@@ -90,7 +100,7 @@ def AveragedModel_(T):
 
         def _calc_p_av(self, context, output):
             x = context.get_continuous_state_vector()
-            set_vector(output, (x.GetAtIndex(0), x.GetAtIndex(1)))
+            set_vector(output, [x.GetAtIndex(i) for i in range(len(self._p_av0))])
 
     return Impl
 
