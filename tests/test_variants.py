@@ -272,7 +272,7 @@ def test_the_tags_load_and_an_unknown_one_still_names_them_all():
     assert type(_scenario("    - !Superellipse {center: [1.2, 0.0], semi_axes: [0.4, 0.3]}").world.obstacles[0]) \
         is Superellipse
     assert registry.variants("robot")[-1] is Lagged and registry.variants("loop")[-1] is ScaledGain
-    with pytest.raises(ScenarioError, match=r"unknown type !Capsule; one of !Disc, !Ellipse, !Superellipse"):
+    with pytest.raises(ScenarioError, match=r"unknown type !Capsule; one of !Disc, !Ellipse, !Sphere, !Ellipsoid, !Superellipse"):
         _scenario("    - !Capsule {center: [0.2, 0.0]}")
     with pytest.raises(TypeError, match="registered already"):
         registry.register_variant("obstacle", dataclasses.dataclass(type("Disc", (), {})))
