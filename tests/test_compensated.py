@@ -84,16 +84,23 @@ def _boundary_cosines(obstacle_map, field, M, offset=1e-5, n=48):
     out = []
     shapes = [(o, +1.0) for o in obstacle_map.obstacles] + [(obstacle_map.workspace, -1.0)]
     for shape, sign in shapes:
-        pts = shape.outline(n + 1)[:-1]
         c = np.array(shape.center)
-        pts = pts + sign * offset * (pts - c) / np.hypot(*(pts - c).T)[:, None]
+        if len(c) == 2:
+            pts = shape.outline(n + 1)[:-1]
+        else:  # in space: the image c + L u of a Fibonacci lattice u on the unit sphere (a ball's frame)
+            i = np.arange(n) + 0.5
+            polar, azimuth = np.arccos(1 - 2 * i / n), np.pi * (1 + 5**0.5) * i
+            u = np.column_stack([np.cos(azimuth) * np.sin(polar), np.sin(azimuth) * np.sin(polar), np.cos(polar)])
+            L = shape.frame()[1] if hasattr(shape, "frame") else shape.radius * np.eye(3)  # the wall: a ball
+            pts = c + u @ L.T
+        pts = pts + sign * offset * (pts - c) / np.linalg.norm(pts - c, axis=1)[:, None]
         for p in pts:
             g = np.array(grad_phi_at(obstacle_map, field, *p))
             v = M @ g
             gb = np.array(shape.grad_beta(*p))
-            if np.hypot(*v) == 0:
+            if np.linalg.norm(v) == 0:
                 continue
-            out.append(float(gb @ v / (np.hypot(*gb) * np.hypot(*v))))
+            out.append(float(gb @ v / (np.linalg.norm(gb) * np.linalg.norm(v))))
     return np.array(out)
 
 
@@ -110,6 +117,13 @@ def test_averaged_flow_leaves_every_boundary(name):
                                           for o in world.obstacles), k)
     e = sc.esc
     for phase, expected in ((0.0, 1 / math.hypot(1, e.h / e.omega)), (math.atan2(e.h, e.omega), 1.0)):
-        cos = _boundary_cosines(m, sc.make_source_field(), averaged_matrix(e.omega, e.alpha, e.C, e.h, phase))
+        # in space the third axis (no skew) adds cosines up to 1 on normals out of the dither's plane
+        # (compensated, the third axis has its own lead atan(h / omega_3))
+        phase3 = math.atan2(e.h, 1.5 * e.omega) if phase else 0.0
+        M = averaged_matrix(e.omega, e.alpha, e.C, e.h, phase, sc.dimension, phase3)
+        cos = _boundary_cosines(m, sc.make_source_field(), M)
         assert len(cos) > 0 and cos.min() > 0
-        assert cos == pytest.approx(np.full_like(cos, expected), abs=2e-3)
+        if sc.dimension == 2:
+            assert cos == pytest.approx(np.full_like(cos, expected), abs=2e-3)
+        else:
+            assert cos.min() >= expected - 2e-3 and cos.max() <= 1.0 + 1e-12

@@ -146,7 +146,8 @@ def write_outputs(result, out: Path, html: Path | None = None, animation: Path |
     import matplotlib
 
     matplotlib.use("Agg")  # files only; no window
-    from .plotting import plot_discoveries, plot_tracking, plot_trajectory, plot_wheel_speeds, tracking_predictable
+    from .plotting import (plot_discoveries, plot_tracking, plot_trajectory, plot_trajectory_3d, plot_wheel_speeds,
+                           tracking_predictable)
 
     extras = [(p, kind) for p, kind in ((html, "html"), (animation, "animation")) if p is not None]
     with contextlib.ExitStack() as stack:  # unwinds the extras' staging files, then the folders made for them
@@ -159,12 +160,13 @@ def write_outputs(result, out: Path, html: Path | None = None, animation: Path |
                 rows = zip(*[c.tolist() for c in cols.values()])
                 w.writerows([f"{v:.9g}" for v in row] for row in rows)
             (tmp / "summary.json").write_text(json.dumps(result.summary, indent=2) + "\n")
-            plot_trajectory(result, tmp / "trajectory.png")
-            if result.map_state is not None:
+            in_space = result.q.shape[1] == 3
+            (plot_trajectory_3d if in_space else plot_trajectory)(result, tmp / "trajectory.png")
+            if result.map_state is not None and not in_space:  # in space trajectory.png shows the map
                 plot_discoveries(result, tmp / "discoveries.png")
             if result.wheel_speeds is not None:
                 plot_wheel_speeds(result, tmp / "wheel_speeds.png")
-            if tracking_predictable(result):
+            if not in_space and tracking_predictable(result):
                 plot_tracking(result, tmp / "tracking.png")
             for p, kind in extras:
                 if p.parent.resolve() == out.resolve():
@@ -294,6 +296,9 @@ def _cmd_run(args) -> int:
     flag = "--out" if args.out is not None else DEFAULT_OUT
     check_output_folder(out, "run", flag)
     html, animation = _extra_paths(args, out)
+    if scenario.dimension == 3 and (html is not None or animation is not None):
+        raise ScenarioError("the Meshcat replay and the animation are planar for now; a run in space writes its "
+                            "3-D figure in trajectory.png", "--html" if html is not None else "--animate", args.scenario)
     _warn(args.scenario, scenario)
     duration = args.duration if args.duration is not None else scenario.duration
     _warn_long_run(args.scenario, scenario, duration, args.implementation, args.with_averaged)
