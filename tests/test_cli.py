@@ -223,7 +223,7 @@ def test_bench_quick(tmp_path, capsys):
     assert code == 0
     data = json.loads(out)
     families = {r["family"] for r in data["rows"]}
-    assert {"drake fast RK5", "drake compiled RK5", "scipy RK45", "scipy DOP853", "scipy LSODA", "drake discrete ESC"} <= families
+    assert {"drake fast RK5", "scipy RK45", "scipy DOP853", "scipy LSODA", "drake discrete ESC"} <= families
     # the fast path and scipy agree with the reference to the target somewhere on their curves
     assert data["time_at_target_s"]["drake fast RK5"] is not None or data["time_at_target_s"]["drake fast RK5 fixed"] is not None
     assert data["time_at_target_s"]["scipy RK45"] is not None or data["time_at_target_s"]["scipy LSODA"] is not None

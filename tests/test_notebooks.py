@@ -11,7 +11,9 @@ pytestmark = pytest.mark.slow  # the whole module: a run of the full suite, not 
 NOTEBOOKS = Path(__file__).resolve().parent.parent / "notebooks"
 
 
-@pytest.mark.parametrize("name", sorted(p.name for p in NOTEBOOKS.glob("*.ipynb")))
+# The documentation build executes every notebook, with an error in any cell an error of the build; the suite
+# executes the short ones too (averaged_vs_true, 35 s, is left to the build).
+@pytest.mark.parametrize("name", sorted(p.name for p in NOTEBOOKS.glob("*.ipynb") if p.name != "averaged_vs_true.ipynb"))
 def test_notebook_executes(name, tmp_path):
     nb = nbformat.read(NOTEBOOKS / name, as_version=4)
     client = NotebookClient(nb, timeout=300, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}})

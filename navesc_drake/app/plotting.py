@@ -526,14 +526,8 @@ def _silhouette(shape, axes: tuple[int, int], n: int = 120) -> np.ndarray:
     return (P @ c)[None, :] + (np.column_stack([np.cos(s), np.sin(s)]) * np.sqrt(np.maximum(w, 0.0))) @ V.T
 
 
-def plot_trajectory_3d(result, path=None):
-    """A run in space: the path in 3-D with the obstacles, and its three projections with the obstacles'
-    silhouettes, the x-y one over the level sets of phi in the plane z = z_s through the source (at t = 0).
-    Saved to ``path`` if given. Returns the Figure."""
-    sc = result.scenario
-    world, nav_map, field = sc.make_world(), result.final_map, sc.make_source_field()
-    fig = plt.figure(figsize=(11.0, 9.6), dpi=100)
-    ax3 = fig.add_subplot(2, 2, 1, projection="3d")
+def _draw_space(ax3, result, world) -> None:
+    """The 3-D panel: every obstacle as a wireframe (known grey, unknown red), p_hat, p_av, start, source."""
     u, v = np.meshgrid(np.linspace(0, 2 * np.pi, 24), np.linspace(0, np.pi, 12))
     sphere = np.stack([np.cos(u) * np.sin(v), np.sin(u) * np.sin(v), np.cos(v)], -1)
     for o in world.obstacles:
@@ -543,44 +537,63 @@ def plot_trajectory_3d(result, path=None):
                            alpha=0.6)
     ax3.plot(*result.p_hat.T, color="k", lw=1.4, label=r"ESC centre $\hat p$")
     ax3.plot(*result.source[0], "o", color="red", mfc="none", ms=8, mew=2, label="source")
-    ax3.plot(*sc.start, "x", color="k", ms=8, mew=2, label="start")
+    ax3.plot(*result.scenario.start, "x", color="k", ms=8, mew=2, label="start")
     if result.p_av is not None:
         ax3.plot(*result.p_av.T, "--", color="darkorange", lw=1.4, label=r"averaged model $p_{av}$")
-    ax3.set_xlabel("x [m]")
-    ax3.set_ylabel("y [m]")
-    ax3.set_zlabel("z [m]")
+    for name, set_label in zip("xyz", (ax3.set_xlabel, ax3.set_ylabel, ax3.set_zlabel)):
+        set_label(f"{name} [m]")
     ax3.legend(loc="upper left", fontsize=8)
+
+
+def _phi_slice(ax, nav_map, field, world) -> None:
+    """Level sets of phi in the plane z = z_s through the source (NaN inside the obstacles' sections)."""
     ws = world.workspace
+    g = np.linspace(-ws.radius, ws.radius, 200)
+    X, Y = np.meshgrid(ws.center[0] + g, ws.center[1] + g)
+    Z = np.full_like(X, field.position[2])
+    inside = ws.beta(X, Y, Z) > 0
+    for o in world.obstacles:
+        inside &= o.beta(X, Y, Z) > 0
+    with np.errstate(invalid="ignore", divide="ignore"):
+        values = np.where(inside, phi_field(nav_map, field, X, Y, Z, with_gradient=False)[0], np.nan)
+    ax.contour(X, Y, values, levels=np.linspace(0.0, 1.0, 31)[1:-1] ** 1.5, cmap="viridis", linewidths=0.6)
+
+
+def _projection(ax, result, world, axes: tuple[int, int]) -> None:
+    """The path projected on the plane of ``axes``, with the wall's and the obstacles' silhouettes."""
+    ws, names, sc = world.workspace, "xyz", result.scenario
+    s = np.linspace(0, 2 * np.pi, 200)
+    ax.plot(ws.center[axes[0]] + ws.radius * np.cos(s), ws.center[axes[1]] + ws.radius * np.sin(s), "k", lw=1.2)
+    for o in world.obstacles:
+        pts = _silhouette(o, axes)
+        ax.fill(pts[:, 0], pts[:, 1], color="0.35" if o.known else "none", ec="0.35" if o.known else "tab:red",
+                hatch=None if o.known else "///", zorder=3)
+    ax.plot(result.q[:, axes[0]], result.q[:, axes[1]], color="0.6", lw=0.3, alpha=0.6, zorder=4)
+    ax.plot(result.p_hat[:, axes[0]], result.p_hat[:, axes[1]], color="k", lw=1.4, zorder=5)
+    if result.p_av is not None:
+        ax.plot(result.p_av[:, axes[0]], result.p_av[:, axes[1]], "--", color="darkorange", lw=1.4, zorder=5)
+    ax.plot(result.source[0, axes[0]], result.source[0, axes[1]], "o", color="red", mfc="none", ms=9, mew=2, zorder=6)
+    ax.plot(sc.start[axes[0]], sc.start[axes[1]], "x", color="k", ms=9, mew=2, zorder=6)
+    ax.set_aspect("equal")
+    ax.set_xlabel(f"{names[axes[0]]} [m]")
+    ax.set_ylabel(f"{names[axes[1]]} [m]")
+    ax.set_title(f"projection on {names[axes[0]]}-{names[axes[1]]}" + (
+        r" ($\varphi$ at z = z$_s$)" if axes == (0, 1) else ""), fontsize=9)
+
+
+def plot_trajectory_3d(result, path=None):
+    """A run in space: the path in 3-D with the obstacles, and its three projections with the obstacles'
+    silhouettes, the x-y one over the level sets of phi in the plane z = z_s through the source (at t = 0).
+    Saved to ``path`` if given. Returns the Figure."""
+    sc = result.scenario
+    world = sc.make_world()
+    fig = plt.figure(figsize=(11.0, 9.6), dpi=100)
+    _draw_space(fig.add_subplot(2, 2, 1, projection="3d"), result, world)
     for k, axes in enumerate(((0, 1), (0, 2), (1, 2))):
         ax = fig.add_subplot(2, 2, k + 2)
-        names = ["x", "y", "z"]
-        if axes == (0, 1):  # phi in the plane through the source
-            g = np.linspace(-ws.radius, ws.radius, 200)
-            X, Y = np.meshgrid(ws.center[0] + g, ws.center[1] + g)
-            Z = np.full_like(X, field.position[2])
-            inside = ws.beta(X, Y, Z) > 0
-            for o in world.obstacles:
-                inside &= o.beta(X, Y, Z) > 0
-            with np.errstate(invalid="ignore", divide="ignore"):
-                values = np.where(inside, phi_field(nav_map, field, X, Y, Z, with_gradient=False)[0], np.nan)
-            ax.contour(X, Y, values, levels=np.linspace(0.0, 1.0, 31)[1:-1] ** 1.5, cmap="viridis", linewidths=0.6)
-        s = np.linspace(0, 2 * np.pi, 200)
-        ax.plot(ws.center[axes[0]] + ws.radius * np.cos(s), ws.center[axes[1]] + ws.radius * np.sin(s), "k", lw=1.2)
-        for o in world.obstacles:
-            pts = _silhouette(o, axes)
-            ax.fill(pts[:, 0], pts[:, 1], color="0.35" if o.known else "none", ec="0.35" if o.known else "tab:red",
-                    hatch=None if o.known else "///", zorder=3)
-        ax.plot(result.q[:, axes[0]], result.q[:, axes[1]], color="0.6", lw=0.3, alpha=0.6, zorder=4)
-        ax.plot(result.p_hat[:, axes[0]], result.p_hat[:, axes[1]], color="k", lw=1.4, zorder=5)
-        if result.p_av is not None:
-            ax.plot(result.p_av[:, axes[0]], result.p_av[:, axes[1]], "--", color="darkorange", lw=1.4, zorder=5)
-        ax.plot(result.source[0, axes[0]], result.source[0, axes[1]], "o", color="red", mfc="none", ms=9, mew=2, zorder=6)
-        ax.plot(sc.start[axes[0]], sc.start[axes[1]], "x", color="k", ms=9, mew=2, zorder=6)
-        ax.set_aspect("equal")
-        ax.set_xlabel(f"{names[axes[0]]} [m]")
-        ax.set_ylabel(f"{names[axes[1]]} [m]")
-        ax.set_title(f"projection on {names[axes[0]]}-{names[axes[1]]}" + (
-            r" ($\varphi$ at z = z$_s$)" if axes == (0, 1) else ""), fontsize=9)
+        if axes == (0, 1):
+            _phi_slice(ax, result.final_map, sc.make_source_field(), world)
+        _projection(ax, result, world, axes)
     summary = result.summary
     status = "reached" if summary.get("reached") else "not reached"
     if summary.get("stop_time_s") is not None:
