@@ -234,3 +234,29 @@ def test_the_averaged_model_in_space_follows_the_loop_side_by_side():
     assert r.summary["run"]["implementation"] == "fast" and r.p_av.shape[1] == 3
     assert np.linalg.norm(r.p_av[-1] - r.p_av[0]) > 1.0  # it travels a metre, and stays within
     assert r.summary["averaged_model"]["max_deviation_m"] < sc.epsilon  # O(epsilon): 5.7 mm for epsilon 17.5 mm
+
+
+def test_the_generator_draws_worlds_in_space_for_a_base_in_space_and_planar_ones_as_before():
+    from navesc_drake import load_scenario
+    from navesc_drake.config.random_worlds import RandomWorldConfig, random_world
+    from navesc_drake.config.validation import validate
+
+    cfg = RandomWorldConfig(obstacles=6, unknown=True)
+    for seed in range(5):
+        sc = validate(random_world(load_scenario("particle_spheres_unknown"), cfg, seed))
+        centres = np.array([o.center for o in sc.world.obstacles])
+        radii = np.array([o.radius for o in sc.world.obstacles])
+        assert centres.shape == (6, 3) and not any(o.known for o in sc.world.obstacles)
+        assert np.linalg.norm(sc.start) == pytest.approx(cfg.start_radius)
+        assert np.all(np.abs(sc.source.position) <= cfg.source_half_width)
+        assert np.all(np.linalg.norm(centres, axis=1) + radii <= cfg.workspace_radius - cfg.gap + 1e-12)
+        gaps = np.linalg.norm(centres[:, None] - centres[None], axis=2) - radii[:, None] - radii[None]
+        assert np.all(gaps[~np.eye(6, dtype=bool)] >= cfg.gap)
+    planar = random_world(load_scenario("particle_unknown"), RandomWorldConfig(unknown=True), 3)
+    assert [type(o).__name__ for o in planar.world.obstacles] == ["Disc"] * 5
+    assert planar.world.obstacles[0].center == pytest.approx([-0.7377077405678087, 0.3295956123499258], abs=0)
+
+
+def test_the_planar_k_search_is_refused_in_space():
+    with pytest.raises(ScenarioError, match=r"navigation.k_policy: !Adaptive searches a planar grid"):
+        parse_scenario(WORLD.replace("navigation: {k: 3.0}", "navigation: {k: 3.0, k_policy: !Adaptive {}}"), "s.yaml")

@@ -1,4 +1,4 @@
-"""Seeded random disc worlds: the generator behind ``navesc sweep``.
+"""Seeded random worlds of discs, or of spheres in space: the generator behind ``navesc sweep``.
 
 One world per seed (numpy's PCG64 from ``seed``), by rejection sampling, in this order:
 
@@ -7,6 +7,10 @@ One world per seed (numpy's PCG64 from ``seed``), by rejection sampling, in this
 3. ``obstacles`` discs, radius uniform in [``radius_min``, ``radius_max``], centre uniform in the disc of
    radius ``workspace_radius - radius - gap``; a candidate is kept if it stays ``gap`` away from the wall
    and from the discs kept so far, and ``point_clearance`` away from the source and the start.
+
+A base scenario in space (its workspace centre has three coordinates) gets a world in space the same way:
+the source uniform in the central cube, the start uniform on the sphere of radius ``start_radius``, and
+spheres with centres uniform in the ball (planar worlds are drawn exactly as before).
 
 A candidate is redrawn until it fits (at most 10,000 tries per disc, then the whole world is redrawn from
 the next draws of the same generator), so a seed always gives the same world. The obstacles are known to
@@ -22,7 +26,7 @@ import math
 
 import numpy as np
 
-from .obstacles import Disc
+from .obstacles import Disc, Sphere
 from .scenario import Scenario, WorkspaceConfig
 
 __all__ = ["RandomWorldConfig", "random_world"]
@@ -98,21 +102,49 @@ def _draw(cfg: RandomWorldConfig, rng: np.random.Generator):
     return source, start, discs
 
 
+def _draw_space(cfg: RandomWorldConfig, rng: np.random.Generator):
+    """``_draw`` in space: the source in the central cube, the start on the sphere of radius start_radius,
+    sphere centres uniform in the ball of radius workspace_radius - r - gap."""
+    source = rng.uniform(-cfg.source_half_width, cfg.source_half_width, 3)
+    direction = rng.normal(size=3)
+    start = cfg.start_radius * direction / np.linalg.norm(direction)
+    balls: list[tuple[np.ndarray, float]] = []
+    for _ in range(cfg.obstacles):
+        for _ in range(10_000):
+            r = rng.uniform(cfg.radius_min, cfg.radius_max)
+            reach = cfg.workspace_radius - r - cfg.gap
+            if reach <= 0:
+                continue
+            u = rng.normal(size=3)
+            c = reach * rng.uniform() ** (1.0 / 3.0) * u / np.linalg.norm(u)
+            if np.linalg.norm(c - source) < r + cfg.point_clearance or np.linalg.norm(c - start) < r + cfg.point_clearance:
+                continue
+            if any(np.linalg.norm(c - c2) < r + r2 + cfg.gap for c2, r2 in balls):
+                continue
+            balls.append((c, r))
+            break
+        else:
+            return None
+    return source, start, balls
+
+
 def random_world(base: Scenario, cfg: RandomWorldConfig, seed: int) -> Scenario:
     """``base`` with the workspace, obstacles, source and start of world ``seed`` (name ``world_<seed>``)."""
     rng = np.random.default_rng(seed)
+    space = base.dimension == 3
     for _ in range(100):
-        drawn = _draw(cfg, rng)
+        drawn = (_draw_space if space else _draw)(cfg, rng)
         if drawn is not None:
             break
     else:
         raise ValueError(f"random world {seed}: no layout found; fewer or smaller obstacles needed")
     source, start, discs = drawn
     sc = dataclasses.replace(base, name=f"world_{seed}")
+    shape = Sphere if space else Disc
     sc.world = dataclasses.replace(
         base.world,
-        workspace=WorkspaceConfig(center=[0.0, 0.0], radius=cfg.workspace_radius),
-        obstacles=[Disc(center=[float(c[0]), float(c[1])], radius=float(r), known=not cfg.unknown) for c, r in discs],
+        workspace=WorkspaceConfig(center=[0.0] * base.dimension, radius=cfg.workspace_radius),
+        obstacles=[shape(center=[float(v) for v in c], radius=float(r), known=not cfg.unknown) for c, r in discs],
     )
     sc.source = dataclasses.replace(base.source, position=[float(v) for v in source], waypoints=[])
     sc.start = [float(v) for v in start]

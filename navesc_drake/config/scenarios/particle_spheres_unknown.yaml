@@ -21,7 +21,7 @@ esc:
 navigation:
   k: 0.0                      # paper (unknown worlds): the agent starts from k = 0
   k_policy: !Increment {}     # paper: k grows by one at each discovery
-  inflation: 0.1              # our choice: the map holds each discovered sphere 0.1 m larger
+  inflation: 0.0              # our choice: a point robot, no guard (as particle_unknown)
 detection: !Proximity        # our choice: discovery by proximity
   range: 0.5                  # our choice: a sphere is discovered within 0.5 m of its surface
 start: [0.6, 1.9, 1.2]        # our choice (as particle_spheres)
