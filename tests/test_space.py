@@ -260,3 +260,22 @@ def test_the_generator_draws_worlds_in_space_for_a_base_in_space_and_planar_ones
 def test_the_planar_k_search_is_refused_in_space():
     with pytest.raises(ScenarioError, match=r"navigation.k_policy: !Adaptive searches a planar grid"):
         parse_scenario(WORLD.replace("navigation: {k: 3.0}", "navigation: {k: 3.0, k_policy: !Adaptive {}}"), "s.yaml")
+
+
+@pytest.mark.slow
+def test_the_replay_of_a_run_in_space_is_one_offline_page_with_the_scene(tmp_path):
+    import base64
+    import re
+
+    from navesc_drake import load_scenario
+    from navesc_drake.app.replay import replay_html
+
+    r = simulate(load_scenario("particle_spheres_unknown"), 100.0)
+    assert r.summary["map"]["discoveries"]
+    html = replay_html(r, fps=5.0, trail_segments=20)
+    assert not re.findall(r"<(?:script|link|img)[^>]+(?:src|href)\s*=\s*[\"']https?://", html, flags=re.I)
+    commands = [base64.b64decode(c) for c in re.findall(r"data:application/octet-binary;base64,([A-Za-z0-9+/=]+)", html)]
+    scene = b"".join(commands)
+    for path in (b"/robot", b"/p_hat", b"/source", b"trail/segment_19", b"map/entry_0", b"world/wall", b"world/obstacle_4"):
+        assert path in scene, path
+    assert b"map/entry_1" not in scene  # one sphere discovered: one entry, drawn once

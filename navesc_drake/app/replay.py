@@ -8,6 +8,10 @@ robot with its footprint and heading, the ESC centre p_hat, the source, and the 
 behind it (the robot itself circles p_hat with the dither). The animation is Meshcat's recording (``StartRecording`` / ``PublishRecording``), sampled at
 ``fps`` frames per simulated second and played at real time; ``StaticHtml()`` inlines the viewer, so the
 file opens offline.
+
+A run in space is drawn in Meshcat's 3-D view: the wall a faint sphere, the true obstacles as spheres and
+ellipsoids, the agent's map as its entries (translucent, each at its discovery), the robot, p_hat, the
+source and p_hat's trail in space.
 """
 
 from __future__ import annotations
@@ -153,6 +157,56 @@ def _record_motion(meshcat: Meshcat, result, fps: float, trail_segments: int) ->
         meshcat.SetProperty(path, "visible", True, float(result.t[b]))
 
 
+SPACE_WALL = Rgba(0.3, 0.3, 0.35, 0.06)
+SPACE_MAPPED = Rgba(0.3, 0.4, 0.8, 0.35)
+
+
+def _solid(meshcat: Meshcat, path: str, shape, rgba: Rgba) -> None:
+    """A shape in space (a ball or an ellipsoid) as the Meshcat solid of its frame c + L u, |u| <= 1."""
+    c, L = shape.frame()
+    U, sigma, Vt = np.linalg.svd(L)  # L = U diag(sigma) V^T, and L u over the unit ball is U diag(sigma) ball
+    R = U if np.linalg.det(U) > 0 else U @ np.diag([1.0, 1.0, -1.0])
+    meshcat.SetObject(path, Ellipsoid(*sigma), rgba)
+    meshcat.SetTransform(path, RigidTransform(RotationMatrix(R), c))
+
+
+def _space_scene(meshcat: Meshcat, result) -> None:
+    """The static scene, the map's entries at their discoveries and the motion of a run in space."""
+    world = result.scenario.make_world()
+    ws = world.workspace
+    meshcat.SetObject(f"{ROOT}/world/wall", Sphere(ws.radius), SPACE_WALL)
+    for i, o in enumerate(world.obstacles):
+        _solid(meshcat, f"{ROOT}/world/obstacle_{i}", o, TRUE_OBSTACLE)
+    scale = ws.radius
+    meshcat.SetObject(f"{ROOT}/robot/body", Sphere(0.012 * scale), ROBOT)
+    meshcat.SetObject(f"{ROOT}/p_hat", Sphere(0.01 * scale), CENTRE)
+    meshcat.SetObject(f"{ROOT}/source", Sphere(0.015 * scale), SOURCE)
+
+
+def _record_space(meshcat: Meshcat, result, fps: float, trail_segments: int) -> None:
+    drawn: list = []  # every entry once, at the update that adds it (proximity entries never change)
+    for t, obstacles in _map_versions(result):
+        for shape in obstacles:
+            if any(shape == d for d in drawn):
+                continue
+            drawn.append(shape)
+            path = f"{ROOT}/map/entry_{len(drawn) - 1}"
+            _solid(meshcat, path, shape, SPACE_MAPPED)
+            if t > 0.0:
+                meshcat.SetProperty(path, "visible", False, 0.0)
+            meshcat.SetProperty(path, "visible", True, t)
+    for i in _frames(result, fps):
+        t = float(result.t[i])
+        for name, p in (("robot", result.q[i]), ("p_hat", result.p_hat[i]), ("source", result.source[i])):
+            meshcat.SetTransform(f"{ROOT}/{name}", RigidTransform(p), t)
+    edges = np.linspace(0, len(result.t) - 1, trail_segments + 1).astype(int)
+    for k, (a, b) in enumerate(zip(edges[:-1], edges[1:])):
+        path = f"{ROOT}/trail/segment_{k}"
+        meshcat.SetLine(path, result.p_hat[a : b + 1].T, 2.0, TRAIL)
+        meshcat.SetProperty(path, "visible", False, 0.0)
+        meshcat.SetProperty(path, "visible", True, float(result.t[b]))
+
+
 def replay_html(result, fps: float = 10.0, trail_segments: int = 150, meshcat: Meshcat | None = None) -> str:
     """The run as a self-contained Meshcat page.
 
@@ -168,6 +222,14 @@ def replay_html(result, fps: float = 10.0, trail_segments: int = 150, meshcat: M
         logging.getLogger("drake").setLevel(logging.WARNING)  # not the "listening at http://localhost" line
         meshcat = Meshcat()
     ws = result.scenario.world.workspace
+    if len(ws.center) == 3:
+        meshcat.SetTransform(ROOT, RigidTransform(-np.asarray(ws.center, dtype=float)))
+        _space_scene(meshcat, result)
+        meshcat.StartRecording(frames_per_second=fps, set_visualizations_while_recording=False)
+        _record_space(meshcat, result, fps, trail_segments)
+        meshcat.StopRecording()
+        meshcat.PublishRecording()
+        return meshcat.StaticHtml()
     pad = 1.05 * ws.radius
     meshcat.Set2dRenderMode(RigidTransform([0.0, -1.0, 0.0]), -pad, pad, -pad, pad)
     meshcat.SetTransform(ROOT, RigidTransform([-ws.center[0], 0.0, -ws.center[1]]))
