@@ -279,3 +279,27 @@ def test_the_replay_of_a_run_in_space_is_one_offline_page_with_the_scene(tmp_pat
     for path in (b"/robot", b"/p_hat", b"/source", b"trail/segment_19", b"map/entry_0", b"world/wall", b"world/obstacle_4"):
         assert path in scene, path
     assert b"map/entry_1" not in scene  # one sphere discovered: one entry, drawn once
+
+
+MINIMAL = """
+world:
+  workspace: {center: [0.0, 0.0, 0.0], radius: 3.0}
+  obstacles:
+    - !Sphere {center: [0.5, 1.0, 0.3], radius: 0.3}
+    - !Ellipsoid {center: [-0.8, -0.5, 0.2], semi_axes: [0.4, 0.3, 0.2]}
+source: {position: [0.0, 0.0, 0.0]}
+start: [1.0, 1.8, 1.0]
+"""
+
+
+def test_a_file_giving_only_the_world_the_source_and_the_start_runs_in_space_with_the_defaults():
+    sc = parse_scenario(MINIMAL, "minimal.yaml")
+    assert sc.source.q == [1.0, 1.0, 1.0] and sc.dimension == 3
+    given = MINIMAL.replace("source: {position: [0.0, 0.0, 0.0]}", "source: {position: [0.0, 0.0, 0.0], q: [2.0, 1.0, 0.5]}")
+    assert parse_scenario(given, "m.yaml").source.q == [2.0, 1.0, 0.5]  # a file's own q stays
+
+
+@pytest.mark.slow
+def test_the_defaults_reach_the_source_in_space():
+    r = simulate(parse_scenario(MINIMAL, "minimal.yaml"))
+    assert r.summary["reached"] and not r.summary["collided"] and r.summary["min_clearance_m"] > 0.1

@@ -63,6 +63,24 @@ def _legacy_form(raw: dict, source: str) -> None:
                                 "angle_deg: 0.0}", f"world.obstacles[{i}]", source)
 
 
+def _space_defaults(raw: dict) -> None:
+    """A world in space (a workspace centre of three numbers) whose file gives no ``source.q`` weighs the
+    three axes alike, q = [1, 1, 1], as a planar file's default [1, 1] does the two."""
+    world, source = raw.get("world"), raw.get("source")
+    ws = world.get("workspace") if isinstance(world, dict) else None
+    center = ws.get("center") if isinstance(ws, dict) else None
+    if isinstance(center, list) and len(center) == 3 and (source is None or isinstance(source, dict)):
+        if source is None:
+            raw["source"] = source = {}
+        source.setdefault("q", [1.0, 1.0, 1.0])
+
+
+def _prepared(raw: dict, source: str) -> None:
+    """The raw document checked for the pre-tag forms, and given the defaults of a world in space."""
+    _legacy_form(raw, source)
+    _space_defaults(raw)
+
+
 def _type_name(tp) -> str:
     origin = typing.get_origin(tp)
     if origin in (list, typing.List):
@@ -268,7 +286,7 @@ def parse_scenario(text: str, source: str = "<scenario>") -> Scenario:
     Raises:
         ScenarioError: one line naming the source, the field and the problem.
     """
-    return validate(read_yaml(text, Scenario, source, legacy=_legacy_form), source)
+    return validate(read_yaml(text, Scenario, source, legacy=_prepared), source)
 
 
 def bundled_scenarios() -> list[str]:
