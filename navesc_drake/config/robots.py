@@ -13,7 +13,7 @@ from ..model.mecanum import LENGTH, WIDTH, mecanum_geometry
 from ..model.omni import RADIUS, omni_geometry
 from ..model.wheel_geometry import WheelGeometry
 
-__all__ = ["FootprintSpec", "Mecanum", "Omni", "Particle", "RobotSpec"]
+__all__ = ["FootprintSpec", "Mecanum", "Omni", "Particle", "Quadrotor", "RobotSpec"]
 
 FootprintSpec = typing.Union[Point, Circle, Rectangle]
 
@@ -101,4 +101,38 @@ class Omni(_Wheeled):
         return omni_geometry(linear_limit=self.linear_limit, time_constant=self.time_constant)
 
 
-RobotSpec = typing.Union[Particle, Mecanum, Omni]
+ARM_LENGTH = 0.15  # Drake's QuadrotorPlant: L = 0.15 m from the centre to each rotor
+
+
+@dataclasses.dataclass
+class Quadrotor:
+    """Drake's own QuadrotorPlant (m = 0.775 kg, arm 0.15 m), in space: an LQR about hover tracks the ESC's
+    reference and its velocity, each rotor's thrust within [0, ``max_thrust``]. The weights are the LQR's
+    Q on position, attitude, velocity and angular rate, and R on the thrusts; the footprint is the ball of
+    the arm's length."""
+
+    name = "quadrotor"
+    DIMENSION = 3
+    anti_windup: bool = True  # cap the ESC centre's speed at max_speed, so that its reference stays flyable
+    max_speed: float = 0.5  # our choice [m/s]
+    max_thrust: float = 4.0  # our choice [N]: about twice the hover thrust m g / 4 = 1.9 N
+    position_weight: float = 100.0  # our choice: with the others, a dither of 0.2 m at 2 rad/s is followed
+    attitude_weight: float = 1.0  # with |G| = 1.22 and 6 degrees of lag, thrusts within 1.5-3.8 N
+    velocity_weight: float = 1.0  # our choice
+    rate_weight: float = 0.1  # our choice
+    thrust_weight: float = 1.0  # our choice
+    footprint: FootprintSpec = dataclasses.field(default_factory=lambda: Circle(ARM_LENGTH))
+
+    def geometry(self) -> None:
+        """The robot's WheelGeometry (None: no wheels)."""
+        return None
+
+    def problems(self) -> list[tuple[str, str]]:
+        """(field, problem) for every value that cannot make this robot."""
+        names = ("max_speed", "max_thrust", "position_weight", "attitude_weight", "velocity_weight", "rate_weight", "thrust_weight")
+        out = [(n, f"must be positive, got {getattr(self, n):g}") for n in names
+               if not (math.isfinite(getattr(self, n)) and getattr(self, n) > 0)]
+        return out + [(f"footprint.{f}", p) for f, p in _footprint_problems(self.footprint)]
+
+
+RobotSpec = typing.Union[Particle, Mecanum, Omni, Quadrotor]

@@ -336,6 +336,9 @@ def _check_path(c: _Checker, world, path: np.ndarray, inflation: float) -> None:
 def _check_space(c: _Checker, sc) -> None:
     """What a world in space runs today: the velocity-actuated particle (or a registered robot with no
     wheels) under the paper's continuous loop, with proximity detection or none; the rest is planar."""
+    robot_space = getattr(type(sc.robot), "DIMENSION", None)
+    if robot_space is not None and robot_space != sc.dimension:
+        c.fail("robot", f"!{type(sc.robot).__name__} flies in space; its world's workspace centre is [x, y, z]")
     if sc.dimension == 2:
         return
     if sc.make_geometry() is not None:

@@ -79,13 +79,16 @@ class DenseContact:
             the plant's own, or the whole system's).
     """
 
-    def __init__(self, scenario, motion, first: int, derivative):
+    def __init__(self, scenario, motion, first: int, derivative, origin=None):
         self.world = scenario.make_world()
         self.footprint = scenario.make_footprint()
         self.extra_speed = motion.extra_speed
         turn = self.footprint.turn_radius
         self.heading_radius = turn if motion.heading and turn > 0 else 0.0
         self.dimension = motion.dimension
+        # a state that holds the position less q(0): q(0) added to every recorded position
+        self.origin = np.r_[np.asarray(origin, dtype=float), np.zeros(int(motion.heading))] \
+            if motion.from_start else None
         self.columns = list(range(first, first + motion.dimension)) + ([first + 2] if motion.heading else [])
         self.derivative = derivative
         self.limits = motion.limits
@@ -117,7 +120,7 @@ class DenseContact:
         if self.t and context.get_time() <= self.t[-1]:
             self.t.pop(), self.x.pop(), self.v.pop(), self.cut.pop()
         self.t.append(context.get_time())
-        self.x.append(x[self.columns])
+        self.x.append(x[self.columns] if self.origin is None else x[self.columns] + self.origin)
         self.v.append(np.asarray(self.derivative(context))[self.columns])
         self.cut.append(False)
         return _NOTHING

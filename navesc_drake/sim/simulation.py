@@ -40,6 +40,7 @@ from ..wiring.diagrams import (
     build_side_by_side,
     variants_continuous_and_discrete,
 )
+from ..wiring.esc_loop import initial_position
 from ..wiring.names import Port
 from ..wiring.map_slots import SlotOverflow
 from ..wiring.compiled_loop import can_compile
@@ -108,7 +109,7 @@ def _contact(scenario, diagram) -> DenseContact:
         d = plant.EvalTimeDerivatives(plant.GetMyContextFromRoot(context)).CopyToVector()
         out[first : first + len(d)] = d
         return out
-    return DenseContact(scenario, moving, first, derivative)
+    return DenseContact(scenario, moving, first, derivative, initial_position(scenario))
 
 
 def _run_modular(build, scenario, duration, progress):

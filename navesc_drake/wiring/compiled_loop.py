@@ -83,7 +83,7 @@ def _groups(built, names: set) -> list:
     plant = built.loop.plant  # None in the probe loop
     if plant is not None:
         control = [s.get_name() for s in (plant.tracker, plant.command) if s is not None]
-        groups += ([control] if control else []) + [[plant.plant.get_name()]]
+        groups += ([control] if control else []) + [[plant.plant.get_name()] + [s.get_name() for s in plant.extras]]
     averaged = [System.AVERAGED_PREFIX + n for n in (System.SOURCE_SENSOR, System.NAVIGATION_FUNCTION,
                                                      System.LOG_BARRIER, System.AVERAGED_MODEL)]
     averaged = [n for n in averaged if n in names]

@@ -55,7 +55,7 @@ def add_monitor(builder: DiagramBuilder, scenario, loop: EscLoop) -> CollisionMo
     """A CollisionMonitor on the loop's robot: its pose for a footprint with extent, else its position."""
     footprint = scenario.make_footprint()
     monitor = builder.AddNamedSystem(System.COLLISION_MONITOR, CollisionMonitor(scenario.make_world(), footprint))
-    if loop.plant is not None and loop.plant.pose is not None and type(footprint) is not Point:
+    if loop.plant is not None and loop.plant.pose is not None and type(footprint) is not Point and scenario.dimension == 2:
         builder.Connect(loop.plant.pose, monitor.GetInputPort(Port.POSE))
     else:
         builder.Connect(loop.q, monitor.GetInputPort(Port.Q))

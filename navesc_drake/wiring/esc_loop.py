@@ -103,11 +103,19 @@ def add_measurement(builder: DiagramBuilder, scenario, prefix: str = "", noise=N
     return sensor, nav, f0
 
 
+def initial_position(scenario) -> tuple:
+    """q(0) = p_hat(0) + alpha z(0), z(0) = (sin 0, -cos 0) = (0, -1) (and 0 on a third axis): the robot
+    starts on the reference."""
+    return (scenario.start[0], scenario.start[1] - scenario.esc.alpha) + tuple(scenario.start[2:])
+
+
 def anti_windup_limit(scenario) -> float | None:
     """The cap on |p_hat'| for the ESC: the wheeled robot's linear limit when its spec asks for
     anti-windup, else None."""
     geometry = scenario.make_geometry()
-    return geometry.linear_limit if geometry is not None and scenario.robot.anti_windup else None
+    if not scenario.robot.anti_windup:
+        return None
+    return geometry.linear_limit if geometry is not None else getattr(scenario.robot, "max_speed", None)
 
 
 def _add_detector(builder: DiagramBuilder, scenario, position, measured_f0, nav, prefix: str):
@@ -140,9 +148,7 @@ def add_esc_loop(builder: DiagramBuilder, scenario, prefix: str = "", with_plant
     hpf, esc = add_controller(builder, e, scenario.start, anti_windup_limit(scenario), prefix)
     plant = None
     if with_plant:
-        # q(0) = p_hat(0) + alpha z(0), z(0) = (sin 0, -cos 0) = (0, -1) (and 0 on a third axis): the robot
-        # starts on the reference
-        q0 = (scenario.start[0], scenario.start[1] - e.alpha) + tuple(scenario.start[2:])
+        q0 = initial_position(scenario)
         plant = add_plant(builder, scenario.robot, esc, q0, prefix)
         position = plant.q
     else:

@@ -18,6 +18,7 @@ class System:
     PARTICLE = "particle"
     TRACKING_CONTROLLER = "tracking_controller"
     BASE_COMMAND = "base_command"
+    QUADROTOR_POSITION = "quadrotor_position"
     OBSTACLE_DETECTOR = "obstacle_detector"
     COLLISION_MONITOR = "collision_monitor"
     MEASUREMENT_NOISE = "measurement_noise"
@@ -52,6 +53,8 @@ class Port:
     REFERENCE = "reference"
     REFERENCE_VELOCITY = "reference_velocity"
     P_AV = "p_av"
+    STATE = "state"
+    THRUSTS = "thrusts"
 
 
 def logger_name(signal: str, prefix: str = "") -> str:

@@ -9,11 +9,17 @@ import math
 
 from pydrake.systems.framework import DiagramBuilder
 
-from ..config.robots import Mecanum, Omni, Particle
+import numpy as np
+from pydrake.examples import QuadrotorPlant
+from pydrake.systems.controllers import LinearQuadraticRegulator
+from pydrake.systems.primitives import Linearize
+
+from ..config.robots import Mecanum, Omni, Particle, Quadrotor
 from ..config.variants import register_variant
 from ..model.dither import max_dither_acceleration, max_dither_speed
 from ..systems.plants.base_command import BaseCommand
 from ..systems.plants.particle_plant import ParticlePlant
+from ..systems.plants.quadrotor import QuadrotorPosition, QuadrotorTracker
 from ..systems.plants.tracking_controller import TrackingController
 from ..systems.plants.wheeled_plant import WheeledPlant
 from .names import Port, System
@@ -31,6 +37,7 @@ class Plant:
     pose: object = None  # OutputPort (x, y, theta), wheeled robots only
     wheel_speeds: object = None  # OutputPort, wheeled robots only
     command: object = None  # the BaseCommand of a wheeled robot
+    extras: tuple = ()  # systems that belong with the plant (the compiled path groups them with it)
 
 
 def _add_particle(builder: DiagramBuilder, robot, integrator, q0, prefix: str) -> Plant:
@@ -55,7 +62,34 @@ def _add_wheeled(builder: DiagramBuilder, robot, integrator, q0, prefix: str) ->
                  plant.GetOutputPort(Port.WHEEL_SPEEDS), command)
 
 
-ROBOT_BUILDERS = {Particle: _add_particle, Mecanum: _add_wheeled, Omni: _add_wheeled}
+def quadrotor_lqr(plant, robot) -> tuple[np.ndarray, float]:
+    """(K, u_hover): the LQR gain of ``plant`` linearised at hover with ``robot``'s weights, and each rotor's
+    hover thrust m g / 4."""
+    context = plant.CreateDefaultContext()
+    u_hover = plant.m() * plant.g() / 4.0
+    plant.get_input_port(0).FixValue(context, np.full(4, u_hover))
+    linear = Linearize(plant, context)
+    Q = np.diag([robot.position_weight] * 3 + [robot.attitude_weight] * 3 + [robot.velocity_weight] * 3
+                + [robot.rate_weight] * 3)
+    K, _ = LinearQuadraticRegulator(linear.A(), linear.B(), Q, robot.thrust_weight * np.eye(4))
+    return K, u_hover
+
+
+def _add_quadrotor(builder: DiagramBuilder, robot, integrator, q0, prefix: str) -> Plant:
+    plant = builder.AddNamedSystem(prefix + robot.name, QuadrotorPlant())
+    K, u_hover = quadrotor_lqr(plant, robot)
+    tracker = builder.AddNamedSystem(prefix + System.TRACKING_CONTROLLER,
+                                     QuadrotorTracker(K, u_hover, robot.max_thrust, tuple(q0)))
+    position = builder.AddNamedSystem(prefix + System.QUADROTOR_POSITION, QuadrotorPosition(tuple(q0)))
+    builder.Connect(integrator.GetOutputPort(Port.REFERENCE), tracker.GetInputPort(Port.REFERENCE))
+    builder.Connect(integrator.GetOutputPort(Port.REFERENCE_VELOCITY), tracker.GetInputPort(Port.REFERENCE_VELOCITY))
+    builder.Connect(plant.get_output_port(0), tracker.GetInputPort(Port.STATE))
+    builder.Connect(tracker.GetOutputPort(Port.THRUSTS), plant.get_input_port(0))
+    builder.Connect(plant.get_output_port(0), position.GetInputPort(Port.STATE))
+    return Plant(plant, position.GetOutputPort(Port.Q), tracker, extras=(position,))
+
+
+ROBOT_BUILDERS = {Particle: _add_particle, Mecanum: _add_wheeled, Omni: _add_wheeled, Quadrotor: _add_quadrotor}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -72,6 +106,7 @@ class Motion:
     extra_speed: float = 0.0
     limits: tuple[float, float] | None = None
     dimension: int = 2  # the position's components (3 in space)
+    from_start: bool = False  # the state holds the position less q(0) (Drake's quadrotor starts at its origin)
     extra_acceleration: float = 0.0  # the bound on |q''| of the motion that is no state (alpha omega^2 in the plane)
 
 
@@ -86,7 +121,11 @@ def _wheeled_motion(robot, esc, probe_loop: bool, prefix: str = "", dimension: i
     return Motion(prefix + robot.name, True, 0.0, robot.geometry().speed_limits())
 
 
-MOTIONS = {Particle: _particle_motion, Mecanum: _wheeled_motion, Omni: _wheeled_motion}
+def _quadrotor_motion(robot, esc, probe_loop: bool, prefix: str = "", dimension: int = 3) -> Motion:
+    return Motion(prefix + robot.name, dimension=3, from_start=True)
+
+
+MOTIONS = {Particle: _particle_motion, Mecanum: _wheeled_motion, Omni: _wheeled_motion, Quadrotor: _quadrotor_motion}
 
 
 def register_robot(spec: type, add, moving) -> type:

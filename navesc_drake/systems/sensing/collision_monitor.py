@@ -6,7 +6,8 @@ non-positive; its event ends the simulation (EventStatus.ReachedTermination), so
 isolated crossing time, before any NaN can come out of phi. The obstacles checked are the real ones (known
 or not, not inflated): a collision is a result of the run, not an error.
 
-Port: input ``q`` (n, the world's dimension) for a point footprint, or ``pose`` (3: x, y, theta) for a circle or a rectangle.
+Port: input ``q`` (n, the world's dimension) for a point footprint or a ball in space (its clearance the
+distance less the radius), or ``pose`` (3: x, y, theta) for a planar circle or rectangle.
 Float only (events).
 """
 
@@ -31,6 +32,9 @@ class CollisionMonitor(LeafSystem):
         super().__init__()
         self._world = world
         self._footprint = None if footprint is None or type(footprint) is Point else footprint
+        self._radius = None  # in space a footprint is a ball: the clearance is the distance less its radius
+        if self._footprint is not None and len(world.workspace.center) == 3:
+            self._footprint, self._radius = None, float(footprint.radius)
         if self._footprint is None:
             self.DeclareVectorInputPort("q", len(world.workspace.center))
         else:
@@ -49,6 +53,8 @@ class CollisionMonitor(LeafSystem):
     def clearance(self, context, shape) -> float:
         """The witness of ``shape``: beta(q) for a point, the footprint's signed clearance otherwise."""
         q = self.get_input_port(0).Eval(context)
+        if self._radius is not None:
+            return shape.distance_at(*(float(v) for v in q)) - self._radius
         if self._footprint is None:
             return float(shape.beta(*q))
         return self._footprint.clearance_at(shape, float(q[0]), float(q[1]), float(q[2]))
