@@ -76,56 +76,47 @@ class RandomWorldConfig:
         return out
 
 
-def _draw(cfg: RandomWorldConfig, rng: np.random.Generator):
-    source = rng.uniform(-cfg.source_half_width, cfg.source_half_width, 2)
-    angle = rng.uniform(0.0, 2.0 * math.pi)
-    start = cfg.start_radius * np.array([math.cos(angle), math.sin(angle)])
-    discs: list[tuple[np.ndarray, float]] = []
+def _in_disc(reach: float, rng: np.random.Generator) -> np.ndarray:
+    """A point uniform in the disc of radius ``reach`` about the origin."""
+    rho, th = reach * math.sqrt(rng.uniform()), rng.uniform(0.0, 2.0 * math.pi)
+    return np.array([rho * math.cos(th), rho * math.sin(th)])
+
+
+def _in_ball(reach: float, rng: np.random.Generator) -> np.ndarray:
+    """A point uniform in the ball of radius ``reach`` about the origin (in space)."""
+    u = rng.normal(size=3)
+    return reach * rng.uniform() ** (1.0 / 3.0) * u / np.linalg.norm(u)
+
+
+def _draw(cfg: RandomWorldConfig, rng: np.random.Generator, space: bool = False):
+    """(source, start, [(centre, radius)]) of one world, or None if an obstacle found no place. In space the
+    source is in the central cube, the start on the sphere of radius start_radius, the centres in the ball."""
+    source = rng.uniform(-cfg.source_half_width, cfg.source_half_width, 3 if space else 2)
+    if space:
+        direction = rng.normal(size=3)
+        start = cfg.start_radius * direction / np.linalg.norm(direction)
+    else:
+        angle = rng.uniform(0.0, 2.0 * math.pi)
+        start = cfg.start_radius * np.array([math.cos(angle), math.sin(angle)])
+    shapes: list[tuple[np.ndarray, float]] = []
     for _ in range(cfg.obstacles):
         for _ in range(10_000):
             r = rng.uniform(cfg.radius_min, cfg.radius_max)
             reach = cfg.workspace_radius - r - cfg.gap
             if reach <= 0:
                 continue
-            rho, th = reach * math.sqrt(rng.uniform()), rng.uniform(0.0, 2.0 * math.pi)
-            c = np.array([rho * math.cos(th), rho * math.sin(th)])
+            c = (_in_ball if space else _in_disc)(reach, rng)
             if np.linalg.norm(c - source) < r + cfg.point_clearance:
                 continue
             if np.linalg.norm(c - start) < r + cfg.point_clearance:
                 continue
-            if any(np.linalg.norm(c - c2) < r + r2 + cfg.gap for c2, r2 in discs):
+            if any(np.linalg.norm(c - c2) < r + r2 + cfg.gap for c2, r2 in shapes):
                 continue
-            discs.append((c, r))
+            shapes.append((c, r))
             break
         else:
             return None
-    return source, start, discs
-
-
-def _draw_space(cfg: RandomWorldConfig, rng: np.random.Generator):
-    """``_draw`` in space: the source in the central cube, the start on the sphere of radius start_radius,
-    sphere centres uniform in the ball of radius workspace_radius - r - gap."""
-    source = rng.uniform(-cfg.source_half_width, cfg.source_half_width, 3)
-    direction = rng.normal(size=3)
-    start = cfg.start_radius * direction / np.linalg.norm(direction)
-    balls: list[tuple[np.ndarray, float]] = []
-    for _ in range(cfg.obstacles):
-        for _ in range(10_000):
-            r = rng.uniform(cfg.radius_min, cfg.radius_max)
-            reach = cfg.workspace_radius - r - cfg.gap
-            if reach <= 0:
-                continue
-            u = rng.normal(size=3)
-            c = reach * rng.uniform() ** (1.0 / 3.0) * u / np.linalg.norm(u)
-            if np.linalg.norm(c - source) < r + cfg.point_clearance or np.linalg.norm(c - start) < r + cfg.point_clearance:
-                continue
-            if any(np.linalg.norm(c - c2) < r + r2 + cfg.gap for c2, r2 in balls):
-                continue
-            balls.append((c, r))
-            break
-        else:
-            return None
-    return source, start, balls
+    return source, start, shapes
 
 
 def random_world(base: Scenario, cfg: RandomWorldConfig, seed: int) -> Scenario:
@@ -133,7 +124,7 @@ def random_world(base: Scenario, cfg: RandomWorldConfig, seed: int) -> Scenario:
     rng = np.random.default_rng(seed)
     space = base.dimension == 3
     for _ in range(100):
-        drawn = (_draw_space if space else _draw)(cfg, rng)
+        drawn = _draw(cfg, rng, space)
         if drawn is not None:
             break
     else:
