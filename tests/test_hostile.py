@@ -144,7 +144,7 @@ def test_sigterm_and_sigkill_of_a_real_run_with_an_animation(tmp_path):
         return p.wait(60), p.stderr.read()
 
     code, err = start_and_signal(signal.SIGTERM)
-    assert code == TERMINATED and "Traceback" not in err and err.strip().endswith("navesc: terminated")
+    assert code == TERMINATED and "Traceback" not in err and err.strip().endswith("navesc: terminated"), (code, err)
     assert list(tmp_path.iterdir()) == []
     code, _ = start_and_signal(signal.SIGKILL)
     assert code == -signal.SIGKILL and len(_hidden(tmp_path)) == 1

@@ -600,11 +600,26 @@ def main(argv=None) -> int:
     restore = _handle_sigterm()
     try:
         return _dispatch(args)
-    except _Terminated:
+    except BaseException as err:
+        # SIGTERM arriving inside a library's C code can surface as another error raised "during handling"
+        # of ours (SystemError, an OSError of a half-written file): the run was terminated all the same
+        if not _terminated(err):
+            raise
         print("navesc: terminated", file=sys.stderr)
         return EXIT_TERMINATED
     finally:
         restore()
+
+
+def _terminated(err: BaseException) -> bool:
+    """Whether ``err`` is our SIGTERM, or an error raised while handling it (its cause or context chain)."""
+    seen = set()
+    while err is not None and id(err) not in seen:
+        if isinstance(err, _Terminated):
+            return True
+        seen.add(id(err))
+        err = err.__cause__ or err.__context__
+    return False
 
 
 def _dispatch(args) -> int:
@@ -627,9 +642,13 @@ def _dispatch(args) -> int:
         os.dup2(devnull, sys.stdout.fileno())
         return 0
     except ScenarioError as err:
+        if _terminated(err):  # an extra's write cut short by SIGTERM: terminated, not bad input
+            raise
         print(f"navesc: error: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except OSError as err:  # a path the system refuses (too long, no permission), or a full stdout
+        if _terminated(err):
+            raise
         if err.filename is None and err.errno not in (errno.ENOSPC, errno.EIO):
             raise  # neither a path nor the output stream: a fault of the program, with its traceback
         if err.filename is None:
