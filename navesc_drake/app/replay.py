@@ -164,7 +164,7 @@ SPACE_MAPPED = Rgba(0.3, 0.4, 0.8, 0.35)
 def _solid(meshcat: Meshcat, path: str, shape, rgba: Rgba) -> None:
     """A shape in space (a ball or an ellipsoid) as the Meshcat solid of its frame c + L u, |u| <= 1."""
     c, L = shape.frame()
-    U, sigma, Vt = np.linalg.svd(L)  # L = U diag(sigma) V^T, and L u over the unit ball is U diag(sigma) ball
+    U, sigma, _ = np.linalg.svd(L)  # L = U diag(sigma) V^T, and L u over the unit ball is U diag(sigma) ball
     R = U if np.linalg.det(U) > 0 else U @ np.diag([1.0, 1.0, -1.0])
     meshcat.SetObject(path, Ellipsoid(*sigma), rgba)
     meshcat.SetTransform(path, RigidTransform(RotationMatrix(R), c))

@@ -138,6 +138,18 @@ class CompiledGroups:
         """The index of the group that holds ``leaf``."""
         return next(g for g, members in enumerate(self.groups) if leaf in members)
 
+    def state_slice(self, leaf: str) -> tuple[int | None, slice]:
+        """Where ``leaf``'s state is: (None, its slice of the continuous state vector), or (the index of its
+        discrete group, its slice of that group's held state)."""
+        n = len(self.forms[leaf].state)
+        if leaf in self.continuous_offset:
+            i = self.continuous_offset[leaf]
+            return None, slice(i, i + n)
+        g = self.group_of(leaf)
+        members = self.groups[g]
+        i = sum(len(self.forms[m].state) for m in members[: members.index(leaf)])
+        return g, slice(i, i + n)
+
     def system_of(self, leaf: str):
         """The SymbolicVectorSystem that computes ``leaf``'s outputs."""
         return self.built[self.group_of(leaf)].output

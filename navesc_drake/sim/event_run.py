@@ -143,17 +143,9 @@ class _Runner:
 
     def _states(self, t, X, right=None):
         """states(leaf) for ``CompiledLoop.evaluate``: continuous ones from X, discrete ones as logged."""
-        compiled = self.loop.compiled
-
         def states(leaf):
-            n = len(compiled.forms[leaf].state)
-            if leaf in compiled.continuous_offset:
-                i = compiled.continuous_offset[leaf]
-                return X[:, i : i + n]
-            g = compiled.group_of(leaf)
-            members = compiled.groups[g]
-            i = sum(len(compiled.forms[m].state) for m in members[: members.index(leaf)])
-            return self._held(g, t, right)[:, i : i + n]
+            g, part = self.loop.compiled.state_slice(leaf)
+            return X[:, part] if g is None else self._held(g, t, right)[:, part]
         return states
 
     def _replaced(self, t, right=None) -> dict:

@@ -34,6 +34,7 @@ from pydrake.systems.framework import Context, Diagram
 from pydrake.systems.primitives import RandomSource, TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
+from ..model.detection import Proximity
 from .map_slots import flag_parameters, map_parameters, symbolic_map
 from .diagrams import build_diagram, build_probe_loop, build_side_by_side
 from ..compiler.groups import CompiledGroups, compile_groups
@@ -59,7 +60,7 @@ def can_compile(scenario) -> str | None:
     adds, inflated; a lidar adds its own fits, discs and ellipses). The world's shapes are otherwise read
     in Python only (the collision check, the lidar's rays)."""
     shapes = list(scenario.make_obstacle_map().obstacles)
-    if scenario.detection.name == "proximity":  # it adds the true obstacles, inflated
+    if isinstance(scenario.detection, Proximity):  # it adds the true obstacles, inflated
         inflation = scenario.navigation.inflation
         shapes += [o.inflated(inflation) for o in scenario.make_world().obstacles if not o.known]
     p = [Expression(Variable(name)) for name in "xyz"[: len(scenario.world.workspace.center)]]
@@ -146,16 +147,10 @@ class CompiledLoop:
     def state_of(self, leaf: str, context: Context) -> np.ndarray:
         """The state of the LeafSystem ``leaf`` in a Context of the compiled Diagram (continuous, or a
         discrete group's held state)."""
-        compiled = self.compiled
-        n = len(compiled.forms[leaf].state)
-        if leaf in compiled.continuous_offset:
-            i = compiled.continuous_offset[leaf]
-            return context.get_continuous_state_vector().CopyToVector()[i : i + n]
-        g = compiled.group_of(leaf)
-        members = compiled.groups[g]
-        i = sum(len(compiled.forms[m].state) for m in members[: members.index(leaf)])
-        held = compiled.built[g].hold.GetMyContextFromRoot(context).get_discrete_state_vector().CopyToVector()
-        return held[i : i + n]
+        g, part = self.compiled.state_slice(leaf)
+        if g is None:
+            return context.get_continuous_state_vector().CopyToVector()[part]
+        return self.compiled.built[g].hold.GetMyContextFromRoot(context).get_discrete_state_vector().CopyToVector()[part]
 
     # -- signals on a trajectory -------------------------------------------------------------------
     def _expressions(self, leaf: str, j) -> list:
