@@ -15,7 +15,7 @@ def test_fit_loglog_slope_recovers_a_power_law():
 def test_deviation_is_order_epsilon(static_scenario):
     out = deviation_scaling(static_scenario)
     for sweep in ("omega_sweep", "alpha_sweep"):
-        assert 0.8 <= out[sweep]["slope"] <= 1.2, out[sweep]
+        assert 0.9 <= out[sweep]["slope"] <= 1.1, out[sweep]
         dev = [r["sup_deviation_m"] for r in out[sweep]["rows"]]
         eps = [r["epsilon"] for r in out[sweep]["rows"]]
         assert max(eps) / min(eps) >= 8  # a real range of epsilon

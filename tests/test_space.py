@@ -236,6 +236,22 @@ def test_the_averaged_model_in_space_follows_the_loop_side_by_side():
     assert r.summary["averaged_model"]["max_deviation_m"] < sc.epsilon  # O(epsilon): 5.7 mm for epsilon 17.5 mm
 
 
+@pytest.mark.slow
+def test_the_averaging_error_in_space_is_order_epsilon():
+    """sup |p_hat - p_av| over one averaged path against epsilon, in particle_spheres: slope 1 in omega
+    (h/omega held) and in alpha (the window 10 s alpha_0 / alpha), each within 0.9-1.1."""
+    from navesc_drake import load_scenario
+    from navesc_drake.analysis.averaging_error import deviation_scaling
+
+    out = deviation_scaling(load_scenario("particle_spheres"))
+    for sweep in ("omega_sweep", "alpha_sweep"):
+        assert 0.9 <= out[sweep]["slope"] <= 1.1, out[sweep]
+        eps = [r["epsilon"] for r in out[sweep]["rows"]]
+        assert max(eps) / min(eps) >= 8
+    windows = [r["window_s"] for r in out["alpha_sweep"]["rows"]]
+    assert windows == pytest.approx([40.0, 20.0, 10.0, 5.0])  # alpha 0.0175 ... 0.14 about alpha_0 = 0.07
+
+
 def test_the_generator_draws_worlds_in_space_for_a_base_in_space_and_planar_ones_as_before():
     from navesc_drake import load_scenario
     from navesc_drake.config.random_worlds import RandomWorldConfig, random_world

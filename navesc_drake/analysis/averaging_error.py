@@ -2,8 +2,14 @@
 
 * ``deviation_scaling``: sup_{t in window} |p_hat - p_av| against epsilon = alpha |C| / omega for a sweep of
   omega and of alpha (the O(epsilon) law of the paper's proof, Eq. avg_dynamics); the log-log slope is ~1.
-  In the omega sweep h/omega is held at the scenario's ratio (our choice), so that only epsilon changes and
-  the averaged model's direction, K [I + (h/omega) J], stays the same.
+  Averaging bounds |p_hat - p_av| by O(epsilon) on a fixed interval of the averaged model's own time,
+  s = alpha |C| t (its gain K is proportional to alpha |C|), so each sweep keeps the averaged path the
+  same and changes epsilon alone. In the omega sweep h/omega is held at the scenario's ratio (our
+  choice): K [I + (h/omega) J] is unchanged, and so is the window. In the alpha sweep the window is
+  ``window`` at the scenario's alpha and scales as alpha_0 / alpha: a fixed window would compare
+  averaged paths of different lengths, and where the longer one passes an obstacle (in space,
+  particle_spheres at alpha = 0.14 covers twice the path of alpha = 0.07 in 10 s) the constant of the law
+  changes with alpha, not epsilon.
 * ``residual_neighbourhood``: the ESC centre's periodic orbit near the source (Floquet shooting) against
   alpha^2 + 1/omega^2 (the neighbourhood of [Zhang 2007, Thm. 1]). Beside it, the prediction of
   second-order averaging: the centre sits where the demodulated gradient vanishes,
@@ -39,18 +45,26 @@ def deviation_scaling(
     alphas=(0.0175, 0.035, 0.07, 0.14),
     window: float = 10.0,
 ) -> dict:
-    """sup |p_hat - p_av| over [0, window] against epsilon, sweeping omega (h/omega fixed) and alpha."""
+    """sup |p_hat - p_av| over [0, T] against epsilon, sweeping omega (h/omega fixed, T = ``window``) and
+    alpha (T = ``window`` alpha_0 / alpha, the same interval of the averaged time; alpha_0 the scenario's).
+
+    Returns:
+        {"window_s", "h_over_omega", "omega_sweep", "alpha_sweep"}; each sweep {"rows", "slope"}, a row
+        {omega or alpha, "epsilon", "window_s", "sup_deviation_m"}.
+    """
     ratio = scenario.esc.h / scenario.esc.omega
+    alpha0 = scenario.esc.alpha
     out = {"window_s": window, "h_over_omega": ratio}
-    for name, values, make in (
-        ("omega", omegas, lambda v: _with_esc(scenario, omega=float(v), h=ratio * float(v))),
-        ("alpha", alphas, lambda v: _with_esc(scenario, alpha=float(v))),
+    for name, values, make, span in (
+        ("omega", omegas, lambda v: _with_esc(scenario, omega=float(v), h=ratio * float(v)), lambda v: window),
+        ("alpha", alphas, lambda v: _with_esc(scenario, alpha=float(v)), lambda v: window * alpha0 / float(v)),
     ):
         rows = []
         for v in values:
             sc = make(v)
-            r = simulate_side_by_side(sc, duration=window)
-            rows.append({name: float(v), "epsilon": sc.epsilon, "sup_deviation_m": float(r.deviation.max())})
+            r = simulate_side_by_side(sc, duration=span(v))
+            rows.append({name: float(v), "epsilon": sc.epsilon, "window_s": span(v),
+                         "sup_deviation_m": float(r.deviation.max())})
         eps = [row["epsilon"] for row in rows]
         dev = [row["sup_deviation_m"] for row in rows]
         out[f"{name}_sweep"] = {"rows": rows, "slope": fit_loglog_slope(eps, dev)}

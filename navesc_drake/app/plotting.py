@@ -211,7 +211,7 @@ def plot_deviation_scaling(scaling: dict, path=None):
     ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     ax.yaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     ax.set_xlabel(r"$\varepsilon = \alpha |C| / \omega$")
-    ax.set_ylabel(rf"sup $|\hat p - p_{{av}}|$ on [0, {scaling['window_s']:g}] s [m]")
+    ax.set_ylabel(r"sup $|\hat p - p_{av}|$ on one averaged path [m]")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
