@@ -35,7 +35,14 @@ from pydrake.systems.primitives import (
     ZeroOrderHold,
 )
 
-__all__ = ["CompiledGroups", "LeafForm", "compile_groups", "leaf_form"]
+from .shared import lift, node_count, shared_subexpressions
+
+__all__ = ["CompiledGroups", "LeafForm", "MIN_SAVING", "compile_groups", "leaf_form"]
+
+# The fewest expression nodes a lifting of shared subexpressions must save: the two systems more (and a
+# Demultiplexer) cost about as much as evaluating 150 nodes (measured: Drake's quadrotor saves 554 nodes,
+# 56 -> 46 us a derivative; the mecanum's base saves fewer and loses 1.5 us).
+MIN_SAVING = 200
 
 
 @dataclasses.dataclass
@@ -211,13 +218,15 @@ class _Group:
     """What one group became: the systems that read its inputs, the one that outputs its ports, and for
     a discrete group the ZeroOrderHold that holds its state."""
 
-    readers: list  # (system, the external (leaf, port) pairs it reads): its one input is
-    #                [held state (discrete groups), those ports...]
+    readers: list  # (system, the external (leaf, port) pairs it reads, ports read before them, after):
+    #                its one input is [held state (discrete groups), before..., those ports..., after...]
     output: object  # the system whose output is the concatenation of ``ports``
     ports: list  # the exported (leaf, port) pairs, in output order
     hold: object = None  # ZeroOrderHold of a discrete group
     period: float = 0.0  # its update period
     parameterized: list = dataclasses.field(default_factory=list)  # the systems that hold the parameters
+    port_of: dict = dataclasses.field(default_factory=dict)  # (leaf, port) -> OutputPort where the group
+    #                                                           splits its output itself
 
 
 def _input_variables(members, forms, sources, external):
@@ -280,20 +289,55 @@ def _group_system(builder, members, forms, sources, exported, time) -> _Group:
     params = [v for leaf in members for v in forms[leaf].parameter]
     name = "compiled_" + "_".join(members)
     if period == 0.0:
+        lifted = _lift_shared(builder, name, time, state, inputs, params, dynamics, out_exprs, external, blocks,
+                              ports, forms)
+        if lifted is not None:
+            return lifted
         system = builder.AddSystem(_svs(name, time, state, inputs, params, dynamics, out_exprs))
-        return _Group([(system, external)], system, ports, parameterized=[system] if params else [])
+        return _Group([(system, external, [], [])], system, ports, parameterized=[system] if params else [])
     update = builder.AddSystem(_svs(name + "_update", time, [], state + inputs, params, [], dynamics))
     hold = builder.AddSystem(ZeroOrderHold(period, len(state)))
     hold.set_name(name + "_state")
     builder.Connect(update.get_output_port(), hold.get_input_port())
-    readers = [(update, external)]
+    readers = [(update, external, [], [])]
     output = None
     if ports:  # the held outputs read only the ports they use (often none: state and time alone)
         used = _reads(out_exprs, external, blocks)
         output = builder.AddSystem(_svs(name, time, [], state + [v for _, b in used for v in b], params, [],
                                         out_exprs))
-        readers.append((output, [src for src, _ in used]))
-    return _Group(readers, output, ports, hold, period, [r for r, _ in readers] if params else [])
+        readers.append((output, [src for src, _ in used], [], []))
+    return _Group(readers, output, ports, hold, period, [r for r, *_ in readers] if params else [])
+
+
+def _lift_shared(builder, name, time, state, inputs, params, dynamics, out_exprs, external, blocks, ports, forms):
+    """A continuous group whose state equations repeat large subexpressions, as two systems: a stateless
+    one computing the shared values w once from the state and the inputs, and the group itself, whose
+    state equations read w. The group outputs its ports and then its state, which the first reads; that
+    needs ports of state and time alone (no loop through w). None otherwise, and where lifting saves less
+    than a quarter of the equations' nodes, or ``MIN_SAVING``."""
+    own = {v.get_id() for v in inputs}
+    if not state or any(v.get_id() in own for e in out_exprs for v in e.GetVariables()):
+        return None
+    found = shared_subexpressions(dynamics)
+    if not found:
+        return None
+    w = list(MakeVectorContinuousVariable(len(found), f"{name}_w"))
+    lifted = lift(dynamics, found, w)
+    before, after = node_count(dynamics), node_count(lifted) + node_count(found)
+    if before - after < max(MIN_SAVING, before // 4):
+        return None
+    used = _reads(found, external, blocks)
+    shared = builder.AddSystem(_svs(name + "_shared", time, [], list(state) + [v for _, b in used for v in b],
+                                    params, [], found))
+    tail = [Expression(v) for v in state]
+    system = builder.AddSystem(_svs(name, time, state, inputs + w, params, lifted, list(out_exprs) + tail))
+    sizes = [len(forms[leaf].outputs[j]) for leaf, j in ports] + [len(state)]
+    demux = builder.AddSystem(Demultiplexer(sizes))
+    builder.Connect(system.get_output_port(), demux.get_input_port(0))
+    readers = [(system, external, [], [shared.get_output_port()]),
+               (shared, [src for src, _ in used], [demux.get_output_port(len(ports))], [])]
+    return _Group(readers, system, ports, parameterized=[system, shared] if params else [],
+                  port_of={port: demux.get_output_port(k) for k, port in enumerate(ports)})
 
 
 def _exported(groups, sources):
@@ -341,8 +385,8 @@ def compile_groups(diagram: Diagram, context: Context, groups: list, replace: di
             out_port[(name, j)] = system.get_output_port(j)
     for group in built.values():
         held = [group.hold.get_output_port()] if group.hold is not None else []
-        for reader, reads in group.readers:
-            _connect_inputs(builder, reader, held + [out_port[src] for src in reads])
+        for reader, reads, before, after in group.readers:
+            _connect_inputs(builder, reader, held + before + [out_port[src] for src in reads] + after)
     state_logs = {g: LogVectorOutput(group.hold.get_output_port(), builder, group.period)
                   for g, group in built.items() if group.hold is not None}
     compiled = builder.Build()
@@ -366,6 +410,9 @@ def _group_outputs(builder, built, forms):
     outputs several."""
     out = {}
     for group in built.values():
+        if group.port_of:
+            out.update(group.port_of)
+            continue
         if not group.ports:
             continue
         sizes = [len(forms[leaf].outputs[j]) for leaf, j in group.ports]
