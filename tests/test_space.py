@@ -199,8 +199,10 @@ def test_a_planar_shape_in_space_and_the_planar_variants_are_refused_in_one_line
         parse_scenario(WORLD.replace("start: [0.6, 1.9, 0.5]", "start: [0.6, 1.9]"), "s.yaml")
     with pytest.raises(ScenarioError, match=r"robot: !Mecanum is a planar wheeled base"):
         parse_scenario(WORLD + "robot: !Mecanum {}\n", "s.yaml")
-    with pytest.raises(ScenarioError, match=r"esc.loop: !Sampled is planar for now"):
-        parse_scenario(WORLD.replace("h: 20.0}", "h: 20.0, loop: !Sampled {}}"), "s.yaml")
+    with pytest.raises(ScenarioError, match=r"esc.loop: !Normalized is planar for now; in space the loop is "
+                                            r"!Paper \{\} or !Sampled \{sample_ratio\}$"):
+        parse_scenario(WORLD.replace("h: 20.0}", "h: 20.0, loop: !Normalized {}}"), "s.yaml")
+    assert parse_scenario(WORLD.replace("h: 20.0}", "h: 20.0, loop: !Sampled {}}"), "s.yaml").esc.is_discrete
 
 
 @pytest.mark.slow
@@ -250,6 +252,53 @@ def test_the_averaging_error_in_space_is_order_epsilon():
         assert max(eps) / min(eps) >= 8
     windows = [r["window_s"] for r in out["alpha_sweep"]["rows"]]
     assert windows == pytest.approx([40.0, 20.0, 10.0, 5.0])  # alpha 0.0175 ... 0.14 about alpha_0 = 0.07
+
+
+def test_the_sampled_integrator_in_space_steps_as_its_equation():
+    """p_hat[n+1] = p_hat[n] + T_s C z(omega t_n) e with the third axis at omega_3, for a constant e; the
+    held command carries the reference from r[n] to r[n+1] = p_hat[n+1] + alpha z(omega t_{n+1})."""
+    from pydrake.systems.analysis import Simulator
+    from pydrake.systems.framework import DiagramBuilder
+    from pydrake.systems.primitives import ConstantVectorSource
+
+    from navesc_drake.systems import DiscreteDemodulatorIntegrator
+
+    omega, alpha, C, e, Ts, p0 = 40.0, 0.07, -10.0, 0.3, 2 * math.pi / 400, (0.5, -0.2, 1.0)
+    builder = DiagramBuilder()
+    src = builder.AddSystem(ConstantVectorSource([e]))
+    esc = builder.AddSystem(DiscreteDemodulatorIntegrator(omega, alpha, C, Ts, p0))
+    builder.Connect(src.get_output_port(), esc.GetInputPort("e"))
+    sim = Simulator(builder.Build())
+    ctx = esc.GetMyContextFromRoot(sim.get_mutable_context())
+    steps = 25
+    sim.AdvanceTo(steps * Ts - 1e-9)  # updates at t = 0, Ts, ..., (steps - 1) Ts
+    tn = Ts * np.arange(steps)
+    z = np.array([np.sin(omega * tn), -np.cos(omega * tn), np.sin(THIRD_AXIS_RATIO * omega * tn)])
+    expected = np.array(p0) + Ts * C * e * z.sum(axis=1)
+    assert np.abs(esc.GetOutputPort("p_hat").Eval(ctx) - expected).max() < 1e-14
+    t_next = steps * Ts
+    w = np.array([np.sin(omega * t_next), -np.cos(omega * t_next), np.sin(THIRD_AXIS_RATIO * omega * t_next)])
+    sim.get_mutable_context().SetTime(t_next)  # the held command reaches the next sample's reference exactly
+    assert np.abs(esc.GetOutputPort("reference").Eval(ctx) - (expected + alpha * w)).max() < 1e-12
+
+
+@pytest.mark.slow
+def test_the_sampled_loop_in_space_approaches_the_continuous_one_as_one_over_the_ratio():
+    import dataclasses
+
+    from navesc_drake.config.esc import Sampled
+
+    sc = parse_scenario(WORLD, "space.yaml")
+    cont = simulate(sc, duration=20.0)
+    devs = []
+    for ratio in (10, 20, 50, 100):
+        r = simulate(dataclasses.replace(sc, esc=dataclasses.replace(sc.esc, loop=Sampled(float(ratio)))),
+                     duration=20.0)
+        assert r.summary["run"]["implementation"] == "fast" and r.p_hat.shape[1] == 3
+        devs.append(np.abs(r.p_hat - cont.p_hat).max())
+    assert all(a > b for a, b in zip(devs, devs[1:])), devs
+    slope = np.polyfit(np.log([10, 20, 50, 100]), np.log(devs), 1)[0]  # forward-Euler sampling
+    assert -1.2 < slope < -0.8, (slope, devs)
 
 
 def test_the_generator_draws_worlds_in_space_for_a_base_in_space_and_planar_ones_as_before():

@@ -334,8 +334,9 @@ def _check_path(c: _Checker, world, path: np.ndarray, inflation: float) -> None:
 
 
 def _check_space(c: _Checker, sc) -> None:
-    """What a world in space runs today: the velocity-actuated particle (or a registered robot with no
-    wheels) under the paper's continuous loop, with proximity detection or none; the rest is planar."""
+    """What a world in space runs today: the velocity-actuated particle, the quadrotor (or a registered
+    robot with no wheels) under the paper's loop, continuous or sampled, with proximity detection or
+    none; the rest is planar."""
     robot_space = getattr(type(sc.robot), "DIMENSION", None)
     if robot_space is not None and robot_space != sc.dimension:
         c.fail("robot", f"!{type(sc.robot).__name__} flies in space; its world's workspace centre is [x, y, z]")
@@ -343,8 +344,9 @@ def _check_space(c: _Checker, sc) -> None:
         return
     if sc.make_geometry() is not None:
         c.fail("robot", f"!{type(sc.robot).__name__} is a planar wheeled base; in space the robot is !Particle {{}}")
-    if sc.esc.is_discrete or sc.esc.is_normalized:
-        c.fail("esc.loop", f"!{type(sc.esc.loop).__name__} is planar for now; in space the loop is !Paper {{}}")
+    if sc.esc.is_normalized:
+        c.fail("esc.loop", f"!{type(sc.esc.loop).__name__} is planar for now; in space the loop is !Paper {{}} "
+               "or !Sampled {sample_ratio}")
     if isinstance(sc.detection, Lidar):
         c.fail("detection", "the !Lidar is a planar scanner; in space detection is !Proximity {range} or !NoDetection {}")
     if sc.navigation.k_policy.name == "adaptive":

@@ -45,7 +45,8 @@ def _sampled(esc, start, max_speed):
     T = esc.sample_period
     return (DiscreteHighPassFilter(esc.h, T),
             DiscreteDemodulatorIntegrator(esc.omega, esc.alpha, esc.C, T, tuple(start), max_speed,
-                                          phase=esc.demodulation_phase))
+                                          phase=esc.demodulation_phase,
+                                          phase3=esc.demodulation_phases(len(start))[-1]))
 
 
 def _normalized(esc, start, max_speed):

@@ -1,6 +1,7 @@
 """DiscreteDemodulatorIntegrator: the ESC integrator of the paper's robot runs, sampled at T_s = 2 pi / omega_s.
 
-At each sample t_n = n T_s, with z(tau) = (sin tau, -cos tau):
+At each sample t_n = n T_s, with z(tau) = (sin tau, -cos tau) in the plane (in space the third axis at
+omega_3, ``model.dither``; n = len(p_hat0)):
 
     p_hat[n+1] = p_hat[n] + T_s C z(omega t_n) e[n]                               (forward-Euler integration)
     (with anti-windup, ``max_speed``: the increment capped at T_s v_max)
@@ -11,8 +12,8 @@ is at the probe reference r[n] = p_hat[n] + alpha z(omega t_n) at t_n reaches r[
 sensor reads at the reference at every sample. Between samples the reference is that particle's path,
 r[n] + (t - t_n) v[n].
 
-State: p_hat, v, r and t_n (the time of the last sample). Ports: input ``e`` (1); outputs ``p_hat`` (2),
-``reference`` (2) and ``reference_velocity`` (2, the held command v).
+State: p_hat, v, r (n each) and t_n (the time of the last sample). Ports: input ``e`` (1); outputs
+``p_hat`` (n), ``reference`` (n) and ``reference_velocity`` (n, the held command v).
 """
 
 from __future__ import annotations
@@ -37,37 +38,41 @@ def DiscreteDemodulatorIntegrator_(T):
             p_hat0: p_hat(0).
             max_speed: anti-windup cap, the increment at most T_s max_speed (None: no cap).
             phase: the demodulation's phase, z(omega t_n + phase) e (0: the paper's loop).
+            phase3: in space, the third axis's demodulation phase (at omega_3).
         Ports:
-            input ``e`` (1); outputs ``p_hat`` (2), ``reference`` (2), ``reference_velocity`` (2, held).
+            input ``e`` (1); outputs ``p_hat`` (n), ``reference`` (n), ``reference_velocity`` (n, held).
         """
 
-        def _construct(self, omega, alpha, C, period, p_hat0=(0.0, 0.0), max_speed=None, phase=0.0, converter=None):
+        def _construct(self, omega, alpha, C, period, p_hat0=(0.0, 0.0), max_speed=None, phase=0.0, phase3=0.0,
+                       converter=None):
             LeafSystem_[T].__init__(self, converter)
-            self._phase = float(phase)
+            self._phase, self._phase3 = float(phase), float(phase3)
             self._max_speed = None if max_speed is None else float(max_speed)
             self._omega, self._alpha, self._C = float(omega), float(alpha), float(C)
             self._period = float(period)
-            self._p_hat0 = (float(p_hat0[0]), float(p_hat0[1]))
-            # state: p_hat (2), held command v (2), reference at the last sample r (2), its time t_n (1)
-            r0 = (self._p_hat0[0], self._p_hat0[1] - self._alpha)  # z(0) = (0, -1)
+            self._p_hat0 = tuple(float(v) for v in p_hat0)
+            n = self._n = len(self._p_hat0)
+            # state: p_hat (n), held command v (n), reference at the last sample r (n), its time t_n (1)
+            z0 = dither(self._omega, 0.0, n=n)
+            r0 = tuple(p + self._alpha * float(z) for p, z in zip(self._p_hat0, z0))
             self._state = self.DeclareDiscreteState(
-                basic_vector(T, self._p_hat0 + (0.0, 0.0) + r0 + (0.0,))
+                basic_vector(T, self._p_hat0 + (0.0,) * n + r0 + (0.0,))
             )
             self.DeclareVectorInputPort("e", 1)
             state = {self.all_state_ticket()}
-            self.DeclareVectorOutputPort("p_hat", 2, self._calc_p_hat, prerequisites_of_calc=state)
+            self.DeclareVectorOutputPort("p_hat", n, self._calc_p_hat, prerequisites_of_calc=state)
             self.DeclareVectorOutputPort(
-                "reference", 2, self._calc_reference, prerequisites_of_calc=state | {self.time_ticket()}
+                "reference", n, self._calc_reference, prerequisites_of_calc=state | {self.time_ticket()}
             )
             self.DeclareVectorOutputPort(
-                "reference_velocity", 2, self._calc_velocity, prerequisites_of_calc=state
+                "reference_velocity", n, self._calc_velocity, prerequisites_of_calc=state
             )
             self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update)
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(
                 self, other._omega, other._alpha, other._C, other._period, other._p_hat0, other._max_speed,
-                other._phase, converter=converter,
+                other._phase, other._phase3, converter=converter,
             )
 
         omega = property(lambda self: self._omega)
@@ -79,31 +84,31 @@ def DiscreteDemodulatorIntegrator_(T):
             x = context.get_discrete_state(self._state).CopyToVector()
             t = context.get_time()
             e = self.get_input_port(0).Eval(context)[0]
-            zx, zy = dither(self._omega, t)
-            dx, dy = (zx, zy) if self._phase == 0.0 else dither(self._omega, t, self._phase)
+            n, Ts, a = self._n, self._period, self._alpha
+            z = dither(self._omega, t, n=n)
+            d = z if self._phase == 0.0 and self._phase3 == 0.0 else dither(self._omega, t, self._phase, n,
+                                                                             self._phase3)
             # anti-windup (max_speed): the centre moves no faster than v_max
-            ux, uy = capped(self._C * dx * e, self._C * dy * e, max_speed=self._max_speed)
-            nx = x[0] + self._period * ux
-            ny = x[1] + self._period * uy
-            wx, wy = dither(self._omega, t + self._period)
-            a = self._alpha
-            rx, ry = x[0] + a * zx, x[1] + a * zy
-            vx = (nx + a * wx - rx) / self._period
-            vy = (ny + a * wy - ry) / self._period
-            set_vector(discrete_state.get_mutable_vector(0), (nx, ny, vx, vy, rx, ry, t))
+            u = capped(*(self._C * di * e for di in d), max_speed=self._max_speed)
+            w = dither(self._omega, t + Ts, n=n)
+            new = [x[i] + Ts * u[i] for i in range(n)]
+            r = [x[i] + a * z[i] for i in range(n)]
+            v = [(new[i] + a * w[i] - r[i]) / Ts for i in range(n)]
+            set_vector(discrete_state.get_mutable_vector(0), (*new, *v, *r, t))
 
         def _calc_p_hat(self, context, output):
             x = context.get_discrete_state(self._state).CopyToVector()
-            set_vector(output, (x[0], x[1]))
+            set_vector(output, tuple(x[: self._n]))
 
         def _calc_reference(self, context, output):
             x = context.get_discrete_state(self._state).CopyToVector()
-            dt = context.get_time() - x[6]
-            set_vector(output, (x[4] + dt * x[2], x[5] + dt * x[3]))
+            n = self._n
+            dt = context.get_time() - x[3 * n]
+            set_vector(output, tuple(x[2 * n + i] + dt * x[n + i] for i in range(n)))
 
         def _calc_velocity(self, context, output):
             x = context.get_discrete_state(self._state).CopyToVector()
-            set_vector(output, (x[2], x[3]))
+            set_vector(output, tuple(x[self._n : 2 * self._n]))
 
     return Impl
 
