@@ -301,6 +301,29 @@ def test_the_sampled_loop_in_space_approaches_the_continuous_one_as_one_over_the
     assert -1.2 < slope < -0.8, (slope, devs)
 
 
+def test_the_adaptive_k_finds_a_spurious_minimum_behind_a_sphere_and_the_k_that_removes_it():
+    """A source elongated across an obstacle's axis (q = (1, 2.5, 2.5), a sphere of radius 0.5 at 0.9 m on
+    x): for small k phi has a minimum behind the sphere, on its axis by symmetry; ``adaptive_k`` gives the
+    smallest k without it. The minimum is checked on its own: phi there is below phi on a small sphere
+    of directions around it."""
+    from navesc_drake.model.k_policy import adaptive_k, local_minima
+
+    ws, obs = DiscWorkspace((0.0, 0.0, 0.0), 3.0), (DiscObstacle((0.9, 0.0, 0.0), 0.5),)
+    field = SourceField((1.0, 2.5, 2.5), (0.0, 0.0, 0.0))
+    k = adaptive_k(ObstacleMap(ws, obs, 1.0), field, 1.0, k_above_obstacles=False)
+    assert 2.0 <= k <= 8.0 and not local_minima(ObstacleMap(ws, obs, k), field)
+    (m,) = local_minima(ObstacleMap(ws, obs, k - 1.0), field)
+    m = np.array(m)
+    assert m[0] > 1.4 and np.abs(m[1:]).max() < 1e-4  # behind the sphere, on its axis
+    rng = np.random.default_rng(3)
+    u = rng.normal(size=(200, 3))
+    around = m + 1e-3 * u / np.linalg.norm(u, axis=1)[:, None]
+    near = ObstacleMap(ws, obs, k - 1.0)
+    assert np.all(phi_at(near, field, *around.T) > phi_at(near, field, *m))
+    # and with k >= n + 1 asked for, never below 2 for one sphere
+    assert adaptive_k(ObstacleMap(ws, obs, 1.0), field, 1.0) == k
+
+
 def test_the_generator_draws_worlds_in_space_for_a_base_in_space_and_planar_ones_as_before():
     from navesc_drake import load_scenario
     from navesc_drake.config.random_worlds import RandomWorldConfig, random_world
@@ -322,9 +345,20 @@ def test_the_generator_draws_worlds_in_space_for_a_base_in_space_and_planar_ones
     assert planar.world.obstacles[0].center == pytest.approx([-0.7377077405678087, 0.3295956123499258], abs=0)
 
 
-def test_the_planar_k_search_is_refused_in_space():
-    with pytest.raises(ScenarioError, match=r"navigation.k_policy: !Adaptive searches a planar grid"):
-        parse_scenario(WORLD.replace("navigation: {k: 3.0}", "navigation: {k: 3.0, k_policy: !Adaptive {}}"), "s.yaml")
+@pytest.mark.slow
+def test_the_adaptive_k_grows_the_map_order_in_space_and_reaches_the_source():
+    import dataclasses
+
+    from navesc_drake import load_scenario
+    from navesc_drake.model.k_policy import Adaptive
+
+    sc = load_scenario("particle_spheres_unknown")
+    sc = dataclasses.replace(sc, navigation=dataclasses.replace(sc.navigation, k_policy=Adaptive()))
+    r = simulate(sc)
+    s = r.summary
+    assert s["reached"] and not s["collided"] and s["map"]["discoveries"]
+    n = len(s["map"]["discovered_obstacles"])
+    assert s["map"]["k"] >= n + 1  # k >= n + 1 for the n spheres found (the +1 rule from 0 gives n)
 
 
 @pytest.mark.slow

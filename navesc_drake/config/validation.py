@@ -349,9 +349,6 @@ def _check_space(c: _Checker, sc) -> None:
                "or !Sampled {sample_ratio}")
     if isinstance(sc.detection, Lidar):
         c.fail("detection", "the !Lidar is a planar scanner; in space detection is !Proximity {range} or !NoDetection {}")
-    if sc.navigation.k_policy.name == "adaptive":
-        c.fail("navigation.k_policy", "!Adaptive searches a planar grid for spurious minima; in space k grows by "
-               "!Increment {} or stays !Fixed {}")
 
 
 CHECKS = (_check_world, _check_source, _check_esc, _check_navigation, _check_detection, _check_run, _check_space,

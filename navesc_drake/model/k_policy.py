@@ -28,45 +28,57 @@ import numpy as np
 
 from .navigation import ObstacleMap, grad_phi_at, phi_at
 
-__all__ = ["Adaptive", "Fixed", "Increment", "KPolicy", "adaptive_k", "local_minima"]
+__all__ = ["Adaptive", "Fixed", "GRID", "Increment", "KPolicy", "adaptive_k", "local_minima"]
 
 
-def _free(obstacle_map: ObstacleMap, x, y, margin: float = 0.0):
-    ok = obstacle_map.workspace.beta(x, y) > 0
+def _free(obstacle_map: ObstacleMap, p, margin: float = 0.0):
+    ok = obstacle_map.workspace.beta(*p.T) > 0
     for o in obstacle_map.obstacles:
-        ok &= o.beta(x, y) > margin
+        ok &= o.beta(*p.T) > margin
     return ok
 
 
-def local_minima(obstacle_map: ObstacleMap, field, t: float = 0.0, grid: int = 30,
-                 iterations: int = 4000, source_tolerance: float = 1e-3) -> list[tuple[float, float]]:
-    """Local minima of phi on the free space of ``obstacle_map`` other than the source."""
+def _norms(v) -> np.ndarray:
+    """|v| of each row of ``v`` (N, n)."""
+    return np.hypot(v[:, 0], v[:, 1]) if v.shape[1] == 2 else np.sqrt((v * v).sum(axis=1))
+
+
+GRID = {2: 30, 3: 16}  # our choice: starts per axis of the search, about 700 in the disc and 2,100 in the ball
+
+
+def local_minima(obstacle_map: ObstacleMap, field, t: float = 0.0, grid: int | None = None,
+                 iterations: int = 4000, source_tolerance: float = 1e-3) -> list[tuple]:
+    """Local minima of phi on the free space of ``obstacle_map`` other than the source: a descent with an
+    adaptive step from every start of a grid over the workspace (``grid`` per axis, ``GRID`` by the
+    dimension), each end kept where phi's Hessian is positive definite and its gradient vanishes."""
     ws = obstacle_map.workspace
+    n = len(ws.center)
+    grid = GRID.get(n, 16) if grid is None else grid
     g = np.linspace(-1.0, 1.0, grid) * ws.radius * 0.98
-    X, Y = np.meshgrid(ws.center[0] + g, ws.center[1] + g)
-    p = np.column_stack([X.ravel(), Y.ravel()])
-    p = p[_free(obstacle_map, p[:, 0], p[:, 1], margin=1e-3)]
+    axes = np.meshgrid(*(ws.center[i] + g for i in range(n)))
+    p = np.column_stack([a.ravel() for a in axes])
+    p = p[_free(obstacle_map, p, margin=1e-3)]
     step = np.full(len(p), 0.05 * ws.radius)
     with np.errstate(all="ignore"):
-        val = phi_at(obstacle_map, field, p[:, 0], p[:, 1], t=t)
+        val = phi_at(obstacle_map, field, *p.T, t=t)
         for _ in range(iterations):
             active = step > 1e-10
             if not active.any():
                 break
-            gx, gy = grad_phi_at(obstacle_map, field, p[:, 0], p[:, 1], t=t)
-            n = np.hypot(gx, gy)
-            n = np.where(n > 0, n, 1.0)
-            cand = p - (step / n)[:, None] * np.column_stack([gx, gy])
-            cv = phi_at(obstacle_map, field, cand[:, 0], cand[:, 1], t=t)
-            better = active & _free(obstacle_map, cand[:, 0], cand[:, 1]) & (cv < val)
+            G = np.column_stack(grad_phi_at(obstacle_map, field, *p.T, t=t))
+            size = _norms(G)
+            size = np.where(size > 0, size, 1.0)
+            cand = p - (step / size)[:, None] * G
+            cv = phi_at(obstacle_map, field, *cand.T, t=t)
+            better = active & _free(obstacle_map, cand) & (cv < val)
             p = np.where(better[:, None], cand, p)
             val = np.where(better, cv, val)
             step = np.where(better, step * 1.5, step * 0.5)
     source = np.array(field.source_position(t), dtype=float)
-    ends = p[np.hypot(*(p - source).T) > source_tolerance]
+    ends = p[_norms(p - source) > source_tolerance]
     found: list[np.ndarray] = []
     for q in ends:
-        if any(np.hypot(*(q - f)) < 1e-2 for f in found):
+        if any(_norms((q - f)[None])[0] < 1e-2 for f in found):
             continue
         if _is_minimum(obstacle_map, field, q, t):
             found.append(q)
@@ -74,16 +86,17 @@ def local_minima(obstacle_map: ObstacleMap, field, t: float = 0.0, grid: int = 3
 
 
 def _is_minimum(obstacle_map, field, q, t, d: float = 1e-6) -> bool:
-    H = np.zeros((2, 2))
-    for j, e in enumerate(np.eye(2)):
+    n = len(q)
+    H = np.zeros((n, n))
+    for j, e in enumerate(np.eye(n)):
         gp = np.array(grad_phi_at(obstacle_map, field, *(q + d * e), t=t))
         gm = np.array(grad_phi_at(obstacle_map, field, *(q - d * e), t=t))
         H[:, j] = (gp - gm) / (2 * d)
     H = 0.5 * (H + H.T)
-    grad = np.array(grad_phi_at(obstacle_map, field, *q, t=t))
+    grad = np.array(grad_phi_at(obstacle_map, field, *q, t=t), dtype=float)
     scale = np.abs(H).max()
     return bool(scale > 0 and np.all(np.linalg.eigvalsh(H) > 1e-9 * scale)
-                and np.hypot(*grad) < 1e-6 * max(scale, 1e-300) ** 0.5 + 1e-9)
+                and _norms(grad[None])[0] < 1e-6 * max(scale, 1e-300) ** 0.5 + 1e-9)
 
 
 def adaptive_k(obstacle_map: ObstacleMap, field, k_min: float, k_max: int = 30, t: float = 0.0,
