@@ -49,6 +49,10 @@ def test_the_compiled_quadrotor_is_the_modular_one():
     fast, modular = simulate(sc, 3.0), simulate(sc, 3.0, implementation="modular")
     assert np.abs(fast.q - modular.q).max() < 1e-6 and np.abs(fast.p_hat - modular.p_hat).max() < 1e-6
     assert np.linalg.norm(fast.q[-1] - fast.q[0]) > 0.05  # it flew
+    # the attitude (roll, pitch, yaw), logged on both paths from the plant's state x[3:6], agrees too
+    assert fast.attitude.shape == modular.attitude.shape == (len(fast.t), 3)
+    assert np.abs(fast.attitude - modular.attitude).max() < 1e-6 and np.abs(fast.attitude[:, :2]).max() > 0.05
+    assert list(fast.columns())[-3:] == ["roll", "pitch", "yaw"]
 
 
 def test_a_quadrotor_in_a_planar_world_is_refused_in_one_line():

@@ -24,6 +24,7 @@ class Result:
     p_av: np.ndarray | None = None  # (N, n) averaged model, from simulate_side_by_side
     pose: np.ndarray | None = None  # (N, 3) a wheeled robot's pose (x, y, theta)
     wheel_speeds: np.ndarray | None = None  # (N, n) its wheel speeds [rad/s]
+    attitude: np.ndarray | None = None  # (N, 3) the quadrotor's roll, pitch, yaw [rad] (Drake's RollPitchYaw)
     map_state: object = None  # the ObstacleDetector's final MapState, for runs with an online map
     stop: dict | None = None  # set when the CollisionMonitor ended the run early
     clearance: object = None  # the certified ClearanceSearch of the continuous path (None: the samples')
@@ -59,6 +60,8 @@ class Result:
             cols["heading"] = self.pose[:, 2]
             for i in range(self.wheel_speeds.shape[1]):
                 cols[f"wheel_{i + 1}"] = self.wheel_speeds[:, i]
+        if self.attitude is not None:
+            cols.update({a: self.attitude[:, i] for i, a in enumerate(("roll", "pitch", "yaw"))})
         return cols
 
 

@@ -210,6 +210,7 @@ def _result(scenario, t, signals, stats) -> Result:
         scenario=scenario, t=t, q=signals[Port.Q], p_hat=signals[Port.P_HAT], phi=signals[Port.PHI][:, 0],
         e=signals[Port.E][:, 0], source=source, summary={}, p_av=signals.get(Port.P_AV),
         pose=signals.get(Port.POSE), wheel_speeds=signals.get(Port.WHEEL_SPEEDS),
+        attitude=signals.get(Port.ATTITUDE),
         map_state=signals.get("map_state"), stop=signals.get("stop"), clearance=signals.get("clearance"),
     )
     result.summary = summarize(result)

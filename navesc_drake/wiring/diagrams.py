@@ -73,8 +73,8 @@ def _build(builder, loop, name, scenario, with_loggers, with_monitor, averaged=N
 
 def build_diagram(scenario, with_loggers: bool = True, with_monitor: bool = False) -> Built:
     """The ESC loop of ``scenario``, with loggers ``<signal>_logger`` for q, p_hat, phi and e (and pose and
-    wheel speeds for a wheeled robot), optionally a CollisionMonitor that ends the run when the robot
-    touches a real obstacle or the wall.
+    wheel speeds for a wheeled robot, the attitude for the quadrotor), optionally a CollisionMonitor that
+    ends the run when the robot touches a real obstacle or the wall.
 
     Args:
         scenario: a validated Scenario.

@@ -50,7 +50,7 @@ class EscLoop:
 
     def signals(self) -> dict:
         """The logged signals as {name: OutputPort}: the position q, the ESC centre p_hat, phi and e (and
-        for a wheeled robot its pose and wheel speeds)."""
+        for a wheeled robot its pose and wheel speeds, for the quadrotor its attitude)."""
         out = {
             Port.Q: self.q,
             Port.P_HAT: self.esc.GetOutputPort(Port.P_HAT),
@@ -60,6 +60,8 @@ class EscLoop:
         if self.plant is not None and self.plant.pose is not None:
             out[Port.POSE] = self.plant.pose
             out[Port.WHEEL_SPEEDS] = self.plant.wheel_speeds
+        if self.plant is not None and self.plant.attitude is not None:
+            out[Port.ATTITUDE] = self.plant.attitude
         return out
 
 

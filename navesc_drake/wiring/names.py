@@ -34,6 +34,7 @@ class Port:
     Q = "q"
     POSE = "pose"
     WHEEL_SPEEDS = "wheel_speeds"
+    ATTITUDE = "attitude"
     VELOCITY = "velocity"
     TWIST = "twist"
     F0 = "f0"

@@ -38,6 +38,7 @@ class Plant:
     wheel_speeds: object = None  # OutputPort, wheeled robots only
     command: object = None  # the BaseCommand of a wheeled robot
     extras: tuple = ()  # systems that belong with the plant (the compiled path groups them with it)
+    attitude: object = None  # OutputPort (roll, pitch, yaw), the quadrotor only
 
 
 def _add_particle(builder: DiagramBuilder, robot, integrator, q0, prefix: str) -> Plant:
@@ -86,7 +87,8 @@ def _add_quadrotor(builder: DiagramBuilder, robot, integrator, q0, prefix: str) 
     builder.Connect(plant.get_output_port(0), tracker.GetInputPort(Port.STATE))
     builder.Connect(tracker.GetOutputPort(Port.THRUSTS), plant.get_input_port(0))
     builder.Connect(plant.get_output_port(0), position.GetInputPort(Port.STATE))
-    return Plant(plant, position.GetOutputPort(Port.Q), tracker, extras=(position,))
+    return Plant(plant, position.GetOutputPort(Port.Q), tracker, extras=(position,),
+                 attitude=position.GetOutputPort(Port.ATTITUDE))
 
 
 ROBOT_BUILDERS = {Particle: _add_particle, Mecanum: _add_wheeled, Omni: _add_wheeled, Quadrotor: _add_quadrotor}

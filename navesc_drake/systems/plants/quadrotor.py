@@ -4,14 +4,15 @@ Drake's plant integrates the state x = (position, roll-pitch-yaw, their rates) f
 these systems place it at q0 (the dynamics do not depend on where it is), so that a run starts on the ESC's
 reference without touching the plant:
 
-    q = x_pos + q0                                                      (QuadrotorPosition)
+    q = x_pos + q0,   attitude = (roll, pitch, yaw) = x[3:6]             (QuadrotorPosition)
     u = clip(u_hover + K (x_ref - x), 0, u_max),   x_ref = (q_ref - q0, 0, v_ref, 0)   (QuadrotorTracker)
 
 with K the LQR gain of the plant linearised at hover (``wiring.robots``), u the four rotor thrusts, and
 u_hover = m g / 4 each.
 
 Ports: QuadrotorTracker inputs ``reference`` (3), ``reference_velocity`` (3), ``state`` (12), output
-``thrusts`` (4); QuadrotorPosition input ``state`` (12), output ``q`` (3).
+``thrusts`` (4); QuadrotorPosition input ``state`` (12), outputs ``q`` (3) and ``attitude`` (3: roll, pitch, yaw
+[rad], Drake's body-fixed roll-pitch-yaw, ``pydrake.math.RollPitchYaw``).
 """
 
 from __future__ import annotations
@@ -73,12 +74,12 @@ def QuadrotorTracker_(T):
 @TemplateSystem.define("QuadrotorPosition_")
 def QuadrotorPosition_(T):
     class Impl(LeafSystem_[T]):
-        """q = x_pos + q0.
+        """q = x_pos + q0, and the attitude (roll, pitch, yaw) = x[3:6] passed through.
 
         Args:
             q0: where the plant's origin is in the world.
         Ports:
-            input ``state`` (12); output ``q`` (3).
+            input ``state`` (12); outputs ``q`` (3) and ``attitude`` (3).
         """
 
         def _construct(self, q0=(0.0, 0.0, 0.0), converter=None):
@@ -86,6 +87,7 @@ def QuadrotorPosition_(T):
             self._q0 = tuple(float(v) for v in q0)
             self.DeclareVectorInputPort("state", 12)
             self.DeclareVectorOutputPort("q", 3, self._calc)
+            self.DeclareVectorOutputPort("attitude", 3, self._attitude)
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, other._q0, converter=converter)
@@ -93,6 +95,10 @@ def QuadrotorPosition_(T):
         def _calc(self, context, output):
             x = self.get_input_port(0).Eval(context)
             set_vector(output, [x[i] + self._q0[i] for i in range(3)])
+
+        def _attitude(self, context, output):
+            x = self.get_input_port(0).Eval(context)
+            set_vector(output, [x[i] for i in range(3, 6)])
 
     return Impl
 
