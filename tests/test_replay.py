@@ -133,3 +133,132 @@ def test_progress_off_a_terminal_is_one_final_line(tmp_path):
     p = _cli("run", "particle_static", "--duration", "5", "--out", str(tmp_path / "p"))
     progress = [line for line in p.stderr.splitlines() if "simulated time" in line]
     assert len(progress) == 1 and "5/5 s" in progress[0]
+
+
+# -- in space: the quadrotor's replay and the 3-D animation ---------------------------------------------
+
+def _commands(html: str) -> list[dict]:
+    """The scene's Meshcat commands inlined in a replay page, decoded (msgpack, base64 in data: URLs)."""
+    msgpack = pytest.importorskip("msgpack")
+    found = re.findall(r"data:application/octet-binary;base64,([A-Za-z0-9+/=]+)", html)
+    out = []
+    for c in found:
+        try:
+            out.append(msgpack.unpackb(base64.b64decode(c), raw=False, strict_map_key=False))
+        except (ValueError, msgpack.ExtraData):  # the viewer's own blobs are not scene commands
+            continue
+    return [c for c in out if isinstance(c, dict) and "type" in c]
+
+
+@pytest.fixture(scope="module")
+def quadrotor_replayed(tmp_path_factory):
+    """quadrotor_known for 12 s through the command line, with its replay and its animation (defaults)."""
+    d = tmp_path_factory.mktemp("quadrotor")
+    code = main(["run", "quadrotor_known", "--duration", "12", "--out", str(d / "run"), "--quiet",
+                 "--html", str(d / "q.html"), "--animate", str(d / "q.gif")])
+    assert code == 0
+    return d
+
+
+def test_quadrotor_replay_draws_its_airframe_posed_by_the_logged_attitude(quadrotor_replayed):
+    from pydrake.common.eigen_geometry import Quaternion
+    from pydrake.examples import QuadrotorPlant
+    from pydrake.math import RollPitchYaw, RotationMatrix
+
+    html = (quadrotor_replayed / "q.html").read_text()
+    assert not re.findall(r"<(?:script|link|img)[^>]+(?:src|href)\s*=\s*[\"']https?://", html, flags=re.I)
+    commands = _commands(html)
+    objects = {c["path"]: c["object"] for c in commands if c["type"] == "set_object"}
+    offsets = {c["path"]: np.array(c["matrix"][12:15]) for c in commands if c["type"] == "set_transform"}
+    L = QuadrotorPlant().length()
+    robot = "/drake/run/robot"
+    for part in ("body", "arm_x", "arm_y", "rotor_0", "rotor_1", "rotor_2", "rotor_3", "nose"):
+        assert f"{robot}/{part}" in objects, part
+    assert all(g["type"] != "_meshfile_geometry" for o in objects.values() for g in o.get("geometries", ()))
+    assert objects[f"{robot}/arm_x"]["geometries"][0]["width"] == pytest.approx(2 * L)  # the plant's arm, 0.15 m
+    rotors = np.array([offsets[f"{robot}/rotor_{i}"][:2] for i in range(4)])
+    assert np.allclose(rotors, [[L, 0], [0, L], [-L, 0], [0, -L]])  # the "+" of the plant's thrust moments
+    for path in ("/drake/run/trail/segment_0", "/drake/run/p_hat", "/drake/run/source", "/drake/run/map/entry_4",
+                 "/drake/run/world/wall", "/drake/run/world/obstacle_4"):
+        assert path in objects, path
+
+    animation = [c for c in commands if c["type"] == "set_animation"]
+    assert len(animation) == 1
+    clip = next(a["clip"] for a in animation[0]["animations"] if a["path"] == robot)
+    tracks = {tr["name"]: {k["time"]: np.array(k["value"]) for k in tr["keys"]} for tr in clip["tracks"]}
+    csv = np.genfromtxt(quadrotor_replayed / "run" / "trajectory.csv", delimiter=",", names=True)
+    tilt = np.hypot(csv["roll"], csv["pitch"])
+    assert tilt.max() > 0.1  # it banks: the check below compares real rotations
+    checked = 0
+    for frame, (x, y, z, w) in tracks[".quaternion"].items():
+        row = int(np.argmin(np.abs(csv["t"] - frame / clip["fps"])))
+        assert abs(csv["t"][row] - frame / clip["fps"]) < 1e-9
+        logged = RollPitchYaw(csv["roll"][row], csv["pitch"][row], csv["yaw"][row]).ToRotationMatrix()
+        drawn = RotationMatrix(Quaternion(w, x, y, z))
+        angle = np.arccos(np.clip((np.trace(logged.matrix().T @ drawn.matrix()) - 1) / 2, -1, 1))
+        assert angle < 1e-6, (frame, angle)
+        assert np.allclose(tracks[".position"][frame], [csv["x"][row], csv["y"][row], csv["z"][row]], atol=1e-8)
+        checked += tilt[row] > 0.1
+    assert len(tracks[".quaternion"]) == 121 and checked > 5  # 12 s at 10 frames a second, some well banked
+
+
+def test_space_run_animates_to_a_gif_of_the_default_frames(quadrotor_replayed):
+    from navesc_drake.app.space_animation import FRAMES
+
+    gif = Image.open(quadrotor_replayed / "q.gif")
+    assert gif.n_frames == FRAMES and gif.size == (480, 448)
+    first = np.asarray(gif.convert("RGB"), dtype=float)
+    gif.seek(gif.n_frames - 1)
+    last = np.asarray(gif.convert("RGB"), dtype=float)
+    assert np.abs(first - last).mean() > 2.0  # the camera has turned, the paths have grown
+
+
+def test_space_animation_draws_the_run_and_the_map_at_its_discovery():
+    import matplotlib.pyplot as plt
+
+    from navesc_drake.app.space_animation import TURN_DEG, SpaceAnimation
+
+    r = simulate(load_scenario("particle_spheres_unknown"), 20.0)
+    found = float(r.map_state.log[0]["time_s"])  # about 3.4 s
+    scene = SpaceAnimation(r, frames=11)
+    assert len(scene.samples) == 11 and scene.samples[-1] == len(r.t) - 1
+    a = scene.artists
+    seen = []
+    for i in scene.samples:
+        scene.draw(i)
+        visible = sum(s.get_visible() for s in a["map"])
+        seen.append(visible)
+        assert visible == (len(r.final_map.obstacles) if r.t[i] >= found else 0)
+    assert seen[0] == 0 and seen[-1] == len(r.final_map.obstacles) >= 1
+    assert np.array_equal(np.array(a["p_hat"].get_data_3d()).T, r.p_hat)  # the whole path at the last frame
+    assert np.array_equal(np.array(a["p_hat"].get_data_3d())[:, -1], r.p_hat[-1])
+    assert np.array_equal(np.array(a["robot"].get_data_3d())[:, 0], r.q[-1])
+    assert np.array_equal(np.array(a["source"].get_data_3d())[:, 0], r.source[-1])
+    assert a["airframe"] == [] and "t =   20.0 s" in a["title"].get_text()
+    scene.draw(scene.samples[0])
+    azimuth0 = scene.ax.azim
+    scene.draw(scene.samples[-1])
+    assert scene.ax.azim - azimuth0 == pytest.approx(TURN_DEG)
+    plt.close(scene.fig)
+
+
+def test_space_animation_poses_the_quadrotors_airframe():
+    import matplotlib.pyplot as plt
+    from pydrake.examples import QuadrotorPlant
+    from pydrake.math import RollPitchYaw
+
+    from navesc_drake.app.space_animation import SpaceAnimation
+
+    r = simulate(load_scenario("quadrotor_known"), 4.0)
+    scene = SpaceAnimation(r, frames=5)
+    L = QuadrotorPlant().length()
+    i = int(np.argmax(np.hypot(r.attitude[:, 0], r.attitude[:, 1])))
+    scene.draw(i)
+    R = RollPitchYaw(r.attitude[i]).ToRotationMatrix().matrix()
+    arm_x, arm_y, *rotors = (np.array(line.get_data_3d()).T for line in scene.artists["airframe"])
+    assert np.allclose(arm_x, [r.q[i] - L * R[:, 0], r.q[i] + L * R[:, 0]])
+    assert np.allclose(arm_y, [r.q[i] - L * R[:, 1], r.q[i] + L * R[:, 1]])
+    assert np.allclose(rotors[0].mean(axis=0), r.q[i] + L * R[:, 0], atol=0.4 * L / 12 + 1e-9)
+    assert np.allclose(np.linalg.norm(rotors[0] - (r.q[i] + L * R[:, 0]), axis=1), 0.4 * L)  # the rotor disc
+    assert np.hypot(*r.attitude[i, :2]) > 0.05  # a banked pose: R is not the identity
+    plt.close(scene.fig)

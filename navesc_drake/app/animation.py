@@ -1,6 +1,8 @@
 """A run animated as the paper draws it (``navesc run NAME --animate PATH.gif|.mp4``): the level sets of phi
 on the agent's map at that moment (redrawn at each map update), the path of the ESC centre and of the
-robot so far, the robot (its footprint and heading), the source, the wall and the true obstacles.
+robot so far, the robot (its footprint and heading), the source, the wall and the true obstacles. A run in
+space is drawn in 3-D instead (``space_animation``): the obstacles, the map's entries at their discovery,
+the paths, the robot and the source under a slowly turning camera.
 
 GIF through matplotlib's Pillow writer (always available); MP4 through ffmpeg, found on the PATH or in
 the ``imageio-ffmpeg`` package, with a one-line error where there is neither.
@@ -63,15 +65,32 @@ def _writer(path: Path, fps: int):
     return matplotlib.animation.FFMpegWriter(fps=fps, bitrate=1800)
 
 
-def animate(result, path, frames: int = 80, fps: int = 12, grid: int = 120) -> int:
-    """Write the animation of ``result`` to ``path`` (.gif or .mp4).
+def _animate_space(result, path: Path, writer, frames: int | None) -> int:
+    """Write the 3-D animation of a run in space (``space_animation``); returns the frames written."""
+    from .space_animation import FRAMES, SpaceAnimation
+
+    scene = SpaceAnimation(result, FRAMES if frames is None else frames)
+    try:
+        with writer.saving(scene.fig, str(path), scene.fig.dpi):  # each frame drawn once (FuncAnimation: twice)
+            for i in scene.samples:
+                scene.draw(i)
+                writer.grab_frame()
+    finally:
+        plt.close(scene.fig)
+    return len(scene.samples)
+
+
+def animate(result, path, frames: int | None = None, fps: int = 12, grid: int = 120) -> int:
+    """Write the animation of ``result`` to ``path`` (.gif or .mp4): the planar one (level sets of phi),
+    or for a run in space the 3-D one of ``space_animation``.
 
     Args:
         result: a Result.
         path: the output file.
-        frames: frames in the animation, evenly spaced in simulated time.
+        frames: frames in the animation, evenly spaced in simulated time (default: 80 in the plane,
+            ``space_animation.FRAMES`` in space).
         fps: frames per second of the file.
-        grid: points per side of the phi level-set grid.
+        grid: points per side of the phi level-set grid (planar runs).
     Returns:
         The number of frames written.
     Raises:
@@ -81,10 +100,12 @@ def animate(result, path, frames: int = 80, fps: int = 12, grid: int = 120) -> i
     if path.suffix not in FORMATS:
         raise ScenarioError("the file name must end in .gif or .mp4", "--animate", str(path))
     writer = _writer(path, fps)
+    if result.q.shape[1] == 3:
+        return _animate_space(result, path, writer, frames)
     sc = result.scenario
     world, field = sc.make_world(), sc.make_source_field()
     versions = _versions(result)
-    idx = np.unique(np.linspace(0, len(result.t) - 1, frames).astype(int))
+    idx = np.unique(np.linspace(0, len(result.t) - 1, 80 if frames is None else frames).astype(int))
     fig, ax = plt.subplots(figsize=(5.6, 5.2), dpi=80)
     cache: dict[int, tuple] = {}
     name, props = figure_text(sc.name)

@@ -296,9 +296,6 @@ def _cmd_run(args) -> int:
     flag = "--out" if args.out is not None else DEFAULT_OUT
     check_output_folder(out, "run", flag)
     html, animation = _extra_paths(args, out)
-    if scenario.dimension == 3 and animation is not None:
-        raise ScenarioError("the animation is planar for now; a run in space writes its 3-D figure in "
-                            "trajectory.png, and --html its Meshcat replay in 3-D", "--animate", args.scenario)
     _warn(args.scenario, scenario)
     duration = args.duration if args.duration is not None else scenario.duration
     _warn_long_run(args.scenario, scenario, duration, args.implementation, args.with_averaged)

@@ -11,7 +11,13 @@ file opens offline.
 
 A run in space is drawn in Meshcat's 3-D view: the wall a faint sphere, the true obstacles as spheres and
 ellipsoids, the agent's map as its entries (translucent, each at its discovery), the robot, p_hat, the
-source and p_hat's trail in space.
+source and p_hat's trail in space. The quadrotor (``!Quadrotor``, Drake's ``QuadrotorPlant``) is drawn as
+its airframe, posed at each frame by its logged position and attitude (roll, pitch, yaw): a body, the two
+arms of the plant's arm length through it along the body's x and y axes (the "+" layout of the plant's
+thrust moments), a rotor disc at each arm's end and a nose on +x. Drake's own visual for it (the mesh of
+``QuadrotorGeometry``) is not in the pip wheel (it is fetched from the network, as a ``drake_models``
+package, when first used), so it cannot be inlined into a page that must open offline; the airframe is
+built from Meshcat primitives instead, which the page holds in full.
 """
 
 from __future__ import annotations
@@ -20,11 +26,12 @@ import logging
 
 import numpy as np
 from pydrake.geometry import Box, Cylinder, Ellipsoid, Meshcat, Rgba, Sphere
-from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 
+from ..config.robots import Quadrotor
 from ..model.footprint import Circle, Rectangle
 
-__all__ = ["replay_html"]
+__all__ = ["QUADROTOR_PARTS", "quadrotor_arm_length", "replay_html"]
 
 THIN = 0.002  # m: the thickness of the flat shapes, out of the plane
 WALL = Rgba(0.1, 0.1, 0.1, 1.0)
@@ -139,7 +146,10 @@ def _frames(result, fps: float) -> np.ndarray:
     """Indices of the logged samples nearest to each frame time (at most ``fps`` per simulated second)."""
     t = result.t
     times = np.arange(t[0], t[-1] + 1e-12, 1.0 / fps)
-    return np.unique(np.clip(np.searchsorted(t, times), 0, len(t) - 1))
+    after = np.clip(np.searchsorted(t, times), 1, max(1, len(t) - 1))
+    before = after - 1  # the sample just before each frame time, or the one at it (0.3 s is not 3 x 0.1 s)
+    nearer = np.abs(t[before] - times) <= np.abs(t[np.minimum(after, len(t) - 1)] - times)
+    return np.unique(np.where(nearer, before, np.minimum(after, len(t) - 1)))
 
 
 def _record_motion(meshcat: Meshcat, result, fps: float, trail_segments: int) -> None:
@@ -158,6 +168,33 @@ def _record_motion(meshcat: Meshcat, result, fps: float, trail_segments: int) ->
 
 
 SPACE_WALL = Rgba(0.3, 0.3, 0.35, 0.06)
+AIRFRAME = Rgba(0.2, 0.2, 0.22, 1.0)
+ROTOR = Rgba(0.85, 0.45, 0.1, 0.6)
+NOSE = Rgba(0.8, 0.1, 0.1, 1.0)
+QUADROTOR_PARTS = ("body", "arm_x", "arm_y", "rotor_0", "rotor_1", "rotor_2", "rotor_3", "nose")
+
+
+def quadrotor_arm_length() -> float:
+    """The arm length of Drake's ``QuadrotorPlant`` [m]: from the centre to each rotor's axis."""
+    from pydrake.examples import QuadrotorPlant
+
+    return float(QuadrotorPlant().length())
+
+
+def _quadrotor(meshcat: Meshcat, path: str) -> None:
+    """Drake's quadrotor as primitives in its body frame (x forward, z up), at the plant's arm length L:
+    a body (0.8 L x 0.6 L x 0.3 L), two arms of 2 L along x and y, rotor discs of radius 0.4 L (our choice)
+    at (L, 0), (0, L), (-L, 0), (0, -L), 0.15 L above the arms, and a nose at +x."""
+    L = quadrotor_arm_length()
+    meshcat.SetObject(f"{path}/body", Box(0.8 * L, 0.6 * L, 0.3 * L), AIRFRAME)
+    meshcat.SetObject(f"{path}/arm_x", Box(2.0 * L, 0.1 * L, 0.08 * L), AIRFRAME)
+    meshcat.SetObject(f"{path}/arm_y", Box(0.1 * L, 2.0 * L, 0.08 * L), AIRFRAME)
+    for i, (x, y) in enumerate(((L, 0.0), (0.0, L), (-L, 0.0), (0.0, -L))):
+        meshcat.SetObject(f"{path}/rotor_{i}", Cylinder(0.4 * L, 0.02 * L), ROTOR)
+        meshcat.SetTransform(f"{path}/rotor_{i}", RigidTransform([x, y, 0.15 * L]))
+    meshcat.SetObject(f"{path}/nose", Sphere(0.12 * L), NOSE)
+    meshcat.SetTransform(f"{path}/nose", RigidTransform([0.45 * L, 0.0, 0.0]))
+
 SPACE_MAPPED = Rgba(0.3, 0.4, 0.8, 0.35)
 
 
@@ -178,7 +215,10 @@ def _space_scene(meshcat: Meshcat, result) -> None:
     for i, o in enumerate(world.obstacles):
         _solid(meshcat, f"{ROOT}/world/obstacle_{i}", o, TRUE_OBSTACLE)
     scale = ws.radius
-    meshcat.SetObject(f"{ROOT}/robot/body", Sphere(0.012 * scale), ROBOT)
+    if isinstance(result.scenario.robot, Quadrotor):
+        _quadrotor(meshcat, f"{ROOT}/robot")
+    else:
+        meshcat.SetObject(f"{ROOT}/robot/body", Sphere(0.012 * scale), ROBOT)
     meshcat.SetObject(f"{ROOT}/p_hat", Sphere(0.01 * scale), CENTRE)
     meshcat.SetObject(f"{ROOT}/source", Sphere(0.015 * scale), SOURCE)
 
@@ -195,9 +235,12 @@ def _record_space(meshcat: Meshcat, result, fps: float, trail_segments: int) -> 
             if t > 0.0:
                 meshcat.SetProperty(path, "visible", False, 0.0)
             meshcat.SetProperty(path, "visible", True, t)
+    attitude = result.attitude
     for i in _frames(result, fps):
         t = float(result.t[i])
-        for name, p in (("robot", result.q[i]), ("p_hat", result.p_hat[i]), ("source", result.source[i])):
+        turn = RotationMatrix() if attitude is None else RollPitchYaw(attitude[i]).ToRotationMatrix()
+        meshcat.SetTransform(f"{ROOT}/robot", RigidTransform(turn, result.q[i]), t)
+        for name, p in (("p_hat", result.p_hat[i]), ("source", result.source[i])):
             meshcat.SetTransform(f"{ROOT}/{name}", RigidTransform(p), t)
     edges = np.linspace(0, len(result.t) - 1, trail_segments + 1).astype(int)
     for k, (a, b) in enumerate(zip(edges[:-1], edges[1:])):
