@@ -117,6 +117,11 @@ class _Runner:
         self.position_columns = list(range(first, first + self.motion.dimension))
         turn = self.footprint.turn_radius
         self.heading = (first + 2, turn) if self.motion.heading and turn > 0 else None
+        # a piece's own interpolant serves its positions alone (events, the certified clearance): the
+        # columns the robot's position and pose read, so a large plant's other equations are not evaluated
+        names = [Port.Q] + ([Port.POSE] if Port.POSE in loop.signal_ports else [])
+        self.trajectory.piece_columns = sorted(set(loop.columns_read(names)) | set(self.position_columns)
+                                               | ({self.heading[0]} if self.heading else set()))
 
     @property
     def context(self):
@@ -156,9 +161,9 @@ class _Runner:
             out[System.SOURCE_TRAJECTORY] = np.column_stack(self.loop.source_field.source_position(np.asarray(t)))
         return out
 
-    def _derivatives(self, t, X, params, right) -> np.ndarray:
+    def _derivatives(self, t, X, params, right, columns=None) -> np.ndarray:
         return self.loop.evaluate([], t, self._states(t, X, right), params, self._replaced(t, right),
-                                  derivatives=True)["derivatives"]
+                                  derivatives=True, columns=columns)["derivatives"]
 
     def _positions(self, piece: Piece, t):
         """{q, pose} at the times t of the piece (at its own step ends without interpolating, once)."""
@@ -260,9 +265,7 @@ class _Runner:
         speed = self._loop_speed(piece)
         if speed is not None:  # the loop's own bound: no interpolant unless a step needs halving
             return search(piece.breaks, at(piece.breaks), speed, at, tol)
-        if piece.interpolant is None:
-            piece.interpolant = self.trajectory.interpolant([piece])
-        B, X, F, starts = piece.interpolant
+        B, X, F, starts = self.trajectory.piece_interpolant(piece)
         speed, jump, _ = self._lipschitz(B, X, F, starts)
         return search(B, self._clearance_rows(self.positions(B, X)), speed, at, tol, jump)
 

@@ -101,9 +101,10 @@ class Trajectory:
         periods: the periods of the held signals that cut the pieces.
     """
 
-    def __init__(self, simulator, derivatives, periods=()):
+    def __init__(self, simulator, derivatives, periods=(), piece_columns=None):
         self.simulator = simulator
         self.derivatives = derivatives
+        self.piece_columns = piece_columns  # the columns a piece's own interpolant needs (None: all)
         self.periods = list(periods)
         self.pieces: list[Piece] = []
         self._full: tuple | None = None  # (number of pieces, their interpolant), once computed
@@ -143,9 +144,10 @@ class Trajectory:
         cut[0] = cut[-1] = False
         return np.flatnonzero(cut)
 
-    def interpolant(self, pieces) -> tuple:
+    def interpolant(self, pieces, columns=None) -> tuple:
         """(breaks, X, F, starts) of ``pieces`` for ``hermite.sample``, cut where held signals
-        change, with a boundary step end repeated at the start of the next sub-piece."""
+        change, with a boundary step end repeated at the start of the next sub-piece; with ``columns``,
+        F (and so the interpolant) of those columns alone (NaN elsewhere)."""
         B, X, P, right, starts = [], [], [], [], []
         n = 0
         for piece in pieces:
@@ -161,7 +163,7 @@ class Trajectory:
                 right.append(r)
                 n += len(keep)
         B, X, P, right = np.concatenate(B), np.vstack(X), np.vstack(P), np.concatenate(right)
-        return B, X, self.derivatives(B, X, P, right), np.array(starts)
+        return B, X, self.derivatives(B, X, P, right, columns), np.array(starts)
 
     def full_interpolant(self) -> tuple:
         """``interpolant`` of all the pieces so far (computed once for as long as no piece is added)."""
@@ -169,10 +171,15 @@ class Trajectory:
             self._full = (len(self.pieces), self.interpolant(self.pieces))
         return self._full[1]
 
-    def state_at(self, piece: Piece, t) -> np.ndarray:
-        """The state at the times ``t`` within one piece."""
+    def piece_interpolant(self, piece: Piece) -> tuple:
+        """``interpolant`` of one piece, of the ``piece_columns`` (computed once)."""
         if piece.interpolant is None:
-            piece.interpolant = self.interpolant([piece])
+            piece.interpolant = self.interpolant([piece], self.piece_columns)
+        return piece.interpolant
+
+    def state_at(self, piece: Piece, t) -> np.ndarray:
+        """The state at the times ``t`` within one piece (its ``piece_columns``; NaN in the others)."""
+        self.piece_interpolant(piece)
         B, X, F, starts = piece.interpolant
         return sample(B, X, F, t, starts)
 

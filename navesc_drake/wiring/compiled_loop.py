@@ -154,8 +154,11 @@ class CompiledLoop:
 
     # -- signals on a trajectory -------------------------------------------------------------------
     def _expressions(self, leaf: str, j) -> list:
-        """Output ``j`` of ``leaf``, or its state equations for j = DYNAMICS."""
+        """Output ``j`` of ``leaf``, or its state equations for j = DYNAMICS (some of them for
+        j = (DYNAMICS, rows))."""
         form = self.compiled.forms[leaf]
+        if isinstance(j, tuple):
+            return [form.dynamics[r] for r in j[1]]
         exprs = form.dynamics if j == DYNAMICS else form.outputs[j]
         if exprs is None:
             raise ValueError(f"{leaf} output {j} has no symbolic value")
@@ -173,9 +176,32 @@ class CompiledLoop:
             self._vectorized[(leaf, j)] = (vectorize(exprs, [self.compiled.time, *form.variables()]), used)
         return self._vectorized[(leaf, j)]
 
-    def evaluate(self, names, t, states, params=None, replaced=None, derivatives: bool = False) -> dict:
+    def columns_read(self, names) -> list:
+        """The continuous state's columns that the signals ``names`` read, through every system between."""
+        columns, seen = set(), set()
+
+        def visit(leaf, j):
+            form = self.compiled.forms.get(leaf)
+            if (leaf, j) in seen or form is None:
+                return
+            seen.add((leaf, j))
+            read = {v.get_id() for e in self._expressions(leaf, j) for v in e.GetVariables()}
+            offset = self.compiled.continuous_offset.get(leaf)
+            if offset is not None:
+                columns.update(offset + i for i, v in enumerate(form.state) if v.get_id() in read)
+            for i, u in enumerate(form.inputs):
+                src = self.compiled.sources.get((leaf, i))
+                if u is not None and src is not None and any(v.get_id() in read for v in u):
+                    visit(*src)
+        for name in names:
+            visit(*self.signal_ports[name])
+        return sorted(columns)
+
+    def evaluate(self, names, t, states, params=None, replaced=None, derivatives: bool = False,
+                 columns=None) -> dict:
         """{signal name: (m, size) array} for the signals ``names`` at the times ``t`` (m,), and with
-        ``derivatives`` also {"derivatives": (m, n)}: the time derivatives of the continuous state.
+        ``derivatives`` also {"derivatives": (m, n)}: the time derivatives of the continuous state (of its
+        ``columns`` alone, NaN elsewhere, if given).
 
         ``states(leaf)`` returns a leaf's state samples (m, n); ``params`` the map parameters in force
         (m, P); ``replaced[leaf]`` the samples of a replaced system's output (the noise, p_s)."""
@@ -204,10 +230,19 @@ class CompiledLoop:
 
         out = {name: port(*self.signal_ports[name]) for name in names}
         if derivatives:
-            F = np.zeros((len(t), self.diagram.num_continuous_states()))
+            n = self.diagram.num_continuous_states()
+            F = np.zeros((len(t), n)) if columns is None else np.full((len(t), n), np.nan)
+            wanted = None if columns is None else set(columns)
             for leaf, i in self.compiled.continuous_offset.items():
-                if self.compiled.forms[leaf].dynamics:
-                    F[:, i : i + len(self.compiled.forms[leaf].state)] = port(leaf, DYNAMICS)
+                size = len(self.compiled.forms[leaf].state)
+                if not self.compiled.forms[leaf].dynamics:
+                    F[:, i : i + size] = 0.0
+                elif wanted is None:
+                    F[:, i : i + size] = port(leaf, DYNAMICS)
+                else:
+                    rows = tuple(r for r in range(size) if i + r in wanted)
+                    if rows:
+                        F[:, [i + r for r in rows]] = port(leaf, (DYNAMICS, rows))
             out["derivatives"] = F
         return out
 

@@ -29,6 +29,6 @@ log_period: 0.02              # our choice: 157 samples per dither period
 waive_theorem_assumptions: true  # our choice: epsilon = alpha |C| / omega = 0.5, as the paper's robot runs
 simulator:                    # our choice
   integration_scheme: runge_kutta5   # our choice: 5th-order explicit RK with error control
-  accuracy: 1.0e-06                  # our choice
+  accuracy: 1.0e-05                  # our choice: the path within 6e-6 m of a 1e-10 run over 60 s (measured)
   max_step_size: 0.02                # our choice
   use_error_control: true            # our choice
