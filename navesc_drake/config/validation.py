@@ -19,6 +19,7 @@ from ..errors import ScenarioError
 from ..model.detection import LIDAR_FITS, Lidar, Proximity
 from ..model.footprint import clearance_rows_of
 from ..model.shapes import TOUCH, containment_margin, overlap_margin
+from .obstacles import Sphere
 
 __all__ = ["K_MAX", "MAX_LENGTH", "MIN_POSITIVE", "MAX_OBSTACLES", "MAX_PERIODS", "MAX_SAMPLES", "ensure_valid", "validate"]
 
@@ -335,7 +336,8 @@ def _check_path(c: _Checker, world, path: np.ndarray, inflation: float) -> None:
 
 def _check_space(c: _Checker, sc) -> None:
     """What a world in space runs today: the velocity-actuated particle (or a registered robot with no
-    wheels) under the paper's continuous loop, with proximity detection or none; the rest is planar."""
+    wheels) under the paper's continuous loop, with proximity detection, the lidar (sphere fits, of
+    unknown spheres) or none; the rest is planar."""
     robot_space = getattr(type(sc.robot), "DIMENSION", None)
     if robot_space is not None and robot_space != sc.dimension:
         c.fail("robot", f"!{type(sc.robot).__name__} flies in space; its world's workspace centre is [x, y, z]")
@@ -346,7 +348,12 @@ def _check_space(c: _Checker, sc) -> None:
     if sc.esc.is_discrete or sc.esc.is_normalized:
         c.fail("esc.loop", f"!{type(sc.esc.loop).__name__} is planar for now; in space the loop is !Paper {{}}")
     if isinstance(sc.detection, Lidar):
-        c.fail("detection", "the !Lidar is a planar scanner; in space detection is !Proximity {range} or !NoDetection {}")
+        if sc.detection.fit == "ellipse":
+            c.fail("detection.fit", "in space the lidar's fits are spheres (no ellipsoid fit): fit: auto or circle")
+        for i, o in enumerate(sc.world.obstacles):
+            if not o.known and not isinstance(o, Sphere):
+                c.fail(f"world.obstacles[{i}]", f"the lidar in space maps spheres only: an unknown "
+                       f"!{type(o).__name__} would stay unmapped; make it known: true, or a !Sphere")
     if sc.navigation.k_policy.name == "adaptive":
         c.fail("navigation.k_policy", "!Adaptive searches a planar grid for spurious minima; in space k grows by "
                "!Increment {} or stays !Fixed {}")

@@ -1,17 +1,28 @@
-"""A simulated 2-D range scanner and the estimation of one obstacle from its hits.
+"""A simulated range scanner (in the plane, or in space) and the estimation of one obstacle from its hits.
 
-``cast`` ray-casts ``beams`` rays over 360 degrees from the robot against the true obstacles and the wall
-(each shape's own closed-form ray intersection), with optional Gaussian range noise, and returns every beam
-(``Scan``): its measured range, and whether it returned from an obstacle within ``max_range``. A beam
-that returned nothing (or the wall) saw free space up to its range; one that hit an obstacle saw free space
-up to the hit. ``scan`` gives the obstacle hits alone, as points.
+``cast`` ray-casts ``beams`` rays from the robot against the true obstacles and the wall (each shape's own
+closed-form ray intersection: a ray o + r u meets the quadric (p - c)^T A (p - c) = 1 at the smallest
+positive root of (u^T A u) r^2 + 2 u^T A (o - c) r + (o - c)^T A (o - c) - 1 = 0), with optional Gaussian
+range noise, and returns every beam (``Scan``): its measured range, and whether it returned from an
+obstacle within ``max_range``. A beam that returned nothing (or the wall) saw free space up to its range;
+one that hit an obstacle saw free space up to the hit. ``scan`` gives the obstacle hits alone, as points.
+
+The beams (``directions``): in the plane, beam j at the angle 2 pi j / B; in space, the Fibonacci sphere
+of B directions, z_j = 1 - (2 j + 1) / B, azimuth j pi (3 - sqrt 5) (the golden angle): deterministic,
+any B, every direction's share of the sphere about 4 pi / B and no crowding at the poles (a grid of
+latitude and longitude crowds them). Neighbouring beams in space are the edges of the directions' convex
+hull (``beam_graph``: the spherical Delaunay triangulation), the plane's consecutive beams.
 
 The fits of a set of hits:
 
-* circle: the algebraic (Kasa) fit, least squares on x^2 + y^2 + D x + E y + F = 0;
+* circle (in the plane) and sphere (in space): the algebraic (Kasa) fit, least squares on
+  |p|^2 + D . p + F = 0 (``fit_circle``, ``fit_sphere``), centre -D / 2, radius sqrt(|D|^2 / 4 - F);
 * ellipse: the direct least-squares ellipse fit (Fitzgibbon, Pilu & Fisher 1999, in the numerically
   stable form of Halir & Flusser 1998), converted to centre, semi-axes and rotation;
 * auto: the ellipse fit, replaced by the circle fit when its semi-axes differ by less than 5 %.
+
+In space the fit is the sphere's only (no ellipsoid fit); ``refine`` moves it to the least squares of its
+exact geometric distances |p - c| - r, as the circle's.
 
 How well the hits determine a fit: ``boundary_uncertainty`` propagates a range noise through the fit's
 least-squares problem (first order, in the fit's geometric distance) to the standard error of the fitted
@@ -22,31 +33,92 @@ which fits enter the map is ``lidar_map``'s rule.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 
 import numpy as np
+from scipy.spatial import ConvexHull
 
 from .disc import DiscObstacle
 from .ellipse import EllipseObstacle
 
-__all__ = ["Scan", "boundary_uncertainty", "cast", "estimate", "fit_circle", "fit_ellipse", "refine", "residuals", "scan"]
+__all__ = ["Scan", "beam_graph", "boundary_uncertainty", "cast", "covering_angle", "directions", "estimate",
+           "fit_circle", "fit_ellipse", "fit_sphere", "refine", "residuals", "scan", "sphere_directions"]
+
+GOLDEN_ANGLE = math.pi * (3.0 - math.sqrt(5.0))  # the Fibonacci sphere's azimuth step [rad]
+SPHERE_SAMPLES = 256  # our choice: boundary points of a sphere tested in space (about 13 degrees apart)
+
+
+@functools.lru_cache(maxsize=8)
+def sphere_directions(beams: int) -> np.ndarray:
+    """The Fibonacci sphere of ``beams`` unit directions (B x 3): z_j = 1 - (2 j + 1) / B, azimuth
+    j pi (3 - sqrt 5), for j = 0 ... B - 1 (read-only)."""
+    j = np.arange(beams, dtype=float)
+    z = 1.0 - (2.0 * j + 1.0) / beams
+    rho = np.sqrt(np.maximum(1.0 - z * z, 0.0))
+    out = np.column_stack([rho * np.cos(GOLDEN_ANGLE * j), rho * np.sin(GOLDEN_ANGLE * j), z])
+    out.setflags(write=False)
+    return out
+
+
+def directions(beams: int, dimension: int) -> np.ndarray:
+    """The beams' unit directions (B x n): in the plane beam j at the angle 2 pi j / B; in space the
+    Fibonacci sphere (``sphere_directions``)."""
+    if dimension == 2:
+        ang = np.linspace(0.0, 2.0 * np.pi, beams, endpoint=False)
+        return np.column_stack([np.cos(ang), np.sin(ang)])
+    if dimension == 3:
+        return sphere_directions(beams)
+    raise ValueError(f"a range scanner in R^{dimension}: only the plane and space")
+
+
+@functools.lru_cache(maxsize=8)
+def beam_graph(beams: int) -> tuple[np.ndarray, np.ndarray]:
+    """(the pairs of neighbouring beams in space (E x 2, i < j), the angle between each pair [rad]): the
+    edges of the convex hull of ``sphere_directions`` (the spherical Delaunay triangulation of the
+    directions: every direction's nearest neighbour among them, and the triangles that tile the sphere)."""
+    d = sphere_directions(beams)
+    tri = ConvexHull(d).simplices
+    edges = np.sort(np.vstack([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [0, 2]]]), axis=1)
+    edges = np.unique(edges, axis=0)
+    angles = np.arccos(np.clip(np.einsum("ij,ij->i", d[edges[:, 0]], d[edges[:, 1]]), -1.0, 1.0))
+    edges.setflags(write=False)
+    angles.setflags(write=False)
+    return edges, angles
+
+
+def covering_angle(beams: int) -> float:
+    """The largest angle [rad] from a direction of space to its nearest beam (exact): attained at the
+    circumcentre of a triangle of ``beam_graph`` (the vertices of the directions' spherical Voronoi
+    diagram), its angle to the triangle's vertices; the outward facet normal of the hull is that centre."""
+    d = sphere_directions(beams)
+    hull = ConvexHull(d)
+    normals = hull.equations[:, :3]
+    return float(np.arccos(np.clip(np.einsum("ij,ij->i", normals, d[hull.simplices[:, 0]]), -1.0, 1.0)).max())
 
 
 @dataclasses.dataclass(frozen=True)
 class Scan:
-    """One 360-degree scan: every beam, in beam order (beam j at angle 2 pi j / beams)."""
+    """One scan: every beam, in beam order (``directions``: in the plane beam j at angle 2 pi j / beams,
+    in space the Fibonacci sphere)."""
 
-    origin: np.ndarray  # (2,) where the scan was taken
-    directions: np.ndarray  # (B, 2) unit directions
+    origin: np.ndarray  # (n,) where the scan was taken
+    directions: np.ndarray  # (B, n) unit directions
     ranges: np.ndarray  # (B,) measured ranges (noise included), to an obstacle, the wall, or beyond max_range
     obstacle: np.ndarray  # (B,) bool: the beam returned from an obstacle within max_range
     max_range: float
     noise_std: float = 0.0
 
     @property
+    def dimension(self) -> int:
+        return len(self.origin)
+
+    @property
     def beam_step(self) -> float:
-        """The angle between two consecutive beams [rad]."""
-        return 2.0 * math.pi / len(self.ranges)
+        """The angle between two consecutive beams [rad] (in space: the largest between neighbours)."""
+        if self.dimension == 2:
+            return 2.0 * math.pi / len(self.ranges)
+        return float(beam_graph(len(self.ranges))[1].max())
 
     @property
     def hit_beams(self) -> np.ndarray:
@@ -55,21 +127,20 @@ class Scan:
 
     @property
     def points(self) -> np.ndarray:
-        """The obstacle hits (N x 2), in beam order."""
+        """The obstacle hits (N x n), in beam order."""
         j = self.hit_beams
         return self.origin + self.ranges[j, None] * self.directions[j]
 
     @property
     def free_ends(self) -> np.ndarray:
-        """Where each beam's free space ends (B x 2): at its measured range, at most ``max_range``."""
+        """Where each beam's free space ends (B x n): at its measured range, at most ``max_range``."""
         reach = np.clip(self.ranges, 0.0, self.max_range)
         return self.origin + reach[:, None] * self.directions
 
 
 def _cast(world, origin: np.ndarray, beams: int, max_range: float, noise_std: float, rng):
     """(the Scan, the index of the obstacle each beam returned from, -1 for the wall)."""
-    ang = np.linspace(0.0, 2.0 * np.pi, beams, endpoint=False)
-    d = np.column_stack([np.cos(ang), np.sin(ang)])
+    d = directions(beams, len(origin))
     best = world.workspace.ray_distances(origin, d)
     which = np.full(beams, -1)
     for i, o in enumerate(world.obstacles):
@@ -85,13 +156,13 @@ def _cast(world, origin: np.ndarray, beams: int, max_range: float, noise_std: fl
 
 
 def cast(world, origin, beams: int, max_range: float, noise_std: float = 0.0, rng=None) -> Scan:
-    """One 360-degree scan of ``world`` from ``origin``: a beam returns from an obstacle when the nearest
+    """One scan of ``world`` from ``origin`` (360 degrees, or the whole sphere): a beam returns from an obstacle when the nearest
     shape along it is an obstacle within ``max_range`` (true range); its measured range carries the noise."""
     return _cast(world, np.asarray(origin, dtype=float), beams, max_range, noise_std, rng)[0]
 
 
 def scan(world, origin, beams: int, max_range: float, noise_std: float = 0.0, rng=None):
-    """One 360-degree scan: (hit points (N x 2), index of the obstacle each hit, ranges of all beams)."""
+    """One scan: (hit points (N x n), index of the obstacle each hit, ranges of all beams)."""
     s, which = _cast(world, np.asarray(origin, dtype=float), beams, max_range, noise_std, rng)
     return s.points, which[s.obstacle], s.ranges
 
@@ -103,6 +174,16 @@ def fit_circle(points) -> tuple[tuple[float, float], float]:
     (D, E, F), *_ = np.linalg.lstsq(A, -(x * x + y * y), rcond=None)
     cx, cy = -D / 2.0, -E / 2.0
     return (float(cx), float(cy)), float(math.sqrt(max(cx * cx + cy * cy - F, 0.0)))
+
+
+def fit_sphere(points) -> tuple[tuple, float]:
+    """Algebraic (Kasa) ball fit in R^n: least squares on |p|^2 + D . p + F = 0 (columns p, 1), centre
+    c = -D / 2 and radius sqrt(|c|^2 - F) (0 where the hits give a negative square)."""
+    pts = np.asarray(points, dtype=float)
+    A = np.column_stack([pts, np.ones(len(pts))])
+    sol, *_ = np.linalg.lstsq(A, -np.sum(pts * pts, axis=1), rcond=None)
+    c = -sol[:-1] / 2.0
+    return tuple(float(v) for v in c), float(math.sqrt(max(float(c @ c) - sol[-1], 0.0)))
 
 
 def fit_ellipse(points):
@@ -147,7 +228,10 @@ def fit_ellipse(points):
 
 
 def estimate(points, fit: str = "auto"):
-    """The obstacle (DiscObstacle or EllipseObstacle, known=True) fitted to a cluster of hits."""
+    """The obstacle (DiscObstacle or EllipseObstacle, known=True) fitted to a cluster of hits; in space
+    the sphere of ``fit_sphere`` whatever ``fit``."""
+    if np.shape(points)[1] != 2:
+        return DiscObstacle(*fit_sphere(points))
     if fit in ("ellipse", "auto") and len(points) >= 6:
         e = fit_ellipse(points)
         if e is not None:
@@ -159,14 +243,16 @@ def estimate(points, fit: str = "auto"):
 
 
 def _circle_distance(params: np.ndarray, points: np.ndarray, jacobian: bool = False):
-    """Distance of each point to the circle (cx, cy, r), positive outside (and its Jacobian, N x 3)."""
-    dx, dy = points[:, 0] - params[0], points[:, 1] - params[1]
-    rho = np.hypot(dx, dy)
+    """Distance |p - c| - r of each point to the ball (c, r) in R^n, params (c_1 ... c_n, r), positive
+    outside (and its Jacobian, N x (n + 1): -(p - c)^T / |p - c|, -1)."""
+    n = points.shape[1]
+    d = points - params[:n]
+    rho = np.hypot(d[:, 0], d[:, 1]) if n == 2 else np.sqrt(np.sum(d * d, axis=1))
     if not jacobian:
-        return rho - params[2]
+        return rho - params[n]
     with np.errstate(divide="ignore", invalid="ignore"):
-        J = np.column_stack([-dx / rho, -dy / rho, -np.ones(len(rho))])
-    return rho - params[2], J
+        J = np.column_stack([-d / rho[:, None], -np.ones(len(rho))])
+    return rho - params[n], J
 
 
 def _ellipse_distance(params: np.ndarray, points: np.ndarray, jacobian: bool = False):
@@ -201,7 +287,7 @@ def _model(shape) -> tuple:
 def _shape(model, params: np.ndarray):
     """The shape of a model's parameters (None for a matrix that is not positive definite)."""
     if model is _circle_distance:
-        return DiscObstacle((float(params[0]), float(params[1])), float(params[2])) if params[2] > 0 else None
+        return DiscObstacle(tuple(float(v) for v in params[:-1]), float(params[-1])) if params[-1] > 0 else None
     evals, evecs = np.linalg.eigh(np.array([[params[2], params[3]], [params[3], params[4]]]))
     if not np.all(evals > 0):
         return None
@@ -212,7 +298,7 @@ def _shape(model, params: np.ndarray):
 
 def refine(shape, points, tolerance: float = 0.0, iterations: int = 30):
     """The fit moved to the least squares of its geometric distances (exact for a circle, Sampson's
-    first order for an ellipse), by Levenberg-Marquardt from ``shape``: the algebraic fits are biased on
+    first order for an ellipse; exact for a sphere in space), by Levenberg-Marquardt from ``shape``: the algebraic fits are biased on
     a short noisy arc (measured: a direct ellipse fit of 52 hits with 2.2 times the squared residuals of
     the true ellipse), while noise-free hits keep them where they are (their residuals are rounding).
 
@@ -258,20 +344,24 @@ def residuals(shape, points) -> np.ndarray:
 
 
 def boundary_uncertainty(shape, points, noise_std: float, samples: int = 72) -> tuple[np.ndarray, np.ndarray]:
-    """(``samples`` points of the fitted boundary (K x 2), the standard error [m] of the boundary's normal
+    """(``samples`` points of the fitted boundary (K x n; in space ``SPHERE_SAMPLES`` of them, the sphere's
+    centre plus r times the Fibonacci directions), the standard error [m] of the boundary's normal
     position at each), when the hits ``points`` carry independent errors of ``noise_std`` along the
     boundary's normal; inf everywhere where the hits do not determine the fit's parameters.
 
     First order: the residuals r(p) of the fit's geometric distance, J = dr/dp at the hits, the parameters'
     covariance noise_std^2 (J^T J)^-1, and at each boundary point b the normal shift g(b) = dr(b)/dp, whose
-    variance is g^T cov g. Circle: p = (cx, cy, r); ellipse: p = (cx, cy, A, B, C) of its matrix, which
+    variance is g^T cov g. Circle (sphere): p = (c, r), g(b) = (-u, -1) for the outward normal u; ellipse: p = (cx, cy, A, B, C) of its matrix, which
     stays smooth as the ellipse becomes a circle. The columns are scaled to unit norm, and a J^T J with a
     condition number beyond 1e10 counts as undetermined (our choice: far beyond the conditioning of any
     fit the hits constrain, and far from rounding, about 1e-16 relative)."""
     pts = np.asarray(points, dtype=float)
     model, params = _model(shape)
-    outline = shape.outline(samples + 1)[:-1]
-    undetermined = outline, np.full(samples, math.inf)
+    if len(shape.center) == 2:
+        outline = shape.outline(samples + 1)[:-1]
+    else:
+        outline = np.asarray(shape.center) + shape.radius * sphere_directions(SPHERE_SAMPLES)
+    undetermined = outline, np.full(len(outline), math.inf)
     if len(pts) < len(params) or not np.isfinite(pts).all():
         return undetermined
     J = model(params, pts, jacobian=True)[1]

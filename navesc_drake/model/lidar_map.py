@@ -103,6 +103,8 @@ import dataclasses
 import math
 
 import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components, minimum_spanning_tree
 from scipy.spatial import ConvexHull, QhullError, cKDTree
 from scipy.special import chdtri, ndtri
 
@@ -118,11 +120,15 @@ HULL_NOISE = 8.0  # our choice: a hit 4 sigma long under a hull edge of hits 4 s
 FLOOR = 1e-3  # our choice: the tolerances' floor, relative to the size (noise-free, far above rounding)
 ALPHA = 1e-3  # our choice: each chi^2 test's false alarm rate under Gaussian range noise
 TINY = 1e-6  # our choice: noise-free, a misfit counts from 1e-6 of the size (the fits round to 1e-12 m)
-DETERMINED = {3: 1.0 / 3.0, 5: 0.25}  # our choice, per fit parameters (circle, ellipse): Accepting a fit, 3.
+DETERMINED = {3: 1.0 / 3.0, 4: 1.0 / 3.0, 5: 0.25}  # our choice, per fit parameters (circle, sphere, ellipse): Accepting a fit, 3.
 REFIT_GROWTH = 1.1  # our choice: a fitted cluster is fitted again with 10 % more hits (a fit moves little with fewer)
 REFINED = 0.1  # our choice: a refinement stops once a step gains less than 0.1 sigma^2 (the tests cannot tell)
 RESOLUTION = 0.01  # our choice: a beam within 1 cm of a held hit sees that surface again [m] ...
 GATE_NOISE = 5.0  # our choice: ... if the hit lies within 1 cm + 5 sigma of it along the beam (5 sigma: never missed)
+# our choice: in space a beam within 4 cm of a held hit sees that surface again (the gate along the beam stays
+# 1 cm + 5 sigma): a scan at 1 m puts its hits 4 to 7 cm apart (2000 beams), and a sphere of 0.25 m then holds
+# some hundreds of hits (its area over a cell of 4 cm), not the thousands of 1 cm, whose hull tests cost N^2
+SPACE_RESOLUTION = 0.04
 ROUND_RATIO = 1.05  # auto: semi-axes within 5 % of each other give the circle fit (``detection.Lidar``)
 
 
@@ -130,8 +136,8 @@ ROUND_RATIO = 1.05  # auto: semi-axes within 5 % of each other give the circle f
 class Cluster:
     """The hits of one obstacle, where each was seen from, and the fit accepted last (None: none yet)."""
 
-    points: np.ndarray  # (N, 2)
-    origins: np.ndarray  # (N, 2) the robot's position at each hit's scan
+    points: np.ndarray  # (N, n)
+    origins: np.ndarray  # (N, n) the robot's position at each hit's scan
     fit: object = None  # DiscObstacle or EllipseObstacle, not inflated
     fit_error: float = 0.0  # the standard error of the fit's boundary when it was accepted [m]
     fitted: int = 0  # the hits it held when it was last fitted
@@ -178,17 +184,39 @@ def _seen_pairs(held: np.ndarray, points: np.ndarray, directions: np.ndarray, re
     """``_seen`` for pairs: whether each held hit is seen again by the beam (direction) of its hit."""
     d = held - points
     along = np.einsum("ij,ij->i", d, directions)
-    lateral = np.abs(d[:, 0] * directions[:, 1] - d[:, 1] * directions[:, 0])
+    if d.shape[1] == 2:
+        lateral = np.abs(d[:, 0] * directions[:, 1] - d[:, 1] * directions[:, 0])
+    else:  # |d - (d . u) u|, the distance from the held hit to the beam's line
+        lateral = _norms(d - along[:, None] * directions)
     return (lateral <= resolution) & (np.abs(along) <= gate)
+
+
+def _norms(v: np.ndarray) -> np.ndarray:
+    """|v| of each row (hypot in the plane, as the planar rule always was)."""
+    return np.hypot(v[:, 0], v[:, 1]) if v.shape[1] == 2 else np.sqrt(np.sum(v * v, axis=1))
+
+
+def _distance(a, b) -> float:
+    """|a - b| of two points."""
+    d = np.subtract(a, b)
+    return float(np.hypot(*d)) if len(d) == 2 else float(np.sqrt(d @ d))
 
 
 def _extent(points: np.ndarray) -> float:
     """Half the diameter of a set of points, at most (its largest distance from the mean)."""
-    return float(np.hypot(*(points - points.mean(axis=0)).T).max()) if len(points) else 0.0
+    return float(_norms(points - points.mean(axis=0)).max()) if len(points) else 0.0
 
 
 def _mean_semi_axis(shape) -> float:
     return 0.5 * (shape.bounding_radius + shape.inradius)
+
+
+def _boundary_samples(shape, samples: int) -> np.ndarray:
+    """Points of the shape's boundary: ``samples`` of its outline in the plane; in space the sphere's
+    centre plus r times ``lidar.SPHERE_SAMPLES`` Fibonacci directions."""
+    if len(shape.center) == 2:
+        return shape.outline(samples)
+    return np.asarray(shape.center) + shape.radius * lidar.sphere_directions(lidar.SPHERE_SAMPLES)
 
 
 def _enter_polygon(vertices: np.ndarray, erosion: float, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
@@ -207,8 +235,57 @@ def _enter_polygon(vertices: np.ndarray, erosion: float, starts: np.ndarray, end
     return (lo < hi) & ~parallel_out
 
 
+def _enter_hull(hull, erosion: float, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
+    """Whether each segment start -> end passes through the convex hull (scipy's, in R^n: facets
+    n_k . p + b_k <= 0 inside, n_k outward and unit) shrunk by ``erosion``: Cyrus-Beck, as the polygon's.
+    Only the segments that come within the hull's bounding ball (about the mean of its vertices) are tried:
+    the others cannot enter it."""
+    vertices = hull.points[hull.vertices]
+    centre = vertices.mean(axis=0)
+    near = _segment_distances(centre, starts, ends) < _norms(vertices - centre).max()
+    out = np.zeros(len(starts), dtype=bool)
+    if not near.any():
+        return out
+    starts, ends = starts[near], ends[near]
+    normals, offsets = hull.equations[:, :-1], -hull.equations[:, -1] - erosion
+    num = offsets[None, :] - starts @ normals.T  # inside where num - t den >= 0
+    den = (ends - starts) @ normals.T
+    with np.errstate(divide="ignore", invalid="ignore"):
+        bound = num / den
+    lo = np.max(np.where(den < 0, bound, -np.inf), axis=1, initial=0.0)
+    hi = np.min(np.where(den > 0, bound, np.inf), axis=1, initial=1.0)
+    parallel_out = np.any((den == 0) & (num < 0), axis=1)
+    out[near] = (lo < hi) & ~parallel_out
+    return out
+
+
+def _segment_distances(point: np.ndarray, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
+    """The distance from ``point`` to each segment start -> end: |s + t v - point| at
+    t = clip(-(s - point) . v / |v|^2, 0, 1)."""
+    a = starts - point
+    v = ends - starts
+    vv = np.einsum("ij,ij->i", v, v)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = np.clip(np.where(vv > 0, -np.einsum("ij,ij->i", a, v) / vv, 0.0), 0.0, 1.0)
+    return _norms(a + t[:, None] * v)
+
+
+def _enter_ball(shape, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
+    """Whether each segment start -> end passes through the open ball (c, r) in R^n: |s + t v - c|^2 < r^2
+    at the segment's point nearest to c, t = clip(-(s - c) . v / |v|^2, 0, 1)."""
+    a = starts - np.asarray(shape.center, dtype=float)
+    v = ends - starts
+    vv = np.einsum("ij,ij->i", v, v)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = np.clip(np.where(vv > 0, -np.einsum("ij,ij->i", a, v) / vv, 0.0), 0.0, 1.0)
+    nearest = a + t[:, None] * v
+    return np.einsum("ij,ij->i", nearest, nearest) < shape.radius**2
+
+
 def _enter_shape(shape, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
     """Whether each segment start -> end passes through the quadric shape (beta < 0 somewhere on it)."""
+    if len(shape.center) != 2:
+        return _enter_ball(shape, starts, ends)
     (cx, cy), (a, b, c), d = shape.quadric()
     s = starts - (cx, cy)
     v = ends - starts
@@ -229,8 +306,9 @@ class LidarMapRule:
         max_range: the range beyond which a beam returns nothing [m].
         noise_std: the range noise sigma [m] (the sensor's specification, known to the agent).
         min_hits: hits a cluster needs before its fit may enter the map.
-        fit: circle, ellipse or auto.
+        fit: circle, ellipse or auto (in space: the sphere, whatever it says).
         resolution: a hit whose beam passes this close to a held hit sees it again [m] (``_seen``).
+        dimension: 2 (the plane) or 3 (space: the beams of ``lidar.sphere_directions``, sphere fits).
 
     Float only: the fits and tests are numpy (the map's shapes, once accepted, are scalar-generic).
     """
@@ -241,33 +319,71 @@ class LidarMapRule:
     min_hits: int = 8
     fit: str = "auto"
     resolution: float = RESOLUTION
+    dimension: int = 2
 
     @classmethod
-    def of(cls, detection) -> "LidarMapRule":
-        """The rule of a ``model.detection.Lidar``."""
-        return cls(detection.beams, detection.max_range, detection.noise_std, detection.min_hits, detection.fit)
+    def of(cls, detection, dimension: int = 2) -> "LidarMapRule":
+        """The rule of a ``model.detection.Lidar`` in R^dimension."""
+        return cls(detection.beams, detection.max_range, detection.noise_std, detection.min_hits, detection.fit,
+                   RESOLUTION if dimension == 2 else SPACE_RESOLUTION, dimension)
+
+    @property
+    def sphere_params(self) -> int:
+        """The parameters of the ball fit: 3 for a circle (c, r), 4 for a sphere."""
+        return self.dimension + 1
 
     @property
     def gate(self) -> float:
         """How far along a beam a held hit may lie from its hit and still be the same surface [m]."""
-        return self.resolution + GATE_NOISE * self.noise_std
+        return (self.resolution if self.dimension == 2 else RESOLUTION) + GATE_NOISE * self.noise_std
 
-    def breakpoint(self, r):
-        """D(r): the largest spacing of consecutive hits on one surface at range r [m]."""
-        dphi = 2.0 * math.pi / self.beams
-        return r * math.sin(min(dphi, 0.5 * math.pi)) / math.sin(INCIDENCE) + NOISE_SPAN * math.sqrt(2.0) * self.noise_std
+    def breakpoint(self, r, dphi=None):
+        """D(r): the largest spacing of consecutive hits on one surface at range r [m], for beams ``dphi``
+        apart (an array in space: each pair of neighbours' angle; default: 2 pi / beams, the plane's)."""
+        if dphi is None:
+            dphi = 2.0 * math.pi / self.beams
+            return r * math.sin(min(dphi, 0.5 * math.pi)) / math.sin(INCIDENCE) + NOISE_SPAN * math.sqrt(2.0) * self.noise_std
+        return r * np.sin(np.minimum(dphi, 0.5 * math.pi)) / math.sin(INCIDENCE) + NOISE_SPAN * math.sqrt(2.0) * self.noise_std
+
+    @property
+    def beam_step(self) -> float:
+        """The angle between neighbouring beams [rad]: 2 pi / beams in the plane; in space the largest
+        between neighbours of the Fibonacci sphere (``lidar.beam_graph``)."""
+        return 2.0 * math.pi / self.beams if self.dimension == 2 else float(lidar.beam_graph(self.beams)[1].max())
 
     @property
     def reach(self) -> float:
         """How near a hit must come to a cluster's hits, or its fit, to overlap it [m]: two beams' spacing
         at ``max_range`` (seen face on) and the noise of two ranges; a surface seen again from elsewhere
         puts its hits between the held ones."""
-        dphi = 2.0 * math.pi / self.beams
+        dphi = self.beam_step
         return 2.0 * self.max_range * math.sin(min(dphi, 0.5 * math.pi)) + NOISE_SPAN * math.sqrt(2.0) * self.noise_std
 
-    def segments(self, scan: lidar.Scan) -> list[np.ndarray]:
+    def links(self, scan: lidar.Scan) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """In space: (i, j, |p_j - p_i|) for each pair of the scan's hits (indices into ``scan.points``) on
+        neighbouring beams (``lidar.beam_graph``) that lie on one surface: at most the breakpoint D(r)
+        apart, r the larger range and dphi the pair's own angle."""
+        beams, pts = scan.hit_beams, scan.points
+        edges, angles = lidar.beam_graph(len(scan.ranges))
+        index = np.full(len(scan.ranges), -1)
+        index[beams] = np.arange(len(beams))
+        both = (index[edges[:, 0]] >= 0) & (index[edges[:, 1]] >= 0)
+        i, j = index[edges[both, 0]], index[edges[both, 1]]
+        r = np.maximum(scan.ranges[beams[i]], scan.ranges[beams[j]])
+        step = _norms(pts[j] - pts[i])
+        ok = step <= self.breakpoint(np.clip(r, 0.0, self.max_range), angles[both])
+        return i[ok], j[ok], step[ok]
+
+    def segments(self, scan: lidar.Scan, links=None) -> list[np.ndarray]:
         """The scan's hits (indices into ``scan.points``) in runs of consecutive beams on one surface
-        (the run across beam 0 joined)."""
+        (the run across beam 0 joined); in space the connected parts of the graph of ``links``."""
+        if scan.dimension != 2:
+            n = len(scan.hit_beams)
+            if n == 0:
+                return []
+            i, j, _ = self.links(scan) if links is None else links
+            parts, label = connected_components(coo_matrix((np.ones(len(i)), (i, j)), shape=(n, n)), directed=False)
+            return [np.flatnonzero(label == k) for k in range(parts)]
         beams, pts = scan.hit_beams, scan.points
         if len(beams) == 0:
             return []
@@ -301,8 +417,12 @@ class LidarMapRule:
             return True
         if fits and not any(self._overlap(a, b) for i, a in enumerate(fits) for b in fits[i + 1:]):
             return False
-        if len(points) < 4:
+        if len(points) < self.sphere_params + 1:
             return True
+        if self.dimension != 2:
+            sphere = DiscObstacle(*lidar.fit_sphere(points))
+            return self._explains(lidar.refine(sphere, points, REFINED * self._variance(sphere)), points,
+                                  self.sphere_params)
         e = lidar.fit_ellipse(points) if len(points) >= 6 else None
         if e is not None:
             ellipse = EllipseObstacle(*e)
@@ -320,8 +440,8 @@ class LidarMapRule:
                 return False
             shrunk.append(fit.inflated(-margin))
         for one, other in (shrunk, shrunk[::-1]):
-            pts = np.vstack([one.outline(samples), np.asarray(one.center)[None, :]])
-            if np.any(np.asarray(other.beta(pts[:, 0], pts[:, 1])) < 0.0):
+            pts = np.vstack([_boundary_samples(one, samples), np.asarray(one.center)[None, :]])
+            if np.any(np.asarray(other.beta(*pts.T)) < 0.0):
                 return True
         return False
 
@@ -331,10 +451,12 @@ class LidarMapRule:
         try:
             hull = ConvexHull(points)
         except (QhullError, ValueError):
-            return False  # collinear: no area for a beam to enter
-        starts = np.vstack([origins, np.broadcast_to(scan.origin, (len(scan.ranges), 2))])
+            return False  # collinear (coplanar in space): no volume for a beam to enter
+        starts = np.vstack([origins, np.broadcast_to(scan.origin, (len(scan.ranges), points.shape[1]))])
         ends = np.vstack([points, scan.free_ends])
         erosion = HULL_NOISE * self.noise_std + FLOOR * _extent(points)
+        if points.shape[1] != 2:
+            return bool(_enter_hull(hull, erosion, starts, ends).any())
         return bool(_enter_polygon(points[hull.vertices], erosion, starts, ends).any())
 
     def _explains(self, shape, points: np.ndarray, p: int) -> bool:
@@ -351,12 +473,17 @@ class LidarMapRule:
     def accept(self, points: np.ndarray, origins: np.ndarray, scan: lidar.Scan):
         """(the fit of a cluster's hits that the rule accepts, the standard error of its boundary), or None
         (module docstring, Accepting a fit)."""
-        if len(points) < max(self.min_hits, 4):
+        if len(points) < max(self.min_hits, self.sphere_params + 1):
             return None
         return self._fit(points, origins, scan)
 
     def _fit(self, points: np.ndarray, origins: np.ndarray, scan: lidar.Scan):
-        """``accept`` without its count of hits (at least four)."""
+        """``accept`` without its count of hits (at least the ball's parameters and one)."""
+        if self.dimension != 2:  # in space the sphere only
+            sphere = DiscObstacle(*lidar.fit_sphere(points))
+            sphere = lidar.refine(sphere, points, REFINED * self._variance(sphere))
+            se = self._plausible(sphere, self.sphere_params, points, origins, scan)
+            return None if se is None else (sphere, se)
         circle = DiscObstacle(*lidar.fit_circle(points))
         circle = lidar.refine(circle, points, REFINED * self._variance(circle))
         candidates = [(circle, 3)]
@@ -392,7 +519,7 @@ class LidarMapRule:
             return None
         rss = float(np.sum(lidar.residuals(shape, points) ** 2))
         outline, errors = lidar.boundary_uncertainty(shape, points, max(self.noise_std, math.sqrt(rss / (n - p))))
-        reach = np.hypot(*(outline - shape.center).T)  # each boundary point's distance from the centre
+        reach = _norms(outline - np.asarray(shape.center))  # each boundary point's distance from the centre
         if not np.all(errors <= DETERMINED[p] * reach):
             return None
         se = float(errors.max())
@@ -404,7 +531,7 @@ class LidarMapRule:
         margin = HULL_NOISE * self.noise_std + NOISE_SPAN * se + FLOOR * _mean_semi_axis(shape)
         if shape.inradius <= margin:
             return False
-        starts = np.vstack([origins, np.broadcast_to(scan.origin, (len(scan.ranges), 2))])
+        starts = np.vstack([origins, np.broadcast_to(scan.origin, (len(scan.ranges), points.shape[1]))])
         ends = np.vstack([points, scan.free_ends])
         return bool(_enter_shape(shape.inflated(-margin), starts, ends).any())
 
@@ -425,11 +552,12 @@ class LidarMapRule:
         if not new.any():
             return clusters, None
         work = [_Work(c.points, c.origins, (c.fit, c.fit_error), {i}, c.fitted) for i, c in enumerate(clusters.clusters)]
-        for segment in self.segments(scan):
+        links = self.links(scan) if scan.dimension != 2 else None
+        for segment in self.segments(scan, links):
             segment = segment[finite[segment]]
             if not new[segment].any():
                 continue
-            for piece in self._split(segment, pts, scan):
+            for piece in self._split(segment, pts, scan, links):
                 if new[piece].any():
                     self._place(work, pts[piece], new[piece], scan, scan.directions[scan.hit_beams[piece]])
         self._merge(work, scan)
@@ -457,11 +585,29 @@ class LidarMapRule:
             return w.fit, w.fit_error
         return None, 0.0
 
-    def _split(self, piece: np.ndarray, pts: np.ndarray, scan: lidar.Scan) -> list[np.ndarray]:
-        """``piece`` (hit indices in beam order) split at its largest jump until every part is one obstacle."""
-        origins = np.broadcast_to(scan.origin, (len(piece), 2))
+    def _split(self, piece: np.ndarray, pts: np.ndarray, scan: lidar.Scan, links=None) -> list[np.ndarray]:
+        """``piece`` (hit indices in beam order) split at its largest jump until every part is one obstacle;
+        in space at the longest edge of the minimum spanning tree of its ``links`` (the chain of a planar
+        segment is its own spanning tree: the same cut)."""
+        origins = np.broadcast_to(scan.origin, (len(piece), pts.shape[1]))
         if len(piece) < 3 or self.one_obstacle(pts[piece], origins, scan):
             return [piece]
+        if links is not None:
+            local = np.full(len(pts), -1)
+            local[piece] = np.arange(len(piece))
+            i, j, step = links
+            inside = (local[i] >= 0) & (local[j] >= 0)
+            n = len(piece)
+            # a zero weight would be no edge to scipy: the tree is the same with every weight raised by a floor
+            graph = coo_matrix((step[inside] + FLOOR * self.resolution, (local[i[inside]], local[j[inside]])), shape=(n, n))
+            tree = minimum_spanning_tree(graph).tocoo()
+            if tree.nnz == 0:
+                return [piece]
+            keep = np.arange(tree.nnz) != int(np.argmax(tree.data))
+            cut = coo_matrix((np.ones(int(keep.sum())), (tree.row[keep], tree.col[keep])), shape=(n, n))
+            _, label = connected_components(cut, directed=False)
+            parts = [piece[label == k] for k in range(label.max() + 1)]
+            return [q for part in parts for q in self._split(part, pts, scan, links)]
         jumps = np.hypot(*np.diff(pts[piece], axis=0).T)
         cut = int(np.argmax(jumps)) + 1
         return self._split(piece[:cut], pts, scan) + self._split(piece[cut:], pts, scan)
@@ -474,20 +620,21 @@ class LidarMapRule:
         for i, w in enumerate(work):
             if i == skip:
                 continue
-            if np.hypot(*(w.centre - centre)) > w.extent + extent + reach:
-                if w.fit is None or np.hypot(*(np.subtract(w.fit.center, centre))) > w.fit.bounding_radius + extent + reach:
+            if _distance(w.centre, centre) > w.extent + extent + reach:
+                if w.fit is None or _distance(w.fit.center, centre) > w.fit.bounding_radius + extent + reach:
                     continue  # too far for either test
             d = w.nearest(points)
-            inside = w.fit is not None and bool(np.any(w.fit.inflated(reach).beta(points[:, 0], points[:, 1]) <= 0))
+            inside = w.fit is not None and bool(np.any(w.fit.inflated(reach).beta(*points.T) <= 0))
             if d <= reach or inside:
                 found.append((d, i))
         return [i for _, i in sorted(found)]
 
     def _place(self, work: list, points: np.ndarray, new: np.ndarray, scan: lidar.Scan, directions) -> None:
         """One piece of a scan into the clusters (module docstring, Placing a piece)."""
-        origins = np.broadcast_to(scan.origin, (len(points), 2))
-        added = _thinned(points[new], directions[new], self.resolution, self.gate)
-        added_origins = np.broadcast_to(scan.origin, (len(added), 2))
+        n = points.shape[1]
+        origins = np.broadcast_to(scan.origin, (len(points), n))
+        added = _thinned(points[new], directions[new], self.resolution, self.gate, self.dimension != 2)
+        added_origins = np.broadcast_to(scan.origin, (len(added), n))
         candidates = self._overlapping(work, points)
         if len(candidates) > 1:
             union = [points] + [work[c].points for c in candidates]
@@ -506,7 +653,7 @@ class LidarMapRule:
                                  [(w.fit, w.fit_error)]):
                 w.add(added, added_origins)
                 return
-        work.append(_Work(np.zeros((0, 2)), np.zeros((0, 2)), (None, 0.0), set()))
+        work.append(_Work(np.zeros((0, n)), np.zeros((0, n)), (None, 0.0), set()))
         work[-1].add(added, added_origins)
 
     def _merge(self, work: list, scan: lidar.Scan) -> None:
@@ -529,14 +676,16 @@ class LidarMapRule:
                     break
 
 
-def _thinned(points: np.ndarray, directions: np.ndarray, resolution: float, gate: float) -> np.ndarray:
+def _thinned(points: np.ndarray, directions: np.ndarray, resolution: float, gate: float,
+             every: bool = False) -> np.ndarray:
     """One scan's new hits (in beam order) without those whose beam sees the last one kept again
-    (``_seen``): a dense scan adds about one hit per ``resolution`` of surface."""
+    (``_seen``; with ``every``, any one kept so far: in space consecutive beams are no neighbours): a dense
+    scan adds about one hit per ``resolution`` of surface."""
     keep = []
     for p, u in zip(points, directions):
-        if not keep or not _seen(keep[-1][None, :], p, u, resolution, gate):
+        if not keep or not _seen(np.array(keep) if every else keep[-1][None, :], p, u, resolution, gate):
             keep.append(p)
-    return np.array(keep).reshape(-1, 2)
+    return np.array(keep).reshape(-1, points.shape[1])
 
 
 class _Work:
@@ -549,7 +698,7 @@ class _Work:
         self._bounds()
 
     def _bounds(self) -> None:
-        self.centre = self.points.mean(axis=0) if len(self.points) else np.zeros(2)
+        self.centre = self.points.mean(axis=0) if len(self.points) else np.zeros(self.points.shape[1])
         self.extent = _extent(self.points)
         self._tree = None
 

@@ -44,6 +44,12 @@ from .navigation import ObstacleMap, phi_value
 __all__ = ["MapState", "OnlineMap"]
 
 
+def _distance(a, b) -> float:
+    """|a - b| (hypot in the plane, as the planar map always was)."""
+    d = np.subtract(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
+    return float(np.hypot(*d)) if len(d) == 2 else float(np.sqrt(d @ d))
+
+
 @dataclasses.dataclass(frozen=True)
 class MapState:
     """Everything the agent knows, replaced whole at each update."""
@@ -86,7 +92,7 @@ class OnlineMap:
         self.barrier = bool(barrier)
         self.unknown = tuple(i for i, o in enumerate(world.obstacles) if not o.known)
         self._unknown_world = dataclasses.replace(world, obstacles=tuple(world.obstacles[i] for i in self.unknown))
-        self.lidar_rule = None if self.is_proximity else lidar_map.LidarMapRule.of(detection)
+        self.lidar_rule = None if self.is_proximity else lidar_map.LidarMapRule.of(detection, world.dimension)
 
     @property
     def is_proximity(self) -> bool:
@@ -165,7 +171,7 @@ class OnlineMap:
         return [i for i, mi in zip(self.undiscovered(s), m) if mi <= 0.0]
 
     def _nearest_world_obstacle(self, shape) -> int:
-        d = [np.hypot(*(np.array(o.center) - np.array(shape.center))) for o in self.world.obstacles]
+        d = [_distance(o.center, shape.center) for o in self.world.obstacles]
         return int(np.argmin(d))
 
     def scan(self, s: MapState, t: float, q, f0: float) -> MapState:
@@ -180,10 +186,10 @@ class OnlineMap:
         rng = np.random.default_rng([cfg.seed, n])
         q = np.asarray(q, dtype=float)
         # ray-cast against the unknown obstacles only (the known ones are mapped already), and of those
-        # only the ones whose bounding disc reaches within range: a beam's hit on any other lies beyond
+        # only the ones whose bounding disc (ball) reaches within range: a beam's hit on any other lies beyond
         # max_range, where the scan keeps nothing, so the hits are the same
         within = tuple(o for o in self._unknown_world.obstacles
-                       if np.hypot(*(q - o.center)) - o.bounding_radius <= cfg.max_range)
+                       if _distance(q, o.center) - o.bounding_radius <= cfg.max_range)
         if not within:
             return s
         world = dataclasses.replace(self._unknown_world, obstacles=within)

@@ -15,6 +15,11 @@ run may add are known in advance (proximity detection adds the true obstacles, i
 its shape as constants and only its flag s is a parameter: [k, offset, s_1, ..., s_n], which a compiled
 system evaluates faster (fewer variables to look up). Such a slot holds any shape whose beta is
 scalar-generic (``FlagSlot``: beta_slot = s beta_i(p) + (1 - s)), a quadric one in its quadric form.
+
+In space the shapes a run adds by lidar are spheres (its fits), each slot a ball of n + 2 numbers
+(``BallSlot``):
+
+    beta_slot = s (|p - c|^2 - r^2) + (1 - s),    layout [k, offset, then per slot (c_1, ..., c_n, r^2, s)].
 """
 
 from __future__ import annotations
@@ -26,8 +31,8 @@ from pydrake.symbolic import Expression, MakeVectorContinuousVariable
 
 from ..model.navigation import ObstacleMap
 
-__all__ = ["HEADER", "SLOT_SIZE", "FlagSlot", "QuadricSlot", "SlotOverflow", "flag_parameters", "map_parameters",
-           "parameter_count", "symbolic_map"]
+__all__ = ["HEADER", "SLOT_SIZE", "BallSlot", "FlagSlot", "QuadricSlot", "SlotOverflow", "flag_parameters", "map_parameters",
+           "parameter_count", "slot_size", "symbolic_map"]
 
 HEADER = 2  # k, offset
 SLOT_SIZE = 7  # c_x, c_y, a, b, c, d, s
@@ -38,9 +43,14 @@ class SlotOverflow(RuntimeError):
     every slot the run could need; a map beyond those goes on the modular path)."""
 
 
-def parameter_count(n_slots: int) -> int:
-    """The length of the parameter vector of a map with ``n_slots`` slots."""
-    return HEADER + SLOT_SIZE * n_slots
+def slot_size(dimension: int = 2) -> int:
+    """The numbers of one slot: a planar quadric's seven, a ball's n + 2 in space."""
+    return SLOT_SIZE if dimension == 2 else dimension + 2
+
+
+def parameter_count(n_slots: int, dimension: int = 2) -> int:
+    """The length of the parameter vector of a map with ``n_slots`` slots in R^dimension."""
+    return HEADER + slot_size(dimension) * n_slots
 
 
 @dataclasses.dataclass(frozen=True)
@@ -65,6 +75,30 @@ class QuadricSlot:
 
 
 @dataclasses.dataclass(frozen=True)
+class BallSlot:
+    """One map slot in space, a ball: values (c_1, ..., c_n, r^2, s), scalar-generic;
+    beta_slot = s (|p - c|^2 - r^2) + (1 - s), grad = 2 s (p - c)."""
+
+    values: tuple
+
+    @property
+    def center(self):
+        return tuple(self.values[:-2])
+
+    def beta(self, *p):
+        *c, r2, s = self.values
+        out = None
+        for pi, ci in zip(p, c):
+            d = pi - ci
+            out = d * d if out is None else out + d * d
+        return s * (out - r2) + (1.0 - s)
+
+    def grad_beta(self, *p):
+        *c, _, s = self.values
+        return tuple(s * 2.0 * (pi - ci) for pi, ci in zip(p, c))
+
+
+@dataclasses.dataclass(frozen=True)
 class FlagSlot:
     """One map slot holding a fixed shape whose beta is not a quadric, and its flag s (a Variable):
     beta_slot = s beta(p) + (1 - s), so s = 0 contributes 1 and s = 1 the shape's own beta."""
@@ -84,6 +118,10 @@ class FlagSlot:
 
 
 def _slot_numbers(shape) -> list[float]:
+    if len(shape.center) != 2:  # in space: a ball slot
+        if not hasattr(shape, "radius"):
+            raise ValueError(f"{type(shape).__name__} is no ball: it cannot sit in a compiled map slot in space")
+        return [float(v) for v in shape.center] + [float(shape.radius) ** 2, 1.0]
     form = shape.quadric() if hasattr(shape, "quadric") else None
     if form is None:
         raise ValueError(f"{type(shape).__name__} has no quadric form: it cannot sit in a compiled map slot")
@@ -100,7 +138,9 @@ def map_parameters(obstacle_map: ObstacleMap, n_fixed: int, n_slots: int) -> np.
     values = [float(obstacle_map.k), float(obstacle_map.offset)]
     for shape in extra:
         values += _slot_numbers(shape)
-    values += [0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0] * (n_slots - len(extra))  # inactive: beta_i = 1
+    n = obstacle_map.dimension
+    inactive = [0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0] if n == 2 else [0.0] * n + [1.0, 0.0]
+    values += inactive * (n_slots - len(extra))  # inactive: beta_i = 1
     return np.array(values)
 
 
@@ -114,12 +154,13 @@ def symbolic_map(initial_map: ObstacleMap, n_slots: int, shapes=None):
     """(the ObstacleMap whose k, offset and ``n_slots`` slots are symbolic after the initial obstacles,
     the vector of its Variables). With ``shapes`` (n_slots shapes) each slot holds its shape as constants
     and only its flag is a Variable (layout of ``flag_parameters``); else every slot number is one
-    (layout of ``map_parameters``)."""
+    (layout of ``map_parameters``: quadrics in the plane, balls in space)."""
     if shapes is None:
-        p = MakeVectorContinuousVariable(parameter_count(n_slots), "map")
-        values = [tuple(Expression(v) for v in p[HEADER + SLOT_SIZE * j: HEADER + SLOT_SIZE * (j + 1)])
-                  for j in range(n_slots)]
-        slots = tuple(QuadricSlot(v) for v in values)
+        n = initial_map.dimension
+        size = slot_size(n)
+        p = MakeVectorContinuousVariable(parameter_count(n_slots, n), "map")
+        values = [tuple(Expression(v) for v in p[HEADER + size * j: HEADER + size * (j + 1)]) for j in range(n_slots)]
+        slots = tuple((QuadricSlot if n == 2 else BallSlot)(v) for v in values)
     else:
         p = MakeVectorContinuousVariable(HEADER + n_slots, "map")
         slots = tuple(_flag_slot(shape, Expression(p[HEADER + j])) for j, shape in enumerate(shapes))
