@@ -129,6 +129,7 @@ GATE_NOISE = 5.0  # our choice: ... if the hit lies within 1 cm + 5 sigma of it 
 # 1 cm + 5 sigma): a scan at 1 m puts its hits 4 to 7 cm apart (2000 beams), and a sphere of 0.25 m then holds
 # some hundreds of hits (its area over a cell of 4 cm), not the thousands of 1 cm, whose hull tests cost N^2
 SPACE_RESOLUTION = 0.04
+CULL_DIRECTIONS = 32  # our choice: a beam is first tried on 32 facets of a hull in space (their normals about 40 degrees apart)
 ROUND_RATIO = 1.05  # auto: semi-axes within 5 % of each other give the circle fit (``detection.Lidar``)
 
 
@@ -238,16 +239,20 @@ def _enter_polygon(vertices: np.ndarray, erosion: float, starts: np.ndarray, end
 def _enter_hull(hull, erosion: float, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
     """Whether each segment start -> end passes through the convex hull (scipy's, in R^n: facets
     n_k . p + b_k <= 0 inside, n_k outward and unit) shrunk by ``erosion``: Cyrus-Beck, as the polygon's.
-    Only the segments that come within the hull's bounding ball (about the mean of its vertices) are tried:
-    the others cannot enter it."""
-    vertices = hull.points[hull.vertices]
-    centre = vertices.mean(axis=0)
-    near = _segment_distances(centre, starts, ends) < _norms(vertices - centre).max()
-    out = np.zeros(len(starts), dtype=bool)
-    if not near.any():
-        return out
-    starts, ends = starts[near], ends[near]
+    The segments are first tried on a few of the facets (for each of ``CULL_DIRECTIONS`` Fibonacci
+    directions the facet whose normal is nearest it): the shrunk hull lies inside their shrunk half-spaces,
+    so a segment that misses those misses it; the others are tried on every facet."""
     normals, offsets = hull.equations[:, :-1], -hull.equations[:, -1] - erosion
+    pick = np.unique(np.argmax(normals @ lidar.sphere_directions(CULL_DIRECTIONS).T, axis=0))
+    out = _cyrus_beck(normals[pick], offsets[pick], starts, ends)
+    if out.any():
+        out[out] = _cyrus_beck(normals, offsets, starts[out], ends[out])
+    return out
+
+
+def _cyrus_beck(normals: np.ndarray, offsets: np.ndarray, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
+    """Whether each segment start -> end has a part of positive length in {p : n_k . p <= offsets_k, all k}:
+    the parameter interval [lo, hi] of t in [0, 1] inside every half-space."""
     num = offsets[None, :] - starts @ normals.T  # inside where num - t den >= 0
     den = (ends - starts) @ normals.T
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -255,19 +260,20 @@ def _enter_hull(hull, erosion: float, starts: np.ndarray, ends: np.ndarray) -> n
     lo = np.max(np.where(den < 0, bound, -np.inf), axis=1, initial=0.0)
     hi = np.min(np.where(den > 0, bound, np.inf), axis=1, initial=1.0)
     parallel_out = np.any((den == 0) & (num < 0), axis=1)
-    out[near] = (lo < hi) & ~parallel_out
-    return out
+    return (lo < hi) & ~parallel_out
 
 
-def _segment_distances(point: np.ndarray, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
-    """The distance from ``point`` to each segment start -> end: |s + t v - point| at
-    t = clip(-(s - point) . v / |v|^2, 0, 1)."""
-    a = starts - point
-    v = ends - starts
-    vv = np.einsum("ij,ij->i", v, v)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = np.clip(np.where(vv > 0, -np.einsum("ij,ij->i", a, v) / vv, 0.0), 0.0, 1.0)
-    return _norms(a + t[:, None] * v)
+def _through_hull(hull, origins: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """Whether each hit's own beam (origin -> hit, the hits the hull's points) may pass through the hull's
+    inside: every hit that is no vertex of the hull, and each vertex h whose beam u = h - o arrives from
+    inside every facet at h (n_k . u >= 0). Where a facet at h faces the beam (n_k . u < 0), h - eps u lies
+    outside the hull for every eps > 0; the segment's part in the convex hull is an interval ending at h,
+    so it is h alone, and the segment enters no shrunk hull: the exact test need not look at it."""
+    u = points - origins
+    facing = np.full(len(points), np.inf)
+    for v in hull.simplices.T:  # each facet's vertices, column by column
+        np.minimum.at(facing, v, np.einsum("ij,ij->i", hull.equations[:, :-1], u[v]))
+    return ~(facing < 0.0)
 
 
 def _enter_ball(shape, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
@@ -452,11 +458,13 @@ class LidarMapRule:
             hull = ConvexHull(points)
         except (QhullError, ValueError):
             return False  # collinear (coplanar in space): no volume for a beam to enter
-        starts = np.vstack([origins, np.broadcast_to(scan.origin, (len(scan.ranges), points.shape[1]))])
-        ends = np.vstack([points, scan.free_ends])
         erosion = HULL_NOISE * self.noise_std + FLOOR * _extent(points)
         if points.shape[1] != 2:
-            return bool(_enter_hull(hull, erosion, starts, ends).any())
+            own = _through_hull(hull, origins, points)
+            starts = np.vstack([origins[own], np.broadcast_to(scan.origin, (len(scan.ranges), points.shape[1]))])
+            return bool(_enter_hull(hull, erosion, starts, np.vstack([points[own], scan.free_ends])).any())
+        starts = np.vstack([origins, np.broadcast_to(scan.origin, (len(scan.ranges), points.shape[1]))])
+        ends = np.vstack([points, scan.free_ends])
         return bool(_enter_polygon(points[hull.vertices], erosion, starts, ends).any())
 
     def _explains(self, shape, points: np.ndarray, p: int) -> bool:
