@@ -27,8 +27,10 @@ class Proximity:
 
 @dataclasses.dataclass
 class Lidar:
-    """A 2-D range scanner ray-cast against the true obstacles; hits clustered and fitted by the map rule
-    of ``model.lidar_map`` (one entry per obstacle, phantom fits refused).
+    """A range scanner ray-cast against the true obstacles; hits clustered and fitted by the map rule of
+    ``model.lidar_map`` (one entry per obstacle, phantom fits refused). In the plane ``beams`` rays 2 pi /
+    beams apart; in space the Fibonacci sphere of ``beams`` directions, and every fit a sphere (``fit``
+    auto or circle).
 
     ``fit``: circle; ellipse (the ellipse fit where it explains the hits better than a circle by more than
     chance and the hits determine it, else the circle); or auto (as ellipse, and the circle when the

@@ -2,7 +2,7 @@
 
 The agent holds clusters of hits, each hit with the position it was seen from; a cluster is meant to be
 one obstacle, and its accepted fit one map entry. What the rule assumes of the world: the obstacles are
-convex, pairwise disjoint discs or ellipses, and a beam travels through free space up to its return. A
+convex, pairwise disjoint discs or ellipses (spheres in space), and a beam travels through free space up to its return. A
 false split costs little (the parts merge once their union shows it is one obstacle); a false merge is
 for good (clusters never split). The tests lean that way. sigma is the range noise ``noise_std``, s the
 size of what is tested (half the hits' diameter, or a fit's mean semi-axis).
@@ -85,6 +85,19 @@ the hits less well than chance (the tip of an ellipse fitted by a circle before 
 determined) stays: it still covers the obstacle, and withdrawing it would leave the robot blind there
 (measured: a collision on the bundled ellipse world at sigma = 1 cm).
 
+**In space** (n = 3) the rule is the same, its geometry n-dimensional: the beams are the Fibonacci
+sphere (``lidar.sphere_directions``), and two beams are consecutive when they are neighbours of its
+Delaunay triangulation (``lidar.beam_graph``), the breakpoint D(r) taken at the pair's own angle and R at
+the largest. A segment is a connected part of the graph of the hits so linked; a segment that is not one
+obstacle is split at the longest edge of its minimum spanning tree (a planar segment's chain is its own
+tree: the same cut). The hull is the 3-D convex hull (no volume, no beam enters it); a fit is the sphere
+alone (the algebraic fit on |p|^2 + D . p + F = 0, refined; four parameters, so five hits at least, and 1/3
+of the reach for 3.), and the weak test of One obstacle, 2., is the sphere's. A beam sees a held hit again
+within 4 cm (the gate along it stays 1 cm + 5 sigma), and a scan's new hits are thinned against every one
+kept (no beam order to follow). Two exact shortcuts keep the hull test affordable: a hit's own beam that
+arrives at a hull vertex from outside one of its facets meets the hull at that vertex alone, and a beam is
+first tried on 32 facets of the hull (the shrunk hull lies in their shrunk half-spaces).
+
 Every number here that is not the user's (``beams``, ``max_range``, ``noise_std``, ``min_hits``,
 ``fit``) is a constant below, marked "our choice" with its reason.
 
@@ -95,6 +108,10 @@ no phantom, no duplicate and none unmapped at sigma = 0, 5 mm and 1 cm (with ``m
 half-thickness of the thinner ellipses) 5 phantoms, 7 duplicates and 7 unmapped: the tests can no longer
 tell the hits of close or thin obstacles apart. With 90 beams (4 degrees) at 1 cm: 3 duplicates in 100 obstacles. Disc
 worlds with circle fits: clean to 2 cm, at 3 cm 3 phantoms and 2 duplicates in 200 obstacles.
+In space, on 20 seeded worlds of five spheres (radius 0.1 to 0.4 m, gaps 3 to 30 cm) toured from 12
+directions at 0.35 m from every sphere, 2000 beams, 1.5 m, 100 spheres: no phantom, no duplicate and none
+unmapped at sigma = 0, 5 mm and 1 cm; at 2 cm 1 duplicate, at 3 cm 5 phantoms and 6 duplicates; with 500
+beams at 1 cm 1 phantom.
 """
 
 from __future__ import annotations

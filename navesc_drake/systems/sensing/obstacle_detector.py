@@ -20,7 +20,7 @@ LogBarrier), so that the measurement fed to the high-pass filter, signal - offse
 update: the filter's state is carried over to the new phi (equivalent to resetting eta by the jump), and the
 step does not reach the integrator.
 
-Ports: inputs ``q`` (2, the robot position) and ``f0`` (1, the measurement, for the bumpless offset);
+Ports: inputs ``q`` (n, the robot position) and ``f0`` (1, the measurement, for the bumpless offset);
 output ``obstacle_map`` (abstract ObstacleMap). Float only: event-driven map building is not differentiable
 (and Linearize refuses abstract state); linearise a Diagram without it.
 """
