@@ -254,3 +254,36 @@ def test_the_3d_lidar_run_is_the_same_on_the_fast_and_the_modular_path():
     assert len(a) == 5 and [(d["event"], d["obstacle"]) for d in a] == [(d["event"], d["obstacle"]) for d in b]
     assert all(abs(da["time_s"] - db["time_s"]) < 1e-6 for da, db in zip(a, b))
     assert np.abs(fast.p_hat - modular.p_hat).max() < 1e-6
+
+
+def test_the_hull_tests_shortcuts_are_exact():
+    """The hull test in space tries a beam on 32 facets first, and skips a hit's own beam that arrives at
+    its hull vertex from outside a facet there: on the hull of two spheres' hits, the answers are those of
+    every facet for every beam, and a beam with a point (of 400 along it) inside the shrunk hull enters it."""
+    from scipy.spatial import ConvexHull
+
+    from navesc_drake.model.lidar_map import _cyrus_beck, _enter_hull, _through_hull
+
+    rng = np.random.default_rng(1)
+    a, b = DiscObstacle((-0.3, 0.0, 0.0), 0.25, known=False), DiscObstacle((0.3, 0.1, 0.0), 0.25, known=False)
+    world = World(DiscWorkspace((0.0, 0.0, 0.0), 3.0), (a, b))
+    origins, points = [], []
+    for q in ([0.0, -0.9, 0.2], [0.0, 0.9, -0.1], [0.9, 0.2, 0.3]):
+        s = lidar.cast(world, q, BEAMS, 1.5)
+        points.append(s.points)
+        origins.append(np.broadcast_to(s.origin, s.points.shape))
+    points, origins = np.vstack(points), np.vstack(origins)
+    hull, erosion = ConvexHull(points), 0.01
+    normals, offsets = hull.equations[:, :-1], -hull.equations[:, -1] - erosion
+    starts = np.vstack([origins, rng.uniform(-1.0, 1.0, (3000, 3))])
+    ends = np.vstack([points, rng.uniform(-1.0, 1.0, (3000, 3))])
+    full = _cyrus_beck(normals, offsets, starts, ends)
+    assert np.array_equal(_enter_hull(hull, erosion, starts, ends), full)
+    assert 0 < full.sum() < len(full)
+    t = np.linspace(0.0, 1.0, 400)
+    inside = np.array([np.any(np.all((s + t[:, None] * (e - s)) @ normals.T <= offsets, axis=1))
+                       for s, e in zip(starts, ends)])
+    assert not np.any(inside & ~full)
+    own = _through_hull(hull, origins, points)
+    assert full[: len(points)].any() and not np.any(full[: len(points)] & ~own)  # no own beam that enters is skipped
+    assert own.sum() < 0.5 * len(points)  # and most are

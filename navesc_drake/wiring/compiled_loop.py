@@ -57,7 +57,7 @@ def runs_probe_loop(scenario) -> bool:
 def can_compile(scenario) -> str | None:
     """Why ``scenario`` has no compiled loop (None if it has one): a shape the agent's map may hold whose
     beta does not evaluate on symbolic Expressions (the known obstacles, and those a proximity sensor
-    adds, inflated; a lidar adds its own fits, discs and ellipses). The world's shapes are otherwise read
+    adds, inflated; a lidar adds its own fits, discs and ellipses, spheres in space). The world's shapes are otherwise read
     in Python only (the collision check, the lidar's rays)."""
     shapes = list(scenario.make_obstacle_map().obstacles)
     if isinstance(scenario.detection, Proximity):  # it adds the true obstacles, inflated

@@ -7,7 +7,7 @@ and ``n_slots`` further obstacles as parameters, each a quadric with an active f
     beta_slot = s (a dx^2 + 2 b dx dy + c dy^2 - d) + (1 - s),    (dx, dy) = p - (c_x, c_y),
 
 so an inactive slot (s = 0) contributes beta_i = 1 and an active one (s = 1) exactly the obstacle's
-beta_i (every shape whose beta is a quadric: discs and ellipses, ``ConvexShape.quadric``). The order k
+beta_i (every planar shape whose beta is a quadric: discs and ellipses, ``ConvexShape.quadric``). The order k
 and the bumpless offset are parameters too. A map update then changes values, never the expression.
 
 Layout of the parameter vector: [k, offset, then per slot (c_x, c_y, a, b, c, d, s)]. Where the shapes a
