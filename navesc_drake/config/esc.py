@@ -1,7 +1,8 @@
 """The ESC loop's gains and its variant, ``esc.loop``: ``!Paper {}`` (the paper's continuous loop),
 ``!Sampled {sample_ratio}`` (the same loop sampled at omega_s = sample_ratio omega, as in the paper's robot
-runs) or ``!Normalized {speed, speed_filter}`` (the non-stalling loop: a LogBarrier before the filter and a
-speed-normalised integrator). A new loop is a spec, its systems, and one ``wiring.loops.register_loop`` call. ``esc.demodulation``: ``!InPhase {}`` (the paper's) or ``!PhaseCompensated {}``, which
+runs), ``!Normalized {speed, speed_filter}`` (the non-stalling loop: a LogBarrier before the filter and a
+speed-normalised integrator) or ``!Newton {K, omega_r, gamma0, max_speed}`` (the Newton-based loop: a
+Hessian estimate and a Riccati filter for its inverse, ``model.newton``). A new loop is a spec, its systems, and one ``wiring.loops.register_loop`` call. ``esc.demodulation``: ``!InPhase {}`` (the paper's) or ``!PhaseCompensated {}``, which
 demodulates with z(omega t + atan(h/omega)) and so removes the averaged field's skew term."""
 
 
@@ -9,8 +10,8 @@ import dataclasses
 import math
 import typing
 
-__all__ = ["DemodulationSpec", "EscConfig", "InPhase", "LoopSpec", "Normalized", "Paper", "PhaseCompensated",
-           "Sampled"]
+__all__ = ["DemodulationSpec", "EscConfig", "InPhase", "LoopSpec", "Newton", "Normalized", "Paper",
+           "PhaseCompensated", "Sampled"]
 
 
 @dataclasses.dataclass
@@ -58,7 +59,58 @@ class Normalized:
                 if not (math.isfinite(getattr(self, n)) and getattr(self, n) > 0)]
 
 
-LoopSpec = typing.Union[Paper, Sampled, Normalized]
+@dataclasses.dataclass
+class Newton:
+    """The Newton-based loop (Ghaffari, Krstic, Nesic 2012): G = M(t) e, H^ = N(t) e,
+    Gamma' = omega_r (Gamma - Gamma H^ Gamma), p_hat' = -K Gamma G, each axis perturbed at its own frequency
+    (``model.newton``). Near the source the averaged error decays as e' = -K e whatever the Hessian.
+
+    K [1/s]: the averaged convergence rate; omega_r [rad/s]: the Riccati filter's rate; gamma0: Gamma(0) =
+    gamma0 I (a prior of the inverse Hessian); max_speed [m/s]: the cap on |p_hat'| (inactive near the
+    source); phi_on < phi_off: the measured y where the Riccati filter is fully on (below phi_on) and off
+    (above phi_off, Gamma relaxes to gamma0 I: a gradient descent where grad^2 phi is indefinite;
+    ``model.newton.newton_gate``)."""
+
+    name = "newton"
+    discrete = False
+    normalized = False
+    K: float = 0.5
+    omega_r: float = 0.5
+    gamma0: float = 0.5
+    max_speed: float = 0.5
+    phi_on: float = 0.1
+    phi_off: float = 0.2
+
+    def problems(self) -> list[tuple[str, str]]:
+        """(field, problem) for what cannot make this loop."""
+        out = [(n, f"must be a positive finite number, got {getattr(self, n)!r}")
+               for n in ("K", "omega_r", "gamma0", "max_speed", "phi_on", "phi_off")
+               if not (isinstance(getattr(self, n), (int, float)) and math.isfinite(getattr(self, n))
+                       and getattr(self, n) > 0)]
+        if not out and not self.phi_on < self.phi_off:
+            out.append(("phi_on", f"must be below phi_off = {self.phi_off:g}, got {self.phi_on:g}"))
+        return out
+
+    def period(self, omega: float, n: int = 2) -> float:
+        """The common period of the perturbation and the demodulation (``model.newton.newton_period``)."""
+        from ..model.newton import newton_period
+
+        return newton_period(omega, n)
+
+    def perturbation_speed(self, omega: float, alpha: float, n: int = 2) -> float:
+        """max_t |alpha dS/dt| <= alpha sqrt(sum omega_i^2)."""
+        from ..model.newton import newton_frequencies
+
+        return alpha * math.sqrt(sum(w * w for w in newton_frequencies(omega, n)))
+
+    def perturbation_acceleration(self, omega: float, alpha: float, n: int = 2) -> float:
+        """max_t |alpha d^2S/dt^2| <= alpha sqrt(sum omega_i^4)."""
+        from ..model.newton import newton_frequencies
+
+        return alpha * math.sqrt(sum(w**4 for w in newton_frequencies(omega, n)))
+
+
+LoopSpec = typing.Union[Paper, Sampled, Normalized, Newton]
 
 
 @dataclasses.dataclass
@@ -110,6 +162,28 @@ class EscConfig:
         from ..model.dither import dither_frequencies
 
         return tuple(self.demodulation.phase(w, self.h) for w in dither_frequencies(self.omega, n)[1:])
+
+    def loop_period(self, n: int = 2) -> float:
+        """The period of the loop (its perturbation and demodulation): the dither's (``model.dither``), or
+        the loop type's own ``period``."""
+        from ..model.dither import loop_period
+
+        own = getattr(self.loop, "period", None)
+        return loop_period(self.omega, n) if own is None else own(self.omega, n)
+
+    def max_perturbation_speed(self, n: int = 2) -> float:
+        """A bound on the probe's speed about p_hat: the dither's, or the loop type's own."""
+        from ..model.dither import max_dither_speed
+
+        own = getattr(self.loop, "perturbation_speed", None)
+        return max_dither_speed(self.omega, self.alpha, n) if own is None else own(self.omega, self.alpha, n)
+
+    def max_perturbation_acceleration(self, n: int = 2) -> float:
+        """A bound on the probe's acceleration about p_hat: the dither's, or the loop type's own."""
+        from ..model.dither import max_dither_acceleration
+
+        own = getattr(self.loop, "perturbation_acceleration", None)
+        return max_dither_acceleration(self.omega, self.alpha, n) if own is None else own(self.omega, self.alpha, n)
 
     @property
     def is_normalized(self) -> bool:

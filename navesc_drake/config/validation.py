@@ -19,6 +19,8 @@ from ..errors import ScenarioError
 from ..model.detection import LIDAR_FITS, Lidar, Proximity
 from ..model.footprint import clearance_rows_of
 from ..model.shapes import TOUCH, containment_margin, overlap_margin
+from .esc import Newton
+from .robots import Particle
 
 __all__ = ["K_MAX", "MAX_LENGTH", "MIN_POSITIVE", "MAX_OBSTACLES", "MAX_PERIODS", "MAX_SAMPLES", "ensure_valid", "validate"]
 
@@ -164,6 +166,9 @@ def _check_esc(c: _Checker, sc) -> None:
     if not math.isfinite(e.C) or e.C == 0:
         c.fail("esc.C", f"must be a nonzero number (C < 0 descends), got {e.C:g}")
     c.problems("esc.loop", e.loop.problems())
+    if isinstance(e.loop, Newton) and not isinstance(sc.robot, Particle):
+        c.fail("esc.loop", f"!Newton runs the velocity-actuated particle (robot: !Particle {{}}), "
+               f"got !{type(sc.robot).__name__}")
     if e.is_discrete:
         c.positive("esc.loop.sample_ratio", e.loop.sample_ratio, high=1e3)
         if e.loop.sample_ratio < 2:

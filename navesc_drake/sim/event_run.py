@@ -272,9 +272,11 @@ class _Runner:
         [0, 1] (f0 >= 0; 1 outside the map's free space), so y stays in [-offset, 1 - offset] while the
         map holds, the filter's eta in the hull of eta(t_0) and y, and |p_hat'| = |C| |y - eta| <= |C| E,
         E = max(1 - offset, eta(t_0)) - min(-offset, eta(t_0)); the dither adds alpha omega. None for the
-        barrier's loop (psi reaches -log delta), noise, the sampled ESC and the robots."""
+        barrier's loop (psi reaches -log delta), a loop not bounded by |C| (the Newton loop), noise, the
+        sampled ESC and the robots."""
         sc = self.scenario
-        if self.motion.extra_speed == 0 or sc.source.noise_std > 0 or loop_builder(sc.esc.loop).uses_barrier:
+        builder = loop_builder(sc.esc.loop)
+        if self.motion.extra_speed == 0 or sc.source.noise_std > 0 or builder.uses_barrier or not builder.speed_from_C:
             return None
         eta = float(piece.X[0, self.loop.compiled.continuous_offset[System.HIGH_PASS_FILTER]])
         offset = 0.0 if self.state is None else float(self.state.map.offset)

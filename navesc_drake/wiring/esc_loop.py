@@ -159,6 +159,8 @@ def add_esc_loop(builder: DiagramBuilder, scenario, prefix: str = "", with_plant
     builder.Connect(position, nav.GetInputPort(Port.Q))
     y, barrier = add_filter_input(builder, e.loop, nav, prefix)
     builder.Connect(y, hpf.GetInputPort(Port.Y))
+    if esc.HasInputPort(Port.Y):  # an integrator that reads the measurement itself (the Newton loop's gate)
+        builder.Connect(y, esc.GetInputPort(Port.Y))
     detector = None
     if scenario.has_online_map:
         detector = _add_detector(builder, scenario, position, measured_f0, nav, prefix)

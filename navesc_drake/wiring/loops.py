@@ -9,12 +9,13 @@ from typing import Callable
 
 from pydrake.systems.framework import DiagramBuilder
 
-from ..config.esc import Normalized, Paper, Sampled
+from ..config.esc import Newton, Normalized, Paper, Sampled
 from ..config.variants import register_variant
 from ..systems.esc.demodulator_integrator import DemodulatorIntegrator
 from ..systems.esc.discrete_demodulator_integrator import DiscreteDemodulatorIntegrator
 from ..systems.esc.discrete_high_pass_filter import DiscreteHighPassFilter
 from ..systems.esc.high_pass_filter import HighPassFilter
+from ..systems.esc.newton_integrator import NewtonIntegrator
 from ..systems.esc.normalized_demodulator_integrator import NormalizedDemodulatorIntegrator
 from ..systems.sensing.log_barrier import LogBarrier
 from .names import Port, System
@@ -28,11 +29,13 @@ class LoopBuilder:
 
     ``systems(esc, start, max_speed)`` returns the (filter, integrator) pair for the EscConfig ``esc``, the
     centre's start and the anti-windup cap (None: no cap); ``uses_barrier``: the filter reads a LogBarrier's
-    psi of the measurement instead of the measurement itself.
+    psi of the measurement instead of the measurement itself; ``speed_from_C``: the centre moves as
+    |p_hat'| <= |C| |z| |e| (the paper's integrator; the runner bounds the probe's speed from it).
     """
 
     systems: Callable
     uses_barrier: bool = False
+    speed_from_C: bool = True
 
 
 def _paper(esc, start, max_speed):
@@ -56,10 +59,18 @@ def _normalized(esc, start, max_speed):
         esc.omega, esc.alpha, esc.C, speed, loop.speed_filter, tuple(start), phase=esc.demodulation_phase)
 
 
+def _newton(esc, start, max_speed):
+    loop = esc.loop
+    speed = loop.max_speed if max_speed is None else min(loop.max_speed, max_speed)
+    return HighPassFilter(esc.h), NewtonIntegrator(esc.omega, esc.alpha, esc.h, loop.K, loop.omega_r, loop.gamma0,
+                                                   tuple(start), speed, loop.phi_on, loop.phi_off)
+
+
 LOOP_BUILDERS: dict[type, LoopBuilder] = {
     Paper: LoopBuilder(_paper),
     Sampled: LoopBuilder(_sampled),
     Normalized: LoopBuilder(_normalized, uses_barrier=True),
+    Newton: LoopBuilder(_newton, speed_from_C=False),
 }
 
 

@@ -16,7 +16,6 @@ from pydrake.systems.primitives import Linearize
 
 from ..config.robots import Mecanum, Omni, Particle, Quadrotor
 from ..config.variants import register_variant
-from ..model.dither import max_dither_acceleration, max_dither_speed
 from ..systems.plants.base_command import BaseCommand
 from ..systems.plants.particle_plant import ParticlePlant
 from ..systems.plants.quadrotor import QuadrotorPosition, QuadrotorTracker
@@ -114,8 +113,8 @@ class Motion:
 
 def _particle_motion(robot, esc, probe_loop: bool, prefix: str = "", dimension: int = 2) -> Motion:
     if probe_loop:  # the probe loop has no plant: q = p_hat + alpha z(omega t) exactly
-        return Motion(prefix + System.DEMODULATOR_INTEGRATOR, False, max_dither_speed(esc.omega, esc.alpha, dimension),
-                      dimension=dimension, extra_acceleration=max_dither_acceleration(esc.omega, esc.alpha, dimension))
+        return Motion(prefix + System.DEMODULATOR_INTEGRATOR, False, esc.max_perturbation_speed(dimension),
+                      dimension=dimension, extra_acceleration=esc.max_perturbation_acceleration(dimension))
     return Motion(prefix + System.PARTICLE, dimension=dimension)
 
 
