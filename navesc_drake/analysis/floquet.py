@@ -31,7 +31,9 @@ from pydrake.systems.analysis import (
 )
 
 from ..model.detection import NoDetection
-from ..model.dither import dither, loop_period
+from ..model.averaging import hessian_at_source
+from ..model.dither import dither
+from ..model.newton import gamma_entries
 from ..wiring.diagrams import build_diagram, build_probe_loop
 from .linearization import source_time_and_position
 
@@ -43,7 +45,8 @@ _LABELS = {1: ["eta"], 2: ["p_hat_x", "p_hat_y"], 3: ["p_hat_x", "p_hat_y", "s"]
            # the sampled integrator also holds, for the plant, its last command, reference and sample time
            7: ["p_hat_x", "p_hat_y", "v_x", "v_y", "r_x", "r_y", "t_n"]}
 # the loop's own state (the plant's too, where it is in the Diagram); the sampled integrator's memory is not
-CORE = ("eta", "p_hat_x", "p_hat_y", "p_hat_z", "s", "x", "y", "theta") + tuple(f"w_{i}" for i in range(8))
+CORE = ("eta", "p_hat_x", "p_hat_y", "p_hat_z", "s", "x", "y", "theta") + tuple(f"w_{i}" for i in range(8)) + tuple(
+    f"gamma_{a}{b}" for a, b in ("xx", "xy", "xz", "yy", "yz", "zz"))  # the Newton loop's Gamma
 
 
 def _state_values(context):
@@ -82,7 +85,7 @@ def _state_names(built, dimension: int = 2) -> list[str]:
         systems.append((built.loop.plant.plant, ["x", "y", "theta"] + [f"w_{i}" for i in range(n_wheels)]))
     for s, labels in systems:
         vals = _state_values(s.GetMyContextFromRoot(ctx))
-        labels = labels or _LABELS.get(len(vals), [f"{s.get_name()}_{i}" for i in range(len(vals))])
+        labels = getattr(s, "state_labels", None) or labels or _LABELS.get(len(vals), [f"{s.get_name()}_{i}" for i in range(len(vals))])
         for v, label in zip(vals, labels):
             names[int(v)] = label
     return names
@@ -101,7 +104,7 @@ class PeriodMap:
     def __init__(self, scenario, t0: float = 0.0, steps_per_period: int = 400,
                  scheme: str = "runge_kutta3", obstacle_map=None):
         self.scenario = scenario
-        self.T = loop_period(scenario.esc.omega, scenario.dimension)
+        self.T = scenario.esc.loop_period(scenario.dimension)
         self.t0 = t0
         self.config = SimulatorConfig(
             integration_scheme=scheme, max_step_size=self.T / steps_per_period, use_error_control=False
@@ -167,6 +170,14 @@ class PeriodMap:
         """The integrator's state for p_hat. The sampled integrator also holds what it planned at the
         sample before t0 (its reference there r, its held command v, that sample's time): made
         consistent with p_hat, so that the probe is at p_hat + alpha z(omega t0) at t0."""
+        labels = getattr(self.built.loop.esc, "state_labels", None)
+        if labels is not None and len(labels) > len(p_hat):  # the Newton loop: Gamma = H^-1 at the source
+            m = self.obstacle_map or self.scenario.make_obstacle_map()
+            source = source_time_and_position(self.scenario)[1]
+            H = hessian_at_source(self.scenario.source.q, m.beta(*source), m.k)
+            gamma = gamma_entries(np.linalg.inv(H), len(p_hat))
+            return np.r_[p_hat, gamma] if isinstance(p_hat[0], float) else \
+                np.r_[p_hat, [AutoDiffXd(g) for g in gamma]]
         if n != 7:
             return np.r_[p_hat, np.zeros(n - len(p_hat))] if isinstance(p_hat[0], float) else \
                 np.r_[p_hat, [AutoDiffXd(0.0)] * (n - len(p_hat))]
@@ -239,7 +250,7 @@ def floquet_analysis(scenario, tol: float = 1e-12, max_iter: int = 12,
         The FloquetAnalysis.
     """
     t0, source = source_time_and_position(scenario)
-    T = loop_period(scenario.esc.omega, scenario.dimension)
+    T = scenario.esc.loop_period(scenario.dimension)
     t0 = np.ceil(t0 / T) * T  # whole periods: the loop is periodic in t with period T from here on
     pm = PeriodMap(scenario, t0, steps_per_period, obstacle_map=obstacle_map)
     x = pm.initial_guess(source)

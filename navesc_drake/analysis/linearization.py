@@ -5,6 +5,16 @@ at p_av = p*, beside the closed form A = K [I + (h/omega) J] beta(p*)^(-1/k) dia
 normalized loop the averaged model also holds the filtered mean square s of e (equilibrium s* = 0 at the
 source, where the speed normalisation is 1) and reads grad psi = grad phi / (1 - phi + delta): its closed
 form is A / (1 + delta) on p_av and -omega_l on s. The sampled ESC averages to the continuous loop's model.
+
+The Newton loop (``config.esc.Newton``) averages to (``model.newton``)
+
+    p_av' = -K Gamma_av grad phi(p_av),
+    Gamma_av' = sigma(phi) omega_r (Gamma_av - Gamma_av grad^2 phi Gamma_av) + (1 - sigma) omega_r (gamma0 I - Gamma_av)
+
+(the gate sigma = 1 at the source), on the state (p_av, Gamma_av's upper triangle). Its Jacobian at
+(p*, grad^2 phi(p*)^-1) is taken by central differences of that field (grad^2 phi itself by central
+differences of the closed-form grad phi), beside the closed form: block triangular, -K I on p_av, -omega_r I
+on Gamma_av, whatever grad^2 phi.
 The map is the scenario's known one, or ``obstacle_map`` (e.g. the one an online run ends with).
 """
 
@@ -17,10 +27,17 @@ from pydrake.systems.framework import DiagramBuilder, InputPortSelection, Output
 from pydrake.systems.primitives import Linearize
 
 from ..model.averaging import averaged_jacobian_at_source
+from ..model.averaging import hessian_at_source
 from ..model.log_barrier import DELTA as BARRIER_DELTA
+from ..model.navigation import grad_phi_at, phi_at
+from ..model.newton import gamma_entries, gamma_matrix, newton_gate, symmetric_size
 from ..wiring.averaged import add_averaged_model
 
-__all__ = ["AveragedLinearization", "linearization_map", "linearize_averaged", "models_used", "source_time_and_position"]
+__all__ = ["AveragedLinearization", "linearization_map", "linearize_averaged", "models_used", "newton_averaged_field",
+           "source_time_and_position"]
+
+HESSIAN_STEP = 1e-4  # our choice: the central differences of grad phi for grad^2 phi [m]
+JACOBIAN_STEP = 1e-6  # our choice: the central differences of the averaged Newton field
 
 
 def source_time_and_position(scenario):
@@ -45,6 +62,43 @@ class AveragedLinearization:
         return float(np.linalg.norm(self.A - self.A_closed_form) / np.linalg.norm(self.A_closed_form))
 
 
+def newton_averaged_field(scenario, nav_map=None, t: float = 0.0):
+    """The averaged Newton loop's vector field x -> x' on x = (p_av, Gamma_av's upper triangle) (see the
+    module's docstring), from the closed-form grad phi of the source field and ``nav_map``."""
+    nav_map = scenario.make_obstacle_map() if nav_map is None else nav_map
+    field, loop, n = scenario.make_source_field(), scenario.esc.loop, scenario.dimension
+
+    def grad(p):
+        return np.array(grad_phi_at(nav_map, field, *p, t=t), dtype=float)
+
+    def hessian(p):
+        d = HESSIAN_STEP
+        H = np.column_stack([(grad(p + d * e) - grad(p - d * e)) / (2 * d) for e in np.eye(n)])
+        return 0.5 * (H + H.T)
+
+    def f(x):
+        p, G = x[:n], np.array(gamma_matrix(list(x[n:]), n), dtype=float)
+        sigma = float(newton_gate(float(phi_at(nav_map, field, *p, t=t)) - nav_map.offset, loop.phi_on, loop.phi_off))
+        riccati = sigma * loop.omega_r * (G - G @ hessian(p) @ G) + (1 - sigma) * loop.omega_r * (loop.gamma0 * np.eye(n) - G)
+        return np.r_[-loop.K * G @ grad(p), gamma_entries(riccati, n)]
+    return f
+
+
+def _linearize_newton(scenario, nav_map) -> AveragedLinearization:
+    t, source = source_time_and_position(scenario)
+    n, loop = len(source), scenario.esc.loop
+    f = newton_averaged_field(scenario, nav_map, t)
+    H = hessian_at_source(scenario.source.q, nav_map.beta(*source), nav_map.k)
+    x0 = np.r_[source, gamma_entries(np.linalg.inv(H), n)]
+    d = JACOBIAN_STEP
+    A = np.column_stack([(f(x0 + d * e) - f(x0 - d * e)) / (2 * d) for e in np.eye(len(x0))])
+    m = symmetric_size(n)
+    A_cf = np.block([[-loop.K * np.eye(n), np.zeros((n, m))], [A[n:, :n], -loop.omega_r * np.eye(m)]])
+    order = lambda v: v[np.lexsort((v.imag, v.real))]  # noqa: E731
+    return AveragedLinearization(A, order(np.linalg.eigvals(A).astype(complex)), A_cf,
+                                 order(np.linalg.eigvals(A_cf).astype(complex)), source)
+
+
 def linearize_averaged(scenario, obstacle_map=None) -> AveragedLinearization:
     """Linearize the averaged model at the source with Drake, and the closed form beside it.
 
@@ -57,6 +111,8 @@ def linearize_averaged(scenario, obstacle_map=None) -> AveragedLinearization:
     nav_map = scenario.make_obstacle_map() if obstacle_map is None else obstacle_map
     if not nav_map.k > 0:
         raise ValueError("the map has k = 0 (phi_0 of an empty map): the averaged model is linearised at k > 0")
+    if getattr(scenario.esc.loop, "name", None) == "newton":
+        return _linearize_newton(scenario, nav_map)
     builder = DiagramBuilder()
     averaged = add_averaged_model(builder, scenario)
     diagram = builder.Build()
@@ -99,7 +155,10 @@ def linearization_map(scenario):
 def models_used(scenario) -> dict:
     """What the averaged linearisation and the Floquet analysis are of, for ``scenario``."""
     e = scenario.esc
-    if e.is_normalized:
+    if getattr(e.loop, "name", None) == "newton":
+        averaged = ("the averaged Newton loop p_av' = -K Gamma grad phi, Gamma' = omega_r (Gamma - Gamma grad^2 phi Gamma) "
+                    "(its Jacobian by central differences; closed form -K on p_av, -omega_r on Gamma)")
+    elif e.is_normalized:
         averaged = "the normalized loop's averaged model (p_av and the filtered mean square s of e, s* = 0)"
     elif e.is_discrete:
         averaged = (f"the continuous loop's averaged model (the sampled ESC at omega_s = "

@@ -430,7 +430,8 @@ def _print_linearization(scenario, data, lin, fl, plant) -> None:
     np.set_printoptions(precision=6, suppress=False)
     print(f"{scenario.name}: on {map_used['used']} (k = {map_used['k']:g}, {map_used['obstacles']} obstacles)")
     print(f"{data['model']['averaged']}, linearised at p* = {lin.source.tolist()}")
-    print(f"  A (Drake Linearize) = {lin.A.tolist()}")
+    how = "central differences" if scenario.esc.loop.name == "newton" else "Drake Linearize"
+    print(f"  A ({how}){' ' * (15 - len(how))} = {lin.A.tolist()}")
     print(f"  A (closed form)     = {lin.A_closed_form.tolist()}   relative difference {lin.relative_error:.2e}")
     print(f"  eigenvalues: {_fmt(lin.eigenvalues)}   closed form: {_fmt(lin.eigenvalues_closed_form)}")
     if plant is not None:
@@ -438,7 +439,7 @@ def _print_linearization(scenario, data, lin, fl, plant) -> None:
     elif scenario.is_wheeled:
         print(f"with the {scenario.robot.name} in the loop: {NO_PLANT_MODEL}")
     print(f"true loop: {data['model']['floquet']}; state ({', '.join(fl.state_names)}), periodic orbit by shooting "
-          f"over T = 2 pi / omega = {fl.period:.6g} s")
+          f"over T = {fl.period:.6g} s (the loop's period)")
     print(f"  orbit x(t0) = {fl.orbit_initial_state.tolist()}   Newton residuals {', '.join(f'{r:.1e}' for r in fl.newton_residuals)}")
     print(f"  monodromy M = {fl.monodromy.tolist()}")
     print(f"  Floquet multipliers: {_fmt(fl.multipliers)}")
