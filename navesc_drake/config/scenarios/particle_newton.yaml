@@ -24,7 +24,7 @@ esc:
   alpha: 0.07               # paper: alpha = 0.07
   h: 20.0                   # paper: h = 20 rad/s
   C: -10.0                  # paper: C = -10 (unused by the Newton loop)
-  loop: !Newton             # Ghaffari, Krstic, Nesic (2012): G = M e, H^ = N e, Gamma' = omega_r (Gamma - Gamma H^ Gamma), p_hat' = -K Gamma G
+  loop: !Newton             # our choice: the Newton-based loop of Ghaffari, Krstic, Nesic (2012): G = M e, H^ = N e, Gamma' = omega_r (Gamma - Gamma H^ Gamma), p_hat' = -K Gamma G
     K: 0.5                  # our choice: the averaged rate e' = -K e [1/s]
     omega_r: 0.2            # our choice: the Riccati filter's rate [rad/s]
     gamma0: 0.5             # our choice: Gamma(0) = gamma0 I
