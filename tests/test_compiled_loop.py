@@ -22,6 +22,7 @@ from navesc_drake.compiler.vectorize import vectorize
 pytestmark = pytest.mark.slow  # the whole module: a run of the full suite, not the fast tier
 
 WINDOW_S = 3.5  # long enough for every bundled scenario's first discovery (the latest is at 2.6 s)
+WINDOWS = {"turtlebot_unknown": 10.0}  # a 0.22 m/s robot comes within range of its first obstacle at 8.6 s
 
 
 def tight(scenario):
@@ -33,8 +34,9 @@ def tight(scenario):
 @pytest.mark.parametrize("name", bundled_scenarios())
 def test_compiled_loop_matches_the_modular_diagram(name):
     sc = tight(load_scenario(name))
-    fast = simulate(sc, duration=WINDOW_S)
-    ref = simulate(sc, duration=WINDOW_S, implementation="modular")
+    window = WINDOWS.get(name, WINDOW_S)
+    fast = simulate(sc, duration=window)
+    ref = simulate(sc, duration=window, implementation="modular")
     assert ref.summary["run"]["implementation"] == "modular"
     assert fast.summary["run"]["implementation"] == "fast" and "fallback" not in fast.summary["run"]
     assert fast.t.shape == ref.t.shape and np.array_equal(fast.t[:-1], ref.t[:-1])

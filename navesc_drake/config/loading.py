@@ -32,7 +32,7 @@ LEGACY_FORMS = (
     ("navigation", "adaptive_k_max", "write it as navigation.k_policy: !Adaptive {k_max: 30}"),
     ("detection", "model", "write detection as !NoDetection {}, !Proximity {range: 0.5} or !Lidar {beams: 180, ...}"),
     ("detection", "lidar", "write the lidar's fields in detection: !Lidar {beams: 180, max_range: 1.5, ...}"),
-    ("robot", "model", "write robot as !Particle {}, !Mecanum {...} or !Omni {...}"),
+    ("robot", "model", "write robot as !Particle {}, !Mecanum {...}, !Omni {...} or !Unicycle {...}"),
 )
 LEGACY_STRINGS = {
     ("esc", "loop"): "write esc.loop as !Paper {}, !Sampled {sample_ratio: 10.0} or !Normalized {speed: 0.1}",

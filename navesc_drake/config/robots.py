@@ -1,7 +1,9 @@
 """Robot models as YAML variants of ``robot``: ``!Particle {}`` (the velocity-actuated probe itself),
-``!Mecanum {...}`` (the MPO-500) and ``!Omni {...}`` (the triple-omniwheel robot). A wheeled robot follows
+``!Mecanum {...}`` (the MPO-500), ``!Omni {...}`` (the triple-omniwheel robot), ``!Unicycle {...}`` (a
+differential drive, the TurtleBot3 Burger) and ``!Quadrotor {...}`` (Drake's). A holonomic robot follows
 the probe reference with v = v_ref + tracking_gain (q_ref - q) within its limits; ``geometry()`` gives its
-kinematics. A new robot is a spec and one ``wiring.robots.register_robot`` call."""
+kinematics. The unicycle steers a point ahead of its axle onto the same reference (``model.unicycle``).
+A new robot is a spec and one ``wiring.robots.register_robot`` call."""
 
 
 import dataclasses
@@ -10,10 +12,11 @@ import typing
 
 from ..model.footprint import Circle, Point, Rectangle
 from ..model.mecanum import LENGTH, WIDTH, mecanum_geometry
+from ..model import unicycle
 from ..model.omni import RADIUS, omni_geometry
 from ..model.wheel_geometry import WheelGeometry
 
-__all__ = ["FootprintSpec", "Mecanum", "Omni", "Particle", "Quadrotor", "RobotSpec"]
+__all__ = ["FootprintSpec", "Mecanum", "Omni", "Particle", "Quadrotor", "RobotSpec", "Unicycle"]
 
 FootprintSpec = typing.Union[Point, Circle, Rectangle]
 
@@ -135,4 +138,62 @@ class Quadrotor:
         return out + [(f"footprint.{f}", p) for f, p in _footprint_problems(self.footprint)]
 
 
-RobotSpec = typing.Union[Particle, Mecanum, Omni, Quadrotor]
+@dataclasses.dataclass
+class Unicycle:
+    """A differential-drive base (the TurtleBot3 Burger by default): wheels of ``wheel_radius`` a ``track``
+    apart, at most ``max_speed`` and ``max_turn_rate`` (the wheel limit both imply), the wheels' first-order
+    lag ``time_constant``. The paper's holonomic loop drives the point ``offset`` ahead of the axle onto its
+    reference, u = v_ref + tracking_gain (q_ref - q_b), by feedback linearisation; the sensor sits
+    ``sensor_offset`` ahead of the axle (0: on it); the footprint is centred on the axle. ``heading_deg``:
+    the heading at t = 0, when the point ``offset`` ahead starts on the reference. ``anti_windup``: cap the
+    ESC centre's speed at ``max_speed``. Planar only."""
+
+    name = "unicycle"
+    wheel_radius: float = unicycle.WHEEL_RADIUS  # TurtleBot3 Burger spec: 33 mm
+    track: float = unicycle.TRACK  # TurtleBot3 Burger spec: 160 mm between the wheels
+    max_speed: float = unicycle.MAX_SPEED  # TurtleBot3 Burger spec: 0.22 m/s
+    max_turn_rate: float = unicycle.MAX_TURN_RATE  # TurtleBot3 Burger spec: 2.84 rad/s
+    time_constant: float = 0.05  # our choice [s]: the wheel motors' lag, as the holonomic bases'
+    offset: float = 0.08  # our choice [m]: |u| = 0.22 m/s sideways turns it at 0.22 / 0.08 = 2.75 rad/s, its wheel limit's
+    sensor_offset: float = 0.08  # our choice [m]: the sensor on the steered point, so the ESC measures where it steers
+    tracking_gain: float = 4.0  # our choice [1/s]: as the holonomic bases'
+    heading_deg: float = 0.0  # our choice: along the dither's velocity at t = 0, alpha omega (1, 0)
+    anti_windup: bool = True  # our choice: the ESC centre no faster than max_speed
+    footprint: FootprintSpec = dataclasses.field(default_factory=lambda: Circle(unicycle.RADIUS))  # TurtleBot3 navigation: robot_radius 0.105 m
+
+    def drive(self) -> unicycle.DiffDrive:
+        """The model's DiffDrive."""
+        return unicycle.DiffDrive(self.wheel_radius, self.track, self.max_speed, self.max_turn_rate,
+                                  self.time_constant)
+
+    def geometry(self) -> WheelGeometry:
+        """The robot's WheelGeometry (two wheels, no lateral motion: its limits and summary)."""
+        return self.drive().wheel_geometry()
+
+    def start_pose(self, q0) -> tuple:
+        """The axle's (x, y, theta) at t = 0: the point ``offset`` ahead of it on q0."""
+        return unicycle.start_pose(q0, math.radians(self.heading_deg), self.offset)
+
+    def problems(self) -> list[tuple[str, str]]:
+        """(field, problem) for every value that cannot make this robot."""
+        out = []
+        for name in ("wheel_radius", "track", "max_speed", "max_turn_rate", "time_constant"):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v > 0):
+                out.append((name, f"must be positive, got {v:g}"))
+        if not (math.isfinite(self.offset) and 1e-3 <= self.offset <= 10.0):
+            out.append(("offset", f"must be from 1e-3 to 10 m ahead of the axle (feedback linearisation divides by it), "
+                                  f"got {self.offset:g}"))
+        if not (math.isfinite(self.sensor_offset) and abs(self.sensor_offset) <= 10.0):
+            out.append(("sensor_offset", f"must be within 10 m of the axle, got {self.sensor_offset:g}"))
+        if not (math.isfinite(self.tracking_gain) and self.tracking_gain >= 0):
+            out.append(("tracking_gain", f"must be >= 0 (0: feed-forward only), got {self.tracking_gain:g}"))
+        if not math.isfinite(self.heading_deg):
+            out.append(("heading_deg", "must be finite"))
+        if isinstance(self.footprint, Point):
+            out.append(("footprint", "a unicycle's footprint has extent about its axle (its sensor is elsewhere): "
+                                     "!Circle {radius} or !Rectangle {length, width}"))
+        return out + [(f"footprint.{f}", p) for f, p in _footprint_problems(self.footprint)]
+
+
+RobotSpec = typing.Union[Particle, Mecanum, Omni, Quadrotor, Unicycle]

@@ -257,10 +257,13 @@ def _check_simulator(c: _Checker, sc) -> None:
 
 
 def _check_footprint(c: _Checker, sc) -> None:
-    """The robot's real footprint at t = 0 (centred on q(0) = start + alpha z(0)) clear of everything."""
+    """The robot's real footprint at t = 0 (centred on q(0) = start + alpha z(0), or where the robot's
+    ``start_pose`` puts its centre for q(0)) clear of everything."""
     world = sc.make_world()
     q0 = [sc.start[0], sc.start[1] - sc.esc.alpha] + list(sc.start[2:])
     heading = math.radians(getattr(sc.robot, "heading_deg", 0.0))
+    if hasattr(sc.robot, "start_pose") and sc.dimension == 2:  # a unicycle: its axle behind the steered point
+        *q0, heading = sc.robot.start_pose(q0)
     rows = clearance_rows_of(sc.make_footprint(), world, np.array([q0]), np.array([heading]))
     for row, d in enumerate(rows[:, 0]):
         if d <= 0:
@@ -343,7 +346,7 @@ def _check_space(c: _Checker, sc) -> None:
     if sc.dimension == 2:
         return
     if sc.make_geometry() is not None:
-        c.fail("robot", f"!{type(sc.robot).__name__} is a planar wheeled base; in space the robot is !Particle {{}}")
+        c.fail("robot", f"!{type(sc.robot).__name__} is a planar wheeled base; in space the robot is !Particle {{}} or !Quadrotor {{...}}")
     if sc.esc.is_normalized:
         c.fail("esc.loop", f"!{type(sc.esc.loop).__name__} is planar for now; in space the loop is !Paper {{}} "
                "or !Sampled {sample_ratio}")

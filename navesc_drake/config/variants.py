@@ -23,7 +23,7 @@ import types
 import typing
 
 from .esc import EscConfig
-from .robots import Mecanum, Omni, _Wheeled
+from .robots import Mecanum, Omni, Unicycle, _Wheeled
 from .scenario import NavigationConfig, Scenario, WorldConfig
 from .sweep_spec import GridConfig
 
@@ -36,7 +36,7 @@ KINDS = {
     "demodulation": ((EscConfig, "demodulation"),),
     "k_policy": ((NavigationConfig, "k_policy"), (GridConfig, "k_policy")),
     "detection": ((Scenario, "detection"),),
-    "footprint": ((_Wheeled, "footprint"), (Mecanum, "footprint"), (Omni, "footprint")),
+    "footprint": ((_Wheeled, "footprint"), (Mecanum, "footprint"), (Omni, "footprint"), (Unicycle, "footprint")),
 }
 
 

@@ -2,7 +2,8 @@
 
 Wheel speeds w = W (v_bx, v_by, Omega) for the body twist, and the twist of given wheel speeds by the
 pseudo-inverse W^+. The linear limit is either on the norm of the velocity (``limit_kind`` "norm") or on
-each world axis ("axes").
+each world axis ("axes"). A differential drive (``model.unicycle``) is the case of two wheels whose W has
+no lateral column: W^+ gives it no lateral velocity.
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ class WheelGeometry:
     limit_kind: str  # "norm" or "axes"
     time_constant: float  # s, first-order wheel-speed response
     heading_gain: float  # 1/s
+    turn_limit: float | None = None  # rad/s, a limit of |Omega| of its own (the differential drive's), or None
 
     @property
     def n_wheels(self) -> int:

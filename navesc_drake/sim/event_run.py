@@ -218,9 +218,12 @@ class _Runner:
 
     def _clearance_rows(self, p: dict) -> np.ndarray:
         """The footprint's clearance to each real shape (rows: the wall, then the obstacles) at the
-        positions ``p`` ({q, pose}): signed distances, which change no faster than the footprint moves."""
+        positions ``p`` ({q, pose}): signed distances, which change no faster than the footprint moves. A
+        wheeled robot's footprint is centred on its pose (a unicycle's sensor q is ahead of its axle)."""
         q, pose = p[Port.Q], p[Port.POSE]
-        return clearance_rows_of(self.footprint, self.world, q, None if pose is None else pose[:, 2])
+        if pose is None:
+            return clearance_rows_of(self.footprint, self.world, q)
+        return clearance_rows_of(self.footprint, self.world, pose[:, :2], pose[:, 2])
 
     def _lipschitz(self, B, X, F, starts) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
         """(bounds on |c'|, jumps of c, bounds on |q''| or None) of every clearance c on each interval of the

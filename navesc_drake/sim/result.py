@@ -6,7 +6,7 @@ import dataclasses
 
 import numpy as np
 
-__all__ = ["Result", "summarize", "time_to_reach"]
+__all__ = ["Result", "limit_tolerance", "summarize", "time_to_reach"]
 
 
 @dataclasses.dataclass
@@ -98,6 +98,14 @@ def _norms(v: np.ndarray) -> np.ndarray:
     return np.hypot(v[:, 0], v[:, 1]) if v.shape[1] == 2 else np.linalg.norm(v, axis=1)
 
 
+def limit_tolerance(scenario) -> float:
+    """The relative tolerance of the limit checks at the logged samples: 1e-9, or under error control the
+    integrator's own accuracy (a first-order wheel lag riding a saturated command passes its limit by the
+    integration error, not by its equation: w' = (w_cmd - w) / tau < 0 above |w_cmd| <= w_max)."""
+    s = scenario.simulator
+    return max(1e-9, float(s.accuracy)) if s.use_error_control else 1e-9
+
+
 def _robot_summary(result: Result) -> dict:
     sc = result.scenario
     g = sc.make_geometry()
@@ -106,6 +114,11 @@ def _robot_summary(result: Result) -> dict:
     v_norm = float(np.max(np.hypot(vx, vy)))
     v_axes = float(max(np.max(np.abs(vx)), np.max(np.abs(vy))))
     v_peak = v_norm if g.limit_kind == "norm" else v_axes
+    turn = float(np.max(np.abs(np.asarray(result.wheel_speeds) @ g.W_plus[2])))
+    tol = limit_tolerance(sc)
+    within = w_max <= g.max_wheel_speed * (1 + tol) and v_peak <= g.linear_limit * (1 + max(tol, 1e-6))
+    if g.turn_limit is not None:
+        within = within and turn <= g.turn_limit * (1 + max(tol, 1e-6))
     return {
         "model": sc.robot.name,
         "footprint": sc.make_footprint().describe(),
@@ -115,7 +128,10 @@ def _robot_summary(result: Result) -> dict:
         "max_axis_speed_m_s": v_axes,
         "linear_limit_m_s": g.linear_limit,
         "linear_limit_kind": g.limit_kind,
-        "limits_respected": bool(w_max <= g.max_wheel_speed * (1 + 1e-9) and v_peak <= g.linear_limit * (1 + 1e-6)),
+        "max_turn_rate_rad_s": turn,
+        "turn_rate_limit_rad_s": g.turn_limit,
+        "limits_respected": bool(within),
+        "limits_tolerance_rel": tol,
         "anti_windup": sc.robot.anti_windup,
     }
 

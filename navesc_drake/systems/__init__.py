@@ -1,7 +1,7 @@
 """The paper's blocks as Drake LeafSystems, one per module, each with named ports and its equation in its
 docstring: ``sensing`` (source sensor, navigation function, log barrier, obstacle detector, collision
 monitor), ``esc`` (high-pass filters, demodulator-integrators, averaged model) and ``plants`` (particle,
-wheeled base, tracking controller). The model systems are scalar-generic (float, AutoDiffXd, Expression);
+wheeled base, tracking controller, differential drive and its offset-point controller). The model systems are scalar-generic (float, AutoDiffXd, Expression);
 the event-driven detector and monitor are float only. The systems know nothing of each other: the builders
 in ``navesc_drake.wiring`` connect them."""
 
@@ -12,8 +12,10 @@ from .esc.discrete_high_pass_filter import DiscreteHighPassFilter, DiscreteHighP
 from .esc.high_pass_filter import HighPassFilter, HighPassFilter_
 from .esc.normalized_demodulator_integrator import NormalizedDemodulatorIntegrator, NormalizedDemodulatorIntegrator_
 from .plants.base_command import BaseCommand, BaseCommand_
+from .plants.offset_point_controller import OffsetPointController, OffsetPointController_
 from .plants.particle_plant import ParticlePlant, ParticlePlant_
 from .plants.tracking_controller import TrackingController, TrackingController_
+from .plants.unicycle_plant import UnicyclePlant, UnicyclePlant_
 from .plants.wheeled_plant import WheeledPlant, WheeledPlant_
 from .sensing.collision_monitor import CollisionMonitor
 from .sensing.log_barrier import LogBarrier, LogBarrier_
@@ -27,7 +29,7 @@ __all__ = [
     "DemodulatorIntegrator_", "DiscreteDemodulatorIntegrator", "DiscreteDemodulatorIntegrator_",
     "DiscreteHighPassFilter", "DiscreteHighPassFilter_", "HighPassFilter", "HighPassFilter_", "LogBarrier",
     "LogBarrier_", "MapState", "NavigationFunction", "NavigationFunction_", "NormalizedDemodulatorIntegrator",
-    "NormalizedDemodulatorIntegrator_", "ObstacleDetector", "ParticlePlant", "ParticlePlant_", "SourceSensor",
+    "NormalizedDemodulatorIntegrator_", "ObstacleDetector", "OffsetPointController", "OffsetPointController_", "ParticlePlant", "ParticlePlant_", "SourceSensor",
     "SourceSensor_", "SourceTrajectory", "SourceTrajectory_", "TrackingController", "TrackingController_",
-    "WheeledPlant", "WheeledPlant_",
+    "UnicyclePlant", "UnicyclePlant_", "WheeledPlant", "WheeledPlant_",
 ]

@@ -14,13 +14,15 @@ from pydrake.examples import QuadrotorPlant
 from pydrake.systems.controllers import LinearQuadraticRegulator
 from pydrake.systems.primitives import Linearize
 
-from ..config.robots import Mecanum, Omni, Particle, Quadrotor
+from ..config.robots import Mecanum, Omni, Particle, Quadrotor, Unicycle
 from ..config.variants import register_variant
 from ..model.dither import max_dither_acceleration, max_dither_speed
 from ..systems.plants.base_command import BaseCommand
+from ..systems.plants.offset_point_controller import OffsetPointController
 from ..systems.plants.particle_plant import ParticlePlant
 from ..systems.plants.quadrotor import QuadrotorPosition, QuadrotorTracker
 from ..systems.plants.tracking_controller import TrackingController
+from ..systems.plants.unicycle_plant import UnicyclePlant
 from ..systems.plants.wheeled_plant import WheeledPlant
 from .names import Port, System
 
@@ -29,12 +31,13 @@ __all__ = ["MOTIONS", "Motion", "Plant", "ROBOT_BUILDERS", "add_plant", "motion"
 
 @dataclasses.dataclass
 class Plant:
-    """Handles of an added plant: its systems and the ports the loop and the loggers read."""
+    """Handles of an added plant: its systems and the ports the loop and the loggers read. ``q`` is where
+    the robot measures (the sensor); ``pose`` (for a wheeled robot) places its footprint."""
 
     plant: object
     q: object  # OutputPort: the robot's position
     tracker: object = None  # the TrackingController of a wheeled robot
-    pose: object = None  # OutputPort (x, y, theta), wheeled robots only
+    pose: object = None  # OutputPort (x, y, theta), wheeled robots only: the footprint's centre and heading
     wheel_speeds: object = None  # OutputPort, wheeled robots only
     command: object = None  # the BaseCommand of a wheeled robot
     extras: tuple = ()  # systems that belong with the plant (the compiled path groups them with it)
@@ -97,7 +100,8 @@ ROBOT_BUILDERS = {Particle: _add_particle, Mecanum: _add_wheeled, Omni: _add_whe
 @dataclasses.dataclass(frozen=True)
 class Motion:
     """Where a run's position lives in the continuous state, for a bound on its speed between step ends:
-    the first two state components of the system ``leaf`` move as q does, less a motion of speed at most
+    the first two state components of the system ``leaf`` move as the footprint's centre does (q, or a
+    wheeled robot's pose: a unicycle's axle), less a motion of speed at most
     ``extra_speed`` that is no state (the probe loop's dither: q = p_hat + alpha z(omega t), |d(alpha z)/dt|
     = alpha omega); with ``heading`` the third component is the heading theta. ``limits``: (speed, turn
     rate) the robot cannot exceed (a wheeled base, every wheel within its limit), or None where the
@@ -130,6 +134,21 @@ def _quadrotor_motion(robot, esc, probe_loop: bool, prefix: str = "", dimension:
 MOTIONS = {Particle: _particle_motion, Mecanum: _wheeled_motion, Omni: _wheeled_motion, Quadrotor: _quadrotor_motion}
 
 
+def _add_unicycle(builder: DiagramBuilder, robot, integrator, q0, prefix: str) -> Plant:
+    """The UnicyclePlant, its axle behind q0 so that the steered point starts on the reference, driven by
+    an OffsetPointController on that point; the sensor (``q``) where the spec puts it."""
+    plant = builder.AddNamedSystem(prefix + robot.name,
+                                   UnicyclePlant(robot.drive(), robot.start_pose(q0), robot.sensor_offset))
+    tracker = builder.AddNamedSystem(prefix + System.TRACKING_CONTROLLER,
+                                     OffsetPointController(robot.tracking_gain, robot.offset))
+    builder.Connect(integrator.GetOutputPort(Port.REFERENCE), tracker.GetInputPort(Port.REFERENCE))
+    builder.Connect(integrator.GetOutputPort(Port.REFERENCE_VELOCITY), tracker.GetInputPort(Port.REFERENCE_VELOCITY))
+    builder.Connect(plant.GetOutputPort(Port.POSE), tracker.GetInputPort(Port.POSE))
+    builder.Connect(tracker.GetOutputPort(Port.TWIST), plant.GetInputPort(Port.TWIST))
+    return Plant(plant, plant.GetOutputPort(Port.Q), tracker, plant.GetOutputPort(Port.POSE),
+                 plant.GetOutputPort(Port.WHEEL_SPEEDS))
+
+
 def register_robot(spec: type, add, moving) -> type:
     """Register the robot ``spec`` (a dataclass with ``name``, ``footprint``, ``anti_windup`` and
     ``geometry()``): its YAML tag ``!{spec.__name__}`` in ``robot``, its builder ``add(builder, robot,
@@ -139,6 +158,9 @@ def register_robot(spec: type, add, moving) -> type:
     ROBOT_BUILDERS[spec] = add
     MOTIONS[spec] = moving
     return spec
+
+
+register_robot(Unicycle, _add_unicycle, _wheeled_motion)
 
 
 def motion(robot, esc, probe_loop: bool = False, prefix: str = "", dimension: int = 2) -> Motion:
