@@ -65,6 +65,7 @@ BAD = {
     "shifted start time": ("simulator: {start_time: -5}\n", "simulator.start_time: runs start at t = 0"),
     "footprint touches at t = 0": ("world: {obstacles: [{center: [0.6, 2.4], radius: 0.2}]}\nrobot: !Mecanum {}\n",
                                    "start: the robot at t = 0"),
+    "unicycle steering its axle": ("robot: !Unicycle {offset: 0.0}\n", "robot.offset: must be from 1e-3 to 10 m ahead"),
     "inflated map overlaps": ("world: {obstacles: [{center: [1, 0], radius: 0.3}, {center: [1.8, 0], radius: 0.3}]}\n"
                               "navigation: {inflation: 0.15}\n", "inflated by navigation.inflation overlaps"),
     "k too large": ("navigation: {k: 400}\n", "navigation.k: at most 100"),

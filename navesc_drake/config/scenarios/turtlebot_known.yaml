@@ -36,7 +36,7 @@ navigation:
   k_policy: !Fixed {}       # paper: k = 5 in the known runs
   inflation: 0.105          # our choice: obstacles inflated by the Burger's footprint radius
   bumpless: true            # our choice (no map update happens here)
-robot: !Unicycle            # TurtleBot3 Burger
+robot: !Unicycle            # TurtleBot3 spec: the ROBOTIS TurtleBot3 Burger, a differential drive
   wheel_radius: 0.033       # TurtleBot3 spec: 33 mm
   track: 0.160              # TurtleBot3 spec: 160 mm between the wheels
   max_speed: 0.22           # TurtleBot3 spec: 0.22 m/s
@@ -48,8 +48,8 @@ robot: !Unicycle            # TurtleBot3 Burger
   heading_deg: 0.0          # our choice: along the dither's velocity at t = 0
   anti_windup: true         # our choice: the ESC centre no faster than 0.22 m/s (measured: without it the
                             # robot never reaches: 4.87 m from the source at 250 s, the centre outrunning it)
-  footprint: !Circle
-    radius: 0.105           # TurtleBot3 navigation configuration: robot_radius 0.105 m
+  footprint: !Circle        # TurtleBot3 spec: a disc about the axle
+    radius: 0.105           # TurtleBot3 spec: its navigation configuration, robot_radius 0.105 m
 start: [2.0, 6.0]           # paper: the starting point (2.0, 6.0)
 duration: 250.0           # our choice: long enough for the run to settle
 goal_tolerance: 0.105       # our choice: the ESC centre within the footprint's radius of the source

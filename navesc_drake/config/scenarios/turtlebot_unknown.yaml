@@ -39,7 +39,7 @@ navigation:
   bumpless: true            # our choice: the filter does not see the jump of phi at a map update
 detection: !Proximity       # paper: "when a new obstacle is found, the NF is updated"; how is not given
   range: 1.5                # our choice: 1.5 m from the real boundary to the sensor, as mecanum_unknown
-robot: !Unicycle            # TurtleBot3 Burger
+robot: !Unicycle            # TurtleBot3 spec: the ROBOTIS TurtleBot3 Burger, a differential drive
   wheel_radius: 0.033       # TurtleBot3 spec: 33 mm
   track: 0.160              # TurtleBot3 spec: 160 mm between the wheels
   max_speed: 0.22           # TurtleBot3 spec: 0.22 m/s
@@ -51,8 +51,8 @@ robot: !Unicycle            # TurtleBot3 Burger
   heading_deg: 0.0          # our choice: along the dither's velocity at t = 0
   anti_windup: true         # our choice: the ESC centre no faster than 0.22 m/s (measured: without it the
                             # robot never reaches: 5.33 m from the source at 250 s, the centre outrunning it)
-  footprint: !Circle
-    radius: 0.105           # TurtleBot3 navigation configuration: robot_radius 0.105 m
+  footprint: !Circle        # TurtleBot3 spec: a disc about the axle
+    radius: 0.105           # TurtleBot3 spec: its navigation configuration, robot_radius 0.105 m
 start: [2.0, 6.0]           # paper: the starting point (2.0, 6.0)
 duration: 250.0           # our choice: long enough for the run to settle
 goal_tolerance: 0.105       # our choice: the ESC centre within the footprint's radius of the source
