@@ -262,3 +262,28 @@ def test_space_animation_poses_the_quadrotors_airframe():
     assert np.allclose(np.linalg.norm(rotors[0] - (r.q[i] + L * R[:, 0]), axis=1), 0.4 * L)  # the rotor disc
     assert np.hypot(*r.attitude[i, :2]) > 0.05  # a banked pose: R is not the identity
     plt.close(scene.fig)
+
+
+def test_unicycle_replay_and_animation_draw_it_about_its_axle_with_its_heading(tmp_path):
+    """The TurtleBot's disc and heading bar posed by its logged pose: the axle, 0.08 m behind the sensor q
+    (the csv's x, y), turned by the logged heading about the plane's normal."""
+    code = main(["run", "turtlebot_known", "--duration", "15", "--out", str(tmp_path / "run"), "--quiet",
+                 "--html", str(tmp_path / "u.html"), "--animate", str(tmp_path / "u.gif")])
+    assert code == 0 and Image.open(tmp_path / "u.gif").n_frames > 10
+    commands = _commands((tmp_path / "u.html").read_text())
+    objects = {c["path"] for c in commands if c["type"] == "set_object"}
+    robot = "/drake/run/robot"
+    assert {f"{robot}/body", f"{robot}/heading"} <= objects
+    clip = next(a["clip"] for c in commands if c["type"] == "set_animation" for a in c["animations"]
+                if a["path"] == robot)
+    tracks = {tr["name"]: {k["time"]: np.array(k["value"]) for k in tr["keys"]} for tr in clip["tracks"]}
+    csv = np.genfromtxt(tmp_path / "run" / "trajectory.csv", delimiter=",", names=True)
+    assert np.ptp(csv["heading"]) > 1.0  # it turns: the check below compares real headings
+    for frame, position in tracks[".position"].items():
+        row = int(np.argmin(np.abs(csv["t"] - frame / clip["fps"])))
+        h = csv["heading"][row]
+        axle = (csv["x"][row] - 0.08 * np.cos(h), csv["y"][row] - 0.08 * np.sin(h))
+        assert np.allclose(position, [axle[0], 0.0, axle[1]], atol=1e-8)
+        x, y, z, w = tracks[".quaternion"][frame]
+        assert abs(2 * np.arctan2(-y, w) - h) % (2 * np.pi) == pytest.approx(0.0, abs=1e-6) or \
+            abs(abs(2 * np.arctan2(-y, w) - h) % (2 * np.pi) - 2 * np.pi) < 1e-6

@@ -126,9 +126,14 @@ def animate(result, path, frames: int | None = None, fps: int = 12, grid: int = 
         ax.plot(result.p_hat[: i + 1, 0], result.p_hat[: i + 1, 1], "k-", lw=1.2, label=r"ESC centre $\hat p$")
         ax.plot(result.q[: i + 1, 0], result.q[: i + 1, 1], "-", color="0.5", lw=0.4, alpha=0.7)
         heading = result.pose[i, 2] if result.pose is not None else 0.0
-        body = sc.make_footprint().outline(result.q[i, 0], result.q[i, 1], heading)
+        cx, cy = result.pose[i, :2] if result.pose is not None else result.q[i]  # a unicycle's axle, behind q
+        footprint = sc.make_footprint()
+        body = footprint.outline(cx, cy, heading)
         if len(body) > 1:
             ax.fill(body[:, 0], body[:, 1], color="tab:orange", alpha=0.8, zorder=5)
+            nose = getattr(footprint, "length", 2 * footprint.radius) / 2  # the heading: centre to the front
+            ax.plot([cx, cx + nose * np.cos(heading)], [cy, cy + nose * np.sin(heading)], "-", color="0.15",
+                    lw=1.5, zorder=6)
         ax.plot(result.q[i, 0], result.q[i, 1], "o", color="tab:orange", ms=4, zorder=6)
         ax.plot(*result.source[i], "o", mfc="none", mec="tab:green", ms=9, mew=2, zorder=6)
         ax.set_title(f"{name}   t = {t:6.1f} s   k = {m.k:g}", fontsize=9, **props)

@@ -4,7 +4,7 @@ Built from the logged Result, so it works for every implementation (compiled inc
 run is Meshcat's 2-D view (``Set2dRenderMode``: world x to the right, world z up, so a point (x, y) of the
 run is drawn at (x, 0, y)). The page shows the wall and the true obstacles as outlines, the agent's map
 filled (each entry appearing at its discovery, replaced when the lidar refits it), the lidar's hits, the
-robot with its footprint and heading, the ESC centre p_hat, the source, and the trail of p_hat growing
+robot with its footprint and heading (about its pose: a unicycle's axle, its sensor ahead), the ESC centre p_hat, the source, and the trail of p_hat growing
 behind it (the robot itself circles p_hat with the dither). The animation is Meshcat's recording (``StartRecording`` / ``PublishRecording``), sampled at
 ``fps`` frames per simulated second and played at real time; ``StaticHtml()`` inlines the viewer, so the
 file opens offline.
@@ -154,9 +154,10 @@ def _frames(result, fps: float) -> np.ndarray:
 
 def _record_motion(meshcat: Meshcat, result, fps: float, trail_segments: int) -> None:
     heading = result.pose[:, 2] if result.pose is not None else np.zeros(len(result.t))
+    centre = result.pose[:, :2] if result.pose is not None else result.q  # a unicycle's axle, behind its sensor q
     for i in _frames(result, fps):
         t = float(result.t[i])
-        meshcat.SetTransform(f"{ROOT}/robot", _at(result.q[i, 0], result.q[i, 1], heading[i]), t)
+        meshcat.SetTransform(f"{ROOT}/robot", _at(centre[i, 0], centre[i, 1], heading[i]), t)
         meshcat.SetTransform(f"{ROOT}/p_hat", _at(result.p_hat[i, 0], result.p_hat[i, 1]), t)
         meshcat.SetTransform(f"{ROOT}/source", _at(result.source[i, 0], result.source[i, 1]), t)
     edges = np.linspace(0, len(result.t) - 1, trail_segments + 1).astype(int)
