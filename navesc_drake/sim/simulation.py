@@ -56,7 +56,7 @@ __all__ = ["CAPABILITIES", "IMPLEMENTATIONS", "Result", "implementation_for", "s
 IMPLEMENTATIONS = ("fast", "modular")
 
 # The one table that decides the path: what the compiled path needs of a scenario, each a check that returns
-# why the scenario fails it (None: it passes). Every robot, ESC loop, demodulation, k policy, detection
+# why the scenario fails it (None: it passes). Every robot (the unicycle included), ESC loop, demodulation, k policy, detection
 # model, moving source and measurement noise compiles; a shape compiles when its beta evaluates on
 # symbolic Expressions (``can_compile``). Two loops in one Diagram (``simulate_continuous_and_discrete``)
 # run modular.
