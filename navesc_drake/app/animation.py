@@ -80,6 +80,19 @@ def _animate_space(result, path: Path, writer, frames: int | None) -> int:
     return len(scene.samples)
 
 
+def _draw_robot(ax, footprint, result, i: int) -> None:
+    """The footprint about the robot's pose at sample i (a unicycle's axle, behind its sensor q), with a
+    bar from its centre to its front for the heading."""
+    heading = result.pose[i, 2] if result.pose is not None else 0.0
+    cx, cy = result.pose[i, :2] if result.pose is not None else result.q[i]
+    body = footprint.outline(cx, cy, heading)
+    if len(body) > 1:
+        ax.fill(body[:, 0], body[:, 1], color="tab:orange", alpha=0.8, zorder=5)
+        nose = getattr(footprint, "length", 2 * footprint.radius) / 2
+        ax.plot([cx, cx + nose * np.cos(heading)], [cy, cy + nose * np.sin(heading)], "-", color="0.15",
+                lw=1.5, zorder=6)
+
+
 def animate(result, path, frames: int | None = None, fps: int = 12, grid: int = 120) -> int:
     """Write the animation of ``result`` to ``path`` (.gif or .mp4): the planar one (level sets of phi),
     or for a run in space the 3-D one of ``space_animation``.
@@ -125,15 +138,7 @@ def animate(result, path, frames: int | None = None, fps: int = 12, grid: int = 
         draw_world(ax, world)
         ax.plot(result.p_hat[: i + 1, 0], result.p_hat[: i + 1, 1], "k-", lw=1.2, label=r"ESC centre $\hat p$")
         ax.plot(result.q[: i + 1, 0], result.q[: i + 1, 1], "-", color="0.5", lw=0.4, alpha=0.7)
-        heading = result.pose[i, 2] if result.pose is not None else 0.0
-        cx, cy = result.pose[i, :2] if result.pose is not None else result.q[i]  # a unicycle's axle, behind q
-        footprint = sc.make_footprint()
-        body = footprint.outline(cx, cy, heading)
-        if len(body) > 1:
-            ax.fill(body[:, 0], body[:, 1], color="tab:orange", alpha=0.8, zorder=5)
-            nose = getattr(footprint, "length", 2 * footprint.radius) / 2  # the heading: centre to the front
-            ax.plot([cx, cx + nose * np.cos(heading)], [cy, cy + nose * np.sin(heading)], "-", color="0.15",
-                    lw=1.5, zorder=6)
+        _draw_robot(ax, sc.make_footprint(), result, i)
         ax.plot(result.q[i, 0], result.q[i, 1], "o", color="tab:orange", ms=4, zorder=6)
         ax.plot(*result.source[i], "o", mfc="none", mec="tab:green", ms=9, mew=2, zorder=6)
         ax.set_title(f"{name}   t = {t:6.1f} s   k = {m.k:g}", fontsize=9, **props)
