@@ -184,3 +184,16 @@ def test_the_probe_follows_the_newton_perturbation():
     t = 0.0123
     S = newton_perturbation(OMEGA, t, 3)
     assert S == pytest.approx((math.sin(OMEGA * t), -math.cos(1.5 * OMEGA * t), math.sin(2.25 * OMEGA * t)))
+
+
+def test_the_newton_loop_refuses_the_gradient_flows_averaged_model_beside_it(tmp_path):
+    """Its average is e' = -K e, not the AveragedModel's flow: side by side is refused in one line, exit 2."""
+    import subprocess
+    import sys
+
+    out = tmp_path / "run"
+    r = subprocess.run([sys.executable, "-m", "navesc_drake", "run", "particle_newton", "--with-averaged",
+                        "--out", str(out)], capture_output=True, text=True)
+    assert r.returncode == 2 and not out.exists()
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and "esc.loop: !Newton has no averaged model" in lines[0]

@@ -7,11 +7,12 @@ import dataclasses
 
 from pydrake.systems.framework import DiagramBuilder
 
+from ..errors import ScenarioError
 from ..systems.esc.averaged_model import AveragedModel
 from ..systems.sensing.navigation_function import NavigationFunction
 from ..systems.sensing.source_sensor import SourceSensor
 from .esc_loop import anti_windup_limit
-from .loops import add_filter_input
+from .loops import add_filter_input, loop_builder
 from .names import Port, System
 
 __all__ = ["AveragedLoop", "add_averaged_model"]
@@ -40,6 +41,9 @@ def add_averaged_model(builder: DiagramBuilder, scenario, prefix: str = System.A
         The AveragedLoop handles; its systems are named with ``prefix``.
     """
     e = scenario.esc
+    if not loop_builder(e.loop).averaged:
+        raise ScenarioError(f"!{type(e.loop).__name__} has no averaged model to run beside it (its average is "
+                            "not the gradient flow of the AveragedModel)", "esc.loop", scenario.name)
     sensor = builder.AddNamedSystem(prefix + System.SOURCE_SENSOR, SourceSensor(scenario.make_source_field()))
     nav = builder.AddNamedSystem(prefix + System.NAVIGATION_FUNCTION, NavigationFunction(scenario.make_obstacle_map()))
     cap = anti_windup_limit(scenario)  # as the loop's own integrator: the speed no faster than the robot

@@ -30,12 +30,15 @@ class LoopBuilder:
     ``systems(esc, start, max_speed)`` returns the (filter, integrator) pair for the EscConfig ``esc``, the
     centre's start and the anti-windup cap (None: no cap); ``uses_barrier``: the filter reads a LogBarrier's
     psi of the measurement instead of the measurement itself; ``speed_from_C``: the centre moves as
-    |p_hat'| <= |C| |z| |e| (the paper's integrator; the runner bounds the probe's speed from it).
+    |p_hat'| <= |C| |z| |e| (the paper's integrator; the runner bounds the probe's speed from it);
+    ``averaged``: the AveragedModel (the gradient flow K [I + (h/omega) J] grad phi) is this loop's average,
+    so it can run beside it.
     """
 
     systems: Callable
     uses_barrier: bool = False
     speed_from_C: bool = True
+    averaged: bool = True
 
 
 def _paper(esc, start, max_speed):
@@ -70,7 +73,7 @@ LOOP_BUILDERS: dict[type, LoopBuilder] = {
     Paper: LoopBuilder(_paper),
     Sampled: LoopBuilder(_sampled),
     Normalized: LoopBuilder(_normalized, uses_barrier=True),
-    Newton: LoopBuilder(_newton, speed_from_C=False),
+    Newton: LoopBuilder(_newton, speed_from_C=False, averaged=False),
 }
 
 
