@@ -186,14 +186,13 @@ def test_the_probe_follows_the_newton_perturbation():
     assert S == pytest.approx((math.sin(OMEGA * t), -math.cos(1.5 * OMEGA * t), math.sin(2.25 * OMEGA * t)))
 
 
-def test_the_newton_loop_refuses_the_gradient_flows_averaged_model_beside_it(tmp_path):
+def test_the_newton_loop_refuses_the_gradient_flows_averaged_model_beside_it(tmp_path, capsys):
     """Its average is e' = -K e, not the AveragedModel's flow: side by side is refused in one line, exit 2."""
-    import subprocess
-    import sys
+    from navesc_drake.app.cli import main
 
     out = tmp_path / "run"
-    r = subprocess.run([sys.executable, "-m", "navesc_drake", "run", "particle_newton", "--with-averaged",
-                        "--out", str(out)], capture_output=True, text=True)
-    assert r.returncode == 2 and not out.exists()
-    lines = r.stderr.strip().splitlines()
+    code = main(["run", "particle_newton", "--with-averaged", "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 2 and not out.exists()
+    lines = err.strip().splitlines()
     assert len(lines) == 1 and "esc.loop: !Newton has no averaged model" in lines[0]

@@ -301,6 +301,7 @@ def test_the_sampled_loop_in_space_approaches_the_continuous_one_as_one_over_the
     assert -1.2 < slope < -0.8, (slope, devs)
 
 
+@pytest.mark.slow
 def test_the_adaptive_k_finds_a_spurious_minimum_behind_a_sphere_and_the_k_that_removes_it():
     """A source elongated across an obstacle's axis (q = (1, 2.5, 2.5), a sphere of radius 0.5 at 0.9 m on
     x): for small k phi has a minimum behind the sphere, on its axis by symmetry; ``adaptive_k`` gives the
