@@ -46,7 +46,7 @@ h = omega / 2.
 The filter. e is y through s / (s + h), which passes a component at nu with gain |F(nu)| = nu / sqrt(nu^2 +
 h^2) and lead lambda(nu) = atan(h / nu). The paper's M and N assume it passes the perturbation unchanged;
 we demodulate each term with the filter's response at its own frequency (our choice), so that the
-averages are exact for any h:
+averages are exact for any h::
 
     M_i    = (2 / (a |F(omega_i)|)) sin(theta_i + lambda(omega_i))
     N_ii   = -(8 / (a^2 |F(2 omega_i)|)) cos(2 theta_i + lambda(2 omega_i))

@@ -3,7 +3,7 @@
 
 With the perturbation S(t) = (sin omega_1 t, -cos omega_2 t[, sin omega_3 t]), omega_i = r_i omega, and the
 demodulations M(t), N(t) of ``model.newton`` (the paper's, each term divided by the high-pass filter's
-response at its frequency):
+response at its frequency)::
 
     G      = M(t) e                                       (gradient estimate, n)
     H^     = N(t) e                                       (Hessian estimate, symmetric n x n)
