@@ -163,7 +163,7 @@ def ellipsoid_distance(semi_axes, y) -> np.ndarray:
     r = np.array([(e0 / e2) ** 2, (e1 / e2) ** 2, 1.0])
     lo = z[:, 2] - 1.0
     hi = np.where(g < 0, 0.0, np.linalg.norm(r * z, axis=1) - 1.0)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # a spheroid's d0 or d1 is 0
         for _ in range(BISECTIONS):
             mid = 0.5 * (lo + hi)
             f = np.sum((r * z / (mid[:, None] + r)) ** 2, axis=1) - 1.0
