@@ -82,3 +82,52 @@ def test_a_group_repeating_a_large_subexpression_computes_it_once_and_integrates
     xc[offset : offset + 3] = x0
     final = run(compiled.diagram, xc, 0)[offset : offset + 3]
     assert np.abs(final - run(diagram, x0, 0)).max() < 1e-12
+
+
+def test_a_lifted_subexpression_reading_an_input_and_a_parameter_is_wired_and_parameterised():
+    """The shared values read the group's input and a symbolic parameter: the shared system is fed the
+    state and that input, holds the parameter too, and a parameter written through ``parameter_systems``
+    reaches both (the run equals the original's with the same parameter, to 1e-12)."""
+    x = MakeVectorContinuousVariable(3, "leaf_x")
+    u = MakeVectorContinuousVariable(1, "leaf_u")
+    theta = MakeVectorContinuousVariable(1, "leaf_p")
+    g = sin(_big(x) * (u[0] + theta[0]))  # one node: the shared value reads the input and the parameter
+    leaf = SymbolicVectorSystem(state=x, input=u, parameter=theta, output=x,
+                                dynamics=[-x[i] + 1e-2 * (i + 1) * g for i in range(3)])
+    builder = DiagramBuilder()
+    source = builder.AddNamedSystem("source", ConstantVectorSource([0.7]))
+    builder.AddNamedSystem("leaf", leaf)
+    builder.Connect(source.get_output_port(), leaf.get_input_port())
+    diagram = builder.Build()
+    context = diagram.CreateDefaultContext()
+    x0 = np.array([0.3, -0.2, 0.5])
+    leaf.GetMyMutableContextFromRoot(context).SetContinuousState(x0)
+
+    def hook(sym, sym_context):
+        v = MakeVectorContinuousVariable(1, "leaf_theta")
+        sym_context.get_mutable_numeric_parameter(0).SetFromVector([Expression(v[0])])
+        return list(v)
+
+    compiled = compile_groups(diagram, context, [["source"], ["leaf"]], parameters={"leaf": hook})
+    shared = [s for s in compiled.diagram.GetSystems() if s.get_name().endswith("_shared")]
+    assert len(shared) == 1 and shared[0].get_input_port().size() == 3 + 1  # the state, then u
+    holders = compiled.parameter_systems("leaf")
+    assert shared[0] in holders and len(holders) == 2
+
+    def final(d, c):
+        sim = Simulator(d, c)
+        sim.get_mutable_integrator().set_target_accuracy(1e-10)
+        sim.AdvanceTo(2.0)
+        return c
+
+    c = diagram.CreateDefaultContext()
+    leaf.GetMyMutableContextFromRoot(c).SetContinuousState(x0)
+    leaf.GetMyMutableContextFromRoot(c).get_mutable_numeric_parameter(0).SetFromVector([0.8])
+    expected = leaf.GetMyContextFromRoot(final(diagram, c)).get_continuous_state_vector().CopyToVector()
+    cc = compiled.diagram.CreateDefaultContext()
+    cc.SetContinuousState(compiled.x0)
+    for system in holders:
+        system.GetMyMutableContextFromRoot(cc).get_mutable_numeric_parameter(0).SetFromVector([0.8])
+    offset = compiled.continuous_offset["leaf"]
+    got = final(compiled.diagram, cc).get_continuous_state_vector().CopyToVector()[offset : offset + 3]
+    assert np.abs(got - expected).max() < 1e-12 and np.abs(expected - x0).max() > 0.1

@@ -29,8 +29,7 @@ def test_every_value_in_a_bundled_file_says_where_it_comes_from(name):
             key = body.split(":")[0].strip()
             if key in ("name", "description"):
                 continue
-            # the origins: the paper, a robot's published specification ("TurtleBot3 spec"), or our choice
-            assert "#" in line and ("paper" in line or "our choice" in line or " spec" in line), line
+            assert "#" in line and ("paper" in line or "our choice" in line), line
 
 
 @pytest.mark.parametrize("name", bundled_scenarios())

@@ -403,3 +403,22 @@ def test_a_file_giving_only_the_world_the_source_and_the_start_runs_in_space_wit
 def test_the_defaults_reach_the_source_in_space():
     r = simulate(parse_scenario(MINIMAL, "minimal.yaml"))
     assert r.summary["reached"] and not r.summary["collided"] and r.summary["min_clearance_m"] > 0.1
+
+
+@pytest.mark.slow
+def test_the_floquet_analysis_of_the_sampled_loop_in_space_holds_its_memory_in_three_axes():
+    """The sampled integrator's memory in space (p_hat, v, r: three each, and t_n) is named and made
+    consistent with p_hat; the orbit is found and the exponents are the filter's -h and three ESC modes."""
+    import dataclasses
+
+    from navesc_drake import load_scenario
+    from navesc_drake.analysis.floquet import floquet_analysis
+    from navesc_drake.config.esc import Sampled
+
+    sc = load_scenario("particle_spheres")
+    sc = dataclasses.replace(sc, esc=dataclasses.replace(sc.esc, loop=Sampled(10.0)))
+    fa = floquet_analysis(sc)
+    assert fa.state_names == ["eta", "p_hat_x", "p_hat_y", "p_hat_z"]  # the loop's own state
+    exps = np.sort_complex(np.asarray(fa.exponents, dtype=complex))
+    assert len(exps) == 4 and abs(exps[0].real + sc.esc.h) < 0.05 * sc.esc.h
+    assert np.all(exps.real < 0) and np.all(np.abs(exps[1:].real) < 1.0)

@@ -125,14 +125,35 @@ def test_the_offset_point_tracks_its_reference_exactly_in_the_lag_free_limit():
 
 
 def test_the_systems_are_scalar_generic():
+    """The plant's derivatives and outputs, and the controller's twist, are the same numbers in float, in
+    AutoDiffXd (values) and in Expression (evaluated), at a state with the wheels turning."""
     from pydrake.autodiffutils import AutoDiffXd
     from pydrake.symbolic import Expression
 
-    for system in (UnicyclePlant(DiffDrive(), (0.0, 0.0, 0.3), 0.08), OffsetPointController(4.0, 0.08)):
-        assert system.ToAutoDiffXd() is not None and system.ToSymbolic() is not None
+    rng = np.random.default_rng(4)
+    plant = UnicyclePlant(DiffDrive(), (0.0, 0.0, 0.3), 0.08)
+    x, twist = np.r_[0.4, -0.2, 0.7, 3.0, 5.5], np.array([0.15, 1.2])
+    controller = OffsetPointController(4.0, 0.08)
+    inputs = [rng.normal(size=2), rng.normal(size=2), np.r_[0.1, 0.2, 0.4]]
+
+    def values(system, state, feed, convert):
+        c = system.CreateDefaultContext()
+        if state is not None:
+            c.SetContinuousState([convert(v) for v in state])
+        for i, u in enumerate(feed):
+            system.get_input_port(i).FixValue(c, [convert(v) for v in u])
+        out = [system.get_output_port(j).Eval(c) for j in range(system.num_output_ports())]
+        if state is not None:
+            out.append(system.EvalTimeDerivatives(c).CopyToVector())
+        as_float = {float: float, AutoDiffXd: lambda v: v.value(), Expression: lambda v: v.Evaluate()}[convert]
+        return np.concatenate([[as_float(v) for v in o] for o in out])
+
+    for system, state, feed in ((plant, x, [twist]), (controller, None, inputs)):
+        expected = values(system, state, feed, float)
+        assert np.abs(values(system.ToAutoDiffXd(), state, feed, AutoDiffXd) - expected).max() < 1e-14
+        assert np.abs(values(system.ToSymbolic(), state, feed, Expression) - expected).max() < 1e-14
     with pytest.raises(ValueError, match="ahead of the axle"):
         OffsetPointController(4.0, 0.0)
-    del AutoDiffXd, Expression
 
 
 SCENARIO = """

@@ -41,9 +41,17 @@ __all__ = ["FloquetAnalysis", "PeriodMap", "floquet_analysis"]
 
 
 _SPACE = ["p_hat_x", "p_hat_y", "p_hat_z"]  # the integrator's state in space
-_LABELS = {1: ["eta"], 2: ["p_hat_x", "p_hat_y"], 3: ["p_hat_x", "p_hat_y", "s"],
-           # the sampled integrator also holds, for the plant, its last command, reference and sample time
-           7: ["p_hat_x", "p_hat_y", "v_x", "v_y", "r_x", "r_y", "t_n"]}
+
+
+def _sampled_labels(n: int) -> list[str]:
+    """The sampled integrator's state: p_hat, and for the plant its last command v, reference r and
+    sample time (3 n + 1)."""
+    axes = "xyz"[:n]
+    return [f"{name}_{a}" for name in ("p_hat", "v", "r") for a in axes] + ["t_n"]
+
+
+_LABELS = {1: ["eta"], 2: ["p_hat_x", "p_hat_y"], 3: ["p_hat_x", "p_hat_y", "s"], 7: _sampled_labels(2),
+           10: _sampled_labels(3)}
 # the loop's own state (the plant's too, where it is in the Diagram); the sampled integrator's memory is not
 CORE = ("eta", "p_hat_x", "p_hat_y", "p_hat_z", "s", "x", "y", "theta") + tuple(f"w_{i}" for i in range(8)) + tuple(
     f"gamma_{a}{b}" for a, b in ("xx", "xy", "xz", "yy", "yz", "zz"))  # the Newton loop's Gamma
@@ -79,7 +87,9 @@ def _state_names(built, dimension: int = 2) -> list[str]:
     n = len(_state_values(ctx))
     names = [""] * n
     _set_state(ctx, np.arange(n, dtype=float))
-    systems = [(built.loop.filter, None), (built.loop.esc, _SPACE if dimension == 3 else None)]
+    sampled = len(_state_values(built.loop.esc.GetMyContextFromRoot(ctx))) == 3 * dimension + 1
+    systems = [(built.loop.filter, None),
+               (built.loop.esc, _sampled_labels(dimension) if sampled else _SPACE if dimension == 3 else None)]
     if built.loop.plant is not None and built.loop.plant.pose is not None:
         n_wheels = built.loop.plant.wheel_speeds.size()
         systems.append((built.loop.plant.plant, ["x", "y", "theta"] + [f"w_{i}" for i in range(n_wheels)]))
@@ -178,13 +188,13 @@ class PeriodMap:
             gamma = gamma_entries(np.linalg.inv(H), len(p_hat))
             return np.r_[p_hat, gamma] if isinstance(p_hat[0], float) else \
                 np.r_[p_hat, [AutoDiffXd(g) for g in gamma]]
-        if n != 7:
+        if n != 3 * len(p_hat) + 1:  # not the sampled integrator's memory
             return np.r_[p_hat, np.zeros(n - len(p_hat))] if isinstance(p_hat[0], float) else \
                 np.r_[p_hat, [AutoDiffXd(0.0)] * (n - len(p_hat))]
         e = self.scenario.esc
         Ts, a = e.sample_period, e.alpha
-        z0 = np.array(dither(e.omega, self.t0 - Ts))
-        z1 = np.array(dither(e.omega, self.t0))
+        z0 = np.array(dither(e.omega, self.t0 - Ts, n=len(p_hat)))
+        z1 = np.array(dither(e.omega, self.t0, n=len(p_hat)))
         r = p_hat + a * z0
         v = a * (z1 - z0) / Ts
         return np.r_[p_hat, v, r, self.t0 - Ts]
@@ -195,9 +205,9 @@ class PeriodMap:
         out = np.empty(n, dtype=object if not isinstance(core[0], float) else float)
         out[self.core] = core
         if n > len(self.core):
-            names = self.state_names
-            p_hat = np.array([core[self.core.index(names.index("p_hat_x"))], core[self.core.index(names.index("p_hat_y"))]])
-            esc = [i for i, name in enumerate(names) if name in _LABELS[7]]  # the sampled integrator's
+            names, dim = self.state_names, self.scenario.dimension
+            p_hat = np.array([core[self.core.index(names.index(f"p_hat_{a}"))] for a in "xyz"[:dim]])
+            esc = [names.index(label) for label in _sampled_labels(dim)]  # the sampled integrator's, in its order
             out[esc] = self._esc_state(p_hat, len(esc))
         if out.dtype == object:
             out = np.array([v if isinstance(v, AutoDiffXd) else AutoDiffXd(float(v)) for v in out], dtype=object)

@@ -93,7 +93,20 @@ def _linearize_newton(scenario, nav_map) -> AveragedLinearization:
     d = JACOBIAN_STEP
     A = np.column_stack([(f(x0 + d * e) - f(x0 - d * e)) / (2 * d) for e in np.eye(len(x0))])
     m = symmetric_size(n)
-    A_cf = np.block([[-loop.K * np.eye(n), np.zeros((n, m))], [A[n:, :n], -loop.omega_r * np.eye(m)]])
+    # the Riccati filter's dependence on p, d Gamma' / d p_k = -omega_r Gamma (d_k grad^2 phi) Gamma at the
+    # source, with d_k grad^2 phi from differences of the closed-form gradient (not of the averaged field)
+    gamma = np.linalg.inv(H)
+    h = 1e-4
+
+    def hessian(p):
+        return np.column_stack([(np.asarray(grad_phi_at(nav_map, scenario.make_source_field(), *(p + h * e), t=t))
+                                 - np.asarray(grad_phi_at(nav_map, scenario.make_source_field(), *(p - h * e), t=t)))
+                                / (2 * h) for e in np.eye(n)])
+    p_star = np.asarray(source, dtype=float)
+    coupling = np.column_stack([
+        gamma_entries(-loop.omega_r * gamma @ ((hessian(p_star + h * e) - hessian(p_star - h * e)) / (2 * h)) @ gamma, n)
+        for e in np.eye(n)])
+    A_cf = np.block([[-loop.K * np.eye(n), np.zeros((n, m))], [coupling, -loop.omega_r * np.eye(m)]])
     order = lambda v: v[np.lexsort((v.imag, v.real))]  # noqa: E731
     return AveragedLinearization(A, order(np.linalg.eigvals(A).astype(complex)), A_cf,
                                  order(np.linalg.eigvals(A_cf).astype(complex)), source)
@@ -157,7 +170,7 @@ def models_used(scenario) -> dict:
     e = scenario.esc
     if getattr(e.loop, "name", None) == "newton":
         averaged = ("the averaged Newton loop p_av' = -K Gamma grad phi, Gamma' = omega_r (Gamma - Gamma grad^2 phi Gamma) "
-                    "(its Jacobian by central differences; closed form -K on p_av, -omega_r on Gamma)")
+                    "(its Jacobian by central differences; closed form -K on p_av, -omega_r on Gamma, and -omega_r Gamma (d_k grad^2 phi) Gamma from p into Gamma)")
     elif e.is_normalized:
         averaged = "the normalized loop's averaged model (p_av and the filtered mean square s of e, s* = 0)"
     elif e.is_discrete:

@@ -1,7 +1,7 @@
 """The ESC loop's gains and its variant, ``esc.loop``: ``!Paper {}`` (the paper's continuous loop),
 ``!Sampled {sample_ratio}`` (the same loop sampled at omega_s = sample_ratio omega, as in the paper's robot
 runs), ``!Normalized {speed, speed_filter}`` (the non-stalling loop: a LogBarrier before the filter and a
-speed-normalised integrator) or ``!Newton {K, omega_r, gamma0, max_speed}`` (the Newton-based loop: a
+speed-normalised integrator) or ``!Newton {K, omega_r, gamma0, max_speed, phi_on, phi_off}`` (the Newton-based loop: a
 Hessian estimate and a Riccati filter for its inverse, ``model.newton``). A new loop is a spec, its systems, and one ``wiring.loops.register_loop`` call. ``esc.demodulation``: ``!InPhase {}`` (the paper's) or ``!PhaseCompensated {}``, which
 demodulates with z(omega t + atan(h/omega)) and so removes the averaged field's skew term."""
 
@@ -59,6 +59,9 @@ class Normalized:
                 if not (math.isfinite(getattr(self, n)) and getattr(self, n) > 0)]
 
 
+NEWTON_BOUNDS = {"K": 1e3, "omega_r": 1e3, "gamma0": 1e6, "max_speed": 1e3, "phi_off": 1.0}  # our choice
+
+
 @dataclasses.dataclass
 class Newton:
     """The Newton-based loop (Ghaffari, Krstic, Nesic 2012): G = M(t) e, H^ = N(t) e,
@@ -89,6 +92,10 @@ class Newton:
                        and getattr(self, n) > 0)]
         if not out and not self.phi_on < self.phi_off:
             out.append(("phi_on", f"must be below phi_off = {self.phi_off:g}, got {self.phi_on:g}"))
+        for name, high in NEWTON_BOUNDS.items():  # beyond them the speed cap's norm overflows or Gamma is stiff
+            value = getattr(self, name)
+            if not any(f == name for f, _ in out) and value > high:
+                out.append((name, f"must be at most {high:g}, got {value:g}"))
         return out
 
     def period(self, omega: float, n: int = 2) -> float:

@@ -38,10 +38,13 @@ loop). In the form S_i = sin(theta_i), theta_i = omega_i t + psi_i (psi_2 = -pi/
                         + (a^2 / 2) sum_{i<j} H_ij [cos(theta_j - theta_i) - cos(theta_i + theta_j)].
 
 The ratios are chosen so that the frequencies r_i, 2 r_i, r_i + r_j, r_j - r_i are all distinct and no r_i
-is a third-order combination (3 r_j, 2 r_j +- r_k, r_i +- r_j +- r_k) of the others: each demodulation
-averages only its own term (the plane's common period is 4 pi / omega, the space's 8 pi / omega). The lowest
-frequency that carries information, r_2 - r_1 = 0.5 omega, stays above the filter cut-off for the paper's
-h = omega / 2.
+is a third-order combination (3 r_j, 2 r_j +- r_k, r_i +- r_j +- r_k) of the others: each gradient
+demodulation averages only its own term, and each Hessian demodulation its own term of the quadratic
+response (the plane's common period is 4 pi / omega, the space's 8 pi / omega). The Hessian's are not
+clean at third order: 2 r_2 - r_1 = 2 r_1, 2 r_1 - r_2 = r_2 - r_1 and, in space, 2 r_3 - r_2 = 2 r_2, so
+for a map that is not quadratic H^ carries an O(a grad^3 phi) bias (none for a quadratic; near the source
+grad^3 phi is small). The lowest frequency that carries information, r_2 - r_1 = 0.5 omega, is the paper's
+filter cut-off h = omega / 2 itself (gain 1 / sqrt 2, which the demodulation divides out).
 
 The filter. e is y through s / (s + h), which passes a component at nu with gain |F(nu)| = nu / sqrt(nu^2 +
 h^2) and lead lambda(nu) = atan(h / nu). The paper's M and N assume it passes the perturbation unchanged;
@@ -53,7 +56,7 @@ averages are exact for any h::
     N_ij   = (2 / a^2) [cos(theta_j - theta_i + lambda(nu_-)) / |F(nu_-)| - cos(theta_i + theta_j + lambda(nu_+)) / |F(nu_+)|],
              nu_- = omega_j - omega_i, nu_+ = omega_i + omega_j    (i < j)
 
-With h = 0 these are the paper's: N_ii = -(8 / a^2) cos 2 omega_i t = (16 / a^2)(sin^2 omega_i t - 1/2) and
+With h = 0 these are the paper's: N_ii = -(8 / a^2) cos 2 theta_i = (16 / a^2)(sin^2 theta_i - 1/2) and
 N_ij = (4 / a^2) sin theta_i sin theta_j. Averaged over the common period, M e -> grad phi and N e -> grad^2
 phi (exactly for a quadratic map).
 

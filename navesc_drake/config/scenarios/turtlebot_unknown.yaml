@@ -2,7 +2,7 @@
 # ROBOTIS TurtleBot3 Burger, a differential drive, its point 0.08 m ahead of the axle steered onto the
 # paper's ESC reference by feedback linearisation. The paper's dither (omega = 40 rad/s for the particle,
 # 2.5 pi rad/s for the MPO-500) is beyond a 0.22 m/s robot: omega and alpha are chosen for it.
-# Every value carries its origin: "paper", "TurtleBot3 spec" or "our choice".
+# Every value carries its origin: "paper" or "our choice" (a TurtleBot3 value: our choice of robot, its spec).
 name: turtlebot_unknown
 description: TurtleBot3 Burger (differential drive, offset-point control), no obstacle known, k from 0 by the paper's +1 rule.
 world:
@@ -39,11 +39,11 @@ navigation:
   bumpless: true            # our choice: the filter does not see the jump of phi at a map update
 detection: !Proximity       # paper: "when a new obstacle is found, the NF is updated"; how is not given
   range: 1.5                # our choice: 1.5 m from the real boundary to the sensor, as mecanum_unknown
-robot: !Unicycle            # TurtleBot3 spec: the ROBOTIS TurtleBot3 Burger, a differential drive
-  wheel_radius: 0.033       # TurtleBot3 spec: 33 mm
-  track: 0.160              # TurtleBot3 spec: 160 mm between the wheels
-  max_speed: 0.22           # TurtleBot3 spec: 0.22 m/s
-  max_turn_rate: 2.84       # TurtleBot3 spec: 2.84 rad/s (the wheel limit 6.67 rad/s the speed implies turns it at 2.75)
+robot: !Unicycle            # our choice: the ROBOTIS TurtleBot3 Burger, a differential drive
+  wheel_radius: 0.033       # our choice: the TurtleBot3 Burger spec, 33 mm
+  track: 0.160              # our choice: the TurtleBot3 Burger spec, 160 mm between the wheels
+  max_speed: 0.22           # our choice: the TurtleBot3 Burger spec, 0.22 m/s
+  max_turn_rate: 2.84       # our choice: the TurtleBot3 Burger spec, 2.84 rad/s (the wheel limit 6.67 rad/s the speed implies turns it at 2.75)
   time_constant: 0.05       # our choice: the wheel motors' first-order time constant
   offset: 0.08              # our choice: the steered point 8 cm ahead of the axle
   sensor_offset: 0.08       # our choice: the sensor on the steered point
@@ -51,8 +51,8 @@ robot: !Unicycle            # TurtleBot3 spec: the ROBOTIS TurtleBot3 Burger, a 
   heading_deg: 0.0          # our choice: along the dither's velocity at t = 0
   anti_windup: true         # our choice: the ESC centre no faster than 0.22 m/s (measured: without it the
                             # robot never reaches: 5.33 m from the source at 250 s, the centre outrunning it)
-  footprint: !Circle        # TurtleBot3 spec: a disc about the axle
-    radius: 0.105           # TurtleBot3 spec: its navigation configuration, robot_radius 0.105 m
+  footprint: !Circle        # our choice: a disc about the axle
+    radius: 0.105           # our choice: the TurtleBot3 navigation configuration's robot_radius 0.105 m
 start: [2.0, 6.0]           # paper: the starting point (2.0, 6.0)
 duration: 250.0           # our choice: long enough for the run to settle
 goal_tolerance: 0.105       # our choice: the ESC centre within the footprint's radius of the source

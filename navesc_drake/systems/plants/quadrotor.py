@@ -12,7 +12,7 @@ u_hover = m g / 4 each.
 
 Ports: QuadrotorTracker inputs ``reference`` (3), ``reference_velocity`` (3), ``state`` (12), output
 ``thrusts`` (4); QuadrotorPosition input ``state`` (12), outputs ``q`` (3) and ``attitude`` (3: roll, pitch, yaw
-[rad], Drake's body-fixed roll-pitch-yaw, ``pydrake.math.RollPitchYaw``).
+[rad], Drake's space-fixed X-Y-Z roll-pitch-yaw, ``pydrake.math.RollPitchYaw``).
 """
 
 from __future__ import annotations
