@@ -73,7 +73,7 @@ def test_the_circle_dither_carries_the_deviatoric_hessian_only():
     ("omega_r", ".nan", "omega_r: must be a positive finite number"),
     ("phi_on", "0.5", "phi_on: must be below phi_off"),
     ("K", "1e308", "K: must be at most 1000"),  # the speed cap's norm would overflow and freeze p_hat
-    ("phi_off", "2.0", "phi_off: must be at most 1"),
+    ("gamma0", "1e9", "gamma0: must be at most 1e\\+06"),
 ])
 def test_a_bad_newton_field_is_one_line_naming_it(field, value, problem):
     yaml = QUAD % "1.0, 1.0" + f"esc: {{loop: !Newton {{{field}: {value}}}}}\n"

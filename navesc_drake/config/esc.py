@@ -59,7 +59,7 @@ class Normalized:
                 if not (math.isfinite(getattr(self, n)) and getattr(self, n) > 0)]
 
 
-NEWTON_BOUNDS = {"K": 1e3, "omega_r": 1e3, "gamma0": 1e6, "max_speed": 1e3, "phi_off": 1.0}  # our choice
+NEWTON_BOUNDS = {"K": 1e3, "omega_r": 1e3, "gamma0": 1e6, "max_speed": 1e3}  # our choice
 
 
 @dataclasses.dataclass
