@@ -233,3 +233,19 @@ def test_without_anti_windup_the_centre_outruns_the_turtlebot():
     sc = load_scenario("turtlebot_known")
     r = simulate(dataclasses.replace(sc, robot=dataclasses.replace(sc.robot, anti_windup=False)))
     assert not r.summary["reached"] and r.summary["final_error_m"] > 1.0
+
+
+@pytest.mark.slow
+def test_the_sampled_loop_drives_the_unicycle_the_same_on_both_paths_and_reaches():
+    import dataclasses
+
+    from navesc_drake import load_scenario, simulate
+    from navesc_drake.config.esc import Sampled
+
+    sc = load_scenario("turtlebot_known")
+    sc = dataclasses.replace(sc, esc=dataclasses.replace(sc.esc, loop=Sampled(20.0)))
+    fast, modular = simulate(sc, duration=10.0), simulate(sc, duration=10.0, implementation="modular")
+    assert np.abs(fast.q - modular.q).max() < 1e-6 and np.abs(fast.p_hat - modular.p_hat).max() < 1e-6
+    r = simulate(sc)
+    s = r.summary
+    assert s["reached"] and not s["collided"] and s["robot"]["limits_respected"]
