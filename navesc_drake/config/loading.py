@@ -184,6 +184,15 @@ def check_node(node, tp, path: str, source: str) -> None:
         for i, v in enumerate(node):
             check_node(v, item, f"{path}[{i}]", source)
         return
+    if typing.get_origin(tp) in (dict, typing.Dict):
+        if not isinstance(node, dict) or "_tag" in node:
+            fail(f"expected a mapping of names to values, got {_brief(node)}")
+        key_type, value_type = typing.get_args(tp)
+        for key, value in node.items():
+            if not isinstance(key, str):
+                fail(f"expected names as keys, got {_brief(key)}")
+            check_node(value, value_type, f"{path}.{key}", source)
+        return
     if dataclasses.is_dataclass(tp) or hasattr(tp, "__fields__"):
         if not isinstance(node, dict):
             fail(f"expected a mapping, got {_brief(node)}")

@@ -21,6 +21,7 @@ from ..model.navigation import K0_WEIGHT, ObstacleMap
 from ..model.source_field import SourceField
 from ..model.world import World
 from .esc import EscConfig
+from .fields import FieldSpec, Quadratic
 from .obstacles import ObstacleSpec
 from .robots import Particle, RobotSpec
 
@@ -54,7 +55,9 @@ class WorldConfig:
 @dataclasses.dataclass
 class SourceConfig:
     """f0 = q_x (x - x_s)^2 + q_y (y - y_s)^2; the source starts at ``position`` and, if ``waypoints`` are
-    given, moves through them at ``speed`` from ``start_time`` on, stopping at the last one."""
+    given, moves through them at ``speed`` from ``start_time`` on, stopping at the last one. ``field``: what
+    the agent measures (``config.fields``: ``!Quadratic {}`` the f0 above, ``!Gaussian``, ``!InverseSquare``,
+    ``!LogDistance``) and transforms into f0."""
 
     q: Vec2 = _vec(1.0, 1.0)
     position: Vec2 = _vec(0.0, 0.0)
@@ -66,6 +69,7 @@ class SourceConfig:
     noise_std: float = 0.0
     noise_period: float = 0.005
     noise_seed: int = 0
+    field: FieldSpec = dataclasses.field(default_factory=Quadratic)
 
 
 @dataclasses.dataclass
@@ -150,8 +154,15 @@ class Scenario:
     def make_source_field(self) -> SourceField:
         """The SourceField of ``source`` (its f0, gradient and position over time)."""
         s = self.source
+        n = self.dimension
+        measurement = s.field.build(n)
+        if measurement is not None:
+            q = measurement.weights_for(n)
+        else:
+            q = tuple(s.field.q) if getattr(s.field, "q", None) else tuple(s.q)
         return SourceField(
-            q=tuple(s.q),
+            q=q,
+            measurement=measurement,
             position=tuple(s.position),
             waypoints=tuple(tuple(w) for w in s.waypoints),
             speed=s.speed,

@@ -157,6 +157,21 @@ def _check_source(c: _Checker, sc) -> None:
         c.fail("source.noise_seed", f"must be from 0 to 2^32 - 1, got {s.noise_seed}")
     for i in range(n):
         c.positive(f"source.q[{i}]", s.q[i])
+    _check_field(c, sc, n)
+
+
+def _check_field(c: _Checker, sc, n: int) -> None:
+    """The field's own parameters (finite, positive where they must be), and what the world asks of them."""
+    f = sc.source.field
+    c.problems("source.field", f.problems())
+    q = getattr(f, "q", None)
+    if q and len(q) != n:
+        c.fail("source.field.q", f"expected {n} numbers (one per axis of the world), got {len(q)}")
+    reach = 2.0 * sc.world.workspace.radius  # the farthest the robot gets from the source
+    sigma = getattr(f, "sigma", None)
+    if sigma is not None and reach**2 / (2.0 * sigma**2) > 700.0:
+        c.fail("source.field.sigma", f"{sigma:g} m is too narrow for a workspace of radius "
+               f"{sc.world.workspace.radius:g} m: exp(-r^2 / (2 sigma^2)) underflows (sigma >= {reach / math.sqrt(1400):.3g})")
 
 
 def _check_esc(c: _Checker, sc) -> None:

@@ -11,6 +11,7 @@ The kinds and where their unions live:
 * ``demodulation``: ``esc.demodulation``, a spec with ``phase(omega, h)``;
 * ``k_policy``: ``navigation.k_policy`` and a sweep's ``grid.k_policy[]``;
 * ``detection``: ``detection``;
+* ``field``: ``source.field``, a spec with ``build(n)`` (a ``model.source_fields`` field) and ``problems()``;
 * ``footprint``: every wheeled robot's ``footprint``.
 
 A variant registered twice is registered once.
@@ -24,7 +25,7 @@ import typing
 
 from .esc import EscConfig
 from .robots import Mecanum, Omni, Unicycle, _Wheeled
-from .scenario import NavigationConfig, Scenario, WorldConfig
+from .scenario import NavigationConfig, Scenario, SourceConfig, WorldConfig
 from .sweep_spec import GridConfig
 
 __all__ = ["KINDS", "register_variant", "variants"]
@@ -36,6 +37,7 @@ KINDS = {
     "demodulation": ((EscConfig, "demodulation"),),
     "k_policy": ((NavigationConfig, "k_policy"), (GridConfig, "k_policy")),
     "detection": ((Scenario, "detection"),),
+    "field": ((SourceConfig, "field"),),
     "footprint": ((_Wheeled, "footprint"), (Mecanum, "footprint"), (Omni, "footprint"), (Unicycle, "footprint")),
 }
 

@@ -11,6 +11,11 @@ then 0.2 m/s, stopping at (-0.47, 0.38)). With no waypoints the source is static
 
 The position is a closed form in the arc length s(t) = clamp(speed (t - start_time), 0, L) built from
 min/max only, so it is scalar-generic (float, numpy arrays, AutoDiffXd, Expression).
+
+With a ``measurement`` (a field of ``model.source_fields``: Gaussian, inverse square, log-distance RSSI)
+the agent measures y(p) instead and f0 = g(y(p)) is its transform; ``q`` is then f0's weights near the
+source (f0 ~ sum_i q_i d_i^2 there, what the averaged and linearized analyses read). Without one (None)
+f0 is the quadratic above, y = f0.
 """
 
 from __future__ import annotations
@@ -39,6 +44,7 @@ class SourceField:
     waypoints: tuple = ()
     speed: float = 0.0
     start_time: float = 0.0
+    measurement: object = None  # a model.source_fields field; None: the quadratic of q (y = f0)
 
     @property
     def dimension(self) -> int:
@@ -115,9 +121,36 @@ class SourceField:
         """grad f0 = (2 q_i (p_i - p_s,i(t)))_i, scalar-generic."""
         return self.grad_f0_from(*p, source=self.source_position(t))
 
+    @property
+    def transforms(self) -> bool:
+        """Whether f0 is a transform g(y) of another measurement y (not the quadratic, y = f0)."""
+        return self.measurement is not None and not self.measurement.identity
+
+    def measured_f0_from(self, *p, source, noise=None):
+        """f0 = g(y(p) + noise) with the source at ``source``: the noise (None: none) is additive on the
+        measured y, in its units, before the agent's transform (for the quadratic, on f0 = y)."""
+        if self.measurement is None:
+            f0 = self.f0_from(*p, source=source)
+            return f0 if noise is None else f0 + noise
+        self._check(p)
+        return self.measurement.f0(p, tuple(pi - si for pi, si in zip(p, source)), noise)
+
+    def measured_f0(self, *p, t=0.0, noise=None):
+        """``measured_f0_from`` with the source at p_s(t)."""
+        return self.measured_f0_from(*p, source=self.source_position(t), noise=noise)
+
+    def measure_from(self, *p, source):
+        """y(p), what the sensor reads before the transform (f0 itself for the quadratic)."""
+        if self.measurement is None:
+            return self.f0_from(*p, source=source)
+        self._check(p)
+        return self.measurement.measure(p, tuple(pi - si for pi, si in zip(p, source)))
+
     def f0_from(self, *p, source):
         """f0 with the source at ``source`` (n coordinates), scalar-generic."""
         self._check(p)
+        if self.measurement is not None:
+            return self.measurement.f0(p, tuple(pi - si for pi, si in zip(p, source)))
         out = None
         for qi, pi, si in zip(self.q, p, source):
             d = pi - si
@@ -127,4 +160,6 @@ class SourceField:
     def grad_f0_from(self, *p, source):
         """grad f0 with the source at ``source``, scalar-generic."""
         self._check(p)
+        if self.measurement is not None:
+            return tuple(self.measurement.grad_f0(p, tuple(pi - si for pi, si in zip(p, source))))
         return tuple(2.0 * qi * (pi - si) for qi, pi, si in zip(self.q, p, source))

@@ -181,10 +181,9 @@ class _Runner:
         return {Port.Q: out[Port.Q], Port.POSE: out.get(Port.POSE)}
 
     def _f0(self, t: float, q) -> float:
-        f0 = float(self.field.f0(*q, t=t))
-        if self.loop.noise_log is not None:
-            f0 += self.scenario.source.noise_std * self._noise(np.array([t]))[0]
-        return f0
+        if self.loop.noise_log is None:
+            return float(self.field.f0(*q, t=t))
+        return float(self.field.measured_f0(*q, t=t, noise=self.scenario.source.noise_std * self._noise(np.array([t]))[0]))
 
     def _noise(self, times) -> np.ndarray:
         """The unit noise sample held at each time (the left limit at a sample time, as a logger sees)."""
@@ -363,7 +362,7 @@ class _Runner:
         where = self._positions(piece, times)[Port.Q]  # one interpolation, one noise look-up for all
         noise = self._noise(times) if self.loop.noise_log is not None else np.zeros(len(times))
         for (n, t), q, w in zip(due, where, noise):
-            f0 = float(self.field.f0(*q, t=t)) + self.scenario.source.noise_std * w
+            f0 = float(self.field.measured_f0(*q, t=t, noise=self.scenario.source.noise_std * w))
             new = self.rules.scan(self.state, t, q, f0)
             if new.map is not self.state.map:
                 return _Event(t, "scan", n)

@@ -78,21 +78,30 @@ def add_measurement(builder: DiagramBuilder, scenario, prefix: str = "", noise=N
     """SourceSensor -> NavigationFunction (f0 and grad f0 connected; a moving source's p_s from a
     SourceTrajectory); their ``q`` inputs left open.
 
-    With ``source.noise_std`` > 0 the measured f0 is the sensor's plus noise_std times unit Gaussian
-    samples (a Gain and an Adder) from ``noise``, an output port, or by default a new ``add_noise_source``.
+    With ``source.noise_std`` > 0 the measured y is the field's plus noise_std times unit Gaussian samples
+    from ``noise``, an output port, or by default a new ``add_noise_source``: for the quadratic (y = f0) a
+    Gain and an Adder after the sensor, for a field with a transform the Gain into the sensor's ``noise``
+    input (f0 = g(y + noise_std w)).
 
     Returns:
         (sensor, navigation function, the measured f0 port).
     """
     field = scenario.make_source_field()
-    sensor = builder.AddNamedSystem(prefix + System.SOURCE_SENSOR, SourceSensor(field, source_input=not field.is_static))
+    src = scenario.source
+    noisy_y = src.noise_std > 0 and field.transforms
+    sensor = builder.AddNamedSystem(prefix + System.SOURCE_SENSOR,
+                                    SourceSensor(field, source_input=not field.is_static, noise_input=noisy_y))
     if not field.is_static:  # p_s(t) once per evaluation, from a system of its own
         trajectory = builder.AddNamedSystem(prefix + System.SOURCE_TRAJECTORY, SourceTrajectory(field))
         builder.Connect(trajectory.GetOutputPort(Port.P_S), sensor.GetInputPort(Port.SOURCE_POSITION))
     nav = builder.AddNamedSystem(prefix + System.NAVIGATION_FUNCTION, NavigationFunction(scenario.make_obstacle_map()))
     f0 = sensor.GetOutputPort(Port.F0)
-    src = scenario.source
-    if src.noise_std > 0:
+    if noisy_y:
+        noise = add_noise_source(builder, scenario, prefix) if noise is None else noise
+        gain = builder.AddNamedSystem(prefix + System.NOISE_GAIN, Gain(src.noise_std, 1))
+        builder.Connect(noise, gain.get_input_port(0))
+        builder.Connect(gain.get_output_port(0), sensor.GetInputPort(Port.NOISE))
+    elif src.noise_std > 0:
         noise = add_noise_source(builder, scenario, prefix) if noise is None else noise
         gain = builder.AddNamedSystem(prefix + System.NOISE_GAIN, Gain(src.noise_std, 1))
         adder = builder.AddNamedSystem(prefix + System.NOISY_F0, Adder(2, 1))

@@ -39,6 +39,7 @@ class Port:
     TWIST = "twist"
     F0 = "f0"
     SOURCE_POSITION = "source_position"
+    NOISE = "noise"
     P_S = "p_s"
     GRAD_F0 = "grad_f0"
     OBSTACLE_MAP = "obstacle_map"

@@ -2,6 +2,11 @@
 
     f0(q, t) = sum_i q_i (q_i - p_s,i(t))^2        (the paper's Eq. (J), in R^n: n = 2 or 3, the field's)
 
+or, for a field that measures another quantity y (``model.source_fields``: Gaussian, inverse square,
+RSSI), the agent's transform f0 = g(y(q) + w) of the measurement, w the noise on y when the sensor has a
+``noise`` input (``noise_input``: w in the units of y, already scaled by noise_std), and grad f0 =
+g'(y) grad y (noise-free).
+
 Ports: input ``q`` (robot position, n), and with ``source_input`` ``source_position`` (n, p_s(t) from a
 SourceTrajectory; without it the sensor evaluates p_s(t) itself); outputs ``f0`` (1), the only thing the
 agent measures, and ``grad_f0`` (n), the true gradient, which the ESC loop never uses; it serves the
@@ -27,28 +32,34 @@ def SourceSensor_(T):
         Args:
             field: the SourceField.
             source_input: read p_s from the input ``source_position`` instead of evaluating it.
+            noise_input: read the noise w on y from the input ``noise`` (f0 = g(y + w)).
         Ports:
             inputs ``q`` (n) and, with ``source_input``, ``source_position`` (n); outputs ``f0`` (1),
             ``grad_f0`` (n, the truth, for analysis only).
         """
 
-        def _construct(self, field: SourceField, source_input: bool = False, converter=None):
+        def _construct(self, field: SourceField, source_input: bool = False, noise_input: bool = False,
+                       converter=None):
             LeafSystem_[T].__init__(self, converter)
             self._field = field
             self._source_input = bool(source_input)
+            self._noise_input = bool(noise_input)
             n = field.dimension
             q = self.DeclareVectorInputPort("q", n)
             q_ticket = {q.ticket(), self.time_ticket()}
             if self._source_input:
                 self._source_port = self.DeclareVectorInputPort("source_position", n)
                 q_ticket.add(self._source_port.ticket())
+            if self._noise_input:
+                self._noise_port = self.DeclareVectorInputPort("noise", 1)
+                q_ticket.add(self._noise_port.ticket())
             self.DeclareVectorOutputPort("f0", 1, self._calc_f0, prerequisites_of_calc=q_ticket)
             self.DeclareVectorOutputPort(
                 "grad_f0", n, self._calc_grad_f0, prerequisites_of_calc=q_ticket
             )
 
         def _construct_copy(self, other, converter=None):
-            Impl._construct(self, other._field, other._source_input, converter=converter)
+            Impl._construct(self, other._field, other._source_input, other._noise_input, converter=converter)
 
         @property
         def field(self) -> SourceField:
@@ -61,7 +72,11 @@ def SourceSensor_(T):
 
         def _calc_f0(self, context, output):
             q = self.get_input_port(0).Eval(context)
-            output.SetAtIndex(0, self._field.f0_from(*q, source=self._source(context)))
+            if self._noise_input:
+                noise = self._noise_port.Eval(context)[0]
+                output.SetAtIndex(0, self._field.measured_f0_from(*q, source=self._source(context), noise=noise))
+            else:
+                output.SetAtIndex(0, self._field.f0_from(*q, source=self._source(context)))
 
         def _calc_grad_f0(self, context, output):
             q = self.get_input_port(0).Eval(context)

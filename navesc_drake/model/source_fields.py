@@ -1,0 +1,301 @@
+"""What the agent measures of the source, and how it turns the measurement into a potential.
+
+Each field is a measurement y(p) = h(r2) (+ S(p) for the shadowed RSSI), a function of the squared distance
+r2 = |p - p_s|^2 to the source, and the agent's transform g with f0 = g(y) >= 0, zero only at the source,
+computed with the agent's own estimates of the parameters (``*_est``; the truth by default):
+
+* ``QuadraticField``: y = sum_i q_i (p_i - p_s,i)^2 (the paper's Eq. (J)), g(y) = y;
+* ``GaussianField``: y = peak exp(-r2 / (2 sigma^2)),  g(y) = -2 sigma_e^2 log(y / peak_e);
+  with the truth g(y(p)) = r2; otherwise (sigma_e / sigma)^2 r2 - 2 sigma_e^2 log(peak / peak_e);
+* ``InverseSquareField`` (light): y = intensity / (r2 + floor),  g(y) = intensity_e / y - floor_e;
+  with the truth g(y(p)) = r2; otherwise (I_e / I) (r2 + floor) - floor_e;
+* ``LogDistanceField`` (RSSI, dBm): the log-distance path loss smoothed at the source by
+  d -> sqrt(d^2 + d0^2),
+
+      y = p0 - 10 n log10(sqrt(r2 + d0^2) / d0) + S(p) = p0 - 5 n log10((r2 + d0^2) / d0^2) + S(p),
+
+  which is p0 at the source and p0 - 10 n log10(d / d0) + O(d0^2 / d^2) far from it;
+  g(y) = d0_e^2 (10^((p0_e - y) / (5 n_e)) - 1), the inverted path loss (= r2 with the truth and S = 0).
+  The shadowing S is a smooth random field, random Fourier features of the Gaussian kernel:
+
+      S(p) = s sqrt(2 / M) sum_j cos(w_j . p + b_j),  w_j ~ N(0, I / l^2),  b_j ~ U[0, 2 pi),
+
+  so that E S = 0 and E S(p) S(p') = s^2 exp(-|p - p'|^2 / (2 l^2)) over the seeds (s = ``shadowing_db``,
+  l = ``correlation_m``, M = ``FEATURES``); it is fixed in the world (not carried with a moving source).
+
+The gradient of f0 = g(y(p)) is the chain rule, grad f0 = g'(y) (2 h'(r2) (p - p_s) + grad S(p)), in
+closed form. Every function is scalar-generic (float, numpy arrays, AutoDiffXd, Expression): pydrake.math
+for exp, log, pow, sin and cos, numpy for arrays. A measurement noise w (additive on y, in the units of y)
+enters as ``f0 = g(y + w)``; the Gaussian's and the inverse square's transforms read max(y, tiny), so a
+noisy reading at or below 0 gives a large finite f0, not NaN (tiny = ``Y_FLOOR`` times the estimated peak).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pydrake.math as dmath
+
+__all__ = ["FEATURES", "GaussianField", "InverseSquareField", "LogDistanceField", "QuadraticField", "Shadowing",
+           "Y_FLOOR"]
+
+FEATURES = 128  # our choice: random Fourier features of the shadowing (its spectrum's samples)
+Y_FLOOR = 1e-300  # our choice: the smallest y the transforms take the log or the inverse of, relative to peak
+LN10 = math.log(10.0)
+
+
+def _is_array(v) -> bool:
+    return isinstance(v, np.ndarray)
+
+
+def _exp(v):
+    return np.exp(v) if _is_array(v) else dmath.exp(v)
+
+
+def _log(v):
+    return np.log(v) if _is_array(v) else dmath.log(v)
+
+
+def _cos(v):
+    return np.cos(v) if _is_array(v) else dmath.cos(v)
+
+
+def _sin(v):
+    return np.sin(v) if _is_array(v) else dmath.sin(v)
+
+
+def _max(v, lo):
+    return np.maximum(v, lo) if _is_array(v) else dmath.max(v, lo)
+
+
+def _r2(d):
+    out = None
+    for di in d:
+        out = di * di if out is None else out + di * di
+    return out
+
+
+def _vector_grad(dy_dr2, d, extra=None):
+    """dy/dp = 2 h'(r2) d (+ grad S)."""
+    out = [2.0 * dy_dr2 * di for di in d]
+    if extra is not None:
+        out = [o + e for o, e in zip(out, extra)]
+    return out
+
+
+@dataclasses.dataclass(frozen=True)
+class QuadraticField:
+    """y = f0 = sum_i q_i (p_i - p_s,i)^2; the transform is the identity."""
+
+    q: tuple
+    identity = True
+
+    @property
+    def weights(self) -> tuple:
+        """The q of the quadratic f0 ~ sum_i q_i d_i^2 near the source (here exactly)."""
+        return tuple(self.q)
+
+    def measure(self, p, d):
+        out = None
+        for qi, di in zip(self.q, d):
+            out = qi * di * di if out is None else out + qi * di * di
+        return out
+
+    def transform(self, y):
+        return y
+
+    def f0(self, p, d, noise=None):
+        y = self.measure(p, d)
+        return y if noise is None else y + noise
+
+    def grad_f0(self, p, d):
+        return tuple(2.0 * qi * di for qi, di in zip(self.q, d))
+
+
+@dataclasses.dataclass(frozen=True)
+class _Radial:
+    """y = h(r2) (+ S(p)), f0 = g(y): the chain rule shared by the radial fields."""
+
+    identity = False
+
+    def shadow(self, p):
+        return None
+
+    def grad_shadow(self, p):
+        return None
+
+    def measure(self, p, d):
+        y = self.h(_r2(d))
+        s = self.shadow(p)
+        return y if s is None else y + s
+
+    def f0(self, p, d, noise=None):
+        """f0 = g(y(p) + noise)."""
+        y = self.measure(p, d)
+        return self.transform(y if noise is None else y + noise)
+
+    def grad_f0(self, p, d):
+        """grad f0 = g'(y) (2 h'(r2) d + grad S), noise-free."""
+        r2 = _r2(d)
+        y = self.measure(p, d)
+        slope = self.transform_slope(y)
+        dy = _vector_grad(self.h_slope(r2), d, self.grad_shadow(p))
+        return tuple(slope * v for v in dy)
+
+    def weights_for(self, n: int) -> tuple:
+        return (self.scale,) * n
+
+
+@dataclasses.dataclass(frozen=True)
+class GaussianField(_Radial):
+    """y = peak exp(-r2 / (2 sigma^2)); f0 = -2 sigma_e^2 log(max(y, tiny) / peak_e)."""
+
+    peak: float = 1.0
+    sigma: float = 1.0
+    peak_est: float = 1.0
+    sigma_est: float = 1.0
+
+    def h(self, r2):
+        return self.peak * _exp(-r2 / (2.0 * self.sigma**2))
+
+    def h_slope(self, r2):
+        return -self.h(r2) / (2.0 * self.sigma**2)
+
+    def transform(self, y):
+        return -2.0 * self.sigma_est**2 * _log(_max(y, Y_FLOOR * self.peak_est) / self.peak_est)
+
+    def transform_slope(self, y):
+        return -2.0 * self.sigma_est**2 / _max(y, Y_FLOOR * self.peak_est)
+
+    @property
+    def scale(self) -> float:
+        """d f0 / d r2 (a constant): (sigma_e / sigma)^2."""
+        return (self.sigma_est / self.sigma) ** 2
+
+    @property
+    def offset(self) -> float:
+        """f0 at the source: -2 sigma_e^2 log(peak / peak_e) (0 with the true peak, < 0 if peak_e < peak)."""
+        return -2.0 * self.sigma_est**2 * math.log(self.peak / self.peak_est)
+
+
+@dataclasses.dataclass(frozen=True)
+class InverseSquareField(_Radial):
+    """y = intensity / (r2 + floor); f0 = intensity_e / max(y, tiny) - floor_e."""
+
+    intensity: float = 1.0
+    floor: float = 0.01
+    intensity_est: float = 1.0
+    floor_est: float = 0.01
+
+    def h(self, r2):
+        return self.intensity / (r2 + self.floor)
+
+    def h_slope(self, r2):
+        u = r2 + self.floor
+        return -self.intensity / (u * u)
+
+    def _tiny(self) -> float:
+        return Y_FLOOR * self.intensity_est / self.floor_est
+
+    def transform(self, y):
+        return self.intensity_est / _max(y, self._tiny()) - self.floor_est
+
+    def transform_slope(self, y):
+        m = _max(y, self._tiny())
+        return -self.intensity_est / (m * m)
+
+    @property
+    def scale(self) -> float:
+        """d f0 / d r2 (a constant): intensity_e / intensity."""
+        return self.intensity_est / self.intensity
+
+    @property
+    def offset(self) -> float:
+        """f0 at the source: (I_e / I) floor - floor_e."""
+        return self.intensity_est / self.intensity * self.floor - self.floor_est
+
+
+@dataclasses.dataclass(frozen=True)
+class Shadowing:
+    """S(p) = s sqrt(2 / M) sum_j cos(w_j . p + b_j), the M rows of ``omegas`` and ``phases`` drawn once."""
+
+    std: float
+    omegas: tuple  # M tuples of n numbers
+    phases: tuple  # M numbers
+
+    @classmethod
+    def draw(cls, std: float, correlation: float, seed: int, n: int, features: int = FEATURES) -> "Shadowing":
+        """w_j ~ N(0, I / l^2), b_j ~ U[0, 2 pi) from numpy's default_rng(seed)."""
+        rng = np.random.default_rng(seed)
+        w = rng.normal(0.0, 1.0 / correlation, size=(features, n))
+        b = rng.uniform(0.0, 2.0 * math.pi, size=features)
+        return cls(float(std), tuple(tuple(float(c) for c in row) for row in w), tuple(float(c) for c in b))
+
+    def _args(self, p):
+        for w, b in zip(self.omegas, self.phases):
+            a = b
+            for wi, pi in zip(w, p):
+                a = a + wi * pi
+            yield w, a
+
+    def value(self, p):
+        c = self.std * math.sqrt(2.0 / len(self.phases))
+        out = None
+        for _, a in self._args(p):
+            out = _cos(a) if out is None else out + _cos(a)
+        return c * out
+
+    def gradient(self, p):
+        c = self.std * math.sqrt(2.0 / len(self.phases))
+        out = [None] * len(p)
+        for w, a in self._args(p):
+            s = _sin(a)
+            out = [-wi * s if o is None else o - wi * s for o, wi in zip(out, w)]
+        return [c * o for o in out]
+
+
+@dataclasses.dataclass(frozen=True)
+class LogDistanceField(_Radial):
+    """y = p0 - 5 n log10((r2 + d0^2) / d0^2) + S(p) [dBm]; f0 = d0_e^2 (10^((p0_e - y) / (5 n_e)) - 1)."""
+
+    p0_dbm: float = -40.0
+    exponent: float = 2.0
+    d0: float = 1.0
+    p0_est: float = -40.0
+    exponent_est: float = 2.0
+    d0_est: float = 1.0
+    shadowing: Shadowing | None = None
+
+    def h(self, r2):
+        d0sq = self.d0 * self.d0
+        return self.p0_dbm - 5.0 * self.exponent / LN10 * _log((r2 + d0sq) / d0sq)
+
+    def h_slope(self, r2):
+        return -5.0 * self.exponent / LN10 / (r2 + self.d0 * self.d0)
+
+    def shadow(self, p):
+        return None if self.shadowing is None or self.shadowing.std == 0.0 else self.shadowing.value(p)
+
+    def grad_shadow(self, p):
+        return None if self.shadowing is None or self.shadowing.std == 0.0 else self.shadowing.gradient(p)
+
+    def transform(self, y):
+        d0sq = self.d0_est * self.d0_est
+        return d0sq * (_exp((self.p0_est - y) * (LN10 / (5.0 * self.exponent_est))) - 1.0)
+
+    def transform_slope(self, y):
+        c = LN10 / (5.0 * self.exponent_est)
+        return -self.d0_est * self.d0_est * c * _exp((self.p0_est - y) * c)
+
+    @property
+    def scale(self) -> float:
+        """d f0 / d r2 at the source with S = 0: (d0_e / d0)^2 (n / n_e) 10^((p0_e - p0) / (5 n_e))."""
+        return (self.d0_est / self.d0) ** 2 * self.exponent / self.exponent_est * 10.0 ** (
+            (self.p0_est - self.p0_dbm) / (5.0 * self.exponent_est))
+
+    @property
+    def offset(self) -> float:
+        """f0 at the source with S = 0: d0_e^2 (10^((p0_e - p0) / (5 n_e)) - 1)."""
+        return self.d0_est**2 * (10.0 ** ((self.p0_est - self.p0_dbm) / (5.0 * self.exponent_est)) - 1.0)
