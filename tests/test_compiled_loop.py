@@ -18,6 +18,7 @@ from navesc_drake.sim.hermite import sample
 from navesc_drake.wiring.map_slots import QuadricSlot, map_parameters, symbolic_map
 from navesc_drake.model.navigation import ObstacleMap
 from navesc_drake.compiler.vectorize import vectorize
+from navesc_drake.config.fields import Gaussian, LogDistance
 
 pytestmark = pytest.mark.slow  # the whole module: a run of the full suite, not the fast tier
 
@@ -74,6 +75,14 @@ VARIANTS = {  # combinations no bundled scenario has
     "lidar on a wheeled robot": lambda: _variant("omni_unknown", detection=Lidar(max_range=1.0)),
     # the compiled loop reads p_s from Drake's TrajectorySource, the modular one from the polyline's closed form
     "a source moving along its polyline from t = 0": lambda: _variant("particle_moving", source__start_time=0.0),
+    # the noise on y enters the sensor (f0 = g(y + w)): the Gain inside the measurement group
+    "a Gaussian field, noise on y, moving source": lambda: _variant(
+        "particle_moving", source__start_time=0.0, source__noise_std=1e-3,
+        source__field=Gaussian(peak=2.0, sigma=1.5, estimate={"sigma": 1.4})),
+    "a shadowed RSSI, online map": lambda: _variant(
+        "particle_unknown", source__field=LogDistance(shadowing_db=2.0, correlation_m=1.0, seed=3)),
+    "a shadowed RSSI in space": lambda: _variant(
+        "particle_spheres", source__field=LogDistance(shadowing_db=2.0, correlation_m=1.0, seed=3)),
 }
 
 

@@ -23,8 +23,11 @@ computed with the agent's own estimates of the parameters (``*_est``; the truth 
   so that E S = 0 and E S(p) S(p') = s^2 exp(-|p - p'|^2 / (2 l^2)) over the seeds (s = ``shadowing_db``,
   l = ``correlation_m``, M = ``FEATURES``); it is fixed in the world (not carried with a moving source).
 
-The gradient of f0 = g(y(p)) is the chain rule, grad f0 = g'(y) (2 h'(r2) (p - p_s) + grad S(p)), in
-closed form. Every function is scalar-generic (float, numpy arrays, AutoDiffXd, Expression): pydrake.math
+The agent takes f0 = max(g(y), 0): the navigation function needs f0 >= 0, and g(y) < 0 where the
+measurement exceeds what the agent's model allows at the source (shadowing, a wrong estimate, noise), a
+set on which f0 = 0 and phi = 0 (a plateau of minima, not the source alone). With the truth and no
+shadowing g(y(p)) = r2 >= 0 and the max changes nothing. The gradient of f0 is the chain rule,
+grad f0 = H(g) g'(y) (2 h'(r2) (p - p_s) + grad S(p)), H the unit step, in closed form. Every function is scalar-generic (float, numpy arrays, AutoDiffXd, Expression): pydrake.math
 for exp, log, pow, sin and cos, numpy for arrays. A measurement noise w (additive on y, in the units of y)
 enters as ``f0 = g(y + w)``; the Gaussian's and the inverse square's transforms read max(y, tiny), so a
 noisy reading at or below 0 gives a large finite f0, not NaN (tiny = ``Y_FLOOR`` times the estimated peak).
@@ -37,6 +40,8 @@ import math
 
 import numpy as np
 import pydrake.math as dmath
+from pydrake.autodiffutils import AutoDiffXd
+from pydrake.symbolic import Expression, if_then_else
 
 __all__ = ["FEATURES", "GaussianField", "InverseSquareField", "LogDistanceField", "QuadraticField", "Shadowing",
            "Y_FLOOR"]
@@ -68,6 +73,16 @@ def _sin(v):
 
 def _max(v, lo):
     return np.maximum(v, lo) if _is_array(v) else dmath.max(v, lo)
+
+
+def _where_positive(g, v):
+    """v where g > 0, else 0 (the gradient of max(g, 0) = H(g) grad g)."""
+    if _is_array(g) or _is_array(v):
+        return np.where(g > 0.0, v, 0.0)
+    if isinstance(g, Expression):
+        return if_then_else(g > 0.0, v, 0.0 * v)
+    value = g.value() if isinstance(g, AutoDiffXd) else g
+    return v if value > 0.0 else 0.0 * v
 
 
 def _r2(d):
@@ -132,17 +147,18 @@ class _Radial:
         return y if s is None else y + s
 
     def f0(self, p, d, noise=None):
-        """f0 = g(y(p) + noise)."""
+        """f0 = max(g(y(p) + noise), 0)."""
         y = self.measure(p, d)
-        return self.transform(y if noise is None else y + noise)
+        return _max(self.transform(y if noise is None else y + noise), 0.0)
 
     def grad_f0(self, p, d):
-        """grad f0 = g'(y) (2 h'(r2) d + grad S), noise-free."""
+        """grad f0 = H(g) g'(y) (2 h'(r2) d + grad S), noise-free (H the unit step of g(y))."""
         r2 = _r2(d)
         y = self.measure(p, d)
         slope = self.transform_slope(y)
         dy = _vector_grad(self.h_slope(r2), d, self.grad_shadow(p))
-        return tuple(slope * v for v in dy)
+        g = self.transform(y)
+        return tuple(_where_positive(g, slope * v) for v in dy)
 
     def weights_for(self, n: int) -> tuple:
         return (self.scale,) * n
