@@ -1,6 +1,7 @@
 """The source fields (config.fields, model.source_fields): what the agent measures, its transform
 f0 = max(g(y), 0), the gradient, the shadowing's statistics, and the bundled scenarios that use them."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -10,10 +11,12 @@ from pydrake.symbolic import Expression, Variable
 
 from navesc_drake import ScenarioError, load_scenario, parse_scenario
 from navesc_drake.app.cli import main
+from navesc_drake.config import variants as registry
 from navesc_drake.config.fields import Gaussian, InverseSquare, LogDistance, Quadratic
+from navesc_drake.config.scenario import SourceConfig
 from navesc_drake.model.source_field import SourceField
 from navesc_drake.model.source_fields import (FEATURES, GaussianField, InverseSquareField, LogDistanceField,
-                                              Shadowing)
+                                              Shadowing, _Radial)
 
 TRUE = {  # the agent's estimates right, no shadowing: f0 = |p - p_s|^2 exactly
     "gaussian": lambda n: GaussianField(2.0, 1.3, 2.0, 1.3),
@@ -210,3 +213,62 @@ def test_shadowing_leaves_a_plateau_where_the_run_stops():
     assert f.f0(0.0, 0.0) > 0.0  # the source itself is not where f0 vanishes
     ring = [f.f0(end[0] + 0.1 * math.cos(a), end[1] + 0.1 * math.sin(a)) for a in np.linspace(0, 2 * math.pi, 24)]
     assert min(ring) == 0.0  # within 10 cm of the end: the plateau f0 = 0
+
+
+# -- a field registered from outside: a range sensor to the source, one class and one registration ---------
+
+
+@dataclasses.dataclass(frozen=True)
+class _RangeField(_Radial):
+    """y = sqrt(r2 + c^2) (a range to the source, smoothed by c), g(y) = y^2 - c^2 = r2."""
+
+    c: float = 0.1
+
+    def h(self, r2):
+        return (r2 + self.c**2) ** 0.5
+
+    def h_slope(self, r2):
+        return 0.5 * (r2 + self.c**2) ** -0.5
+
+    def transform(self, y):
+        return y * y - self.c**2
+
+    def transform_slope(self, y):
+        return 2.0 * y
+
+    scale = 1.0
+
+
+@dataclasses.dataclass
+class Range:
+    c: float = 0.1
+
+    def build(self, n):
+        return _RangeField(self.c)
+
+    def problems(self):
+        return [] if self.c > 0 else [("c", f"must be positive, got {self.c:g}")]
+
+
+@pytest.fixture
+def range_variant():
+    field = SourceConfig.__dataclass_fields__["field"]
+    saved = field.type, SourceConfig.__annotations__["field"]
+    registry.register_variant("field", Range)
+    try:
+        yield
+    finally:
+        field.type, SourceConfig.__annotations__["field"] = saved
+
+
+@pytest.mark.slow
+def test_a_registered_field_loads_by_its_tag_and_runs_on_both_paths(range_variant):
+    from navesc_drake import simulate
+
+    sc = parse_scenario("source:\n  field: !Range {c: 0.2}\nsimulator: {accuracy: 1.0e-10, max_step_size: 0.005}\n")
+    assert isinstance(sc.source.field, Range) and sc.make_source_field().f0(1.0, 2.0) == pytest.approx(5.0, rel=1e-14)
+    with pytest.raises(ScenarioError, match="source.field.c: must be positive"):
+        parse_scenario("source:\n  field: !Range {c: 0.0}\n")
+    fast, ref = simulate(sc, duration=3.0), simulate(sc, duration=3.0, implementation="modular")
+    assert fast.summary["run"]["implementation"] == "fast"
+    assert np.abs(fast.p_hat - ref.p_hat).max() < 1e-6
