@@ -272,3 +272,19 @@ def test_a_registered_field_loads_by_its_tag_and_runs_on_both_paths(range_varian
     fast, ref = simulate(sc, duration=3.0), simulate(sc, duration=3.0, implementation="modular")
     assert fast.summary["run"]["implementation"] == "fast"
     assert np.abs(fast.p_hat - ref.p_hat).max() < 1e-6
+
+
+def test_drake_linearizes_a_field_at_the_source_as_its_quadratic():
+    """At the source grad^2 f0 = 2 scale I: Drake's Linearize of the averaged model through the transform (the
+    rounding of g = 0 there keeps the gradient) gives the closed form of the quadratic with q = scale."""
+    from navesc_drake import linearize_averaged
+
+    quadratic = linearize_averaged(load_scenario("particle_static"))
+    for name in ("particle_beacon", "particle_light"):
+        lin = linearize_averaged(load_scenario(name))
+        assert lin.relative_error < 1e-9 and np.allclose(lin.A, quadratic.A, rtol=1e-9, atol=1e-12)
+    sc = parse_scenario("source:\n  field: !Gaussian {peak: 2.0, sigma: 1.5, estimate: {sigma: 1.2}}\n")
+    lin = linearize_averaged(sc)  # f0 = (1.2 / 1.5)^2 r2: the Hessian scaled by 0.64
+    assert lin.relative_error < 1e-9
+    base = linearize_averaged(parse_scenario("start: [0, 2.5]\n"))
+    assert np.allclose(lin.A, 0.64 * base.A, rtol=1e-9)

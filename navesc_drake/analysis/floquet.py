@@ -174,7 +174,7 @@ class PeriodMap:
         if labels is not None and len(labels) > len(p_hat):  # the Newton loop: Gamma = H^-1 at the source
             m = self.obstacle_map or self.scenario.make_obstacle_map()
             source = source_time_and_position(self.scenario)[1]
-            H = hessian_at_source(self.scenario.source.q, m.beta(*source), m.k)
+            H = hessian_at_source(self.scenario.make_source_field().q, m.beta(*source), m.k)
             gamma = gamma_entries(np.linalg.inv(H), len(p_hat))
             return np.r_[p_hat, gamma] if isinstance(p_hat[0], float) else \
                 np.r_[p_hat, [AutoDiffXd(g) for g in gamma]]

@@ -88,7 +88,7 @@ def _linearize_newton(scenario, nav_map) -> AveragedLinearization:
     t, source = source_time_and_position(scenario)
     n, loop = len(source), scenario.esc.loop
     f = newton_averaged_field(scenario, nav_map, t)
-    H = hessian_at_source(scenario.source.q, nav_map.beta(*source), nav_map.k)
+    H = hessian_at_source(scenario.make_source_field().q, nav_map.beta(*source), nav_map.k)
     x0 = np.r_[source, gamma_entries(np.linalg.inv(H), n)]
     d = JACOBIAN_STEP
     A = np.column_stack([(f(x0 + d * e) - f(x0 - d * e)) / (2 * d) for e in np.eye(len(x0))])
@@ -130,7 +130,7 @@ def linearize_averaged(scenario, obstacle_map=None) -> AveragedLinearization:
     A = np.array(lin.A())
     e = scenario.esc
     A_cf = averaged_jacobian_at_source(
-        e.omega, e.alpha, e.C, e.h, scenario.source.q, nav_map.beta(*source), nav_map.k, e.demodulation_phase,
+        e.omega, e.alpha, e.C, e.h, scenario.make_source_field().q, nav_map.beta(*source), nav_map.k, e.demodulation_phase,
         e.demodulation_phases(len(source))[-1])
     if e.is_normalized:  # grad psi = grad phi / (1 - phi + delta) with phi(p*) = 0; s decays at omega_l
         A_cf = np.block([[A_cf / (1.0 + BARRIER_DELTA), np.zeros((2, 1))], [np.zeros((1, 2)), -e.loop.speed_filter]])

@@ -27,7 +27,8 @@ The agent takes f0 = max(g(y), 0): the navigation function needs f0 >= 0, and g(
 measurement exceeds what the agent's model allows at the source (shadowing, a wrong estimate, noise), a
 set on which f0 = 0 and phi = 0 (a plateau of minima, not the source alone). With the truth and no
 shadowing g(y(p)) = r2 >= 0 and the max changes nothing. The gradient of f0 is the chain rule,
-grad f0 = H(g) g'(y) (2 h'(r2) (p - p_s) + grad S(p)), H the unit step, in closed form. Every function is scalar-generic (float, numpy arrays, AutoDiffXd, Expression): pydrake.math
+grad f0 = H(g) g'(y) (2 h'(r2) (p - p_s) + grad S(p)), H the unit step (1 for g > -G_ROUNDING, so that
+the rounding of g = 0 at the source keeps the gradient), in closed form. Every function is scalar-generic (float, numpy arrays, AutoDiffXd, Expression): pydrake.math
 for exp, log, pow, sin and cos, numpy for arrays. A measurement noise w (additive on y, in the units of y)
 enters as ``f0 = g(y + w)``; the Gaussian's and the inverse square's transforms read max(y, tiny), so a
 noisy reading at or below 0 gives a large finite f0, not NaN (tiny = ``Y_FLOOR`` times the estimated peak).
@@ -43,12 +44,13 @@ import pydrake.math as dmath
 from pydrake.autodiffutils import AutoDiffXd
 from pydrake.symbolic import Expression, if_then_else
 
-__all__ = ["FEATURES", "GaussianField", "InverseSquareField", "LogDistanceField", "QuadraticField", "Shadowing",
+__all__ = ["FEATURES", "G_ROUNDING", "GaussianField", "InverseSquareField", "LogDistanceField", "QuadraticField", "Shadowing",
            "Y_FLOOR"]
 
 FEATURES = 128  # our choice: random Fourier features of the shadowing (its spectrum's samples)
 Y_FLOOR = 1e-300  # our choice: the smallest y the transforms take the log or the inverse of, relative to peak
 LN10 = math.log(10.0)
+G_ROUNDING = 1e-12  # our choice [m^2]: a g(y) above -1e-12 counts as >= 0 for the gradient (rounding at the source)
 
 
 def _is_array(v) -> bool:
@@ -76,13 +78,15 @@ def _max(v, lo):
 
 
 def _where_positive(g, v):
-    """v where g > 0, else 0 (the gradient of max(g, 0) = H(g) grad g)."""
+    """v where g > -G_ROUNDING, else 0: the gradient of max(g, 0), H(g) grad g, with H = 1 at g = 0 and on the
+    rounding of g there (at the source g(y(p_s)) is 0 up to a few ulps, and the gradient's Jacobian there,
+    the Hessian of f0 that a linearization reads, is the side g >= 0's)."""
     if _is_array(g) or _is_array(v):
-        return np.where(g > 0.0, v, 0.0)
+        return np.where(g > -G_ROUNDING, v, 0.0)
     if isinstance(g, Expression):
-        return if_then_else(g > 0.0, v, 0.0 * v)
+        return if_then_else(g > -G_ROUNDING, v, 0.0 * v)
     value = g.value() if isinstance(g, AutoDiffXd) else g
-    return v if value > 0.0 else 0.0 * v
+    return v if value > -G_ROUNDING else 0.0 * v
 
 
 def _r2(d):
