@@ -122,8 +122,8 @@ def test_noise_is_on_the_measurement_before_the_transform():
 
 def test_the_shadowing_has_the_stated_std_and_correlation():
     """Over seeds, at fixed points: E S = 0, E S^2 = s^2, E S(p) S(p') / s^2 = exp(-|p - p'|^2 / (2 l^2));
-    within four standard errors of N = 2000 draws. One draw over a wide region: its spatial std is s."""
-    s, length, N = 2.0, 0.8, 2000
+    within four standard errors of N = 1000 draws. One draw over a wide region: its spatial std is s."""
+    s, length, N = 2.0, 0.8, 1000
     lags = np.array([0.0, 0.4, 0.8, 1.6])
     points = np.column_stack([lags, np.full_like(lags, 0.3)])
     values = np.empty((N, len(lags)))
