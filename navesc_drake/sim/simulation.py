@@ -240,6 +240,10 @@ def _simulate_with_fallback(build, scenario, duration, implementation, progress)
             reason = f"the map outgrew its compiled slots ({err})"
         except RuntimeError as err:  # Drake's integrator (a step size below its minimum, a NaN)
             reason = f"{type(err).__name__}: {(str(err).splitlines() or [''])[0][:100]}"
+        except ValueError as err:  # a compiled expression evaluated out of its domain (0 * inf: a NaN)
+            if "numerical argument out of domain" not in str(err):
+                raise
+            reason = f"a compiled expression left its domain ({(str(err).splitlines() or [''])[0][:80]})"
         if reason is None:
             return _result(scenario, t, signals, stats)
         print(f"navesc: {scenario.name}: the {implementation} path failed ({reason}); running it on the modular "
