@@ -17,6 +17,16 @@ the next draws of the same generator), so a seed always gives the same world. Th
 the agent, or with ``unknown`` to be discovered by the base scenario's detection model.
 The defaults: radius 3 m, five obstacles of radius 0.15 to 0.35 m, start on the
 circle of radius 2.3 m, source in the central 2 m square; the gaps are our choice.
+
+The base scenario's robot is kept clear as well (``_keep_out``), whatever the generator's gaps: an obstacle
+is also redrawn unless q(0) = start - alpha e_y (where the steered point starts), the start and the source lie
+outside it inflated by ``navigation.inflation`` (the navigation function's free space), the footprint at
+t = 0 about its centre (for a unicycle its axle, ``offset`` behind q(0)) clears it, and so does the robot at
+rest on the source (a unicycle's axle anywhere within ``offset`` of it); a world whose start footprint
+leaves the workspace is redrawn. A unicycle (a base with ``start_pose``) starts facing the source: ``heading_deg`` is
+set to the direction from q(0) to the source (no draw, so the obstacles are the same as for a holonomic
+robot with the same generator). The bundled mecanum and omni sweeps' ``point_clearance`` already exceeds
+these distances, so their worlds are unchanged, seed for seed.
 """
 
 
@@ -26,10 +36,11 @@ import math
 
 import numpy as np
 
+from ..model import unicycle
 from .obstacles import Disc, Sphere
 from .scenario import Scenario, WorkspaceConfig
 
-__all__ = ["RandomWorldConfig", "random_world"]
+__all__ = ["RandomWorldConfig", "facing", "random_world"]
 
 
 MAX_GENERATOR_LENGTH = 1e4  # our choice: the largest length a generator field may give [m] (squares stay finite)
@@ -88,9 +99,41 @@ def _in_ball(reach: float, rng: np.random.Generator) -> np.ndarray:
     return reach * rng.uniform() ** (1.0 / 3.0) * u / np.linalg.norm(u)
 
 
-def _draw(cfg: RandomWorldConfig, rng: np.random.Generator, space: bool = False):
+def _reach(footprint) -> float:
+    """How far the footprint extends from the robot's centre [m] (a rectangle's half-diagonal)."""
+    return max(float(footprint.radius), float(footprint.turn_radius))
+
+
+def facing(base: Scenario, start, source) -> float:
+    """The heading [deg] from q(0) = start - alpha e_y (where the steered point starts) to the source."""
+    q0 = np.asarray(start, dtype=float) - np.array([0.0, base.esc.alpha])
+    d = np.asarray(source, dtype=float) - q0
+    return math.degrees(math.atan2(d[1], d[0]))
+
+
+def _keep_out(base: Scenario, cfg: RandomWorldConfig, source: np.ndarray, start: np.ndarray):
+    """([(point, distance)], fits): the points an obstacle's boundary must keep ``distance`` away from, and
+    whether the start footprint lies inside the workspace. The steered point q(0) = start - alpha e_y, the
+    start and the source outside every obstacle inflated by ``navigation.inflation`` (the navigation
+    function's free space); the footprint at t = 0 about its centre (a unicycle's axle, ``offset`` behind
+    q(0), facing the source) clear of every obstacle; and the robot at rest on the source clear of it (a
+    unicycle's axle anywhere within ``offset`` of it)."""
+    reach, inflation = _reach(base.make_footprint()), float(base.navigation.inflation)
+    q0 = start.copy()
+    q0[1] -= base.esc.alpha  # q(0) = start + alpha z(0), z(0) = (0, -1), where the validation places it
+    centre, offset = q0, 0.0
+    if hasattr(base.robot, "start_pose") and len(start) == 2:  # a unicycle: the axle behind its steered point
+        heading = math.radians(facing(base, start, source))
+        centre = np.array(unicycle.start_pose(q0, heading, base.robot.offset)[:2])
+        offset = float(base.robot.offset)
+    points = [(q0, inflation), (start, inflation), (centre, reach), (source, max(inflation, offset + reach))]
+    return points, float(np.linalg.norm(centre)) + reach < cfg.workspace_radius
+
+
+def _draw(cfg: RandomWorldConfig, rng: np.random.Generator, space: bool = False, base: Scenario = None):
     """(source, start, [(centre, radius)]) of one world, or None if an obstacle found no place. In space the
-    source is in the central cube, the start on the sphere of radius start_radius, the centres in the ball."""
+    source is in the central cube, the start on the sphere of radius start_radius, the centres in the ball.
+    With ``base``, the robot's footprint is kept clear as well (``_keep_out``)."""
     source = rng.uniform(-cfg.source_half_width, cfg.source_half_width, 3 if space else 2)
     if space:
         direction = rng.normal(size=3)
@@ -98,6 +141,11 @@ def _draw(cfg: RandomWorldConfig, rng: np.random.Generator, space: bool = False)
     else:
         angle = rng.uniform(0.0, 2.0 * math.pi)
         start = cfg.start_radius * np.array([math.cos(angle), math.sin(angle)])
+    keep_out: list[tuple[np.ndarray, float]] = []
+    if base is not None:
+        keep_out, fits = _keep_out(base, cfg, source, start)
+        if not fits:
+            return None
     shapes: list[tuple[np.ndarray, float]] = []
     for _ in range(cfg.obstacles):
         for _ in range(10_000):
@@ -109,6 +157,8 @@ def _draw(cfg: RandomWorldConfig, rng: np.random.Generator, space: bool = False)
             if np.linalg.norm(c - source) < r + cfg.point_clearance:
                 continue
             if np.linalg.norm(c - start) < r + cfg.point_clearance:
+                continue
+            if any(np.linalg.norm(c - p) < r + d for p, d in keep_out):
                 continue
             if any(np.linalg.norm(c - c2) < r + r2 + cfg.gap for c2, r2 in shapes):
                 continue
@@ -124,11 +174,12 @@ def random_world(base: Scenario, cfg: RandomWorldConfig, seed: int) -> Scenario:
     rng = np.random.default_rng(seed)
     space = base.dimension == 3
     for _ in range(100):
-        drawn = _draw(cfg, rng, space)
+        drawn = _draw(cfg, rng, space, base)
         if drawn is not None:
             break
     else:
-        raise ValueError(f"random world {seed}: no layout found; fewer or smaller obstacles needed")
+        raise ValueError(f"random world {seed}: no layout found; fewer or smaller obstacles needed (or a start farther "
+                         "from the wall, for the robot's footprint)")
     source, start, discs = drawn
     sc = dataclasses.replace(base, name=f"world_{seed}")
     shape = Sphere if space else Disc
@@ -139,4 +190,6 @@ def random_world(base: Scenario, cfg: RandomWorldConfig, seed: int) -> Scenario:
     )
     sc.source = dataclasses.replace(base.source, position=[float(v) for v in source], waypoints=[])
     sc.start = [float(v) for v in start]
+    if hasattr(base.robot, "start_pose") and not space:  # a unicycle starts facing the source
+        sc.robot = dataclasses.replace(base.robot, heading_deg=facing(base, start, source))
     return sc
