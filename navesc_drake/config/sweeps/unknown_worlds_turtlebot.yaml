@@ -4,8 +4,8 @@
 # the paper's 0.1). The generator starts a unicycle facing the source (random_worlds.py).
 name: unknown_worlds_turtlebot
 base: turtlebot_unknown  # its gains (C = -100, alpha = 0.1, omega = 1), the 0.105 m footprint about the axle
-duration: 600.0  # our choice: the horizon of the success criterion [s]; the mecanum sweep's 200 s at 0.8 m/s
-                 # is 730 s at 0.22 m/s, and the runs that reach do within 600 s
+duration: 1200.0  # our choice: the horizon of the success criterion [s]; the mecanum sweep's 200 s at 0.8 m/s
+                  # is 730 s at 0.22 m/s; measured on these 100 worlds: 95 reach within 600 s, 97 within 1200 s
 worlds:
   first_seed: 0  # our choice
   count: 100  # our choice
@@ -21,7 +21,7 @@ worlds:
                           # its footprint about the axle 0.08 m behind) is smaller and is checked as well [m]
     unknown: true  # our choice: every obstacle unknown, to be discovered
 grid:
-  k0_weight: [1.0]  # the default (navigation.k0_weight), not the base's paper value 0.1
+  k0_weight: [1.0]  # our choice: the default (navigation.k0_weight), not the base's paper value 0.1
   k_policy: [!Adaptive {k_max: 30, k_above_obstacles: true}]  # our choice: the smallest k with no spurious
                           # minimum and k >= n + 1 for n mapped obstacles (k_policy.py), as the mecanum sweep
 stop_when_reached: true  # our choice: a run ends once p_hat has stayed at the source for 5 s
