@@ -243,14 +243,7 @@ def _enter_polygon(vertices: np.ndarray, erosion: float, starts: np.ndarray, end
     edges = np.roll(vertices, -1, axis=0) - vertices
     normals = np.column_stack([edges[:, 1], -edges[:, 0]]) / np.hypot(*edges.T)[:, None]  # outward
     offsets = np.einsum("kj,kj->k", normals, vertices) - erosion
-    num = offsets[None, :] - starts @ normals.T  # inside where num - t den >= 0
-    den = (ends - starts) @ normals.T
-    with np.errstate(divide="ignore", invalid="ignore"):
-        bound = num / den
-    lo = np.max(np.where(den < 0, bound, -np.inf), axis=1, initial=0.0)
-    hi = np.min(np.where(den > 0, bound, np.inf), axis=1, initial=1.0)
-    parallel_out = np.any((den == 0) & (num < 0), axis=1)
-    return (lo < hi) & ~parallel_out
+    return _cyrus_beck(normals, offsets, starts, ends)
 
 
 def _enter_hull(hull, erosion: float, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
