@@ -2,7 +2,8 @@
 ``!Sampled {sample_ratio}`` (the same loop sampled at omega_s = sample_ratio omega, as in the paper's robot
 runs), ``!Normalized {speed, speed_filter}`` (the non-stalling loop: a LogBarrier before the filter and a
 speed-normalised integrator) or ``!Newton {K, omega_r, gamma0, max_speed, phi_on, phi_off}`` (the Newton-based loop: a
-Hessian estimate and a Riccati filter for its inverse, ``model.newton``). A new loop is a spec, its systems, and one ``wiring.loops.register_loop`` call. ``esc.demodulation``: ``!InPhase {}`` (the paper's) or ``!PhaseCompensated {}``, which
+Hessian estimate and a Riccati filter for its inverse, ``model.newton``) or ``!Attenuating {alpha_min, kappa, rate, lpf, scaled}`` (the paper's loop with an amplitude
+that the measurement drives down at the source, ``model.attenuation``). A new loop is a spec, its systems, and one ``wiring.loops.register_loop`` call. ``esc.demodulation``: ``!InPhase {}`` (the paper's) or ``!PhaseCompensated {}``, which
 demodulates with z(omega t + atan(h/omega)) and so removes the averaged field's skew term."""
 
 
@@ -10,7 +11,7 @@ import dataclasses
 import math
 import typing
 
-__all__ = ["DemodulationSpec", "EscConfig", "InPhase", "LoopSpec", "Newton", "Normalized", "Paper",
+__all__ = ["Attenuating", "DemodulationSpec", "EscConfig", "InPhase", "LoopSpec", "Newton", "Normalized", "Paper",
            "PhaseCompensated", "Sampled"]
 
 
@@ -117,7 +118,68 @@ class Newton:
         return alpha * math.sqrt(sum(w**4 for w in newton_frequencies(omega, n)))
 
 
-LoopSpec = typing.Union[Paper, Sampled, Normalized, Newton]
+ATTENUATING_BOUNDS = {"kappa": 1e6, "rate": 1e3, "lpf": 1e3}  # our choice: beyond them the loop is stiff
+
+
+@dataclasses.dataclass
+class Attenuating:
+    """The paper's loop with an amplitude the measurement drives down at the source (``model.attenuation``):
+    nu = (alpha / a) e, p_hat' = C z nu, s' = lpf (min(nu^2, s_cap) - s), a' = -rate (a - min(alpha,
+    alpha_min + kappa s)), the probe at p_hat + a z; a(0) = alpha (``esc.alpha``, the cap).
+
+    alpha_min [m]: the amplitude's floor, where it settles at the source; kappa [m]: its gain on s, the
+    low-passed mean square of nu (0: an exponential decay to alpha_min that reads no measurement, the
+    baseline); rate [1/s]: lambda, the amplitude's rate; lpf [rad/s]: omega_l, the low-pass's cut-off;
+    scaled: demodulate nu = (alpha / a) e, so that the averaged gain stays the paper's (False: e, the gain
+    shrinking with a)."""
+
+    name = "attenuating"
+    discrete = False
+    normalized = False
+    alpha_min: float = 0.002
+    kappa: float = 30.0
+    rate: float = 0.5
+    lpf: float = 2.0
+    scaled: bool = True
+
+    def problems(self) -> list[tuple[str, str]]:
+        """(field, problem) for what cannot make this loop."""
+        out = [(n, f"must be a positive finite number, got {getattr(self, n)!r}")
+               for n in ("alpha_min", "rate", "lpf")
+               if not (isinstance(getattr(self, n), (int, float)) and not isinstance(getattr(self, n), bool)
+                       and math.isfinite(getattr(self, n)) and getattr(self, n) > 0)]
+        k = self.kappa
+        if not (isinstance(k, (int, float)) and not isinstance(k, bool) and math.isfinite(k) and k >= 0):
+            out.append(("kappa", f"must be a finite number >= 0, got {k!r}"))
+        if not isinstance(self.scaled, bool):
+            out.append(("scaled", f"must be true or false, got {self.scaled!r}"))
+        for name, high in ATTENUATING_BOUNDS.items():
+            value = getattr(self, name)
+            if not any(f == name for f, _ in out) and value > high:
+                out.append((name, f"must be at most {high:g}, got {value:g}"))
+        return out
+
+    def _swing(self, alpha: float) -> float:
+        """A bound on |a'|: rate (alpha - alpha_min) (a and its target stay in [alpha_min, alpha])."""
+        return self.rate * max(alpha - self.alpha_min, 0.0)
+
+    def perturbation_speed(self, omega: float, alpha: float, n: int = 2) -> float:
+        """max_t |d(a z)/dt| <= alpha max|z'| + max|a'| max|z|."""
+        from ..model.dither import max_dither_norm, max_dither_speed
+
+        return max_dither_speed(omega, alpha, n) + self._swing(alpha) * max_dither_norm(n)
+
+    def perturbation_acceleration(self, omega: float, alpha: float, n: int = 2) -> float:
+        """max_t |d^2(a z)/dt^2| <= alpha max|z''| + 2 max|a'| max|z'| + max|a''| max|z|, with
+        |a''| <= rate (|a'| + kappa |s'|) <= rate (rate + 2 lpf) (alpha - alpha_min) (s <= s_cap)."""
+        from ..model.dither import max_dither_acceleration, max_dither_norm, max_dither_speed
+
+        swing = self._swing(alpha)
+        return (max_dither_acceleration(omega, alpha, n) + 2.0 * swing * max_dither_speed(omega, 1.0, n)
+                + swing * (self.rate + 2.0 * self.lpf) * max_dither_norm(n))
+
+
+LoopSpec = typing.Union[Paper, Sampled, Normalized, Newton, Attenuating]
 
 
 @dataclasses.dataclass

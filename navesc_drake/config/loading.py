@@ -35,7 +35,7 @@ LEGACY_FORMS = (
     ("robot", "model", "write robot as !Particle {}, !Mecanum {...}, !Omni {...} or !Unicycle {...}"),
 )
 LEGACY_STRINGS = {
-    ("esc", "loop"): "write esc.loop as !Paper {}, !Sampled {sample_ratio: 10.0}, !Normalized {speed: 0.1} or !Newton {K: 0.5}",
+    ("esc", "loop"): "write esc.loop as !Paper {}, !Sampled {sample_ratio: 10.0}, !Normalized {speed: 0.1}, !Newton {K: 0.5} or !Attenuating {kappa: 30}",
     ("navigation", "k_policy"): "write navigation.k_policy as !Fixed {}, !Increment {} or !Adaptive {k_max: 30}",
 }
 

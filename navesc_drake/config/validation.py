@@ -19,7 +19,7 @@ from ..errors import ScenarioError
 from ..model.detection import LIDAR_FITS, Lidar, Proximity
 from ..model.footprint import clearance_rows_of
 from ..model.shapes import TOUCH, containment_margin, overlap_margin
-from .esc import Newton
+from .esc import Attenuating, Newton
 from .obstacles import Sphere
 from .robots import Particle
 
@@ -185,6 +185,11 @@ def _check_esc(c: _Checker, sc) -> None:
     if isinstance(e.loop, Newton) and not isinstance(sc.robot, Particle):
         c.fail("esc.loop", f"!Newton runs the velocity-actuated particle (robot: !Particle {{}}), "
                f"got !{type(sc.robot).__name__}")
+    if isinstance(e.loop, Attenuating) and not isinstance(sc.robot, Particle):
+        c.fail("esc.loop", f"!Attenuating runs the velocity-actuated particle (robot: !Particle {{}}), "
+               f"got !{type(sc.robot).__name__}")
+    if isinstance(e.loop, Attenuating) and not e.loop.alpha_min < e.alpha:
+        c.fail("esc.loop.alpha_min", f"must be below esc.alpha = {e.alpha:g}, got {e.loop.alpha_min:g}")
     if e.is_discrete:
         c.positive("esc.loop.sample_ratio", e.loop.sample_ratio, high=1e3)
         if e.loop.sample_ratio < 2:

@@ -9,8 +9,9 @@ from typing import Callable
 
 from pydrake.systems.framework import DiagramBuilder
 
-from ..config.esc import Newton, Normalized, Paper, Sampled
+from ..config.esc import Attenuating, Newton, Normalized, Paper, Sampled
 from ..config.variants import register_variant
+from ..systems.esc.attenuating_integrator import AttenuatingIntegrator
 from ..systems.esc.demodulator_integrator import DemodulatorIntegrator
 from ..systems.esc.discrete_demodulator_integrator import DiscreteDemodulatorIntegrator
 from ..systems.esc.discrete_high_pass_filter import DiscreteHighPassFilter
@@ -69,11 +70,19 @@ def _newton(esc, start, max_speed):
                                                    tuple(start), speed, loop.phi_on, loop.phi_off)
 
 
+def _attenuating(esc, start, max_speed):
+    loop = esc.loop
+    return HighPassFilter(esc.h), AttenuatingIntegrator(
+        esc.omega, esc.alpha, esc.C, loop.alpha_min, loop.kappa, loop.rate, loop.lpf, loop.scaled, tuple(start),
+        max_speed, phase=esc.demodulation_phase, phase3=esc.demodulation_phases(len(start))[-1])
+
+
 LOOP_BUILDERS: dict[type, LoopBuilder] = {
     Paper: LoopBuilder(_paper),
     Sampled: LoopBuilder(_sampled),
     Normalized: LoopBuilder(_normalized, uses_barrier=True),
     Newton: LoopBuilder(_newton, speed_from_C=False, averaged=False),
+    Attenuating: LoopBuilder(_attenuating, speed_from_C=False, averaged=False),
 }
 
 
