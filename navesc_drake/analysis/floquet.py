@@ -54,7 +54,7 @@ _LABELS = {1: ["eta"], 2: ["p_hat_x", "p_hat_y"], 3: ["p_hat_x", "p_hat_y", "s"]
            10: _sampled_labels(3)}
 # the loop's own state (the plant's too, where it is in the Diagram); the sampled integrator's memory is not
 CORE = ("eta", "p_hat_x", "p_hat_y", "p_hat_z", "s", "x", "y", "theta") + tuple(f"w_{i}" for i in range(8)) + tuple(
-    f"gamma_{a}{b}" for a, b in ("xx", "xy", "xz", "yy", "yz", "zz"))  # the Newton loop's Gamma
+    f"gamma_{a}{b}" for a, b in ("xx", "xy", "xz", "yy", "yz", "zz")) + ("alpha",)  # Newton's Gamma, the amplitude
 
 
 def _state_values(context):
@@ -181,6 +181,10 @@ class PeriodMap:
         sample before t0 (its reference there r, its held command v, that sample's time): made
         consistent with p_hat, so that the probe is at p_hat + alpha z(omega t0) at t0."""
         labels = getattr(self.built.loop.esc, "state_labels", None)
+        at_source = getattr(self.built.loop.esc, "state_at_source", None)
+        if at_source is not None:  # the attenuating dither: (alpha, s) = (alpha_min, 0) at the source
+            tail = at_source()
+            return np.r_[p_hat, tail] if isinstance(p_hat[0], float) else np.r_[p_hat, [AutoDiffXd(v) for v in tail]]
         if labels is not None and len(labels) > len(p_hat):  # the Newton loop: Gamma = H^-1 at the source
             m = self.obstacle_map or self.scenario.make_obstacle_map()
             source = source_time_and_position(self.scenario)[1]

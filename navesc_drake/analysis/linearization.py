@@ -15,6 +15,9 @@ The Newton loop (``config.esc.Newton``) averages to (``model.newton``)
 (p*, grad^2 phi(p*)^-1) is taken by central differences of that field (grad^2 phi itself by central
 differences of the closed-form grad phi), beside the closed form: block triangular, -K I on p_av, -omega_r I
 on Gamma_av, whatever grad^2 phi.
+The attenuating dither (``config.esc.Attenuating``) averages to ``model.attenuation.averaged_attenuating_field``
+on (p_av, alpha, s); its Jacobian at (p*, alpha_min, 0) by central differences, beside the closed form
+blockdiag(M grad^2 phi(p*), [[-lambda, lambda kappa], [0, -omega_l]]).
 The map is the scenario's known one, or ``obstacle_map`` (e.g. the one an online run ends with).
 """
 
@@ -26,6 +29,7 @@ import numpy as np
 from pydrake.systems.framework import DiagramBuilder, InputPortSelection, OutputPortSelection
 from pydrake.systems.primitives import Linearize
 
+from ..model.attenuation import attenuating_eigenvalues, averaged_attenuating_field
 from ..model.averaging import averaged_jacobian_at_source
 from ..model.averaging import hessian_at_source
 from ..model.log_barrier import DELTA as BARRIER_DELTA
@@ -112,6 +116,20 @@ def _linearize_newton(scenario, nav_map) -> AveragedLinearization:
                                  order(np.linalg.eigvals(A_cf).astype(complex)), source)
 
 
+def _linearize_attenuating(scenario, nav_map) -> AveragedLinearization:
+    """Central differences of ``model.attenuation.averaged_attenuating_field`` at (p*, alpha_min, 0), beside
+    the closed form blockdiag(M grad^2 phi(p*), [[-lambda, lambda kappa], [0, -omega_l]])."""
+    t, source = source_time_and_position(scenario)
+    n, field = len(source), scenario.make_source_field()
+    f = averaged_attenuating_field(scenario.esc, lambda p: grad_phi_at(nav_map, field, *p, t=t), n)
+    x0 = np.r_[source, scenario.esc.loop.alpha_min, 0.0]
+    d = JACOBIAN_STEP
+    A = np.column_stack([(f(x0 + d * e) - f(x0 - d * e)) / (2 * d) for e in np.eye(len(x0))])
+    A_cf, ev_cf = attenuating_eigenvalues(scenario.esc, field.q, nav_map.beta(*source), nav_map.k)
+    ev = np.linalg.eigvals(A).astype(complex)
+    return AveragedLinearization(A, ev[np.lexsort((ev.imag, ev.real))], A_cf, ev_cf, source)
+
+
 def linearize_averaged(scenario, obstacle_map=None) -> AveragedLinearization:
     """Linearize the averaged model at the source with Drake, and the closed form beside it.
 
@@ -126,6 +144,8 @@ def linearize_averaged(scenario, obstacle_map=None) -> AveragedLinearization:
         raise ValueError("the map has k = 0 (phi_0 of an empty map): the averaged model is linearised at k > 0")
     if getattr(scenario.esc.loop, "name", None) == "newton":
         return _linearize_newton(scenario, nav_map)
+    if getattr(scenario.esc.loop, "name", None) == "attenuating":
+        return _linearize_attenuating(scenario, nav_map)
     builder = DiagramBuilder()
     averaged = add_averaged_model(builder, scenario)
     diagram = builder.Build()
@@ -171,6 +191,10 @@ def models_used(scenario) -> dict:
     if getattr(e.loop, "name", None) == "newton":
         averaged = ("the averaged Newton loop p_av' = -K Gamma grad phi, Gamma' = omega_r (Gamma - Gamma grad^2 phi Gamma) "
                     "(its Jacobian by central differences; closed form -K on p_av, -omega_r on Gamma, and -omega_r Gamma (d_k grad^2 phi) Gamma from p into Gamma)")
+    elif getattr(e.loop, "name", None) == "attenuating":
+        averaged = ("the averaged attenuating loop p_av' = M grad phi, alpha' = -lambda (alpha - min(alpha_max, alpha_min + "
+                    "kappa s)), s' = omega_l (mean nu^2 - s) (its Jacobian by central differences; closed form "
+                    "blockdiag(M grad^2 phi, [[-lambda, lambda kappa], [0, -omega_l]]))")
     elif e.is_normalized:
         averaged = "the normalized loop's averaged model (p_av and the filtered mean square s of e, s* = 0)"
     elif e.is_discrete:

@@ -430,7 +430,7 @@ def _print_linearization(scenario, data, lin, fl, plant) -> None:
     np.set_printoptions(precision=6, suppress=False)
     print(f"{scenario.name}: on {map_used['used']} (k = {map_used['k']:g}, {map_used['obstacles']} obstacles)")
     print(f"{data['model']['averaged']}, linearised at p* = {lin.source.tolist()}")
-    how = "central differences" if scenario.esc.loop.name == "newton" else "Drake Linearize"
+    how = "central differences" if scenario.esc.loop.name in ("newton", "attenuating") else "Drake Linearize"
     print(f"  A ({how}){' ' * (15 - len(how))} = {lin.A.tolist()}")
     print(f"  A (closed form)     = {lin.A_closed_form.tolist()}   relative difference {lin.relative_error:.2e}")
     print(f"  eigenvalues: {_fmt(lin.eigenvalues)}   closed form: {_fmt(lin.eigenvalues_closed_form)}")
