@@ -126,14 +126,16 @@ def test_fast_and_modular_agree(name, start):
 @pytest.mark.parametrize("name", ["particle_static_attenuating", "particle_spheres"])
 def test_the_averaged_eigenvalues_are_the_floquet_exponents(name):
     """The true loop's Floquet exponents at the source: about -h (the filter) and the averaged model's
-    eig(M grad^2 phi), -lambda, -omega_l, each within 2 %; the orbit's amplitude is alpha_min."""
+    eig(M grad^2 phi), -lambda, -omega_l, each within 2 %; the orbit's amplitude is alpha_min, up to the
+    O(alpha^2) Hessian harmonics in nu^2 that the averaged model leaves out (none in the plane for q_x = q_y,
+    where the dither circle is a level set; in space the third axis's frequency breaks that)."""
     sc = _with_loop(load_scenario(name))
     lin, fl = linearize_averaged(sc), floquet_analysis(sc)
     exps = fl.exponents[np.lexsort((fl.exponents.imag, fl.exponents.real))]
     assert exps[0].real == pytest.approx(-sc.esc.h, rel=0.05)
     assert np.allclose(exps[1:], lin.eigenvalues, rtol=0.02)
     assert np.allclose(lin.eigenvalues, lin.eigenvalues_closed_form, rtol=1e-6)
-    assert fl.orbit_initial_state[fl.state_names.index("alpha")] == pytest.approx(sc.esc.loop.alpha_min, rel=1e-6)
+    assert fl.orbit_initial_state[fl.state_names.index("alpha")] == pytest.approx(sc.esc.loop.alpha_min, rel=1e-4)
 
 
 def _measured(sc):
@@ -166,3 +168,17 @@ def test_the_open_loop_decay_baseline_misses_what_the_measurement_gets():
     assert slow["radius"] < 5.4e-3 and slow["error"] > 1.0 and not slow["reached"]
     fast = _measured(_with_loop(base, kappa=0.0, rate=0.5))
     assert fast["reached"] and fast["clearance"] < 0.02
+
+
+@pytest.mark.slow
+def test_under_noise_the_measured_amplitude_holds_up_and_the_open_loop_decay_collides():
+    """noise_std 0.01 on f0: the attenuating dither's amplitude stays above its floor (the noise in nu^2
+    holds it up), it reaches without collision; the open-loop decay to 2 mm in 10 s (lambda = 0.5 /s)
+    collides."""
+    base = load_scenario("particle_static_attenuating")
+    noisy = dataclasses.replace(base, source=dataclasses.replace(base.source, noise_std=0.01))
+    r = simulate(noisy)
+    radius = np.linalg.norm(r.q - r.p_hat, axis=1)[r.t >= r.t[-1] - 20]
+    assert radius.mean() > 4 * base.esc.loop.alpha_min and r.summary["reached"] and not r.summary["collided"]
+    decay = simulate(_with_loop(noisy, kappa=0.0, rate=0.5)).summary
+    assert decay["collided"] and not decay["reached"]
