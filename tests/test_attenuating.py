@@ -182,3 +182,34 @@ def test_under_noise_the_measured_amplitude_holds_up_and_the_open_loop_decay_col
     assert radius.mean() > 4 * base.esc.loop.alpha_min and r.summary["reached"] and not r.summary["collided"]
     decay = simulate(_with_loop(noisy, kappa=0.0, rate=0.5)).summary
     assert decay["collided"] and not decay["reached"]
+
+
+@pytest.mark.slow
+def test_the_averaged_model_follows_the_true_loop_while_the_centre_is_slow_beside_h_a():
+    """From the bundled start, integrated independently (scipy), the averaged model on (p_av, a, s) gives
+    the true loop's amplitude within 1 % and its centre within 2 mm over the first 5 s, while
+    |p_hat'| / (h a) <= 0.17; once the amplitude is at its floor on the plateau that ratio is 0.36 and more,
+    and the true centre leaves the averaged one (by over 5 cm at 20 s)."""
+    from scipy.integrate import solve_ivp
+
+    from navesc_drake.model.attenuation import averaged_attenuating_field, s_start
+    from navesc_drake.model.navigation import grad_phi_at
+
+    sc = load_scenario("particle_static_attenuating")
+    m, field, loop = sc.make_obstacle_map(), sc.make_source_field(), sc.esc.loop
+    f = averaged_attenuating_field(sc.esc, lambda p: grad_phi_at(m, field, *p), 2)
+    x0 = np.r_[sc.start, ALPHA, s_start(loop.alpha_min, ALPHA, loop.kappa)]
+    av = solve_ivp(lambda t, x: f(x), (0.0, 20.0), x0, rtol=1e-9, atol=1e-12, dense_output=True).sol
+    r = simulate(sc, 20.0)
+    radius = np.linalg.norm(r.q - r.p_hat, axis=1)
+
+    def ratio(t):
+        i, j = np.searchsorted(r.t, t), np.searchsorted(r.t, t + 1.0)
+        return np.linalg.norm(r.p_hat[j] - r.p_hat[i]) / (r.t[j] - r.t[i]) / (H_CUT * radius[i])
+
+    for t in (1.0, 2.0, 5.0):
+        i = np.searchsorted(r.t, t)
+        assert radius[i] == pytest.approx(av(t)[2], rel=0.01)
+        assert np.linalg.norm(r.p_hat[i] - av(t)[:2]) < 2e-3
+    assert ratio(5.0) < 0.17 and ratio(8.0) > 0.3
+    assert np.linalg.norm(r.p_hat[np.searchsorted(r.t, 20.0) - 1] - av(20.0)[:2]) > 0.05
