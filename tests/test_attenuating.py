@@ -213,3 +213,15 @@ def test_the_averaged_model_follows_the_true_loop_while_the_centre_is_slow_besid
         assert np.linalg.norm(r.p_hat[i] - av(t)[:2]) < 2e-3
     assert ratio(5.0) < 0.17 and ratio(8.0) > 0.3
     assert np.linalg.norm(r.p_hat[np.searchsorted(r.t, 20.0) - 1] - av(20.0)[:2]) > 0.05
+
+
+def test_the_attenuating_loop_refuses_the_gradient_flows_averaged_model_beside_it(tmp_path, capsys):
+    """Its average has the amplitude as a state: side by side with the AveragedModel is refused in one line,
+    exit 2 (navesc linearize reports the averaged model instead)."""
+    from navesc_drake.app.cli import main
+
+    out = tmp_path / "run"
+    code = main(["run", "particle_static_attenuating", "--with-averaged", "--out", str(out)])
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and not out.exists()
+    assert len(lines) == 1 and "esc.loop: !Attenuating has no averaged model" in lines[0]

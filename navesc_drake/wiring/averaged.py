@@ -42,8 +42,8 @@ def add_averaged_model(builder: DiagramBuilder, scenario, prefix: str = System.A
     """
     e = scenario.esc
     if not loop_builder(e.loop).averaged:
-        raise ScenarioError(f"!{type(e.loop).__name__} has no averaged model to run beside it (its average is "
-                            "not the gradient flow of the AveragedModel)", "esc.loop", scenario.name)
+        raise ScenarioError(f"!{type(e.loop).__name__} has no averaged model to run beside it "
+                            f"({loop_builder(e.loop).why_not_averaged})", "esc.loop", scenario.name)
     sensor = builder.AddNamedSystem(prefix + System.SOURCE_SENSOR, SourceSensor(scenario.make_source_field()))
     nav = builder.AddNamedSystem(prefix + System.NAVIGATION_FUNCTION, NavigationFunction(scenario.make_obstacle_map()))
     cap = anti_windup_limit(scenario)  # as the loop's own integrator: the speed no faster than the robot

@@ -33,13 +33,14 @@ class LoopBuilder:
     psi of the measurement instead of the measurement itself; ``speed_from_C``: the centre moves as
     |p_hat'| <= |C| |z| |e| (the paper's integrator; the runner bounds the probe's speed from it);
     ``averaged``: the AveragedModel (the gradient flow K [I + (h/omega) J] grad phi) is this loop's average,
-    so it can run beside it.
+    so it can run beside it; ``why_not_averaged``: what to say when it is not.
     """
 
     systems: Callable
     uses_barrier: bool = False
     speed_from_C: bool = True
     averaged: bool = True
+    why_not_averaged: str = "its average is not the gradient flow of the AveragedModel"
 
 
 def _paper(esc, start, max_speed):
@@ -82,7 +83,9 @@ LOOP_BUILDERS: dict[type, LoopBuilder] = {
     Sampled: LoopBuilder(_sampled),
     Normalized: LoopBuilder(_normalized, uses_barrier=True),
     Newton: LoopBuilder(_newton, speed_from_C=False, averaged=False),
-    Attenuating: LoopBuilder(_attenuating, speed_from_C=False, averaged=False),
+    Attenuating: LoopBuilder(_attenuating, speed_from_C=False, averaged=False,
+                             why_not_averaged="its average holds the amplitude and the low-passed mean square beside "
+                                              "p_av, model.attenuation; navesc linearize reports it"),
 }
 
 
