@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from pydrake.systems.analysis import SimulatorConfig
 
-from navesc_drake import load_scenario, parse_scenario, simulate
+from navesc_drake import load_scenario, simulate
 from navesc_drake.analysis.floquet import floquet_analysis
 from navesc_drake.analysis.linearization import linearize_averaged
 from navesc_drake.config.esc import Attenuating
@@ -225,3 +225,12 @@ def test_the_attenuating_loop_refuses_the_gradient_flows_averaged_model_beside_i
     lines = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and not out.exists()
     assert len(lines) == 1 and "esc.loop: !Attenuating has no averaged model" in lines[0]
+
+
+def test_the_attenuating_loop_runs_the_particle_only():
+    from navesc_drake.config.validation import validate
+
+    sc = dataclasses.replace(load_scenario("particle_static_attenuating"), robot=load_scenario("mecanum_known").robot)
+    with pytest.raises(ScenarioError) as err:
+        validate(sc)
+    assert "esc.loop" in str(err.value) and "!Attenuating runs the velocity-actuated particle" in str(err.value)
