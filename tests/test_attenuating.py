@@ -19,7 +19,6 @@ from navesc_drake.config.esc import Attenuating
 from navesc_drake.errors import ScenarioError
 from navesc_drake.model.attenuation import mean_square_of_nu
 from navesc_drake.model.averaging import averaged_jacobian_at_source, averaged_matrix
-from navesc_drake.model.dither import dither
 from navesc_drake.systems.esc.attenuating_integrator import AttenuatingIntegrator
 
 TIGHT = SimulatorConfig(integration_scheme="runge_kutta5", accuracy=1e-10, max_step_size=0.005)
