@@ -22,6 +22,7 @@ from ..model.source_field import SourceField
 from ..model.world import World
 from .esc import EscConfig
 from .fields import FieldSpec, Quadratic
+from .sensors import SensorSpec
 from .obstacles import ObstacleSpec
 from .robots import Particle, RobotSpec
 
@@ -57,7 +58,9 @@ class SourceConfig:
     """f0 = q_x (x - x_s)^2 + q_y (y - y_s)^2; the source starts at ``position`` and, if ``waypoints`` are
     given, moves through them at ``speed`` from ``start_time`` on, stopping at the last one. ``field``: what
     the agent measures (``config.fields``: ``!Quadratic {}`` the f0 above, ``!Gaussian``, ``!InverseSquare``,
-    ``!LogDistance``) and transforms into f0."""
+    ``!LogDistance``) and transforms into f0. ``sensor``: what the sensor does to the measured y before that
+    transform, a list of models applied in order (``config.sensors``: ``!SampleHold``, ``!Quantized``,
+    ``!Dropout``, ``!Latency``); empty (the default): y as the field gives it."""
 
     q: Vec2 = _vec(1.0, 1.0)
     position: Vec2 = _vec(0.0, 0.0)
@@ -70,6 +73,7 @@ class SourceConfig:
     noise_period: float = 0.005
     noise_seed: int = 0
     field: FieldSpec = dataclasses.field(default_factory=Quadratic)
+    sensor: list[SensorSpec] = dataclasses.field(default_factory=list)
 
 
 @dataclasses.dataclass

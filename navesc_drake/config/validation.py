@@ -22,6 +22,7 @@ from ..model.shapes import TOUCH, containment_margin, overlap_margin
 from .esc import Newton
 from .obstacles import Sphere
 from .robots import Particle
+from .sensors import chain_problems, sample_period
 
 __all__ = ["K_MAX", "MAX_LENGTH", "MIN_POSITIVE", "MAX_OBSTACLES", "MAX_PERIODS", "MAX_SAMPLES", "ensure_valid", "validate"]
 
@@ -158,6 +159,7 @@ def _check_source(c: _Checker, sc) -> None:
     for i in range(n):
         c.positive(f"source.q[{i}]", s.q[i])
     _check_field(c, sc, n)
+    c.problems("source", chain_problems(s.sensor))
 
 
 def _check_field(c: _Checker, sc, n: int) -> None:
@@ -269,6 +271,9 @@ def _check_simulator(c: _Checker, sc) -> None:
         c.fail("simulator.max_step_size", f"{sc.duration / s.max_step_size:.3g} steps at the least; at most {MAX_STEPS:g}")
     if sc.source.noise_std > 0 and sc.duration / sc.source.noise_period > MAX_STEPS:
         c.fail("source.noise_period", f"{sc.duration / sc.source.noise_period:.3g} noise samples; at most {MAX_STEPS:g}")
+    period = sample_period(sc.source.sensor)
+    if period is not None and sc.duration / period > MAX_STEPS:
+        c.fail("source.sensor", f"{sc.duration / period:.3g} sensor samples; at most {MAX_STEPS:g}")
     if not (math.isfinite(s.accuracy) and s.accuracy >= 0):
         c.fail("simulator.accuracy", f"must be >= 0, got {s.accuracy:g}")
     if s.start_time != 0:

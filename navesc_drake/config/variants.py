@@ -12,6 +12,7 @@ The kinds and where their unions live:
 * ``k_policy``: ``navigation.k_policy`` and a sweep's ``grid.k_policy[]``;
 * ``detection``: ``detection``;
 * ``field``: ``source.field``, a spec with ``build(n)`` (a ``model.source_fields`` field) and ``problems()``;
+* ``sensor``: ``source.sensor[]``, a spec with ``system(period, initial)`` (its LeafSystem) and ``problems()``;
 * ``footprint``: every wheeled robot's ``footprint``.
 
 A variant registered twice is registered once.
@@ -38,6 +39,7 @@ KINDS = {
     "k_policy": ((NavigationConfig, "k_policy"), (GridConfig, "k_policy")),
     "detection": ((Scenario, "detection"),),
     "field": ((SourceConfig, "field"),),
+    "sensor": ((SourceConfig, "sensor"),),
     "footprint": ((_Wheeled, "footprint"), (Mecanum, "footprint"), (Omni, "footprint"), (Unicycle, "footprint")),
 }
 

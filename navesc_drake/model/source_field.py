@@ -139,6 +139,12 @@ class SourceField:
         """``measured_f0_from`` with the source at p_s(t)."""
         return self.measured_f0_from(*p, source=self.source_position(t), noise=noise)
 
+    def f0_of(self, y):
+        """The agent's f0 = max(g(y), 0) of a measurement y (a sensor's output; y itself for the quadratic)."""
+        if self.measurement is None or self.measurement.identity:
+            return y
+        return self.measurement.f0_of(y)
+
     def measure_from(self, *p, source):
         """y(p), what the sensor reads before the transform (f0 itself for the quadratic)."""
         if self.measurement is None:

@@ -150,6 +150,10 @@ class _Radial:
         s = self.shadow(p)
         return y if s is None else y + s
 
+    def f0_of(self, y):
+        """f0 = max(g(y), 0) of a measured y."""
+        return _max(self.transform(y), 0.0)
+
     def f0(self, p, d, noise=None):
         """f0 = max(g(y(p) + noise), 0)."""
         y = self.measure(p, d)

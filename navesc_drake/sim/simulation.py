@@ -57,10 +57,20 @@ IMPLEMENTATIONS = ("fast", "modular")
 
 # The one table that decides the path: what the compiled path needs of a scenario, each a check that returns
 # why the scenario fails it (None: it passes). Every robot (the unicycle included), ESC loop, demodulation, k policy, detection
-# model, moving source and measurement noise compiles; a shape compiles when its beta evaluates on
+# model, moving source, measurement noise and sensor chain (``source.sensor``, but not beside an online map)
+# compiles; a shape compiles when its beta evaluates on
 # symbolic Expressions (``can_compile``). Two loops in one Diagram (``simulate_continuous_and_discrete``)
 # run modular.
-CAPABILITIES = {"fast": (can_compile,), "modular": ()}
+def sensor_chain_without_online_map(scenario) -> str | None:
+    """A sensor chain (``source.sensor``) compiles, but the runner's discoveries read the field's own f0 at
+    the events, not the chain's held, rounded or delayed one: with an online map it runs modular."""
+    if scenario.source.sensor and scenario.has_online_map:
+        return ("its sensor chain (source.sensor) beside an online map: the compiled runner's discoveries "
+                "would read the field's f0, not the chain's")
+    return None
+
+
+CAPABILITIES = {"fast": (can_compile, sensor_chain_without_online_map), "modular": ()}
 
 
 def _run(simulator, duration: float, progress: Callable[[float], None] | None, watch=None, contact=None):

@@ -5,6 +5,8 @@ Groups (each one SymbolicVectorSystem):
 
 * measurement: SourceSensor, the noise's Gain and Adder, NavigationFunction, LogBarrier (phi once per
   evaluation);
+* the sensor models of ``source.sensor`` (sample-and-hold, quantisation, dropouts, latency): one discrete
+  group at the chain's sample period, between the sensor's y and its transform;
 * controller: HighPassFilter and the demodulator-integrator (continuous, or for the sampled ESC
   discrete); the velocity-actuated particle runs as the probe loop (it sits on its reference
   q = p_hat + alpha z exactly, so it adds no state);
@@ -76,11 +78,13 @@ def can_compile(scenario) -> str | None:
 
 def _groups(built, names: set) -> list:
     """The groups, from the Built's handles: the measurement (phi once per evaluation), the controller
-    (filter and integrator), the robot's tracking controller and base command (every wheel's equation
+    (filter and integrator), the sensor models (one discrete group at the chain's sample period), the robot's tracking controller and base command (every wheel's equation
     reads the body twist many times over), its plant, and the averaged model."""
     measurement = [n for n in (System.SOURCE_SENSOR, System.NOISE_GAIN, System.NOISY_F0, System.NAVIGATION_FUNCTION,
                                System.LOG_BARRIER) if n in names]
     groups = [measurement, [built.loop.filter.get_name(), built.loop.esc.get_name()]]
+    chain = sorted((n for n in names if n.startswith(System.SENSOR_MODEL)), key=lambda n: int(n.split("_")[2]))
+    groups += [chain] if chain else []
     plant = built.loop.plant  # None in the probe loop
     if plant is not None:
         control = [s.get_name() for s in (plant.tracker, plant.command) if s is not None]

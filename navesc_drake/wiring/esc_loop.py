@@ -20,6 +20,8 @@ from pydrake.common import RandomDistribution
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Adder, Gain, RandomSource
 
+from ..config.sensors import Quantized, sample_period
+from ..model.sensor_models import quantize
 from ..systems.sensing.navigation_function import NavigationFunction
 from ..systems.sensing.obstacle_detector import ObstacleDetector
 from ..systems.sensing.source_sensor import SourceSensor
@@ -28,7 +30,7 @@ from .loops import add_controller, add_filter_input, loop_builder
 from .names import Port, System
 from .robots import Plant, add_plant
 
-__all__ = ["EscLoop", "add_esc_loop", "add_measurement", "add_noise_source", "anti_windup_limit"]
+__all__ = ["EscLoop", "add_esc_loop", "add_measurement", "add_noise_source", "anti_windup_limit", "sensor_chain_names"]
 
 
 @dataclasses.dataclass
@@ -74,23 +76,46 @@ def add_noise_source(builder: DiagramBuilder, scenario, prefix: str = ""):
     return noise.get_output_port(0)
 
 
+def sensor_chain_names(scenario, prefix: str = "") -> list[str]:
+    """The names of the sensor models' systems, in the order of ``source.sensor``."""
+    return [f"{prefix}{System.SENSOR_MODEL}{i}_{type(m).__name__}" for i, m in enumerate(scenario.source.sensor)]
+
+
+def _add_sensor_chain(builder: DiagramBuilder, scenario, sensor, prefix: str) -> None:
+    """sensor.y -> the models of ``source.sensor`` in order -> sensor.y_measured. Each model's state starts
+    at what the chain makes of y(q(0), 0) (noise-free) before its first samples arrive."""
+    field = scenario.make_source_field()
+    period = sample_period(scenario.source.sensor)
+    value = float(field.measure_from(*initial_position(scenario), source=field.source_position(0.0)))
+    port = sensor.GetOutputPort(Port.Y)
+    for name, model in zip(sensor_chain_names(scenario, prefix), scenario.source.sensor):
+        stage = builder.AddNamedSystem(name, model.system(period, value))
+        builder.Connect(port, stage.GetInputPort(Port.Y))
+        port = stage.GetOutputPort(Port.Y_OUT)
+        value = float(quantize(value, model.step)) if isinstance(model, Quantized) else value
+    builder.Connect(port, sensor.GetInputPort(Port.Y_MEASURED))
+
+
 def add_measurement(builder: DiagramBuilder, scenario, prefix: str = "", noise=None):
     """SourceSensor -> NavigationFunction (f0 and grad f0 connected; a moving source's p_s from a
     SourceTrajectory); their ``q`` inputs left open.
 
-    With ``source.noise_std`` > 0 the measured y is the field's plus noise_std times unit Gaussian samples
+    With a ``source.sensor`` chain the sensor's y (plus the noise) runs through the chain's models, and its
+    f0 is the transform of what comes out (``_add_sensor_chain``). With ``source.noise_std`` > 0 the measured y is the field's plus noise_std times unit Gaussian samples
     from ``noise``, an output port, or by default a new ``add_noise_source``: for the quadratic (y = f0) a
     Gain and an Adder after the sensor, for a field with a transform the Gain into the sensor's ``noise``
-    input (f0 = g(y + noise_std w)).
+    input (f0 = g(y + noise_std w)), and with a sensor chain into it too (y + noise_std w into the chain).
 
     Returns:
         (sensor, navigation function, the measured f0 port).
     """
     field = scenario.make_source_field()
     src = scenario.source
-    noisy_y = src.noise_std > 0 and field.transforms
+    chain = bool(src.sensor)
+    noisy_y = src.noise_std > 0 and (field.transforms or chain)
     sensor = builder.AddNamedSystem(prefix + System.SOURCE_SENSOR,
-                                    SourceSensor(field, source_input=not field.is_static, noise_input=noisy_y))
+                                    SourceSensor(field, source_input=not field.is_static, noise_input=noisy_y,
+                                                 measured_input=chain))
     if not field.is_static:  # p_s(t) once per evaluation, from a system of its own
         trajectory = builder.AddNamedSystem(prefix + System.SOURCE_TRAJECTORY, SourceTrajectory(field))
         builder.Connect(trajectory.GetOutputPort(Port.P_S), sensor.GetInputPort(Port.SOURCE_POSITION))
@@ -109,6 +134,8 @@ def add_measurement(builder: DiagramBuilder, scenario, prefix: str = "", noise=N
         builder.Connect(f0, adder.get_input_port(0))
         builder.Connect(gain.get_output_port(0), adder.get_input_port(1))
         f0 = adder.get_output_port(0)
+    if chain:
+        _add_sensor_chain(builder, scenario, sensor, prefix)
     builder.Connect(f0, nav.GetInputPort(Port.F0))
     builder.Connect(sensor.GetOutputPort(Port.GRAD_F0), nav.GetInputPort(Port.GRAD_F0))
     return sensor, nav, f0

@@ -24,6 +24,7 @@ class System:
     MEASUREMENT_NOISE = "measurement_noise"
     NOISE_GAIN = "noise_std"
     NOISY_F0 = "noisy_f0"
+    SENSOR_MODEL = "sensor_model_"  # + the model's index in source.sensor and its type: "sensor_model_0_SampleHold"
     AVERAGED_PREFIX = "averaged_"
     AVERAGED_MODEL = "model"  # under AVERAGED_PREFIX: "averaged_model"
 
@@ -40,6 +41,8 @@ class Port:
     F0 = "f0"
     SOURCE_POSITION = "source_position"
     NOISE = "noise"
+    Y_MEASURED = "y_measured"
+    Y_OUT = "y_out"
     P_S = "p_s"
     GRAD_F0 = "grad_f0"
     OBSTACLE_MAP = "obstacle_map"
