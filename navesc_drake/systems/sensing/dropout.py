@@ -4,8 +4,9 @@ t_k: a SampleHold's output),
 
     y_out = h[k] + kept[k] (y - h[k]),      h[k+1] = y_out[k],      s[k+1] = (A s[k] + B) mod M,
 
-kept[k] = floor(s[k] / M - p + 1) in {0, 1} (``model.sensor_models``: a linear congruential generator on exact
-integers, s[0] from the seed). The state (h, s) is discrete and lives in the Context: the same seed gives the
+kept[k] = floor(s[k+1] / M - p + 1) in {0, 1} (``model.sensor_models``: a linear congruential generator on
+exact integers, s[0] from the seed; the update at t_k both stores h and steps the generator, so interval k
+reads the draw of s[k+1]). The state (h, s) is discrete and lives in the Context: the same seed gives the
 same losses, on every path. Before the first sample h = ``initial``.
 
 Ports: input ``y`` (1); output ``y_out`` (1, direct feedthrough of y on the kept intervals).
