@@ -216,13 +216,23 @@ def test_compiled_and_modular_paths_agree_with_a_sensor_chain(variant):
     assert np.hypot(*(fast.p_hat[-1] - fast.p_hat[0])) > 0.05  # it went somewhere
 
 
-@pytest.mark.slow
-def test_the_chain_changes_what_the_loop_sees():
-    """The held measurement: phi on the logged samples takes the values of the held, rounded RSSI (few distinct
-    values per sample interval), unlike the plain sensor's."""
+def test_the_loop_reads_the_held_measurement():
+    """In the loop, the f0 that the navigation function reads is g of the y sampled at the last t_k, held until
+    t_k+1: constant between samples, the transform of the sensor's y at the sample time."""
     sc = load_scenario("particle_beacon")
-    plain = simulate(sc, duration=1.0)
-    chained = simulate(dataclasses.replace(sc, source=dataclasses.replace(sc.source, sensor=[SampleHold(0.05)])),
-                       duration=1.0)
-    assert len(np.unique(np.round(chained.phi, 12))) <= 21  # 1 s / 0.05 s samples, and the initial value
-    assert len(np.unique(np.round(plain.phi, 12))) > 90
+    period = 0.05
+    sc = dataclasses.replace(sc, source=dataclasses.replace(sc.source, sensor=[SampleHold(period)]))
+    built = build_diagram(sc, with_loggers=False)
+    sensor = built.diagram.GetSubsystemByName(System.SOURCE_SENSOR)
+    sim = Simulator(built.diagram)
+    sim.Initialize()
+
+    def read(t, port):
+        sim.AdvanceTo(t)
+        return float(sensor.GetOutputPort(port).Eval(sensor.GetMyContextFromRoot(sim.get_context()))[0])
+    field = sc.make_source_field()
+    for k in (1, 2, 5):
+        y_k = read(k * period, "y")  # the y that the update at t_k samples
+        held = [read(k * period + f * period, "f0") for f in (0.1, 0.5, 0.9)]
+        assert held[0] == held[1] == held[2] == pytest.approx(field.f0_of(y_k), rel=1e-12)
+    assert read(6.5 * period, "f0") != read(7.5 * period, "f0")
