@@ -2,7 +2,7 @@
 
 The integrator's steps are at least the largest of what each setting forces: duration / max_step_size;
 about 8 error-controlled steps a dither period (2 pi / omega); a step per noise sample (duration /
-noise_period) with measurement noise; the wheels' first-order lag (an explicit Runge-Kutta step stays
+noise_period) with measurement noise; a step per sensor sample with a sensor chain; the wheels' first-order lag (an explicit Runge-Kutta step stays
 stable up to about 3 time constants); a step per logged sample (duration / log_period) where loggers
 publish (the modular and compiled paths); sample_ratio steps a period for the sampled ESC. A step costs a
 base and a share per obstacle, by implementation; the fast and compiled paths first build the loop's
@@ -16,6 +16,8 @@ from __future__ import annotations
 
 import dataclasses
 import math
+
+from ..config.sensors import sample_period
 
 __all__ = ["LONG_RUN_S", "Estimate", "predict_wall_time"]
 
@@ -56,6 +58,10 @@ def _step_drivers(sc, duration: float, used: str) -> list[tuple[float, str, str]
     if sc.source.noise_std > 0:
         out.append((duration / sc.source.noise_period, "source.noise_period",
                     f"a step per noise sample: duration / source.noise_period = {duration:g} / {sc.source.noise_period:g}"))
+    if sc.source.sensor:
+        period = sample_period(sc.source.sensor)
+        out.append((duration / period, "source.sensor", f"a step per sensor sample: duration / the !SampleHold's "
+                                                        f"period = {duration:g} / {period:g}"))
     tau = getattr(sc.robot, "time_constant", None)
     if tau:
         out.append((duration / (STABLE_STEP_LAGS * tau), "robot.time_constant",
