@@ -1,7 +1,7 @@
 # particle_beacon (the paper's Section V-A world and gains, a radio beacon as the source) read through a real receiver:
 # the RSSI sampled at 100 Hz, rounded to whole dBm and 10 % of its samples lost (the last value held), before the
 # agent inverts the path loss (config.sensors). Every value carries its origin: "paper" (Section V-A) or "our choice".
-# The dither's circle (2 alpha = 0.14 m across) spans 0.4 to 0.6 dB of RSSI here, less than the 1 dB step: the
+# The dither's circle (2 alpha = 0.14 m across) spans at most 0.6 dB of RSSI (0.42 dB at the start), less than the 1 dB step: the
 # rounded reading stays on one level for most of a circle and the agent stalls, collision-free (docs: Sensor models).
 name: particle_beacon_quantized
 description: particle_beacon with the RSSI sampled at 100 Hz, rounded to whole dBm and 10 % of the samples lost; stalls on a 1 dB level, collision-free.
