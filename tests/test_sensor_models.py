@@ -22,6 +22,7 @@ from navesc_drake.systems.sensing.dropout import Dropout as DropoutSystem
 from navesc_drake.systems.sensing.latency import Latency as LatencySystem
 from navesc_drake.systems.sensing.quantizer import Quantizer
 from navesc_drake.systems.sensing.sample_hold import SampleHold as SampleHoldSystem
+from navesc_drake.sim.simulation import implementation_for
 from navesc_drake.wiring.diagrams import build_diagram
 from navesc_drake.wiring.names import System
 
@@ -196,10 +197,12 @@ CHAIN = [Quantized(0.1), SampleHold(T), Dropout(0.1, 0), Latency(0.02)]  # 0.1 d
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("variant", ["chain", "chain with noise", "sampled ESC"])
+@pytest.mark.parametrize("variant", ["chain", "chain with noise", "sampled ESC", "in space"])
 def test_compiled_and_modular_paths_agree_with_a_sensor_chain(variant):
     sc = load_scenario("particle_beacon")
-    if variant == "chain":
+    if variant == "in space":
+        sc = _tight(load_scenario("particle_spheres"), [SampleHold(T), Quantized(0.01), Latency(T)])
+    elif variant == "chain":
         sc = _tight(sc, CHAIN)
     elif variant == "chain with noise":
         sc = _tight(sc, CHAIN, noise_std=0.5, noise_period=0.005)
@@ -213,7 +216,7 @@ def test_compiled_and_modular_paths_agree_with_a_sensor_chain(variant):
     assert np.abs(fast.p_hat - ref.p_hat).max() < 1e-6
     assert np.abs(fast.q - ref.q).max() < 1e-6
     assert np.abs(fast.phi - ref.phi).max() < 1e-6
-    assert np.hypot(*(fast.p_hat[-1] - fast.p_hat[0])) > 0.05  # it went somewhere
+    assert np.linalg.norm(fast.p_hat[-1] - fast.p_hat[0]) > 0.05  # it went somewhere
 
 
 def test_the_loop_reads_the_held_measurement():
@@ -236,3 +239,11 @@ def test_the_loop_reads_the_held_measurement():
         held = [read(k * period + f * period, "f0") for f in (0.1, 0.5, 0.9)]
         assert held[0] == held[1] == held[2] == pytest.approx(field.f0_of(y_k), rel=1e-12)
     assert read(6.5 * period, "f0") != read(7.5 * period, "f0")
+
+
+def test_a_chain_beside_an_online_map_runs_modular_and_says_why(capsys):
+    sc = load_scenario("particle_unknown")
+    sc = dataclasses.replace(sc, source=dataclasses.replace(sc.source, sensor=[SampleHold(T)]))
+    assert implementation_for(sc, "fast") == "modular"
+    assert "sensor chain (source.sensor) beside an online map" in capsys.readouterr().err
+    assert implementation_for(load_scenario("particle_unknown"), "fast") == "fast"

@@ -122,6 +122,8 @@ class PeriodMap:
         fixed = dataclasses.replace(scenario, detection=NoDetection()) if scenario.has_online_map else scenario
         if scenario.source.noise_std > 0:  # a periodic orbit is the noise-free loop's: the noise is left out
             fixed = dataclasses.replace(fixed, source=dataclasses.replace(fixed.source, noise_std=0.0))
+        if scenario.source.sensor:  # and the ideal sensor's: a hold, rounding, losses or a delay are left out
+            fixed = dataclasses.replace(fixed, source=dataclasses.replace(fixed.source, sensor=[]))
         # a wheeled robot: the whole loop, plant included (with the sampled ESC a hybrid Diagram)
         self.with_plant = scenario.is_wheeled
         self.built = build_diagram(fixed, with_loggers=False) if self.with_plant else build_probe_loop(fixed)

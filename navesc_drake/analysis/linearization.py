@@ -188,4 +188,6 @@ def models_used(scenario) -> dict:
         floquet += f"; the ESC's {e.loop.sample_ratio:g} discrete updates per dither period differentiated through"
     if scenario.source.noise_std > 0:
         floquet += f"; without the measurement noise (std {scenario.source.noise_std:g}): the noise-free orbit"
+    if scenario.source.sensor:
+        floquet += "; without the sensor chain (source.sensor): the ideal sensor's orbit"
     return {"averaged": averaged, "floquet": floquet}
