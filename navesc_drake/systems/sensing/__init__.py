@@ -1,1 +1,2 @@
-"""Sensing: the source sensor, the navigation function and its log barrier, the online map, the collision monitor."""
+"""Sensing: the source sensor and the sensor models on its measurement (sample-and-hold, quantiser, dropout,
+latency), the navigation function and its log barrier, the online map, the collision monitor."""
