@@ -2,7 +2,8 @@
 ``!Sampled {sample_ratio}`` (the same loop sampled at omega_s = sample_ratio omega, as in the paper's robot
 runs), ``!Normalized {speed, speed_filter}`` (the non-stalling loop: a LogBarrier before the filter and a
 speed-normalised integrator) or ``!Newton {K, omega_r, gamma0, max_speed, phi_on, phi_off}`` (the Newton-based loop: a
-Hessian estimate and a Riccati filter for its inverse, ``model.newton``). A new loop is a spec, its systems, and one ``wiring.loops.register_loop`` call. ``esc.demodulation``: ``!InPhase {}`` (the paper's) or ``!PhaseCompensated {}``, which
+Hessian estimate and a Riccati filter for its inverse, ``model.newton``). ``!ForwardSpeed {omega0, measure}`` and ``!NewtonForwardSpeed {omega0, omega_d, d0, measure}`` command a
+unicycle's twist directly (the forward-speed seekers of the unicycle literature, ``model.unicycle_seeking``). A new loop is a spec, its systems, and one ``wiring.loops.register_loop`` call. ``esc.demodulation``: ``!InPhase {}`` (the paper's) or ``!PhaseCompensated {}``, which
 demodulates with z(omega t + atan(h/omega)) and so removes the averaged field's skew term."""
 
 
@@ -10,7 +11,7 @@ import dataclasses
 import math
 import typing
 
-__all__ = ["DemodulationSpec", "EscConfig", "InPhase", "LoopSpec", "Newton", "Normalized", "Paper",
+__all__ = ["DemodulationSpec", "EscConfig", "ForwardSpeed", "InPhase", "LoopSpec", "Newton", "NewtonForwardSpeed", "Normalized", "Paper",
            "PhaseCompensated", "Sampled"]
 
 
@@ -115,6 +116,83 @@ class Newton:
         from ..model.newton import newton_frequencies
 
         return alpha * math.sqrt(sum(w**4 for w in newton_frequencies(omega, n)))
+
+
+MEASURES = ("phi", "f0")  # what a unicycle seeker measures: the navigation function (as every loop) or the raw field
+
+
+def _unicycle_period(omega: float, omega0: float) -> float:
+    """The common period of the dither and the turn, 2 pi / omega0 when omega / omega0 is a whole number
+    (the loop is then periodic in t and theta together; otherwise the dither's own period)."""
+    ratio = omega / omega0
+    return 2.0 * math.pi / omega0 if abs(ratio - round(ratio)) < 1e-9 else 2.0 * math.pi / omega
+
+
+@dataclasses.dataclass
+class ForwardSpeed:
+    """The unicycle seeker with a tuned forward speed and a constant turn rate (Zhang, Arnold, Ghods,
+    Siranosian, Krstic 2007): v = C e sin(omega t) + alpha omega cos(omega t), Omega = omega0, e the washed-out
+    measurement (``model.unicycle_seeking``). It commands the unicycle's twist itself (robot: !Unicycle).
+
+    omega0 [rad/s]: the turn rate; measure: "phi" (the navigation function of the agent's map) or "f0" (the
+    raw source field)."""
+
+    name = "forward_speed"
+    discrete = False
+    normalized = False
+    commands_twist = True  # the loop's output is the unicycle's (v, Omega), not a probe reference
+    omega0: float = 1.0
+    measure: str = "phi"
+
+    def problems(self) -> list[tuple[str, str]]:
+        """(field, problem) for what cannot make this loop."""
+        out = []
+        if not (isinstance(self.omega0, (int, float)) and math.isfinite(self.omega0) and self.omega0 > 0):
+            out.append(("omega0", f"must be a positive finite turn rate, got {self.omega0!r}"))
+        if self.measure not in MEASURES:
+            out.append(("measure", f"must be one of {', '.join(MEASURES)}, got {self.measure!r}"))
+        return out
+
+    def period(self, omega: float, n: int = 2) -> float:
+        """2 pi / omega0 for a whole omega / omega0 (the dither's period otherwise)."""
+        return _unicycle_period(omega, self.omega0)
+
+    def perturbation_speed(self, omega: float, alpha: float, n: int = 2) -> float:
+        """The dither's speed amplitude alpha omega."""
+        return alpha * omega
+
+    def perturbation_acceleration(self, omega: float, alpha: float, n: int = 2) -> float:
+        """alpha omega^2."""
+        return alpha * omega * omega
+
+
+@dataclasses.dataclass
+class NewtonForwardSpeed:
+    """The Newton version of ``ForwardSpeed`` (Todorovski, Krstic 2025): v = C d e sin(omega t) +
+    alpha omega cos(omega t), d' = omega_d d (1 - sgn(C) d (8 / alpha^2) e cos 2 omega t), d(0) = d0; d
+    averages to 1 / H, so the rate does not depend on the Hessian H (``model.unicycle_seeking``)."""
+
+    name = "newton_forward_speed"
+    discrete = False
+    normalized = False
+    commands_twist = True
+    omega0: float = 1.0
+    omega_d: float = 0.3
+    d0: float = 1.0
+    measure: str = "phi"
+
+    def problems(self) -> list[tuple[str, str]]:
+        """(field, problem) for what cannot make this loop."""
+        out = [(n, f"must be a positive finite number, got {getattr(self, n)!r}") for n in ("omega0", "omega_d", "d0")
+               if not (isinstance(getattr(self, n), (int, float)) and math.isfinite(getattr(self, n))
+                       and getattr(self, n) > 0)]
+        if self.measure not in MEASURES:
+            out.append(("measure", f"must be one of {', '.join(MEASURES)}, got {self.measure!r}"))
+        return out
+
+    period = ForwardSpeed.period
+    perturbation_speed = ForwardSpeed.perturbation_speed
+    perturbation_acceleration = ForwardSpeed.perturbation_acceleration
 
 
 LoopSpec = typing.Union[Paper, Sampled, Normalized, Newton]

@@ -21,7 +21,7 @@ from ..model.footprint import clearance_rows_of
 from ..model.shapes import TOUCH, containment_margin, overlap_margin
 from .esc import Newton
 from .obstacles import Sphere
-from .robots import Particle
+from .robots import Particle, Unicycle
 
 __all__ = ["K_MAX", "MAX_LENGTH", "MIN_POSITIVE", "MAX_OBSTACLES", "MAX_PERIODS", "MAX_SAMPLES", "ensure_valid", "validate"]
 
@@ -182,6 +182,9 @@ def _check_esc(c: _Checker, sc) -> None:
     if not math.isfinite(e.C) or e.C == 0:
         c.fail("esc.C", f"must be a nonzero number (C < 0 descends), got {e.C:g}")
     c.problems("esc.loop", e.loop.problems())
+    if getattr(e.loop, "commands_twist", False) and not isinstance(sc.robot, Unicycle):
+        c.fail("esc.loop", f"!{type(e.loop).__name__} commands a unicycle's forward speed and turn rate "
+               f"(robot: !Unicycle {{...}}), got !{type(sc.robot).__name__}")
     if isinstance(e.loop, Newton) and not isinstance(sc.robot, Particle):
         c.fail("esc.loop", f"!Newton runs the velocity-actuated particle (robot: !Particle {{}}), "
                f"got !{type(sc.robot).__name__}")
@@ -283,7 +286,9 @@ def _check_footprint(c: _Checker, sc) -> None:
     world = sc.make_world()
     q0 = [sc.start[0], sc.start[1] - sc.esc.alpha] + list(sc.start[2:])
     heading = math.radians(getattr(sc.robot, "heading_deg", 0.0))
-    if hasattr(sc.robot, "start_pose") and sc.dimension == 2:  # a unicycle: its axle behind the steered point
+    if getattr(sc.esc.loop, "commands_twist", False):  # a unicycle seeker: its axle at the start itself
+        q0 = list(sc.start)
+    elif hasattr(sc.robot, "start_pose") and sc.dimension == 2:  # a unicycle: its axle behind the steered point
         *q0, heading = sc.robot.start_pose(q0)
     rows = clearance_rows_of(sc.make_footprint(), world, np.array([q0]), np.array([heading]))
     for row, d in enumerate(rows[:, 0]):

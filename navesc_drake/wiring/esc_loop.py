@@ -116,7 +116,10 @@ def add_measurement(builder: DiagramBuilder, scenario, prefix: str = "", noise=N
 
 def initial_position(scenario) -> tuple:
     """q(0) = p_hat(0) + alpha z(0), z(0) = (sin 0, -cos 0) = (0, -1) (and 0 on a third axis): the robot
-    starts on the reference."""
+    starts on the reference. A loop that commands the unicycle's twist has no reference: its axle starts
+    at the start itself."""
+    if loop_builder(scenario.esc.loop).commands_twist:
+        return tuple(scenario.start)
     return (scenario.start[0], scenario.start[1] - scenario.esc.alpha) + tuple(scenario.start[2:])
 
 
@@ -156,7 +159,7 @@ def add_esc_loop(builder: DiagramBuilder, scenario, prefix: str = "", with_plant
     """
     e = scenario.esc
     sensor, nav, measured_f0 = add_measurement(builder, scenario, prefix)
-    hpf, esc = add_controller(builder, e, scenario.start, anti_windup_limit(scenario), prefix)
+    hpf, esc = add_controller(builder, e, scenario.start, anti_windup_limit(scenario), prefix, scenario.robot)
     plant = None
     if with_plant:
         q0 = initial_position(scenario)
@@ -166,8 +169,10 @@ def add_esc_loop(builder: DiagramBuilder, scenario, prefix: str = "", with_plant
         position = esc.GetOutputPort(Port.REFERENCE)
     builder.Connect(position, sensor.GetInputPort(Port.Q))
     builder.Connect(position, nav.GetInputPort(Port.Q))
-    y, barrier = add_filter_input(builder, e.loop, nav, prefix)
+    y, barrier = add_filter_input(builder, e.loop, nav, prefix, measured_f0)
     builder.Connect(y, hpf.GetInputPort(Port.Y))
+    if esc.HasInputPort(Port.POSE) and plant is not None:  # a seeker that logs its dither centre
+        builder.Connect(plant.pose, esc.GetInputPort(Port.POSE))
     if esc.HasInputPort(Port.Y):  # an integrator that reads the measurement itself (the Newton loop's gate)
         builder.Connect(y, esc.GetInputPort(Port.Y))
     detector = None

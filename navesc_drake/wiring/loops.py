@@ -9,12 +9,14 @@ from typing import Callable
 
 from pydrake.systems.framework import DiagramBuilder
 
-from ..config.esc import Newton, Normalized, Paper, Sampled
+from ..config.esc import ForwardSpeed, Newton, NewtonForwardSpeed, Normalized, Paper, Sampled
 from ..config.variants import register_variant
 from ..systems.esc.demodulator_integrator import DemodulatorIntegrator
 from ..systems.esc.discrete_demodulator_integrator import DiscreteDemodulatorIntegrator
 from ..systems.esc.discrete_high_pass_filter import DiscreteHighPassFilter
+from ..systems.esc.forward_speed_seeker import ForwardSpeedSeeker
 from ..systems.esc.high_pass_filter import HighPassFilter
+from ..systems.esc.newton_forward_speed_seeker import NewtonForwardSpeedSeeker
 from ..systems.esc.newton_integrator import NewtonIntegrator
 from ..systems.esc.normalized_demodulator_integrator import NormalizedDemodulatorIntegrator
 from ..systems.sensing.log_barrier import LogBarrier
@@ -32,13 +34,16 @@ class LoopBuilder:
     psi of the measurement instead of the measurement itself; ``speed_from_C``: the centre moves as
     |p_hat'| <= |C| |z| |e| (the paper's integrator; the runner bounds the probe's speed from it);
     ``averaged``: the AveragedModel (the gradient flow K [I + (h/omega) J] grad phi) is this loop's average,
-    so it can run beside it.
+    so it can run beside it; ``commands_twist``: the integrator's ``twist`` output drives a unicycle
+    directly (its inputs ``e`` and ``pose``), with no probe reference and no tracking controller.
+    ``systems(esc, start, max_speed, robot)`` for such a loop (the robot's spec: its sensor offset).
     """
 
     systems: Callable
     uses_barrier: bool = False
     speed_from_C: bool = True
     averaged: bool = True
+    commands_twist: bool = False
 
 
 def _paper(esc, start, max_speed):
@@ -77,6 +82,17 @@ LOOP_BUILDERS: dict[type, LoopBuilder] = {
 }
 
 
+def _forward_speed(esc, start, max_speed, robot=None):
+    s = getattr(robot, "sensor_offset", 0.0)
+    return HighPassFilter(esc.h), ForwardSpeedSeeker(esc.omega, esc.alpha, esc.C, esc.loop.omega0, s)
+
+
+def _newton_forward_speed(esc, start, max_speed, robot=None):
+    loop, s = esc.loop, getattr(robot, "sensor_offset", 0.0)
+    return HighPassFilter(esc.h), NewtonForwardSpeedSeeker(esc.omega, esc.alpha, esc.C, loop.omega0, loop.omega_d,
+                                                           loop.d0, s)
+
+
 def register_loop(spec: type, builder: LoopBuilder) -> type:
     """Register the ESC loop ``spec`` (a dataclass with ``name``, ``discrete``, ``normalized`` and
     ``problems()``): its YAML tag ``!{spec.__name__}`` in ``esc.loop`` and its ``builder``. Returns ``spec``."""
@@ -94,9 +110,12 @@ def loop_builder(loop) -> LoopBuilder:
                         + ", ".join(t.__name__ for t in LOOP_BUILDERS)) from None
 
 
-def add_filter_input(builder: DiagramBuilder, loop, nav, prefix: str = ""):
-    """The measurement the high-pass filter reads: the NavigationFunction's ``y`` (phi - offset), or for a
-    loop that uses the barrier a LogBarrier's psi(phi) - offset. Returns (output port, LogBarrier or None)."""
+def add_filter_input(builder: DiagramBuilder, loop, nav, prefix: str = "", f0=None):
+    """The measurement the high-pass filter reads: the NavigationFunction's ``y`` (phi - offset), for a
+    loop that uses the barrier a LogBarrier's psi(phi) - offset, or for a loop that measures ``"f0"`` the
+    raw field's port ``f0``. Returns (output port, LogBarrier or None)."""
+    if getattr(loop, "measure", "phi") == "f0" and f0 is not None:
+        return f0, None
     if not loop_builder(loop).uses_barrier:
         return nav.GetOutputPort(Port.Y), None
     barrier = builder.AddNamedSystem(prefix + System.LOG_BARRIER, LogBarrier())
@@ -106,7 +125,7 @@ def add_filter_input(builder: DiagramBuilder, loop, nav, prefix: str = ""):
     return barrier.GetOutputPort(Port.PSI), barrier
 
 
-def add_controller(builder: DiagramBuilder, esc, start, max_speed=None, prefix: str = ""):
+def add_controller(builder: DiagramBuilder, esc, start, max_speed=None, prefix: str = "", robot=None):
     """HighPassFilter -> DemodulatorIntegrator of the loop variant ``esc.loop``, the filter's ``y`` open.
 
     Args:
@@ -115,11 +134,19 @@ def add_controller(builder: DiagramBuilder, esc, start, max_speed=None, prefix: 
         start: p_hat(0).
         max_speed: the anti-windup cap of |p_hat'| [m/s], or None.
         prefix: prepended to the system names.
+        robot: the robot's spec (read by a loop that commands the unicycle's twist).
     Returns:
         (filter, integrator), both added and connected e -> e.
     """
-    hpf, integrator = loop_builder(esc.loop).systems(esc, start, max_speed)
+    builder_ = loop_builder(esc.loop)
+    extra = (robot,) if builder_.commands_twist else ()
+    hpf, integrator = builder_.systems(esc, start, max_speed, *extra)
     hpf = builder.AddNamedSystem(prefix + System.HIGH_PASS_FILTER, hpf)
     integrator = builder.AddNamedSystem(prefix + System.DEMODULATOR_INTEGRATOR, integrator)
     builder.Connect(hpf.GetOutputPort(Port.E), integrator.GetInputPort(Port.E))
     return hpf, integrator
+
+
+register_loop(ForwardSpeed, LoopBuilder(_forward_speed, speed_from_C=False, averaged=False, commands_twist=True))
+register_loop(NewtonForwardSpeed, LoopBuilder(_newton_forward_speed, speed_from_C=False, averaged=False,
+                                              commands_twist=True))

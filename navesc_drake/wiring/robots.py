@@ -135,7 +135,14 @@ MOTIONS = {Particle: _particle_motion, Mecanum: _wheeled_motion, Omni: _wheeled_
 
 def _add_unicycle(builder: DiagramBuilder, robot, integrator, q0, prefix: str) -> Plant:
     """The UnicyclePlant, its axle behind q0 so that the steered point starts on the reference, driven by
-    an OffsetPointController on that point; the sensor (``q``) where the spec puts it."""
+    an OffsetPointController on that point; the sensor (``q``) where the spec puts it. A loop that
+    commands the twist itself (its ``twist`` output) drives the plant directly, the axle at q0."""
+    if integrator.HasOutputPort(Port.TWIST):
+        pose0 = (float(q0[0]), float(q0[1]), math.radians(robot.heading_deg))
+        plant = builder.AddNamedSystem(prefix + robot.name, UnicyclePlant(robot.drive(), pose0, robot.sensor_offset))
+        builder.Connect(integrator.GetOutputPort(Port.TWIST), plant.GetInputPort(Port.TWIST))
+        return Plant(plant, plant.GetOutputPort(Port.Q), None, plant.GetOutputPort(Port.POSE),
+                     plant.GetOutputPort(Port.WHEEL_SPEEDS))
     plant = builder.AddNamedSystem(prefix + robot.name,
                                    UnicyclePlant(robot.drive(), robot.start_pose(q0), robot.sensor_offset))
     tracker = builder.AddNamedSystem(prefix + System.TRACKING_CONTROLLER,

@@ -1,0 +1,99 @@
+"""The unicycle source seekers with a tuned forward speed, scalar-generic (float, AutoDiffXd, Expression):
+the gradient law of Zhang, Arnold, Ghods, Siranosian and Krstic (2007) and its Newton version by Todorovski
+and Krstic (2025), and their averaged model in rotating coordinates.
+
+The laws command the unicycle's twist (v, Omega) from the washed-out measurement e = J - nu,
+nu' = h (J - nu) (the package's HighPassFilter), the dither amplitude a = alpha omega [m/s]:
+
+    v     = C d e sin(omega t) + a cos(omega t),     Omega = omega0,
+    d'    = omega_d d (1 - sgn(C) d (8 omega^2 / a^2) e cos(2 omega t))     (Newton; d = 1 for the gradient law)
+
+C < 0 descends J (the package's convention). The papers maximise F with c > 0: C = c, J = F is the line above,
+d' = omega_d d (1 - d (8 omega^2 / a^2)(F - nu) cos 2 omega t); minimising J = -F (C = -c) flips both signs.
+
+The averaged model. With the wheels' first-order lag G_tau(s) = 1 / (1 + tau s) and the washout
+G_h(s) = s / (s + h), the dither moves the axle by (a |G_tau| / omega) sin(omega t - phi_tau) e_theta, so a
+quadratic J = (H / 2) |x - x*|^2 reads, with g = grad J . e_theta,
+
+    e = (a / omega) |G_tau G_h| g sin(omega t - phi_tau + phi_h)
+        - (a^2 / (4 omega^2)) |G_tau|^2 |G_h(2 j omega)| H cos(2 omega t - 2 phi_tau + phi_h2) + ...
+
+and averaging over the fast period 2 pi / omega,
+
+    v_avg = (C d a kappa1 / (2 omega)) g,         kappa1 = Re[G_tau(j omega) G_h(j omega)],
+    d'_avg = omega_d d (1 - d H kappa2),          kappa2 = Re[G_tau(j omega)^2 G_h(2 j omega)].
+
+So d -> d* = 1 / (kappa2 H) (1 / H for an ideal unicycle). The centre c of the dither moves as
+c' = -k e_theta e_theta^T (c - x*), k = -C d a kappa1 H / (2 omega) > 0, while theta = omega0 t turns. In
+the coordinates turning with the heading, zeta = R(-theta) (p - x*) for the sensor's centre
+p = c + s e_theta (s: the sensor ahead of the axle), the average is autonomous:
+
+    zeta' = A zeta + (0, s omega0),     A = [[-k, omega0], [-omega0, 0]],
+
+with eigenvalues -k / 2 +- sqrt(k^2 / 4 - omega0^2) (trace -k, determinant omega0^2) and equilibrium
+zeta* = (s, k s / omega0): with the sensor on the axle (s = 0) the centre converges to x*; with s != 0 the
+axle circles x* at radius k s / omega0. For the Newton law at d* the rate k = -C a kappa1 / (2 omega kappa2)
+does not depend on H; for the gradient law (d = 1) it is proportional to H.
+"""
+
+from __future__ import annotations
+
+import cmath
+import math
+
+import pydrake.math as dmath
+
+__all__ = ["averaged_eigenvalues", "averaged_matrix", "averaged_rate", "dither_displacement", "forward_speed",
+           "lag_factors", "newton_d_rate", "newton_d_star", "ring_radius"]
+
+
+def forward_speed(C, d, e, a, omega, t):
+    """v = C d e sin(omega t) + a cos(omega t)."""
+    return C * d * e * dmath.sin(omega * t) + a * dmath.cos(omega * t)
+
+
+def newton_d_rate(omega_d, d, e, a, omega, t, sign):
+    """d' = omega_d d (1 - sign d (8 omega^2 / a^2) e cos(2 omega t)), sign = sgn(C)."""
+    return omega_d * d * (1.0 - sign * d * (8.0 * omega * omega / (a * a)) * e * dmath.cos(2.0 * omega * t))
+
+
+def dither_displacement(a, omega, t):
+    """(a / omega) sin(omega t): the dither's displacement along the heading of a lag-free unicycle."""
+    return (a / omega) * dmath.sin(omega * t)
+
+
+def lag_factors(omega: float, h: float, tau: float) -> tuple[float, float]:
+    """(kappa1, kappa2) = (Re[G_tau(j w) G_h(j w)], Re[G_tau(j w)^2 G_h(2 j w)]), G_tau = 1 / (1 + tau s),
+    G_h = s / (s + h): the factors the wheel lag and the washout put on the gradient and Hessian estimates."""
+    g_tau = 1.0 / (1.0 + 1j * omega * tau)
+    g_h = lambda s: s / (s + h)  # noqa: E731
+    return (g_tau * g_h(1j * omega)).real, (g_tau**2 * g_h(2j * omega)).real
+
+
+def newton_d_star(H: float, omega: float, h: float, tau: float = 0.0) -> float:
+    """d* = 1 / (kappa2 H), where the averaged d' vanishes."""
+    return 1.0 / (lag_factors(omega, h, tau)[1] * H)
+
+
+def averaged_rate(C: float, alpha: float, H: float, omega: float, h: float, tau: float = 0.0,
+                  newton: bool = False) -> float:
+    """k = -C d alpha kappa1 H / 2 (alpha = a / omega), d = d* for the Newton law, 1 for the gradient law."""
+    kappa1, kappa2 = lag_factors(omega, h, tau)
+    d = 1.0 / (kappa2 * H) if newton else 1.0
+    return -C * d * alpha * kappa1 * H / 2.0
+
+
+def averaged_matrix(k: float, omega0: float) -> list[list[float]]:
+    """A = [[-k, omega0], [-omega0, 0]]: the averaged centre in the coordinates turning with the heading."""
+    return [[-k, omega0], [-omega0, 0.0]]
+
+
+def averaged_eigenvalues(k: float, omega0: float) -> tuple[complex, complex]:
+    """-k / 2 +- sqrt(k^2 / 4 - omega0^2), the eigenvalues of ``averaged_matrix``."""
+    root = cmath.sqrt(k * k / 4.0 - omega0 * omega0)
+    return -k / 2.0 + root, -k / 2.0 - root
+
+
+def ring_radius(k: float, omega0: float, sensor_offset: float) -> float:
+    """The axle's circle about x* at the averaged equilibrium: k s / omega0."""
+    return abs(k * sensor_offset / omega0) if math.isfinite(k) else math.inf

@@ -1,0 +1,78 @@
+"""ForwardSpeedSeeker: the unicycle source seeker with a tuned forward speed and a constant turn rate
+(Zhang, Arnold, Ghods, Siranosian, Krstic 2007; ``model.unicycle_seeking``), its washout nu the
+HighPassFilter before it:
+
+    v = C e sin(omega t) + a cos(omega t),   Omega = omega0,   e = J - nu,   nu' = h (J - nu),
+
+a = alpha omega (the dither's speed amplitude; C < 0 descends J). It has no state of its own and reads no
+position: ``p_hat`` (the centre of the dither, p_hat = q - (a / omega) sin(omega t) (cos theta, sin theta),
+q the sensor) is a logged estimate only, from the plant's pose.
+
+Ports: inputs ``e`` (1) and ``pose`` (3: the axle's x, y, theta); outputs ``twist`` (2: v, Omega; time and
+e) and ``p_hat`` (2: time and pose).
+"""
+
+from __future__ import annotations
+
+import pydrake.math as dmath
+from pydrake.systems.framework import LeafSystem_
+from pydrake.systems.scalar_conversion import TemplateSystem
+
+from ...model.unicycle_seeking import dither_displacement, forward_speed
+from .._scalar import set_vector
+
+__all__ = ["ForwardSpeedSeeker", "ForwardSpeedSeeker_", "dither_centre"]
+
+
+def dither_centre(pose, a, omega, t, sensor_offset):
+    """The sensor's point less the dither's displacement along the heading."""
+    shift = sensor_offset - dither_displacement(a, omega, t)
+    return pose[0] + shift * dmath.cos(pose[2]), pose[1] + shift * dmath.sin(pose[2])
+
+
+@TemplateSystem.define("ForwardSpeedSeeker_")
+def ForwardSpeedSeeker_(T):
+    class Impl(LeafSystem_[T]):
+        """v = C e sin(omega t) + alpha omega cos(omega t), Omega = omega0.
+
+        Args:
+            omega: the dither frequency [rad/s].
+            alpha: the dither's displacement amplitude [m] (a = alpha omega).
+            C: the gain (C < 0 descends).
+            omega0: the constant turn rate [rad/s].
+            sensor_offset: the sensor ahead of the axle [m] (for ``p_hat`` only).
+        Ports:
+            inputs ``e`` (1), ``pose`` (3); outputs ``twist`` (2), ``p_hat`` (2).
+        """
+
+        def _construct(self, omega, alpha, C, omega0, sensor_offset=0.0, converter=None):
+            LeafSystem_[T].__init__(self, converter)
+            self._args = (float(omega), float(alpha), float(C), float(omega0), float(sensor_offset))
+            e = self.DeclareVectorInputPort("e", 1)
+            pose = self.DeclareVectorInputPort("pose", 3)
+            self.DeclareVectorOutputPort("twist", 2, self._calc_twist,
+                                         prerequisites_of_calc={self.time_ticket(), e.ticket()})
+            self.DeclareVectorOutputPort("p_hat", 2, self._calc_p_hat,
+                                         prerequisites_of_calc={self.time_ticket(), pose.ticket()})
+
+        def _construct_copy(self, other, converter=None):
+            Impl._construct(self, *other._args, converter=converter)
+
+        omega = property(lambda self: self._args[0])
+        alpha = property(lambda self: self._args[1])
+        omega0 = property(lambda self: self._args[3])
+
+        def _calc_twist(self, context, output):
+            omega, alpha, C, omega0, _ = self._args
+            e = self.get_input_port(0).Eval(context)[0]
+            set_vector(output, (forward_speed(C, 1.0, e, alpha * omega, omega, context.get_time()), omega0))
+
+        def _calc_p_hat(self, context, output):
+            omega, alpha, _, _, s = self._args
+            set_vector(output, dither_centre(self.get_input_port(1).Eval(context), alpha * omega, omega,
+                                             context.get_time(), s))
+
+    return Impl
+
+
+ForwardSpeedSeeker = ForwardSpeedSeeker_[None]
