@@ -1,0 +1,192 @@
+"""The unicycle forward-speed seekers (``!ForwardSpeed``, ``!NewtonForwardSpeed``) near the source: their
+averaged model's prediction (``model.unicycle_seeking``: the rate k, the eigenvalues in the coordinates
+turning with the heading, d*, the axle's ring) beside the Floquet exponents of the true loop, and a run of
+the loop that records d(t).
+
+The true loop (plant, washout, d) is periodic in t with period T = 2 pi / omega0 when omega / omega0 is a
+whole number: theta = theta0 + omega0 t turns once in T, and the dither turns omega / omega0 times. Its
+periodic orbit near the source is found by shooting on every state but theta (theta0 held: a turn of the
+whole orbit about the source is another orbit of an isotropic field, multiplier 1), with the monodromy from
+the AutoDiffXd-converted Diagram (as ``analysis.floquet``). The averaged eigenvalues are those of the
+turning coordinates; the fixed frame's differ by +- j omega0, which a period T = 2 pi / omega0 does not see
+(log(mu) / T is defined modulo j omega0): the real parts compare directly.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+from pydrake.autodiffutils import AutoDiffXd, ExtractGradient, ExtractValue, InitializeAutoDiff
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, Simulator_, SimulatorConfig
+
+from ..config.esc import NewtonForwardSpeed
+from ..model.averaging import hessian_at_source
+from ..model.unicycle_seeking import averaged_eigenvalues, averaged_rate, lag_factors, ring_radius
+from ..wiring.diagrams import build_diagram
+from .floquet import _NO_INIT_EVENTS, _set_state, _state_values
+from .linearization import source_time_and_position
+
+__all__ = ["SeekerFloquet", "SeekerPrediction", "record_run", "seeker_floquet", "seeker_prediction"]
+
+
+@dataclasses.dataclass
+class SeekerPrediction:
+    """The averaged model of a forward-speed seeker at the source."""
+
+    H: float  # the measured map's curvature at the source (isotropic)
+    k: float  # the averaged rate of the centre along the heading [1/s]
+    eigenvalues: tuple  # of A = [[-k, omega0], [-omega0, 0]]
+    d_star: float  # d's averaged equilibrium (1 for the gradient law)
+    ring_radius: float  # the axle's circle about the source, k s / omega0 [m]
+    kappa: tuple  # (kappa1, kappa2): the wheel lag's and the washout's factors
+
+
+def _curvature(scenario) -> float:
+    """The isotropic Hessian H of what the loop measures at the source: f0's 2 q, or phi's."""
+    field = scenario.make_source_field()
+    q = list(field.q)
+    if getattr(scenario.esc.loop, "measure", "phi") == "f0":
+        hess = np.diag([2.0 * v for v in q])
+    else:
+        m = scenario.make_obstacle_map()
+        hess = hessian_at_source(q, m.beta(*source_time_and_position(scenario)[1]), m.k)
+    eig = np.linalg.eigvalsh(hess)
+    if not np.isclose(eig[0], eig[-1], rtol=1e-9):
+        raise ValueError(f"the averaged model is for an isotropic Hessian; this one has eigenvalues {eig}")
+    return float(eig[0])
+
+
+def seeker_prediction(scenario) -> SeekerPrediction:
+    """The averaged model's k, eigenvalues, d* and ring radius for ``scenario``'s seeker at its source."""
+    e, loop, robot = scenario.esc, scenario.esc.loop, scenario.robot
+    H = _curvature(scenario)
+    newton = isinstance(loop, NewtonForwardSpeed)
+    kappa = lag_factors(e.omega, e.h, robot.time_constant)
+    k = averaged_rate(e.C, e.alpha, H, e.omega, e.h, robot.time_constant, newton)
+    d_star = 1.0 / (kappa[1] * H) if newton else 1.0
+    return SeekerPrediction(H, k, averaged_eigenvalues(k, loop.omega0), d_star,
+                            ring_radius(k, loop.omega0, robot.sensor_offset), kappa)
+
+
+@dataclasses.dataclass
+class SeekerFloquet:
+    """The orbit's start, the state names, the monodromy, multipliers and exponents log(mu) / T."""
+
+    period: float
+    orbit_initial_state: np.ndarray
+    state_names: list
+    monodromy: np.ndarray
+    multipliers: np.ndarray
+    exponents: np.ndarray
+    residuals: list
+
+    def matching(self, predicted, omega0: float) -> np.ndarray:
+        """For each predicted (averaged) eigenvalue the exponent nearest it, the imaginary parts compared
+        modulo omega0 (the period 2 pi / omega0 aliases them)."""
+        def distance(x, lam):
+            gap = (x.imag - lam.imag + omega0 / 2.0) % omega0 - omega0 / 2.0
+            return abs(x.real - lam.real) + abs(gap)
+        finite = [x for x in self.exponents if np.isfinite(x)]
+        return np.array([min(finite, key=lambda x: distance(x, lam)) for lam in predicted])
+
+
+class _PeriodMap:
+    """The loop's flow over one period T from t0 (fixed-step RK3), in float and in AutoDiffXd."""
+
+    def __init__(self, scenario, steps_per_period: int):
+        self.scenario = scenario
+        self.T = scenario.esc.loop_period()
+        config = SimulatorConfig(integration_scheme="runge_kutta3", max_step_size=self.T / steps_per_period,
+                                 use_error_control=False)
+        self.built = build_diagram(scenario, with_loggers=False)
+        self.diagram = self.built.diagram
+        self._sims = (Simulator(self.diagram), Simulator_[AutoDiffXd](self.diagram.ToAutoDiffXd()))
+        for sim in self._sims:
+            ApplySimulatorConfig(config, sim)
+        ctx = self.diagram.CreateDefaultContext()
+        n = len(_state_values(ctx))
+        _set_state(ctx, np.arange(n, dtype=float))
+        plant = self.built.loop.plant.plant.GetMyContextFromRoot(ctx)
+        names = {int(v): f"plant_{i}" for i, v in enumerate(_state_values(plant))}
+        names[int(_state_values(self.built.loop.filter.GetMyContextFromRoot(ctx))[0])] = "eta"
+        for v in _state_values(self.built.loop.esc.GetMyContextFromRoot(ctx)):
+            names[int(v)] = "d"
+        labels = {"plant_0": "x", "plant_1": "y", "plant_2": "theta", "plant_3": "w_L", "plant_4": "w_R"}
+        self.names = [labels.get(names[i], names[i]) for i in range(n)]
+        self.theta = self.names.index("theta")
+
+    def __call__(self, x0, ad: bool = False):
+        sim = self._sims[1 if ad else 0]
+        ctx = sim.get_mutable_context()
+        ctx.SetTime(AutoDiffXd(0.0) if ad else 0.0)
+        _set_state(ctx, x0)
+        sim.Initialize(_NO_INIT_EVENTS)
+        sim.AdvanceTo(self.T)
+        return _state_values(ctx)
+
+
+def _orbit_guess(pm: _PeriodMap, prediction: SeekerPrediction) -> np.ndarray:
+    """The axle at the source, heading theta0, the wheels at their command, eta = 0, d = d*."""
+    sc, e = pm.scenario, pm.scenario.esc
+    ctx = pm.diagram.CreateDefaultContext()
+    x = _state_values(ctx).copy()
+    source = source_time_and_position(sc)[1]
+    x[pm.names.index("x")], x[pm.names.index("y")] = source
+    drive = sc.robot.drive()
+    wheels = drive.wheel_speeds(e.alpha * e.omega, e.loop.omega0)
+    x[pm.names.index("w_L")], x[pm.names.index("w_R")] = wheels
+    x[pm.names.index("eta")] = 0.0  # J's minimum (shooting finds its mean on the orbit)
+    if "d" in pm.names:
+        x[pm.names.index("d")] = prediction.d_star
+    return x
+
+
+def seeker_floquet(scenario, steps_per_period: int = 1500, tol: float = 1e-9, max_iter: int = 10) -> SeekerFloquet:
+    """The periodic orbit of the true loop near the source by shooting (theta0 held) and its Floquet
+    exponents over T = 2 pi / omega0 (``scenario.esc.loop.omega0`` must divide ``esc.omega``)."""
+    e = scenario.esc
+    ratio = e.omega / e.loop.omega0
+    if abs(ratio - round(ratio)) > 1e-9:
+        raise ValueError(f"omega / omega0 = {ratio:g} is not a whole number: the loop is not periodic in t")
+    pm = _PeriodMap(scenario, steps_per_period)
+    x = _orbit_guess(pm, seeker_prediction(scenario))
+    free = [i for i in range(len(x)) if i != pm.theta]
+    residuals = []
+    for _ in range(max_iter):
+        xT_ad = pm(InitializeAutoDiff(x).flatten(), ad=True)
+        xT, M = ExtractValue(xT_ad).flatten(), ExtractGradient(xT_ad)
+        r = xT - x
+        r[pm.theta] -= 2.0 * math.pi * math.copysign(1.0, e.loop.omega0)
+        residuals.append(float(np.linalg.norm(r[free])))
+        if residuals[-1] < tol:
+            break
+        step = np.linalg.lstsq((M - np.eye(len(x)))[np.ix_(free, free)], r[free], rcond=None)[0]
+        x[free] = x[free] - step
+    mu = np.linalg.eigvals(M)
+    with np.errstate(divide="ignore"):
+        exponents = np.log(mu.astype(complex)) / pm.T
+    order = np.argsort(-exponents.real)
+    return SeekerFloquet(pm.T, x, pm.names, M, mu[order], exponents[order], residuals)
+
+
+def record_run(scenario, duration: float, dt: float = 0.002, every: int = 10) -> dict:
+    """The modular loop from t = 0 with a fixed RK3 step ``dt``: {"t", "pose", "p_hat", "d"} every
+    ``every`` steps (d is 1 for the gradient law)."""
+    built = build_diagram(scenario, with_loggers=False)
+    sim = Simulator(built.diagram)
+    ApplySimulatorConfig(SimulatorConfig(integration_scheme="runge_kutta3", max_step_size=dt,
+                                         use_error_control=False), sim)
+    ctx = sim.get_mutable_context()
+    esc, plant = built.loop.esc, built.loop.plant
+    has_d = esc.HasOutputPort("d")
+    out = {"t": [], "pose": [], "p_hat": [], "d": []}
+    sim.Initialize()
+    for t in np.arange(0.0, duration + 0.5 * dt * every, dt * every):
+        sim.AdvanceTo(float(t))
+        out["t"].append(ctx.get_time())
+        out["pose"].append(plant.pose.Eval(plant.plant.GetMyContextFromRoot(ctx)).copy())
+        out["p_hat"].append(esc.GetOutputPort("p_hat").Eval(esc.GetMyContextFromRoot(ctx)).copy())
+        out["d"].append(esc.GetOutputPort("d").Eval(esc.GetMyContextFromRoot(ctx))[0] if has_d else 1.0)
+    return {k: np.asarray(v) for k, v in out.items()}
