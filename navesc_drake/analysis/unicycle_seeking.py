@@ -28,7 +28,8 @@ from ..wiring.diagrams import build_diagram
 from .floquet import _NO_INIT_EVENTS, _set_state, _state_values
 from .linearization import source_time_and_position
 
-__all__ = ["SeekerFloquet", "SeekerPrediction", "record_run", "seeker_floquet", "seeker_prediction"]
+__all__ = ["SeekerFloquet", "SeekerPrediction", "record_run", "reproduction", "seeker_floquet",
+           "seeker_prediction", "settling_time", "with_curvature"]
 
 
 @dataclasses.dataclass
@@ -190,3 +191,40 @@ def record_run(scenario, duration: float, dt: float = 0.002, every: int = 10) ->
         out["p_hat"].append(esc.GetOutputPort("p_hat").Eval(esc.GetMyContextFromRoot(ctx)).copy())
         out["d"].append(esc.GetOutputPort("d").Eval(esc.GetMyContextFromRoot(ctx))[0] if has_d else 1.0)
     return {k: np.asarray(v) for k, v in out.items()}
+
+
+def with_curvature(scenario, H: float):
+    """``scenario`` with the quadratic field's curvature H on both axes (q = H / 2)."""
+    return dataclasses.replace(scenario, source=dataclasses.replace(scenario.source, q=[H / 2.0, H / 2.0]))
+
+
+def settling_time(t, values, target: float, rel: float = 0.05) -> float:
+    """The first time after which ``values`` stay within ``rel`` of ``target`` (inf if they end outside)."""
+    outside = np.nonzero(np.abs(np.asarray(values) - target) > rel * abs(target))[0]
+    if len(outside) and outside[-1] == len(t) - 1:
+        return math.inf
+    return float(t[outside[-1] + 1]) if len(outside) else float(t[0])
+
+
+def reproduction(newton, gradient, curvatures=(0.01, 1.0), duration: float = 60.0, dt: float = 0.002) -> dict:
+    """Todorovski and Krstic's comparison: each seeker (the two scenarios) at each curvature H, recorded
+    (``record_run``), with the distances of its dither centre and of its axle to x* at 20 s and 60 s and
+    d's settling time to within 5 % of 1 / H. The Newton seeker starts from d(0) = d0 H0 / H (H0 = its
+    scenario's curvature): with J -> H J, nu -> H nu, d -> d / H the loop is the same, so that run is its
+    own (at H = 1 from d(0) = 1 the d equation diverges far from x*, where e is 100 times larger)."""
+    out = {}
+    for label, scenario in (("newton", newton), ("gradient", gradient)):
+        source = source_time_and_position(scenario)[1]
+        H0 = _curvature(scenario)
+        for H in curvatures:
+            sc = with_curvature(scenario, H)
+            if isinstance(sc.esc.loop, NewtonForwardSpeed):
+                loop = dataclasses.replace(sc.esc.loop, d0=sc.esc.loop.d0 * H0 / H)
+                sc = dataclasses.replace(sc, esc=dataclasses.replace(sc.esc, loop=loop))
+            rec = record_run(sc, duration, dt)
+            dist = np.linalg.norm(rec["p_hat"] - source, axis=1)
+            axle = np.linalg.norm(rec["pose"][:, :2] - source, axis=1)
+            at = lambda d: {T: float(d[np.argmin(np.abs(rec["t"] - T))]) for T in (20.0, 60.0)}  # noqa: E731
+            out[(label, H)] = dict(record=rec, distance=dist, axle_distance=axle, distance_at=at(dist),
+                                   axle_distance_at=at(axle), d_settling_s=settling_time(rec["t"], rec["d"], 1.0 / H))
+    return out

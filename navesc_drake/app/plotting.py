@@ -24,7 +24,7 @@ from .text import length
 __all__ = [
     "draw_world", "figure_text", "phi_grid", "plot_continuous_vs_discrete", "plot_deviation", "plot_deviation_scaling",
     "plot_discoveries", "plot_loops", "plot_sweep", "plot_tracking", "plot_trajectory", "plot_wheel_speeds",
-    "plot_work_precision", "tracking_predictable",
+    "plot_newton_unicycle", "plot_work_precision", "tracking_predictable",
 ]
 
 
@@ -601,5 +601,38 @@ def plot_trajectory_3d(result, path=None):
     name, props = figure_text(sc.name)
     fig.suptitle(f"{name}: {status}, final error {length(summary['final_error_m'])}, "
                  f"min clearance {length(summary['min_clearance_m'])}", fontsize=11, **props)
+    fig.tight_layout()
+    return _finish(fig, path)
+
+
+def plot_newton_unicycle(runs: dict, H: float = 0.01, path=None):
+    """Todorovski and Krstic's comparison (``analysis.unicycle_seeking.reproduction``): the Newton seeker's
+    d(t) against 1 / H (and its 5 % band), and both seekers' distances to x* (the dither centre solid, the
+    axle faint) at curvature H."""
+    fig, (ax_d, ax_x) = plt.subplots(1, 2, figsize=(11.0, 4.2), dpi=110)
+    newton = runs[("newton", H)]
+    rec = newton["record"]
+    ax_d.plot(rec["t"], rec["d"], color="C0", lw=1.2, label="d(t), Newton seeker")
+    ax_d.axhline(1.0 / H, color="k", ls="--", lw=1, label=f"1 / H = {1.0 / H:g}")
+    ax_d.axhspan(0.95 / H, 1.05 / H, color="0.85", zorder=0, label="within 5 %")
+    settle = newton["d_settling_s"]
+    if np.isfinite(settle):
+        ax_d.axvline(settle, color="0.5", ls=":", lw=1, label=f"settled from {settle:.1f} s")
+    ax_d.set_xlabel("t [s]")
+    ax_d.set_ylabel("d")
+    ax_d.set_title(f"the Hessian's inverse estimate, H = {H:g}", fontsize=10)
+    ax_d.legend(fontsize=8, loc="lower right")
+    ax_d.grid(True, alpha=0.3)
+    for label, colour in (("newton", "C0"), ("gradient", "C3")):
+        run = runs[(label, H)]
+        t = run["record"]["t"]
+        ax_x.semilogy(t, run["axle_distance"], color=colour, lw=0.5, alpha=0.35)
+        ax_x.semilogy(t, run["distance"], color=colour, lw=1.4,
+                      label=f"{label}: {run['distance_at'][20.0]:.3g} m at 20 s, {run['distance_at'][60.0]:.3g} m at 60 s")
+    ax_x.set_xlabel("t [s]")
+    ax_x.set_ylabel(r"distance to $x^*$ [m] (centre; axle faint)")
+    ax_x.set_title("Newton against gradient forward-speed seeking", fontsize=10)
+    ax_x.legend(fontsize=8, loc="lower left")
+    ax_x.grid(True, which="both", alpha=0.3)
     fig.tight_layout()
     return _finish(fig, path)

@@ -5,8 +5,9 @@ HighPassFilter before it:
     v = C e sin(omega t) + a cos(omega t),   Omega = omega0,   e = J - nu,   nu' = h (J - nu),
 
 a = alpha omega (the dither's speed amplitude; C < 0 descends J). It has no state of its own and reads no
-position: ``p_hat`` (the centre of the dither, p_hat = q - (a / omega) sin(omega t) (cos theta, sin theta),
-q the sensor) is a logged estimate only, from the plant's pose.
+position: ``p_hat`` (the centre of the dither, p_hat = q - (a / omega) sin(omega t) e_theta
+- (a omega0 / omega^2) cos(omega t) e_theta_perp, q the sensor: what is left has the average's motion to
+O(alpha omega0^2 / omega^2)) is a logged estimate only, from the plant's pose.
 
 Ports: inputs ``e`` (1) and ``pose`` (3: the axle's x, y, theta); outputs ``twist`` (2: v, Omega; time and
 e) and ``p_hat`` (2: time and pose).
@@ -24,10 +25,13 @@ from .._scalar import set_vector
 __all__ = ["ForwardSpeedSeeker", "ForwardSpeedSeeker_", "dither_centre"]
 
 
-def dither_centre(pose, a, omega, t, sensor_offset):
-    """The sensor's point less the dither's displacement along the heading."""
-    shift = sensor_offset - dither_displacement(a, omega, t)
-    return pose[0] + shift * dmath.cos(pose[2]), pose[1] + shift * dmath.sin(pose[2])
+def dither_centre(pose, a, omega, t, sensor_offset, omega0):
+    """The sensor's point less the dither's displacement: (a / omega) sin(omega t) along the heading and,
+    as the heading turns at omega0, (a omega0 / omega^2) cos(omega t) across it."""
+    along = sensor_offset - dither_displacement(a, omega, t)
+    across = -(a * omega0 / (omega * omega)) * dmath.cos(omega * t)
+    c, s = dmath.cos(pose[2]), dmath.sin(pose[2])
+    return pose[0] + along * c - across * s, pose[1] + along * s + across * c
 
 
 @TemplateSystem.define("ForwardSpeedSeeker_")
@@ -68,9 +72,9 @@ def ForwardSpeedSeeker_(T):
             set_vector(output, (forward_speed(C, 1.0, e, alpha * omega, omega, context.get_time()), omega0))
 
         def _calc_p_hat(self, context, output):
-            omega, alpha, _, _, s = self._args
+            omega, alpha, _, omega0, s = self._args
             set_vector(output, dither_centre(self.get_input_port(1).Eval(context), alpha * omega, omega,
-                                             context.get_time(), s))
+                                             context.get_time(), s, omega0))
 
     return Impl
 

@@ -81,7 +81,7 @@ def NewtonForwardSpeedSeeker_(T):
         def _calc_p_hat(self, context, output):
             omega, alpha = self._args[:2]
             set_vector(output, dither_centre(self.get_input_port(1).Eval(context), alpha * omega, omega,
-                                             context.get_time(), self._args[6]))
+                                             context.get_time(), self._args[6], self._args[3]))
 
         def _calc_d(self, context, output):
             output.SetAtIndex(0, self._d(context))
