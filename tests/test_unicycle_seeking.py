@@ -1,0 +1,183 @@
+"""The unicycle forward-speed seekers (!ForwardSpeed: Zhang et al. 2007; !NewtonForwardSpeed: Todorovski and
+Krstic 2025): their averaged model in rotating coordinates against the Floquet exponents of the true loop,
+the Newton rate's independence of the Hessian, Todorovski-Krstic's simulation reproduced (d -> 1 / H), the
+compiled path against the modular one, and the refusals."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from pydrake.systems.analysis import SimulatorConfig
+
+from navesc_drake import load_scenario, parse_scenario, simulate
+from navesc_drake.analysis.unicycle_seeking import (reproduction, seeker_floquet, seeker_prediction,
+                                                    settling_time, with_curvature)
+from navesc_drake.config.esc import NewtonForwardSpeed
+from navesc_drake.errors import ScenarioError
+from navesc_drake.model.unicycle_seeking import (averaged_eigenvalues, averaged_matrix, averaged_rate,
+                                                 forward_speed, lag_factors, newton_d_rate, newton_d_star)
+from navesc_drake.systems.esc.forward_speed_seeker import ForwardSpeedSeeker
+from navesc_drake.systems.esc.newton_forward_speed_seeker import NewtonForwardSpeedSeeker
+
+TIGHT = SimulatorConfig(integration_scheme="runge_kutta5", accuracy=1e-9, max_step_size=0.002)
+TK = dict(omega=15.0, alpha=2.0 * 15.0 ** (0.61 - 1.0), C=-(15.0 ** 0.39))  # the paper's omega, alpha~ / omega, c
+
+
+def test_the_averaged_eigenvalues_are_those_of_the_turning_frames_matrix():
+    for k, w0 in ((1.0, 1.0), (0.01, 1.0), (5.0, 1.0), (0.3, 2.0)):
+        lam = sorted(np.linalg.eigvals(np.array(averaged_matrix(k, w0))), key=lambda z: (z.imag, z.real))
+        ours = sorted(averaged_eigenvalues(k, w0), key=lambda z: (z.imag, z.real))
+        np.testing.assert_allclose(lam, ours, atol=1e-12)
+        assert sum(ours).real == pytest.approx(-k)  # trace -k: the real part -k / 2 while k < 2 omega0
+        assert (ours[0] * ours[1]).real == pytest.approx(w0 * w0)
+
+
+def test_the_tk_gains_give_the_rate_alpha_over_four_for_newton_and_alpha_h_over_four_for_the_gradient():
+    """c alpha~ / omega = alpha (p cancels): Newton's real part -alpha / 4 = -0.5 whatever H; the gradient's
+    -alpha H / 4 (ideal unicycle, no washout: kappa = 1)."""
+    for H in (0.01, 1.0, 1.9):  # k = H < 2 omega0: complex pair
+        newton = averaged_rate(TK["C"], TK["alpha"], H, TK["omega"], 0.0, 0.0, newton=True)
+        gradient = averaged_rate(TK["C"], TK["alpha"], H, TK["omega"], 0.0, 0.0)
+        assert averaged_eigenvalues(newton, 1.0)[0].real == pytest.approx(-2.0 / 4.0)
+        assert averaged_eigenvalues(gradient, 1.0)[0].real == pytest.approx(-2.0 * H / 4.0)
+    k = averaged_rate(TK["C"], TK["alpha"], 7.0, TK["omega"], 0.0, 0.0)  # k = 7 > 2 omega0: overdamped,
+    slow = max(averaged_eigenvalues(k, 1.0), key=lambda z: z.real)  # the slow rate falls as omega0^2 / k
+    assert slow.imag == 0.0 and slow.real == pytest.approx(-3.5 + math.sqrt(3.5**2 - 1.0))
+    assert lag_factors(15.0, 0.0, 0.0) == pytest.approx((1.0, 1.0))
+    k1, k2 = lag_factors(15.0, 0.5, 0.05)  # a lag of 0.05 s: cos of the phase over the gain's square
+    assert k1 == pytest.approx((1.0 / (1 + 0.75j) * 15j / (15j + 0.5)).real)
+    assert newton_d_star(0.01, 15.0, 0.0) == pytest.approx(100.0)
+
+
+def test_the_hessian_estimate_averages_to_h_over_the_fast_period():
+    """For J = (H / 2) x^2 along a lag-free dither x = (a / omega) sin(omega t), the averaged d' at d is
+    omega_d d (1 - d H) (C < 0, minimising): the d equation's demodulation recovers H exactly."""
+    omega, a, H, d = 15.0, 10.4, 0.37, 2.0
+    t = np.linspace(0.0, 2 * math.pi / omega, 4001)[:-1]
+    J = 0.5 * H * ((a / omega) * np.sin(omega * t)) ** 2
+    e = J - J.mean()  # the washed-out measurement (h -> 0)
+    rate = np.mean([newton_d_rate(0.3, d, ei, a, omega, ti, -1.0) for ei, ti in zip(e, t)])
+    assert rate == pytest.approx(0.3 * d * (1 - d * H), rel=1e-9)
+    assert forward_speed(-1.0, 1.0, 0.0, a, omega, 0.0) == pytest.approx(a)
+
+
+def test_the_seekers_are_scalar_generic():
+    from pydrake.autodiffutils import AutoDiffXd
+    from pydrake.symbolic import Expression
+
+    for system in (ForwardSpeedSeeker(15.0, 0.69, -2.9, 1.0, 0.05),
+                   NewtonForwardSpeedSeeker(15.0, 0.69, -2.9, 1.0, 0.3, 7.0, 0.05)):
+        def values(s, convert, as_float):
+            c = s.CreateDefaultContext()
+            c.SetTime(convert(0.37))
+            if c.num_continuous_states():
+                c.SetContinuousState([convert(7.5)])
+            s.get_input_port(0).FixValue(c, [convert(0.21)])
+            s.get_input_port(1).FixValue(c, [convert(v) for v in (0.4, -0.3, 0.9)])
+            out = [s.get_output_port(j).Eval(c) for j in range(s.num_output_ports())]
+            if c.num_continuous_states():
+                out.append(s.EvalTimeDerivatives(c).CopyToVector())
+            return np.concatenate([[as_float(v) for v in o] for o in out])
+
+        expected = values(system, float, float)
+        assert np.abs(values(system.ToAutoDiffXd(), AutoDiffXd, lambda v: v.value()) - expected).max() < 1e-14
+        assert np.abs(values(system.ToSymbolic(), Expression, lambda v: v.Evaluate()) - expected).max() < 1e-14
+
+
+SCENARIO = """
+name: s
+world: {workspace: {center: [0.0, 0.0], radius: 20.0}, obstacles: []}
+source: {q: [0.005, 0.005], position: [1.0, -1.0]}
+esc: {omega: 15.0, alpha: 0.69, C: -2.9, h: 0.5, loop: LOOP}
+start: [4.0, -4.0]
+robot: ROBOT
+"""
+
+
+@pytest.mark.parametrize("loop", ["!ForwardSpeed {}", "!NewtonForwardSpeed {}"])
+@pytest.mark.parametrize("robot", ["!Particle {}", "!Omni {}"])
+def test_a_seeker_refuses_a_robot_that_is_no_unicycle_in_one_line(loop, robot):
+    with pytest.raises(ScenarioError) as err:
+        parse_scenario(SCENARIO.replace("LOOP", loop).replace("ROBOT", robot), "s.yaml")
+    message = str(err.value)
+    assert "\n" not in message and "s.yaml" in message
+    assert f"esc.loop: !{loop[1:].split()[0]} commands a unicycle's forward speed and turn rate (robot: !Unicycle" in message
+
+
+@pytest.mark.parametrize("loop, expected", [
+    ("!ForwardSpeed {omega0: 0.0}", "esc.loop.omega0: must be a positive finite turn rate"),
+    ("!ForwardSpeed {measure: psi}", "esc.loop.measure: must be one of phi, f0"),
+    ("!NewtonForwardSpeed {omega_d: -1.0}", "esc.loop.omega_d: must be a positive finite number"),
+    ("!NewtonForwardSpeed {d0: .nan}", "esc.loop.d0: must be a positive finite number"),
+])
+def test_bad_seeker_values_are_one_line(loop, expected):
+    with pytest.raises(ScenarioError, match=expected) as err:
+        parse_scenario(SCENARIO.replace("LOOP", loop).replace("ROBOT", "!Unicycle {}"), "s.yaml")
+    assert "\n" not in str(err.value)
+
+
+def test_the_seekers_load_from_yaml_with_the_axle_at_the_start():
+    sc = parse_scenario(SCENARIO.replace("LOOP", "!NewtonForwardSpeed {omega_d: 0.3, measure: f0}")
+                        .replace("ROBOT", "!Unicycle {sensor_offset: 0.0}"), "s.yaml")
+    assert isinstance(sc.esc.loop, NewtonForwardSpeed) and sc.esc.loop.measure == "f0"
+    assert sc.esc.loop_period() == pytest.approx(2 * math.pi)  # omega / omega0 = 15: 2 pi / omega0
+    r = simulate(sc, 0.05)
+    np.testing.assert_allclose(r.pose[0], [4.0, -4.0, 0.0], atol=1e-12)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["unicycle_tk_newton", "unicycle_tk_gradient"])
+def test_fast_and_modular_agree(name):
+    sc = dataclasses.replace(load_scenario(name), simulator=TIGHT)
+    fast, modular = simulate(sc, 1.0), simulate(sc, 1.0, implementation="modular")
+    assert fast.summary["run"]["implementation"] == "fast" and "fallback" not in fast.summary["run"]
+    for a, b in ((fast.q, modular.q), (fast.p_hat, modular.p_hat), (fast.pose, modular.pose)):
+        assert np.abs(a - b).max() < 1e-6
+
+
+def _check_against_floquet(sc):
+    pred = seeker_prediction(sc)
+    floquet = seeker_floquet(sc, steps_per_period=4000)
+    assert floquet.residuals[-1] < 1e-8
+    pair = floquet.matching(pred.eigenvalues, sc.esc.loop.omega0)
+    for lam, mu in zip(pred.eigenvalues, pair):
+        assert mu.real == pytest.approx(lam.real, rel=0.1)
+        gap = (mu.imag - lam.imag + 0.5) % 1.0 - 0.5  # the period 2 pi / omega0 aliases Im modulo omega0 = 1
+        assert abs(gap) < 0.1 * abs(lam)
+    return pred, floquet
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("H", [0.01, 1.0])
+def test_the_averaged_eigenvalues_are_the_floquet_exponents_and_newtons_do_not_depend_on_h(H):
+    """The Newton pair's real part -0.5 at H = 0.01 and at H = 1 (within 10 %), the gradient's -H / 2;
+    the d filter's exponent -omega_d beside them."""
+    newton = with_curvature(load_scenario("unicycle_tk_newton"), H)
+    gradient = with_curvature(load_scenario("unicycle_tk_gradient"), H)
+    pred_n, fl_n = _check_against_floquet(newton)
+    pred_g, fl_g = _check_against_floquet(gradient)
+    newton_rate = fl_n.matching(pred_n.eigenvalues, 1.0)[0].real
+    gradient_rate = fl_g.matching(pred_g.eigenvalues, 1.0)[0].real
+    assert newton_rate == pytest.approx(-0.5, rel=0.1)
+    assert gradient_rate == pytest.approx(-0.5 * H, rel=0.1)
+    assert fl_n.matching([-0.3 + 0j], 1.0)[0].real == pytest.approx(-0.3, rel=0.1)  # d's filter
+    d_orbit = fl_n.orbit_initial_state[fl_n.state_names.index("d")]
+    assert d_orbit * H == pytest.approx(1.0, rel=0.05)
+
+
+@pytest.mark.slow
+def test_todorovski_krstic_reproduced():
+    """d(t) settles within 5 % of 1 / H = 100; the Newton seeker's centre is within 0.01 m at 60 s, the
+    gradient seeker's still 3 m away; at H = 1 (from d(0) = 0.01) the Newton run is the same run."""
+    runs = reproduction(load_scenario("unicycle_tk_newton"), load_scenario("unicycle_tk_gradient"),
+                        curvatures=(0.01, 1.0))
+    newton, gradient = runs[("newton", 0.01)], runs[("gradient", 0.01)]
+    t, d = newton["record"]["t"], newton["record"]["d"]
+    assert newton["d_settling_s"] < 40.0
+    assert np.all(np.abs(d[t >= 40.0] - 100.0) < 5.0)
+    assert newton["distance_at"][60.0] < 0.01 < 2.0 < gradient["distance_at"][60.0] < gradient["distance_at"][20.0]
+    np.testing.assert_allclose(runs[("newton", 1.0)]["distance"], newton["distance"], atol=1e-9)
+    assert runs[("gradient", 1.0)]["distance_at"][20.0] < 0.01  # the gradient seeker's rate grows with H
+    assert settling_time(np.arange(4.0), [0.0, 1.0, 1.0, 1.0], 1.0) == 1.0
+    assert math.isinf(settling_time(np.arange(3.0), [1.0, 1.0, 0.0], 1.0))
