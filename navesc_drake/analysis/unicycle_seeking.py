@@ -166,7 +166,7 @@ def seeker_floquet(scenario, steps_per_period: int = 1500, tol: float = 1e-9, ma
         step = np.linalg.lstsq((M - np.eye(len(x)))[np.ix_(free, free)], r[free], rcond=None)[0]
         x[free] = x[free] - step
     mu = np.linalg.eigvals(M)
-    with np.errstate(divide="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore"):  # the wheels' multipliers underflow to 0
         exponents = np.log(mu.astype(complex)) / pm.T
     order = np.argsort(-exponents.real)
     return SeekerFloquet(pm.T, x, pm.names, M, mu[order], exponents[order], residuals)

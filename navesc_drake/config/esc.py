@@ -195,7 +195,7 @@ class NewtonForwardSpeed:
     perturbation_acceleration = ForwardSpeed.perturbation_acceleration
 
 
-LoopSpec = typing.Union[Paper, Sampled, Normalized, Newton]
+LoopSpec = typing.Union[Paper, Sampled, Normalized, Newton, ForwardSpeed, NewtonForwardSpeed]
 
 
 @dataclasses.dataclass

@@ -29,7 +29,7 @@ robot: !Unicycle            # paper: a kinematic unicycle; its speeds (10.6 m/s)
   time_constant: 0.001      # our choice: wheels 15 times faster than the dither's period / (2 pi) (the paper's have no lag)
   sensor_offset: 0.0        # paper: the sensor on the unicycle's centre
   heading_deg: 0.0          # our choice: the paper does not give theta(0)
-  footprint: !Circle
+  footprint: !Circle        # our choice: a disc about the axle
     radius: 0.105           # our choice: a TurtleBot3's, for the goal tolerance only
 start: [4.0, -4.0]          # paper: x(0) = (4, -4)
 duration: 60.0              # paper: the distances at 20 s and 60 s

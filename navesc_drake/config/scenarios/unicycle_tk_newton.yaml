@@ -19,7 +19,7 @@ esc:
   alpha: 0.693467           # paper: alpha = 2, p = 0.61: alpha~ / omega = 2 * 15^(0.61 - 1) m (alpha~ = 10.40 m/s)
   C: -2.876421              # paper: c = omega^(1 - p) = 15^0.39 (negative: the package descends f0 = F* - F)
   h: 0.5                    # our choice: the washout's cut-off nu' = h (J - nu), far below omega
-  loop: !NewtonForwardSpeed
+  loop: !NewtonForwardSpeed # paper: the Newton forward-speed seeker
     omega0: 1.0             # paper: omega0 = 1 rad/s
     omega_d: 0.3            # paper: omega_d = 0.3
     d0: 1.0                 # paper: d(0) = 1
@@ -30,7 +30,7 @@ robot: !Unicycle            # paper: a kinematic unicycle; its speeds (10.6 m/s)
   time_constant: 0.001      # our choice: wheels 15 times faster than the dither's period / (2 pi) (the paper's have no lag)
   sensor_offset: 0.0        # paper: the sensor on the unicycle's centre
   heading_deg: 0.0          # our choice: the paper does not give theta(0)
-  footprint: !Circle
+  footprint: !Circle        # our choice: a disc about the axle
     radius: 0.105           # our choice: a TurtleBot3's, for the goal tolerance only
 start: [4.0, -4.0]          # paper: x(0) = (4, -4)
 duration: 60.0              # paper: the distances at 20 s and 60 s
