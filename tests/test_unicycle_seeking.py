@@ -181,3 +181,27 @@ def test_todorovski_krstic_reproduced():
     assert runs[("gradient", 1.0)]["distance_at"][20.0] < 0.01  # the gradient seeker's rate grows with H
     assert settling_time(np.arange(4.0), [0.0, 1.0, 1.0, 1.0], 1.0) == 1.0
     assert math.isinf(settling_time(np.arange(3.0), [1.0, 1.0, 0.0], 1.0))
+
+
+@pytest.mark.slow
+def test_the_turtlebots_averaged_eigenvalues_with_wheel_lag_and_turning_dither_are_the_floquet_exponents():
+    """turtlebot_known_zhang at its source: phi's Hessian, omega = 4 (rho = 16 / 15), the wheels' 0.05 s lag
+    (kappa1 = 0.97): the averaged real part within 10 % of the true loop's (measured 4 %)."""
+    pred, floquet = _check_against_floquet(load_scenario("turtlebot_known_zhang"))
+    assert pred.ring_radius == 0.0 and 0.0 < pred.k < 2.0  # the sensor on the axle: no ring; a complex pair
+
+
+@pytest.mark.slow
+def test_the_turtlebot_reaches_the_source_with_the_forward_speed_seeker_within_its_limits():
+    sc = load_scenario("turtlebot_known_zhang")
+    r = simulate(sc)
+    s = r.summary
+    assert s["run"]["implementation"] == "fast" and "fallback" not in s["run"]
+    assert s["status"] == "completed" and s["reached"] and not s["collided"] and s["min_clearance_m"] > 0.5
+    assert s["final_error_m"] < 0.01 and s["time_to_reach_s"] < 350.0
+    robot, d = s["robot"], sc.robot.drive()
+    tol = robot["limits_tolerance_rel"]
+    assert robot["limits_respected"] and np.abs(r.wheel_speeds).max() <= d.max_wheel_speed * (1 + tol)
+    assert robot["max_wheel_speed_rad_s"] > 0.99 * d.max_wheel_speed  # the seeker's peaks are saturated
+    v, om = d.twist(r.wheel_speeds[:, 0], r.wheel_speeds[:, 1])
+    assert np.abs(v).max() <= 0.22 * (1 + tol) and np.abs(om).max() <= 2.84

@@ -23,7 +23,7 @@ from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, Simulator_
 
 from ..config.esc import NewtonForwardSpeed
 from ..model.averaging import hessian_at_source
-from ..model.unicycle_seeking import averaged_eigenvalues, averaged_rate, lag_factors, ring_radius
+from ..model.unicycle_seeking import averaged_eigenvalues, averaged_rate, lag_factors, newton_d_star, ring_radius
 from ..wiring.diagrams import build_diagram
 from .floquet import _NO_INIT_EVENTS, _set_state, _state_values
 from .linearization import source_time_and_position
@@ -65,8 +65,8 @@ def seeker_prediction(scenario) -> SeekerPrediction:
     H = _curvature(scenario)
     newton = isinstance(loop, NewtonForwardSpeed)
     kappa = lag_factors(e.omega, e.h, robot.time_constant)
-    k = averaged_rate(e.C, e.alpha, H, e.omega, e.h, robot.time_constant, newton)
-    d_star = 1.0 / (kappa[1] * H) if newton else 1.0
+    k = averaged_rate(e.C, e.alpha, H, e.omega, e.h, robot.time_constant, newton, loop.omega0)
+    d_star = newton_d_star(H, e.omega, e.h, robot.time_constant, loop.omega0) if newton else 1.0
     return SeekerPrediction(H, k, averaged_eigenvalues(k, loop.omega0), d_star,
                             ring_radius(k, loop.omega0, robot.sensor_offset), kappa)
 

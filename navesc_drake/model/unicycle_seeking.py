@@ -11,29 +11,38 @@ nu' = h (J - nu) (the package's HighPassFilter), the dither amplitude a = alpha 
 C < 0 descends J (the package's convention). The papers maximise F with c > 0: C = c, J = F is the line above,
 d' = omega_d d (1 - d (8 omega^2 / a^2)(F - nu) cos 2 omega t); minimising J = -F (C = -c) flips both signs.
 
-The averaged model. With the wheels' first-order lag G_tau(s) = 1 / (1 + tau s) and the washout
-G_h(s) = s / (s + h), the dither moves the axle by (a |G_tau| / omega) sin(omega t - phi_tau) e_theta, so a
-quadratic J = (H / 2) |x - x*|^2 reads, with g = grad J . e_theta,
+The averaged model. In the coordinates turning with the heading (theta = omega0 t), the dither's velocity
+a cos(omega t) along the heading moves the axle, about the centre c, by the periodic
+delta' = a cos(omega t) e_1 - omega0 J delta:
 
-    e = (a / omega) |G_tau G_h| g sin(omega t - phi_tau + phi_h)
-        - (a^2 / (4 omega^2)) |G_tau|^2 |G_h(2 j omega)| H cos(2 omega t - 2 phi_tau + phi_h2) + ...
+    delta = (a / omega) rho (sin(omega t), (omega0 / omega) cos(omega t)),   rho = omega^2 / (omega^2 - omega0^2),
 
+J the quarter turn: rho times the lag-free, non-turning a / omega along the heading, and a quadrature part
+across it. With the wheels' first-order lag G_tau(s) = 1 / (1 + tau s) (a -> a |G_tau|, delayed by
+phi_tau) and the washout G_h(s) = s / (s + h), a quadratic J = (H / 2) |x - x*|^2 reads, with
+g = grad J . e_theta,
+
+    e = (a / omega) rho |G_tau G_h| g sin(omega t - phi_tau + phi_h)
+        - (a^2 / (4 omega^2)) rho |G_tau|^2 |G_h(2 j omega)| H cos(2 omega t - 2 phi_tau + phi_h2) + ...
+
+(the 2 omega term: delta_1^2 + delta_2^2 = (a rho / omega)^2 [1 - (1 - omega0^2 / omega^2) cos 2 omega t] / 2),
 and averaging over the fast period 2 pi / omega,
 
-    v_avg = (C d a kappa1 / (2 omega)) g,         kappa1 = Re[G_tau(j omega) G_h(j omega)],
-    d'_avg = omega_d d (1 - d H kappa2),          kappa2 = Re[G_tau(j omega)^2 G_h(2 j omega)].
+    v_avg = (C d a rho kappa1 / (2 omega)) g,     kappa1 = Re[G_tau(j omega) G_h(j omega)],
+    d'_avg = omega_d d (1 - d rho kappa2 H),      kappa2 = Re[G_tau(j omega)^2 G_h(2 j omega)].
 
-So d -> d* = 1 / (kappa2 H) (1 / H for an ideal unicycle). The centre c of the dither moves as
-c' = -k e_theta e_theta^T (c - x*), k = -C d a kappa1 H / (2 omega) > 0, while theta = omega0 t turns. In
-the coordinates turning with the heading, zeta = R(-theta) (p - x*) for the sensor's centre
-p = c + s e_theta (s: the sensor ahead of the axle), the average is autonomous:
+So d -> d* = 1 / (rho kappa2 H) (1 / H for an ideal unicycle turning slowly). The centre moves as
+c' = -k e_theta e_theta^T (c - x*), k = -C d a rho kappa1 H / (2 omega) > 0, while theta turns. For the
+sensor's centre p = c + s e_theta (s: the sensor ahead of the axle), zeta = R(-theta) (p - x*):
 
     zeta' = A zeta + (0, s omega0),     A = [[-k, omega0], [-omega0, 0]],
 
 with eigenvalues -k / 2 +- sqrt(k^2 / 4 - omega0^2) (trace -k, determinant omega0^2) and equilibrium
 zeta* = (s, k s / omega0): with the sensor on the axle (s = 0) the centre converges to x*; with s != 0 the
 axle circles x* at radius k s / omega0. For the Newton law at d* the rate k = -C a kappa1 / (2 omega kappa2)
-does not depend on H; for the gradient law (d = 1) it is proportional to H.
+depends on neither H nor rho; for the gradient law (d = 1) it is proportional to H. For k > 2 omega0 the
+eigenvalues are real and the slow one, -k / 2 + sqrt(k^2 / 4 - omega0^2) -> -omega0^2 / k, slows as k
+grows: the turn, not the gain, then limits the rate.
 """
 
 from __future__ import annotations
@@ -44,7 +53,8 @@ import math
 import pydrake.math as dmath
 
 __all__ = ["averaged_eigenvalues", "averaged_matrix", "averaged_rate", "dither_displacement", "forward_speed",
-           "lag_factors", "newton_d_rate", "newton_d_star", "ring_radius"]
+           "lag_factors", "newton_d_rate", "newton_d_star", "ring_radius",
+           "turning_factor"]
 
 
 def forward_speed(C, d, e, a, omega, t):
@@ -57,9 +67,16 @@ def newton_d_rate(omega_d, d, e, a, omega, t, sign):
     return omega_d * d * (1.0 - sign * d * (8.0 * omega * omega / (a * a)) * e * dmath.cos(2.0 * omega * t))
 
 
-def dither_displacement(a, omega, t):
-    """(a / omega) sin(omega t): the dither's displacement along the heading of a lag-free unicycle."""
-    return (a / omega) * dmath.sin(omega * t)
+def turning_factor(omega: float, omega0: float) -> float:
+    """rho = omega^2 / (omega^2 - omega0^2): the turning dither's amplitude along the heading over a / omega."""
+    return omega * omega / (omega * omega - omega0 * omega0)
+
+
+def dither_displacement(a, omega, t, omega0: float = 0.0) -> tuple:
+    """(along, across) the heading: the lag-free turning dither's displacement about its centre,
+    (a rho / omega) (sin(omega t), (omega0 / omega) cos(omega t))."""
+    amplitude = (a / omega) * turning_factor(omega, omega0)
+    return amplitude * dmath.sin(omega * t), amplitude * (omega0 / omega) * dmath.cos(omega * t)
 
 
 def lag_factors(omega: float, h: float, tau: float) -> tuple[float, float]:
@@ -70,17 +87,17 @@ def lag_factors(omega: float, h: float, tau: float) -> tuple[float, float]:
     return (g_tau * g_h(1j * omega)).real, (g_tau**2 * g_h(2j * omega)).real
 
 
-def newton_d_star(H: float, omega: float, h: float, tau: float = 0.0) -> float:
-    """d* = 1 / (kappa2 H), where the averaged d' vanishes."""
-    return 1.0 / (lag_factors(omega, h, tau)[1] * H)
+def newton_d_star(H: float, omega: float, h: float, tau: float = 0.0, omega0: float = 0.0) -> float:
+    """d* = 1 / (rho kappa2 H), where the averaged d' vanishes."""
+    return 1.0 / (turning_factor(omega, omega0) * lag_factors(omega, h, tau)[1] * H)
 
 
 def averaged_rate(C: float, alpha: float, H: float, omega: float, h: float, tau: float = 0.0,
-                  newton: bool = False) -> float:
-    """k = -C d alpha kappa1 H / 2 (alpha = a / omega), d = d* for the Newton law, 1 for the gradient law."""
-    kappa1, kappa2 = lag_factors(omega, h, tau)
-    d = 1.0 / (kappa2 * H) if newton else 1.0
-    return -C * d * alpha * kappa1 * H / 2.0
+                  newton: bool = False, omega0: float = 0.0) -> float:
+    """k = -C d alpha rho kappa1 H / 2 (alpha = a / omega), d = d* for the Newton law, 1 for the gradient law."""
+    kappa1 = lag_factors(omega, h, tau)[0]
+    d = newton_d_star(H, omega, h, tau, omega0) if newton else 1.0
+    return -C * d * alpha * turning_factor(omega, omega0) * kappa1 * H / 2.0
 
 
 def averaged_matrix(k: float, omega0: float) -> list[list[float]]:

@@ -5,9 +5,9 @@ HighPassFilter before it:
     v = C e sin(omega t) + a cos(omega t),   Omega = omega0,   e = J - nu,   nu' = h (J - nu),
 
 a = alpha omega (the dither's speed amplitude; C < 0 descends J). It has no state of its own and reads no
-position: ``p_hat`` (the centre of the dither, p_hat = q - (a / omega) sin(omega t) e_theta
-- (a omega0 / omega^2) cos(omega t) e_theta_perp, q the sensor: what is left has the average's motion to
-O(alpha omega0^2 / omega^2)) is a logged estimate only, from the plant's pose.
+position: ``p_hat`` (the centre of the dither, p_hat = q - (a rho / omega) (sin(omega t) e_theta +
+(omega0 / omega) cos(omega t) e_theta_perp), rho = omega^2 / (omega^2 - omega0^2), q the sensor: the
+lag-free turning dither taken out) is a logged estimate only, from the plant's pose.
 
 Ports: inputs ``e`` (1) and ``pose`` (3: the axle's x, y, theta); outputs ``twist`` (2: v, Omega; time and
 e) and ``p_hat`` (2: time and pose).
@@ -26,10 +26,9 @@ __all__ = ["ForwardSpeedSeeker", "ForwardSpeedSeeker_", "dither_centre"]
 
 
 def dither_centre(pose, a, omega, t, sensor_offset, omega0):
-    """The sensor's point less the dither's displacement: (a / omega) sin(omega t) along the heading and,
-    as the heading turns at omega0, (a omega0 / omega^2) cos(omega t) across it."""
-    along = sensor_offset - dither_displacement(a, omega, t)
-    across = -(a * omega0 / (omega * omega)) * dmath.cos(omega * t)
+    """The sensor's point less the turning dither's displacement (``model.unicycle_seeking``)."""
+    along, across = dither_displacement(a, omega, t, omega0)
+    along, across = sensor_offset - along, -across
     c, s = dmath.cos(pose[2]), dmath.sin(pose[2])
     return pose[0] + along * c - across * s, pose[1] + along * s + across * c
 
