@@ -205,3 +205,17 @@ def test_the_turtlebot_reaches_the_source_with_the_forward_speed_seeker_within_i
     assert robot["max_wheel_speed_rad_s"] > 0.99 * d.max_wheel_speed  # the seeker's peaks are saturated
     v, om = d.twist(r.wheel_speeds[:, 0], r.wheel_speeds[:, 1])
     assert np.abs(v).max() <= 0.22 * (1 + tol) and np.abs(om).max() <= 2.84
+
+
+@pytest.mark.slow
+def test_navesc_linearize_prints_the_seekers_averaged_eigenvalues_beside_the_floquet_exponents(capsys):
+    import json
+
+    from navesc_drake.app.cli import main
+
+    assert main(["linearize", "unicycle_tk_gradient", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    (avg_re, avg_im), _ = data["averaged_eigenvalues"]
+    (fl_re, fl_im), _ = data["floquet_matching_averaged"]
+    assert avg_re == pytest.approx(-0.005, rel=0.01) and fl_re == pytest.approx(avg_re, rel=1e-3)
+    assert data["d_star"] == 1.0 and data["ring_radius_m"] == 0.0 and data["shooting_residuals"][-1] < 1e-8

@@ -146,8 +146,10 @@ def _orbit_guess(pm: _PeriodMap, prediction: SeekerPrediction) -> np.ndarray:
 
 def seeker_floquet(scenario, steps_per_period: int = 1500, tol: float = 1e-9, max_iter: int = 10) -> SeekerFloquet:
     """The periodic orbit of the true loop near the source by shooting (theta0 held) and its Floquet
-    exponents over T = 2 pi / omega0 (``scenario.esc.loop.omega0`` must divide ``esc.omega``)."""
+    exponents over T = 2 pi / omega0 (``scenario.esc.loop.omega0`` must divide ``esc.omega``). The fixed
+    RK3 step is at most 1.5 wheel lags (within RK3's stability, 2.5)."""
     e = scenario.esc
+    steps_per_period = max(steps_per_period, math.ceil(e.loop_period() / (1.5 * scenario.robot.time_constant)))
     ratio = e.omega / e.loop.omega0
     if abs(ratio - round(ratio)) > 1e-9:
         raise ValueError(f"omega / omega0 = {ratio:g} is not a whole number: the loop is not periodic in t")

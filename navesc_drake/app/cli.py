@@ -378,6 +378,8 @@ def _cmd_linearize(args) -> int:
     scenario = load_scenario(args.scenario)
     if not args.json:
         _warn(args.scenario, scenario)
+    if getattr(scenario.esc.loop, "commands_twist", False):
+        return _linearize_seeker(args, scenario)
     try:
         obstacle_map, map_used = linearization_map(scenario)
         if 0 < obstacle_map.k < 1:
@@ -422,6 +424,36 @@ def _cmd_linearize(args) -> int:
         print(json.dumps(data, indent=2))
         return 0
     _print_linearization(scenario, data, lin, fl, plant)
+    return 0
+
+
+def _linearize_seeker(args, scenario) -> int:
+    """A unicycle seeker: its averaged model in the turning coordinates beside the true loop's Floquet
+    exponents (``analysis.unicycle_seeking``)."""
+    from ..analysis.unicycle_seeking import seeker_floquet, seeker_prediction
+
+    try:
+        pred = seeker_prediction(scenario)
+        fl = seeker_floquet(scenario)
+    except (RuntimeError, ValueError, ArithmeticError, np.linalg.LinAlgError) as err:
+        problem = (str(err).splitlines() or [type(err).__name__])[0][:200]
+        raise ScenarioError(f"cannot linearise this scenario: {problem}", "", args.scenario) from None
+    matched = fl.matching(pred.eigenvalues, scenario.esc.loop.omega0)
+    data = {"scenario": scenario.name, "model": "averaged in the coordinates turning with the heading: "
+            "zeta' = [[-k, omega0], [-omega0, 0]] zeta (model.unicycle_seeking)",
+            "H": pred.H, "k": pred.k, "d_star": pred.d_star, "ring_radius_m": pred.ring_radius,
+            "kappa": list(pred.kappa), "averaged_eigenvalues": _pairs(np.array(pred.eigenvalues)),
+            "period_s": fl.period, "state_names": fl.state_names, "shooting_residuals": fl.residuals,
+            "floquet_multipliers": _pairs(fl.multipliers), "floquet_exponents": _pairs(fl.exponents),
+            "floquet_matching_averaged": _pairs(matched)}
+    if args.json:
+        print(json.dumps(data, indent=2))
+        return 0
+    print(f"{scenario.name}: !{type(scenario.esc.loop).__name__}, {data['model']}")
+    print(f"  H = {pred.H:.6g}, k = {pred.k:.6g} 1/s, d* = {pred.d_star:.6g}, axle's ring {pred.ring_radius:.4g} m")
+    print(f"  averaged eigenvalues {_fmt(np.array(pred.eigenvalues))}")
+    print(f"  Floquet exponents (T = {fl.period:.4g} s; Im modulo omega0) {_fmt(fl.exponents)}")
+    print(f"  nearest the averaged: {_fmt(matched)}")
     return 0
 
 
