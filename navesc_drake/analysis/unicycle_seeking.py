@@ -28,7 +28,8 @@ from ..wiring.diagrams import build_diagram
 from .floquet import _NO_INIT_EVENTS, _set_state, _state_values
 from .linearization import source_time_and_position
 
-__all__ = ["SeekerFloquet", "SeekerPrediction", "record_run", "reproduction", "seeker_floquet",
+__all__ = ["RingPrediction", "SeekerFloquet", "SeekerPrediction", "measured_ring", "record_run", "reproduction",
+           "ring_prediction", "seeker_floquet",
            "seeker_prediction", "settling_time", "with_curvature"]
 
 
@@ -230,3 +231,42 @@ def reproduction(newton, gradient, curvatures=(0.01, 1.0), duration: float = 60.
             out[(label, H)] = dict(record=rec, distance=dist, axle_distance=axle, distance_at=at(dist),
                                    axle_distance_at=at(axle), d_settling_s=settling_time(rec["t"], rec["d"], 1.0 / H))
     return out
+
+
+@dataclasses.dataclass
+class RingPrediction:
+    """The angular-velocity seeker's averaged ring about the source (``!TurnRate``)."""
+
+    H: float  # the measured map's curvature at the source
+    radius: float  # rho* [m], the axle's mean circle
+    speed: float  # V_bar = V J0(a |G_tau|), the mean speed along the mean heading [m/s]
+    frequency: float  # sqrt(2) V_bar / rho*: the averaged (rho, beta) oscillation about the ring [rad/s]
+    effective_offset: float  # R_eff [m]
+
+
+def ring_prediction(scenario) -> RingPrediction:
+    """The averaged model of ``!TurnRate``: the mean axle r_bar at V_bar along theta_bar, theta_bar' =
+    kappa grad J . n; in polar coordinates about the source (rho, and beta the heading from the outward
+    radius) rho' = V_bar cos beta, beta' = sin beta (K rho - V_bar / rho), K = -kappa H: the ring
+    rho*^2 = V_bar / K at beta = +-pi/2, and about it the linearisation [[0, -+V_bar], [+-2 K, 0]] with
+    eigenvalues +-j sqrt(2 K V_bar) = +-j sqrt(2) V_bar / rho*: neutral to first order (the true loop's
+    damping comes from beyond it)."""
+    from scipy.special import j0
+
+    from ..model.unicycle_seeking import angular_ring_radius, effective_offset
+
+    e, loop, robot = scenario.esc, scenario.esc.loop, scenario.robot
+    H = _curvature(scenario)
+    rho = angular_ring_radius(e.C, loop.speed, loop.amplitude, H, e.omega, e.h, robot.sensor_offset,
+                              robot.time_constant)
+    v_bar = loop.speed * float(j0(loop.amplitude * abs(1.0 / (1.0 + 1j * e.omega * robot.time_constant))))
+    return RingPrediction(H, rho, v_bar, math.sqrt(2.0) * v_bar / rho,
+                          effective_offset(robot.sensor_offset, loop.speed, e.omega, e.h, robot.time_constant))
+
+
+def measured_ring(t, p_hat, source, t_from: float) -> tuple[float, float]:
+    """(mean, spread) of |p_hat - x*| from ``t_from`` on: the ring's measured radius and its wobble
+    (max - min)."""
+    keep = np.asarray(t) >= t_from
+    dist = np.linalg.norm(np.asarray(p_hat)[keep] - np.asarray(source, dtype=float), axis=1)
+    return float(dist.mean()), float(dist.max() - dist.min())

@@ -11,7 +11,7 @@ import dataclasses
 import math
 import typing
 
-__all__ = ["DemodulationSpec", "EscConfig", "ForwardSpeed", "InPhase", "LoopSpec", "Newton", "NewtonForwardSpeed", "Normalized", "Paper",
+__all__ = ["DemodulationSpec", "EscConfig", "ForwardSpeed", "InPhase", "LoopSpec", "Newton", "NewtonForwardSpeed", "Normalized", "Paper", "TurnRate",
            "PhaseCompensated", "Sampled"]
 
 
@@ -195,7 +195,42 @@ class NewtonForwardSpeed:
     perturbation_acceleration = ForwardSpeed.perturbation_acceleration
 
 
-LoopSpec = typing.Union[Paper, Sampled, Normalized, Newton, ForwardSpeed, NewtonForwardSpeed]
+@dataclasses.dataclass
+class TurnRate:
+    """The unicycle seeker with a constant forward speed and a tuned turn rate (Cochran, Krstic 2009):
+    v = speed, Omega = amplitude omega cos(omega t) + C xi sin(omega t), xi the washed-out measurement
+    (``model.unicycle_seeking``). It circles the source on a ring. It commands the unicycle's twist itself
+    (robot: !Unicycle); ``esc.alpha`` is not read.
+
+    speed [m/s]: the forward speed V; amplitude [rad]: the heading dither's; measure: "phi" or "f0"."""
+
+    name = "turn_rate"
+    discrete = False
+    normalized = False
+    commands_twist = True
+    speed: float = 0.1
+    amplitude: float = 0.2
+    measure: str = "phi"
+
+    def problems(self) -> list[tuple[str, str]]:
+        """(field, problem) for what cannot make this loop."""
+        out = [(n, f"must be a positive finite number, got {getattr(self, n)!r}") for n in ("speed", "amplitude")
+               if not (isinstance(getattr(self, n), (int, float)) and math.isfinite(getattr(self, n))
+                       and getattr(self, n) > 0)]
+        if self.measure not in MEASURES:
+            out.append(("measure", f"must be one of {', '.join(MEASURES)}, got {self.measure!r}"))
+        return out
+
+    def perturbation_speed(self, omega: float, alpha: float, n: int = 2) -> float:
+        """The constant forward speed V."""
+        return self.speed
+
+    def perturbation_acceleration(self, omega: float, alpha: float, n: int = 2) -> float:
+        """V times the dither's turn-rate amplitude a omega."""
+        return self.speed * self.amplitude * omega
+
+
+LoopSpec = typing.Union[Paper, Sampled, Normalized, Newton, ForwardSpeed, NewtonForwardSpeed, TurnRate]
 
 
 @dataclasses.dataclass

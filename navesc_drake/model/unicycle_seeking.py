@@ -54,7 +54,8 @@ import pydrake.math as dmath
 
 __all__ = ["averaged_eigenvalues", "averaged_matrix", "averaged_rate", "dither_displacement", "forward_speed",
            "lag_factors", "newton_d_rate", "newton_d_star", "ring_radius",
-           "turning_factor"]
+           "turning_factor", "turn_rate", "heading_dither_offset", "effective_offset",
+           "angular_ring_radius"]
 
 
 def forward_speed(C, d, e, a, omega, t):
@@ -114,3 +115,42 @@ def averaged_eigenvalues(k: float, omega0: float) -> tuple[complex, complex]:
 def ring_radius(k: float, omega0: float, sensor_offset: float) -> float:
     """The axle's circle about x* at the averaged equilibrium: k s / omega0."""
     return abs(k * sensor_offset / omega0) if math.isfinite(k) else math.inf
+
+
+# -- the angular-velocity seeker (Cochran, Krstic 2009) ------------------------------------------------------
+
+def turn_rate(C, e, amplitude, omega, t):
+    """Omega = amplitude omega cos(omega t) + C e sin(omega t) (the forward speed is constant)."""
+    return amplitude * omega * dmath.cos(omega * t) + C * e * dmath.sin(omega * t)
+
+
+def heading_dither_offset(speed: float, amplitude: float, omega: float, t):
+    """The lag-free heading dither theta_d = amplitude sin(omega t) moves the axle across its heading by
+    -(speed amplitude / omega) cos(omega t) (to first order in the amplitude)."""
+    return -(speed * amplitude / omega) * dmath.cos(omega * t)
+
+
+def effective_offset(sensor_offset: float, speed: float, omega: float, h: float, tau: float) -> float:
+    """R_eff = Re[(s - j V / omega) G_tau(j omega) G_h(j omega)]: the sensor's lever across the heading as the
+    demodulation sees it (the sensor s ahead of the axle swings by s theta_d, the axle by the integral of
+    V theta_d; the wheels' lag and the washout on the way)."""
+    g = (1.0 / (1.0 + 1j * omega * tau)) * (1j * omega / (1j * omega + h))
+    return ((sensor_offset - 1j * speed / omega) * g).real
+
+
+def angular_ring_radius(C: float, speed: float, amplitude: float, H: float, omega: float, h: float,
+                        sensor_offset: float, tau: float = 0.0) -> float:
+    """The averaged ring's radius sqrt(V_bar / (|kappa| H)) about the source, for J = (H / 2) |x - x*|^2.
+
+    Averaged over 2 pi / omega, the axle's mean r_bar moves at V_bar = V J0(a |G_tau|) along the mean
+    heading theta_bar, which turns as theta_bar' = kappa grad J . n, kappa = (C a / 2) R_eff
+    (``effective_offset``), n the heading's left normal. A circle about the source of radius rho, the
+    source on its left, has theta_bar' = V_bar / rho and grad J . n = -H rho; on its right the signs of both
+    flip. Either way rho^2 = V_bar / (-kappa H), which needs kappa < 0 (C < 0 descends); inf otherwise."""
+    from scipy.special import j0
+
+    gain = abs(1.0 / (1.0 + 1j * omega * tau))
+    kappa = C * amplitude * effective_offset(sensor_offset, speed, omega, h, tau) / 2.0
+    if not kappa < 0:
+        return math.inf
+    return math.sqrt(speed * j0(amplitude * gain) / (-kappa * H))

@@ -9,7 +9,7 @@ from typing import Callable
 
 from pydrake.systems.framework import DiagramBuilder
 
-from ..config.esc import ForwardSpeed, Newton, NewtonForwardSpeed, Normalized, Paper, Sampled
+from ..config.esc import ForwardSpeed, Newton, NewtonForwardSpeed, Normalized, Paper, Sampled, TurnRate
 from ..config.variants import register_variant
 from ..systems.esc.demodulator_integrator import DemodulatorIntegrator
 from ..systems.esc.discrete_demodulator_integrator import DiscreteDemodulatorIntegrator
@@ -18,6 +18,7 @@ from ..systems.esc.forward_speed_seeker import ForwardSpeedSeeker
 from ..systems.esc.high_pass_filter import HighPassFilter
 from ..systems.esc.newton_forward_speed_seeker import NewtonForwardSpeedSeeker
 from ..systems.esc.newton_integrator import NewtonIntegrator
+from ..systems.esc.turn_rate_seeker import TurnRateSeeker
 from ..systems.esc.normalized_demodulator_integrator import NormalizedDemodulatorIntegrator
 from ..systems.sensing.log_barrier import LogBarrier
 from .names import Port, System
@@ -93,6 +94,11 @@ def _newton_forward_speed(esc, start, max_speed, robot=None):
                                                            loop.d0, s)
 
 
+def _turn_rate(esc, start, max_speed, robot=None):
+    loop = esc.loop
+    return HighPassFilter(esc.h), TurnRateSeeker(esc.omega, loop.amplitude, esc.C, loop.speed)
+
+
 def register_loop(spec: type, builder: LoopBuilder) -> type:
     """Register the ESC loop ``spec`` (a dataclass with ``name``, ``discrete``, ``normalized`` and
     ``problems()``): its YAML tag ``!{spec.__name__}`` in ``esc.loop`` and its ``builder``. Returns ``spec``."""
@@ -150,3 +156,4 @@ def add_controller(builder: DiagramBuilder, esc, start, max_speed=None, prefix: 
 register_loop(ForwardSpeed, LoopBuilder(_forward_speed, speed_from_C=False, averaged=False, commands_twist=True))
 register_loop(NewtonForwardSpeed, LoopBuilder(_newton_forward_speed, speed_from_C=False, averaged=False,
                                               commands_twist=True))
+register_loop(TurnRate, LoopBuilder(_turn_rate, speed_from_C=False, averaged=False, commands_twist=True))

@@ -1,0 +1,69 @@
+"""TurnRateSeeker: the unicycle source seeker with a constant forward speed and a tuned turn rate (Cochran,
+Krstic 2009; ``model.unicycle_seeking``), its washout the HighPassFilter before it:
+
+    v = V,   Omega = a omega cos(omega t) + C xi sin(omega t),   xi = J - nu,   nu' = h (J - nu),
+
+a [rad] the heading dither's amplitude (C < 0 descends J). Averaged, the unicycle circles the source on a
+ring (``model.unicycle_seeking.angular_ring_radius``). It has no state of its own and reads no position:
+``p_hat``, the axle's mean (the axle less its lag-free dither across the heading, -(V a / omega)
+cos(omega t) n, n the left normal), is a logged estimate only, from the plant's pose.
+
+Ports: inputs ``e`` (1: xi) and ``pose`` (3); outputs ``twist`` (2: V, Omega) and ``p_hat`` (2).
+"""
+
+from __future__ import annotations
+
+import pydrake.math as dmath
+from pydrake.systems.framework import LeafSystem_
+from pydrake.systems.scalar_conversion import TemplateSystem
+
+from ...model.unicycle_seeking import heading_dither_offset, turn_rate
+from .._scalar import set_vector
+
+__all__ = ["TurnRateSeeker", "TurnRateSeeker_"]
+
+
+@TemplateSystem.define("TurnRateSeeker_")
+def TurnRateSeeker_(T):
+    class Impl(LeafSystem_[T]):
+        """v = V, Omega = a omega cos(omega t) + C xi sin(omega t).
+
+        Args:
+            omega: the dither frequency [rad/s].
+            amplitude: a, the heading dither's amplitude [rad].
+            C: the gain (C < 0 descends).
+            speed: V, the constant forward speed [m/s].
+        Ports:
+            inputs ``e`` (1), ``pose`` (3); outputs ``twist`` (2), ``p_hat`` (2).
+        """
+
+        def _construct(self, omega, amplitude, C, speed, converter=None):
+            LeafSystem_[T].__init__(self, converter)
+            self._args = (float(omega), float(amplitude), float(C), float(speed))
+            e = self.DeclareVectorInputPort("e", 1)
+            pose = self.DeclareVectorInputPort("pose", 3)
+            self.DeclareVectorOutputPort("twist", 2, self._calc_twist,
+                                         prerequisites_of_calc={self.time_ticket(), e.ticket()})
+            self.DeclareVectorOutputPort("p_hat", 2, self._calc_p_hat,
+                                         prerequisites_of_calc={self.time_ticket(), pose.ticket()})
+
+        def _construct_copy(self, other, converter=None):
+            Impl._construct(self, *other._args, converter=converter)
+
+        omega = property(lambda self: self._args[0])
+
+        def _calc_twist(self, context, output):
+            omega, amplitude, C, speed = self._args
+            e = self.get_input_port(0).Eval(context)[0]
+            set_vector(output, (speed, turn_rate(C, e, amplitude, omega, context.get_time())))
+
+        def _calc_p_hat(self, context, output):
+            omega, amplitude, _, speed = self._args
+            pose = self.get_input_port(1).Eval(context)
+            across = -heading_dither_offset(speed, amplitude, omega, context.get_time())
+            set_vector(output, (pose[0] - across * dmath.sin(pose[2]), pose[1] + across * dmath.cos(pose[2])))
+
+    return Impl
+
+
+TurnRateSeeker = TurnRateSeeker_[None]
