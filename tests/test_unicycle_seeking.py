@@ -66,7 +66,9 @@ def test_the_seekers_are_scalar_generic():
     from pydrake.autodiffutils import AutoDiffXd
     from pydrake.symbolic import Expression
 
-    for system in (ForwardSpeedSeeker(15.0, 0.69, -2.9, 1.0, 0.05),
+    from navesc_drake.systems.esc.turn_rate_seeker import TurnRateSeeker
+
+    for system in (ForwardSpeedSeeker(15.0, 0.69, -2.9, 1.0, 0.05), TurnRateSeeker(5.0, 0.2, -50.0, 0.06),
                    NewtonForwardSpeedSeeker(15.0, 0.69, -2.9, 1.0, 0.3, 7.0, 0.05)):
         def values(s, convert, as_float):
             c = s.CreateDefaultContext()
@@ -95,7 +97,7 @@ robot: ROBOT
 """
 
 
-@pytest.mark.parametrize("loop", ["!ForwardSpeed {}", "!NewtonForwardSpeed {}"])
+@pytest.mark.parametrize("loop", ["!ForwardSpeed {}", "!NewtonForwardSpeed {}", "!TurnRate {}"])
 @pytest.mark.parametrize("robot", ["!Particle {}", "!Omni {}"])
 def test_a_seeker_refuses_a_robot_that_is_no_unicycle_in_one_line(loop, robot):
     with pytest.raises(ScenarioError) as err:
@@ -110,6 +112,8 @@ def test_a_seeker_refuses_a_robot_that_is_no_unicycle_in_one_line(loop, robot):
     ("!ForwardSpeed {measure: psi}", "esc.loop.measure: must be one of phi, f0"),
     ("!NewtonForwardSpeed {omega_d: -1.0}", "esc.loop.omega_d: must be a positive finite number"),
     ("!NewtonForwardSpeed {d0: .nan}", "esc.loop.d0: must be a positive finite number"),
+    ("!TurnRate {speed: 0.0}", "esc.loop.speed: must be a positive finite number"),
+    ("!TurnRate {amplitude: -0.1}", "esc.loop.amplitude: must be a positive finite number"),
 ])
 def test_bad_seeker_values_are_one_line(loop, expected):
     with pytest.raises(ScenarioError, match=expected) as err:
@@ -219,3 +223,63 @@ def test_navesc_linearize_prints_the_seekers_averaged_eigenvalues_beside_the_flo
     (fl_re, fl_im), _ = data["floquet_matching_averaged"]
     assert avg_re == pytest.approx(-0.005, rel=0.01) and fl_re == pytest.approx(avg_re, rel=1e-3)
     assert data["d_star"] == 1.0 and data["ring_radius_m"] == 0.0 and data["shooting_residuals"][-1] < 1e-8
+
+
+# -- the angular-velocity seeker (Cochran, Krstic 2009): a ring ------------------------------------------------
+
+def test_the_rings_radius_has_its_closed_form_and_grows_as_the_gain_falls():
+    from scipy.special import j0
+
+    from navesc_drake.model.unicycle_seeking import angular_ring_radius, effective_offset
+
+    # lag-free, no washout: R_eff = s, rho^2 = V J0(a) / (|C| a s H / 2)
+    assert effective_offset(0.08, 0.06, 5.0, 0.0, 0.0) == pytest.approx(0.08)
+    rho = angular_ring_radius(-50.0, 0.06, 0.2, 2.0, 5.0, 0.0, 0.08)
+    assert rho == pytest.approx(math.sqrt(0.06 * j0(0.2) / (50.0 * 0.2 * 0.08 * 2.0 / 2.0)))
+    assert angular_ring_radius(-12.5, 0.06, 0.2, 2.0, 5.0, 0.0, 0.08) == pytest.approx(2.0 * rho)
+    assert math.isinf(angular_ring_radius(50.0, 0.06, 0.2, 2.0, 5.0, 0.0, 0.08))  # C > 0 climbs: no ring
+
+
+@pytest.mark.slow
+def test_the_turtlebot_circles_the_source_on_the_predicted_ring():
+    """turtlebot_ring: the axle's mean on a ring of 0.284 m about the source, predicted 0.282 m; the
+    true loop's orbit there (by shooting) 0.286 m; the ring attracts (the Floquet pair's real part < 0)."""
+    from navesc_drake.analysis.unicycle_seeking import measured_ring, ring_floquet, ring_prediction
+
+    sc = load_scenario("turtlebot_ring")
+    pred = ring_prediction(sc)
+    r = simulate(sc)
+    assert r.summary["run"]["implementation"] == "fast" and r.summary["robot"]["limits_respected"]
+    radius, wobble = measured_ring(r.t, r.p_hat, sc.source.position, 150.0)
+    assert radius == pytest.approx(pred.radius, rel=0.05) and wobble < 0.1 * radius
+    floquet = ring_floquet(sc)
+    assert floquet.residuals[-1] < 1e-9
+    x, y = (floquet.orbit_initial_state[floquet.state_names.index(a)] for a in "xy")
+    assert math.hypot(x, y) == pytest.approx(pred.radius, rel=0.05)
+    assert floquet.matching([1j * pred.frequency], 5.0)[0].real < 0
+
+
+@pytest.mark.slow
+def test_the_rings_averaged_eigenvalues_are_the_floquet_exponents_for_an_ideal_unicycle():
+    """At omega = 20 with lag-free wheels the true loop's pair is the averaged +-j sqrt(2) V_bar / rho*
+    within 10 % (measured 0.8 %); the damping is of higher order in 1 / omega (and the wheels' lag adds to it:
+    on turtlebot_ring the pair is -0.109 +- 0.333j against +-0.298j)."""
+    from navesc_drake.analysis.unicycle_seeking import ring_floquet, ring_prediction
+
+    sc = load_scenario("turtlebot_ring")
+    sc = dataclasses.replace(sc, esc=dataclasses.replace(sc.esc, omega=20.0),
+                             robot=dataclasses.replace(sc.robot, time_constant=0.001, max_speed=100.0,
+                                                       max_turn_rate=1000.0))
+    pred = ring_prediction(sc)
+    pair = ring_floquet(sc).matching([1j * pred.frequency, -1j * pred.frequency], 20.0)
+    for lam, mu in zip((1j * pred.frequency, -1j * pred.frequency), pair):
+        assert abs(mu - lam) < 0.1 * abs(lam)
+
+
+@pytest.mark.slow
+def test_the_turn_rate_seeker_is_the_same_on_both_paths():
+    sc = dataclasses.replace(load_scenario("turtlebot_ring"), simulator=TIGHT)
+    fast, modular = simulate(sc, 2.0), simulate(sc, 2.0, implementation="modular")
+    assert fast.summary["run"]["implementation"] == "fast" and "fallback" not in fast.summary["run"]
+    for a, b in ((fast.q, modular.q), (fast.p_hat, modular.p_hat), (fast.pose, modular.pose)):
+        assert np.abs(a - b).max() < 1e-6

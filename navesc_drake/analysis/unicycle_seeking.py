@@ -29,7 +29,7 @@ from .floquet import _NO_INIT_EVENTS, _set_state, _state_values
 from .linearization import source_time_and_position
 
 __all__ = ["RingPrediction", "SeekerFloquet", "SeekerPrediction", "measured_ring", "record_run", "reproduction",
-           "ring_prediction", "seeker_floquet",
+           "ring_floquet", "ring_prediction", "seeker_floquet",
            "seeker_prediction", "settling_time", "with_curvature"]
 
 
@@ -270,3 +270,67 @@ def measured_ring(t, p_hat, source, t_from: float) -> tuple[float, float]:
     keep = np.asarray(t) >= t_from
     dist = np.linalg.norm(np.asarray(p_hat)[keep] - np.asarray(source, dtype=float), axis=1)
     return float(dist.mean()), float(dist.max() - dist.min())
+
+
+def _rotation(pm: _PeriodMap, gamma: float) -> np.ndarray:
+    """The Jacobian of turning a state by gamma about the source: the position's 2 x 2 block, 1 elsewhere
+    (the heading shifts by gamma)."""
+    n = len(pm.names)
+    R = np.eye(n)
+    ix, iy = pm.names.index("x"), pm.names.index("y")
+    c, s = math.cos(gamma), math.sin(gamma)
+    R[np.ix_([ix, iy], [ix, iy])] = [[c, -s], [s, c]]
+    return R
+
+
+def _turned(pm: _PeriodMap, x, gamma: float, source) -> tuple[np.ndarray, np.ndarray]:
+    """(the state turned by gamma about the source, its derivative in gamma)."""
+    ix, iy, ith = pm.names.index("x"), pm.names.index("y"), pm.names.index("theta")
+    R = _rotation(pm, gamma)
+    rel = np.zeros(len(x))
+    rel[[ix, iy]] = x[[ix, iy]] - source
+    out = x + (R - np.eye(len(x))) @ rel
+    out[ith] = x[ith] + gamma
+    d = np.zeros(len(x))
+    d[[ix, iy]] = [-rel[iy] * 0 - math.sin(gamma) * rel[ix] - math.cos(gamma) * rel[iy],
+                   math.cos(gamma) * rel[ix] - math.sin(gamma) * rel[iy]]
+    d[ith] = 1.0
+    return out, d
+
+
+def ring_floquet(scenario, steps_per_period: int = 400, tol: float = 1e-10, max_iter: int = 12) -> SeekerFloquet:
+    """The true loop's orbit on the ring and its Floquet exponents. The loop is periodic with the dither's
+    T = 2 pi / omega and turning it about the source is a symmetry (an isotropic field), so the ring is a
+    relative periodic orbit: Phi_T(x0) = x0 turned by gamma. Shooting solves for x0 (on the ray y = y*)
+    and gamma; the multipliers are the eigenvalues of the turn back by -gamma times the monodromy (one is
+    1, the symmetry's)."""
+    pm = _PeriodMap(scenario, max(steps_per_period, math.ceil(scenario.esc.loop_period()
+                                                              / (1.5 * scenario.robot.time_constant))))
+    pred = ring_prediction(scenario)
+    source = source_time_and_position(scenario)[1]
+    x = _state_values(pm.diagram.CreateDefaultContext()).copy()
+    names = pm.names
+    x[names.index("x")], x[names.index("y")] = source + [pred.radius, 0.0]
+    x[names.index("theta")] = math.pi / 2.0  # the source on the left: counter-clockwise
+    x[names.index("w_L")], x[names.index("w_R")] = scenario.robot.drive().wheel_speeds(pred.speed, pred.speed / pred.radius)
+    x[names.index("eta")] = pred.H * pred.radius**2 / 2.0
+    gamma = pred.speed * pm.T / pred.radius
+    free = [i for i in range(len(x)) if i != names.index("y")]
+    residuals = []
+    for _ in range(max_iter):
+        xT_ad = pm(InitializeAutoDiff(x).flatten(), ad=True)
+        xT, M = ExtractValue(xT_ad).flatten(), ExtractGradient(xT_ad)
+        turned, d_gamma = _turned(pm, x, gamma, source)
+        r = xT - turned
+        residuals.append(float(np.linalg.norm(r)))
+        if residuals[-1] < tol:
+            break
+        jac = np.column_stack([(M - _rotation(pm, gamma))[:, free], -d_gamma])
+        step = np.linalg.solve(jac, r)
+        x[free] -= step[:-1]
+        gamma -= step[-1]
+    mu = np.linalg.eigvals(_rotation(pm, -gamma) @ M)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        exponents = np.log(mu.astype(complex)) / pm.T
+    order = np.argsort(-exponents.real)
+    return SeekerFloquet(pm.T, x, names, M, mu[order], exponents[order], residuals)
