@@ -283,3 +283,18 @@ def test_the_turn_rate_seeker_is_the_same_on_both_paths():
     assert fast.summary["run"]["implementation"] == "fast" and "fallback" not in fast.summary["run"]
     for a, b in ((fast.q, modular.q), (fast.p_hat, modular.p_hat), (fast.pose, modular.pose)):
         assert np.abs(a - b).max() < 1e-6
+
+
+@pytest.mark.slow
+def test_the_turtlebot_ends_on_the_predicted_ring_in_the_known_world():
+    """turtlebot_known_cochran: through phi of the known map, no collision, the wheels within their limit,
+    the axle's mean on a ring of 0.295 m about the source against the averaged 0.293 m (phi's curvature)."""
+    from navesc_drake.analysis.unicycle_seeking import measured_ring, ring_prediction
+
+    sc = load_scenario("turtlebot_known_cochran")
+    r = simulate(sc)
+    s = r.summary
+    assert s["run"]["implementation"] == "fast" and s["reached"] and not s["collided"] and s["min_clearance_m"] > 0.5
+    assert s["robot"]["limits_respected"] and s["robot"]["max_turn_rate_rad_s"] <= 2.84
+    radius, wobble = measured_ring(r.t, r.p_hat, sc.source.position, 450.0)
+    assert radius == pytest.approx(ring_prediction(sc).radius, rel=0.05) and wobble < 0.1 * radius
