@@ -2,8 +2,9 @@
 ``!Sampled {sample_ratio}`` (the same loop sampled at omega_s = sample_ratio omega, as in the paper's robot
 runs), ``!Normalized {speed, speed_filter}`` (the non-stalling loop: a LogBarrier before the filter and a
 speed-normalised integrator) or ``!Newton {K, omega_r, gamma0, max_speed, phi_on, phi_off}`` (the Newton-based loop: a
-Hessian estimate and a Riccati filter for its inverse, ``model.newton``). ``!ForwardSpeed {omega0, measure}`` and ``!NewtonForwardSpeed {omega0, omega_d, d0, measure}`` command a
-unicycle's twist directly (the forward-speed seekers of the unicycle literature, ``model.unicycle_seeking``). A new loop is a spec, its systems, and one ``wiring.loops.register_loop`` call. ``esc.demodulation``: ``!InPhase {}`` (the paper's) or ``!PhaseCompensated {}``, which
+Hessian estimate and a Riccati filter for its inverse, ``model.newton``). ``!ForwardSpeed {omega0, measure}``, ``!NewtonForwardSpeed {omega0, omega_d, d0, measure}`` and
+``!TurnRate {speed, amplitude, measure}`` command a unicycle's twist directly (the source seekers of the
+unicycle literature, ``model.unicycle_seeking``). A new loop is a spec, its systems, and one ``wiring.loops.register_loop`` call. ``esc.demodulation``: ``!InPhase {}`` (the paper's) or ``!PhaseCompensated {}``, which
 demodulates with z(omega t + atan(h/omega)) and so removes the averaged field's skew term."""
 
 
