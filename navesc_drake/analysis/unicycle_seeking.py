@@ -292,7 +292,7 @@ def _turned(pm: _PeriodMap, x, gamma: float, source) -> tuple[np.ndarray, np.nda
     out = x + (R - np.eye(len(x))) @ rel
     out[ith] = x[ith] + gamma
     d = np.zeros(len(x))
-    d[[ix, iy]] = [-rel[iy] * 0 - math.sin(gamma) * rel[ix] - math.cos(gamma) * rel[iy],
+    d[[ix, iy]] = [-math.sin(gamma) * rel[ix] - math.cos(gamma) * rel[iy],
                    math.cos(gamma) * rel[ix] - math.sin(gamma) * rel[iy]]
     d[ith] = 1.0
     return out, d
