@@ -12,11 +12,11 @@ from pydrake.symbolic import Expression, Variable
 from navesc_drake import ScenarioError, load_scenario, parse_scenario
 from navesc_drake.app.cli import main
 from navesc_drake.config import variants as registry
-from navesc_drake.config.fields import Gaussian, InverseSquare, LogDistance, Quadratic
+from navesc_drake.config.fields import Gaussian, InverseSquare, LogDistance, Plume, Quadratic
 from navesc_drake.config.scenario import SourceConfig
 from navesc_drake.model.source_field import SourceField
 from navesc_drake.model.source_fields import (FEATURES, GaussianField, InverseSquareField, LogDistanceField,
-                                              Shadowing, _Radial)
+                                              PlumeField, Shadowing, _Radial)
 
 TRUE = {  # the agent's estimates right, no shadowing: f0 = |p - p_s|^2 exactly
     "gaussian": lambda n: GaussianField(2.0, 1.3, 2.0, 1.3),
@@ -29,6 +29,8 @@ ALL = dict(TRUE, **{  # wrong estimates (f0 >= its offset > 0 everywhere), shado
     "log distance, wrong estimates": lambda n: LogDistanceField(-40.0, 2.7, 0.5, -38.0, 2.2, 0.6, None),
     "log distance, shadowed": lambda n: LogDistanceField(-40.0, 2.0, 1.0, -30.0, 2.0, 1.0,
                                                          Shadowing.draw(2.0, 1.0, 7, n)),
+    "plume": lambda n: PlumeField(2.0, 0.4, (0.3, 1.0, -0.2)[:n], 0.1, 1e-4, 2.0, 1e-4),
+    "plume, wrong estimates": lambda n: PlumeField(2.0, 0.4, (0.3, 1.0, -0.2)[:n], 0.1, 1e-4, 2.5, 0.0),
 })
 
 
@@ -156,7 +158,12 @@ def test_the_shadowing_has_the_stated_std_and_correlation():
     ("!LogDistance {estimate: {d0: -1.0}}", "source.field.estimate.d0: must be positive"),
     ("!LogDistance {estimate: {seed: 3.0}}", "source.field.estimate.seed: not a parameter"),
     ("!Quadratic {q: [1.0, 0.0]}", "source.field.q[1]: must be positive"),
-    ("!Plume {rate: 1.0}", "source.field: unknown type !Plume"),
+    ("!Plume {diffusivity: 0.0}", "source.field.diffusivity: must be positive"),
+    ("!Plume {wind: [1.0, 0.0, 0.0]}", "source.field.wind: expected 2 numbers"),
+    ("!Plume {wind: [100.0, 0.0], diffusivity: 0.1}", "source.field.wind: |wind| / (2 diffusivity) = 500 /m is too steep"),
+    ("!Plume {estimate: {wind: 1.0}}", "source.field.estimate.wind: not a parameter"),
+    ("!LogDistance {margin: -1.0}", "source.field.margin: must be at least 0"),
+    ("!Smoke {rate: 1.0}", "source.field: unknown type !Smoke"),
 ])
 def test_a_bad_field_is_one_line_naming_the_file_and_field_exit_2(spec, where, tmp_path, capsys):
     path = tmp_path / "scenario.yaml"
@@ -213,6 +220,81 @@ def test_shadowing_leaves_a_plateau_where_the_run_stops():
     assert f.f0(0.0, 0.0) > 0.0  # the source itself is not where f0 vanishes
     ring = [f.f0(end[0] + 0.1 * math.cos(a), end[1] + 0.1 * math.sin(a)) for a in np.linspace(0, 2 * math.pi, 24)]
     assert min(ring) == 0.0  # within 10 cm of the end: the plateau f0 = 0
+
+
+@pytest.mark.parametrize("n", [2, 3])
+def test_the_plume_solves_advection_diffusion_and_is_the_gaussian_plume_downwind(n):
+    """With a point source (size -> 0), y - b solves U dc/ds = K lap c in space (n = 3) away from the source,
+    and far downwind it is the Gaussian plume Q / (2 pi U sigma^2) exp(-c^2 / (2 sigma^2)), sigma^2 = 2 K s / U."""
+    wind = np.array((0.6, 0.8, 0.0)[:n])
+    f = PlumeField(1.5, 0.3, tuple(wind), 1e-9, 0.0, 1.5, 0.0)
+    U, K = 1.0, 0.3
+    conc = lambda p: f.measure(p, p)
+    rng = np.random.default_rng(4)
+    if n == 3:
+        h = 1e-3
+        for _ in range(20):
+            p = rng.uniform(-1.5, 1.5, 3)
+            if np.linalg.norm(p) < 0.5:
+                continue
+            grad = np.array([(conc(p + h * e) - conc(p - h * e)) / (2 * h) for e in np.eye(3)])
+            lap = sum((conc(p + h * e) - 2 * conc(p) + conc(p - h * e)) / h**2 for e in np.eye(3))
+            residual = U * grad @ wind - K * lap
+            assert abs(residual) < 1e-4 * (abs(U * grad @ wind) + abs(K * lap)), (p, residual)
+    side = np.array([-wind[1], wind[0]] + [0.0] * (n - 2))
+    for s_down, c in [(20.0, 0.5), (40.0, 1.0), (80.0, 0.0)]:
+        p = s_down * wind + c * side
+        sigma2 = 2 * K * s_down / U
+        gaussian = 1.5 / (2 * math.pi * U * sigma2) * math.exp(-c * c / (2 * sigma2))
+        assert conc(p) == pytest.approx(gaussian, rel=0.02)
+
+
+def test_the_plume_peaks_downwind_where_f0_vanishes_and_f0_is_r2_downwind():
+    f = PlumeField(1.0, 0.5, (0.0, 1.0), 0.1, 1e-6, 1.0, 1e-6)
+    s = f.peak_offset
+    assert 0.0 < s < f.a * f.size**2  # s* ~ a d0^2, a little less
+    r = math.hypot(s, f.size)
+    assert -s / r**2 + f.a * (1 - s / r) == pytest.approx(0.0, abs=1e-9)  # d/ds log y = 0 on the axis
+    assert f.f0((0.0, s), (0.0, s)) == pytest.approx(0.0, abs=1e-12)
+    rng = np.random.default_rng(0)
+    pts = rng.uniform(-3.0, 3.0, (5000, 2))
+    y = f.measure(pts.T, pts.T)
+    assert y.max() < f.measure((0.0, s), (0.0, s))  # the global maximum
+    # downwind (r >> d0, r_e - s -> 0): f0 -> (d0 / r*)^2 exp(-2 a (r* - s*)) r2, r* = |(s*, d0)|
+    slope = (f.size / r) ** 2 * math.exp(-2 * f.a * (r - s))
+    assert 0.8 < slope < 1.0
+    for d in (1.0, 2.0, 2.5):
+        assert f.f0((0.0, d), (0.0, d)) == pytest.approx(slope * d * d, rel=0.1 / d)
+    assert f.f0((d, 0.0), (d, 0.0)) > 10 * d * d  # across the wind it grows as exp(2 a (r - s))
+
+
+@pytest.mark.slow
+def test_the_bundled_plume_reaches_on_both_paths():
+    from navesc_drake import simulate
+
+    sc = load_scenario("particle_plume")
+    fast = simulate(sc)
+    assert fast.summary["run"]["implementation"] == "fast"
+    assert fast.summary["reached"] and not fast.summary["collided"]
+    peak = sc.make_source_field().measurement.peak_offset
+    assert np.linalg.norm(fast.p_hat[-1] - np.array([0.0, peak])) < 5e-3  # at the plume's peak, s* downwind
+    tight = dataclasses.replace(sc, simulator=dataclasses.replace(sc.simulator, accuracy=1e-10, max_step_size=0.005))
+    a, b = simulate(tight, duration=20.0), simulate(tight, duration=20.0, implementation="modular")
+    assert np.abs(a.p_hat - b.p_hat).max() < 1e-6
+
+
+def test_a_shadowing_margin_keeps_f0_above_the_squared_distance_where_the_shadowing_is_below_it():
+    spec = LogDistance(shadowing_db=2.0, seed=3, margin=2.0)
+    f = parse_scenario("source:\n  field: " + f"!LogDistance {{shadowing_db: 2.0, seed: 3, margin: 2.0}}" + "\n").make_source_field()
+    m = f.measurement
+    assert m.p0_est == -40.0 + 4.0 and spec.build(2).p0_est == -36.0
+    rng = np.random.default_rng(1)
+    pts = rng.uniform(-3.0, 3.0, (4000, 2))
+    shadow = np.array([m.shadowing.value(p) for p in pts])
+    f0 = np.array([f.f0(*p) for p in pts])
+    below = shadow <= 4.0
+    assert below.mean() > 0.9 and np.all(f0[below] >= (pts[below] ** 2).sum(axis=1) * (1 - 1e-12))
+    assert LogDistance(shadowing_db=2.0).build(2).p0_est == -40.0  # no margin: the estimate as given
 
 
 # -- a field registered from outside: a range sensor to the source, one class and one registration ---------

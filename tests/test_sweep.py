@@ -205,3 +205,39 @@ def test_workers_beyond_four_a_core_are_refused(tmp_path):
     proc = _cli("sweep", "tiny.yaml", "--out", "out", "--workers", str(4 * (os.cpu_count() or 1) + 1), cwd=tmp_path)
     assert proc.returncode == 2 and "--workers: must be from 0 (one per core) to" in proc.stderr
     assert not (tmp_path / "out").exists()
+
+
+def test_fields_and_shadowing_are_grid_axes_with_a_shadowing_per_world(tmp_path):
+    spec = tmp_path / "fields.yaml"
+    spec.write_text("base: particle_beacon_shadowed\nworlds: {count: 3}\n"
+                    "grid:\n  shadowing_db: [0.0, 4.0]\n  correlation_m: [0.5]\n  margin: [3.0]\n")
+    sweep = load_sweep(str(spec))
+    assert len(sweep.runs()) == 6 and sweep.varied == ["shadowing_db"]
+    (point, params, seed) = sweep.runs()[4]
+    sc = sweep.scenario(params, seed)
+    f = sc.source.field
+    assert (f.shadowing_db, f.correlation_m, f.margin, f.seed) == (4.0, 0.5, 3.0, seed)  # the world's own draw
+    assert sc.make_source_field().measurement.p0_est == f.p0_dbm + 12.0  # margin 3 x 4 dB
+    spec.write_text("base: particle_beacon_shadowed\nworlds: {count: 2, shadowing_per_world: false}\n"
+                    "grid:\n  shadowing_db: [2.0]\n")
+    fixed = load_sweep(str(spec))
+    assert {fixed.scenario(p, s).source.field.seed for _, p, s in fixed.runs()} == {0}
+    spec.write_text("base: particle_static\nworlds: {count: 2}\n"
+                    "grid:\n  field: [!Quadratic {}, !Plume {wind: [0.0, 1.0]}, !LogDistance {d0: 0.1}]\n")
+    fields = load_sweep(str(spec))
+    kinds = [type(fields.scenario(p, s).source.field).__name__ for _, p, s in fields.runs()]
+    assert kinds == ["Quadratic"] * 2 + ["Plume"] * 2 + ["LogDistance"] * 2
+
+
+@pytest.mark.parametrize("grid, field", [
+    ("shadowing_db: [2.0]", "grid.shadowing_db: applies to a !LogDistance source field only"),
+    ("field: [!Quadratic {}, !LogDistance {}]\n  margin: [1.0]", "grid.margin: applies to a !LogDistance"),
+    ("field: [!Plume {wind: [1.0, 0.0, 0.0]}]", "grid.field[0]: expected 2 numbers"),
+])
+def test_field_axes_on_the_wrong_field_are_one_line(tmp_path, grid, field):
+    from navesc_drake import ScenarioError
+
+    spec = tmp_path / "bad.yaml"
+    spec.write_text(f"base: particle_static\nworlds: {{count: 2}}\ngrid:\n  {grid}\n")
+    with pytest.raises(ScenarioError, match=field.replace("[", r"\[").replace("]", r"\]").replace("!", "!")):
+        load_sweep(str(spec))

@@ -16,8 +16,8 @@ from multiprocessing import active_children, get_context
 from pathlib import Path
 
 from ..config.loading import parse_scenario
-from ..config.random_worlds import RandomWorldConfig, random_world
-from ..config.sweep_spec import GRID_FIELDS, Sweep, apply, grid_value
+from ..config.random_worlds import RandomWorldConfig
+from ..config.sweep_spec import GRID_FIELDS, Sweep, grid_value, world_scenario
 from ..errors import ScenarioError
 from .output_folder import output_folder
 from .progress import Progress
@@ -34,7 +34,7 @@ MAP_FIELDS = {"unknown_obstacles": "obstacles", "map_entries": "entries", "obsta
 
 
 def run_one(base_yaml: str, generator: dict, params: dict, seed: int, duration: float,
-            stop_when_reached: bool = False) -> dict:
+            stop_when_reached: bool = False, shadowing_per_world: bool = True) -> dict:
     """Simulate one world (in a worker process): the CSV row's results."""
     from ..analysis.map_accuracy import map_accuracy
     from ..sim.simulation import simulate
@@ -42,8 +42,8 @@ def run_one(base_yaml: str, generator: dict, params: dict, seed: int, duration: 
     t0 = time.perf_counter()
     try:
         base = parse_scenario(base_yaml)
-        sc = random_world(apply(base, params), RandomWorldConfig(**generator), seed)
-        sc = dataclasses.replace(sc, duration=duration, stop_when_reached=sc.stop_when_reached or stop_when_reached)
+        sc = world_scenario(base, params, RandomWorldConfig(**generator), seed, duration, stop_when_reached,
+                            shadowing_per_world)
         result = simulate(sc)
         s = result.summary
     except Exception as err:  # one failed world is a row, not the end of the sweep
@@ -130,8 +130,8 @@ def execute(sweep: Sweep, scheduler: str = "", workers: int = 0, progress: bool 
     runs = sweep.runs()
     base_yaml = sweep.base.to_yaml()
     generator = dataclasses.asdict(sweep.spec.worlds.generator)
-    args = [(base_yaml, generator, params, seed, sweep.spec.duration, sweep.spec.stop_when_reached)
-            for _, params, seed in runs]
+    args = [(base_yaml, generator, params, seed, sweep.spec.duration, sweep.spec.stop_when_reached,
+             sweep.spec.worlds.shadowing_per_world) for _, params, seed in runs]
     scheduler = scheduler or sweep.spec.scheduler
     if scheduler:
         results = _run_on_dask(sweep, args, scheduler, progress, connect_timeout)

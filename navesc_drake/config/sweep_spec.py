@@ -12,6 +12,13 @@ grid times the seeds.
     k_policy     navigation.k_policy (!Fixed {}, !Increment {}, !Adaptive {...})
     k0_weight    navigation.k0_weight (phi_0's weight while k = 0)
     lidar_noise  detection.noise_std (the lidar's range noise; a base with detection: !Lidar only)
+    field        source.field (!Quadratic {}, !LogDistance {...}, ...)
+    shadowing_db, correlation_m, margin
+                 source.field's (a !LogDistance field only: the shadowing's standard deviation [dB], its
+                 correlation length [m], the agent's margin in standard deviations)
+
+``field`` is applied before the three that set its parameters. Each world draws its own shadowing (the
+field's seed is the world's seed) unless ``worlds.shadowing_per_world`` is false.
 """
 
 
@@ -26,6 +33,7 @@ from ..errors import ScenarioError
 from ..model.detection import Lidar
 from ..model.k_policy import KPolicy
 from .esc import LoopSpec
+from .fields import FieldSpec, LogDistance
 from .loading import bundled_scenarios, load_scenario, read_text, read_yaml
 from .random_worlds import RandomWorldConfig, random_world
 from .scenario import Scenario
@@ -40,7 +48,7 @@ def max_workers() -> int:
     return WORKERS_PER_CORE * (os.cpu_count() or 1)
 
 
-__all__ = ["GRID_FIELDS", "MAX_RUNS", "WORKERS_PER_CORE", "GridConfig", "Sweep", "SweepSpec", "WorldsConfig", "apply",
+__all__ = ["GRID_FIELDS", "MAX_RUNS", "WORKERS_PER_CORE", "GridConfig", "Sweep", "SweepSpec", "WorldsConfig", "apply", "field_label", "world_scenario",
            "bundled_sweeps", "load_sweep", "max_workers"]
 
 
@@ -51,6 +59,7 @@ class WorldsConfig:
     first_seed: int = 0
     count: int = 100
     generator: RandomWorldConfig = dataclasses.field(default_factory=RandomWorldConfig)
+    shadowing_per_world: bool = True  # a !LogDistance field's shadowing seed is the world's seed
 
 
 @dataclasses.dataclass
@@ -68,6 +77,10 @@ class GridConfig:
     k_policy: list[KPolicy] = dataclasses.field(default_factory=list)
     k0_weight: list[float] = dataclasses.field(default_factory=list)
     lidar_noise: list[float] = dataclasses.field(default_factory=list)
+    field: list[FieldSpec] = dataclasses.field(default_factory=list)
+    shadowing_db: list[float] = dataclasses.field(default_factory=list)
+    correlation_m: list[float] = dataclasses.field(default_factory=list)
+    margin: list[float] = dataclasses.field(default_factory=list)
 
 
 @dataclasses.dataclass
@@ -94,6 +107,24 @@ def _set_lidar_noise(sc: Scenario, v: float) -> None:
         sc.detection = dataclasses.replace(sc.detection, noise_std=v)
 
 
+def _field_setter(name: str):
+    def set_value(sc: Scenario, v) -> None:
+        if isinstance(sc.source.field, LogDistance):  # the grid check refuses these for other fields
+            sc.source = dataclasses.replace(sc.source, field=dataclasses.replace(sc.source.field, **{name: v}))
+    return set_value
+
+
+def _field_value(name: str):
+    return lambda sc: getattr(sc.source.field, name) if isinstance(sc.source.field, LogDistance) else None
+
+
+def field_label(field) -> str:
+    """A source field as plain data: its tag and its fields (``LogDistance(p0_dbm=-40, ...)``)."""
+    values = {k: v for k, v in dataclasses.asdict(field).items() if v not in ({}, [])}
+    return type(field).__name__ + "(" + ", ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}"
+                                                  for k, v in values.items()) + ")"
+
+
 def _setter(section: str, field: str):
     def set_value(sc: Scenario, v) -> None:
         setattr(sc, section, dataclasses.replace(getattr(sc, section), **{field: v}))
@@ -113,6 +144,10 @@ GRID_FIELDS = {
     "k_policy": (lambda sc: sc.navigation.k_policy.name, _setter("navigation", "k_policy")),
     "k0_weight": (lambda sc: sc.navigation.k0_weight, _setter("navigation", "k0_weight")),
     "lidar_noise": (lambda sc: sc.detection.noise_std if isinstance(sc.detection, Lidar) else None, _set_lidar_noise),
+    "field": (lambda sc: field_label(sc.source.field), _setter("source", "field")),
+    "shadowing_db": (_field_value("shadowing_db"), _field_setter("shadowing_db")),
+    "correlation_m": (_field_value("correlation_m"), _field_setter("correlation_m")),
+    "margin": (_field_value("margin"), _field_setter("margin")),
 }
 
 
@@ -130,9 +165,12 @@ def grid_value(params: dict, base: Scenario, key: str):
     if key == "speed":
         loop = params.get("loop", base.esc.loop)
         return None if not loop.normalized else params.get("speed", loop.speed)
+    if key in ("shadowing_db", "correlation_m", "margin"):
+        field = params.get("field", base.source.field)
+        return None if not isinstance(field, LogDistance) else params.get(key, getattr(field, key))
     if key in params:
         v = params[key]
-        return loop_label(v) if key in ("loop", "k_policy") else v
+        return loop_label(v) if key in ("loop", "k_policy") else field_label(v) if key == "field" else v
     if key == "loop":
         return loop_label(base.esc.loop)
     return loop_label(base.navigation.k_policy) if key == "k_policy" else GRID_FIELDS[key][0](base)
@@ -145,6 +183,16 @@ def apply(base: Scenario, params: dict) -> Scenario:
         if key in params:
             GRID_FIELDS[key][1](sc, params[key])
     return sc
+
+
+def world_scenario(base: Scenario, params: dict, generator: RandomWorldConfig, seed: int, duration: float,
+                   stop_when_reached: bool = False, shadowing_per_world: bool = True) -> Scenario:
+    """One run's scenario: ``base`` with the grid values ``params``, on random world ``seed``, for
+    ``duration``; a !LogDistance field's shadowing drawn from the world's seed if ``shadowing_per_world``."""
+    sc = random_world(apply(base, params), generator, seed)
+    if shadowing_per_world and isinstance(sc.source.field, LogDistance):
+        sc.source = dataclasses.replace(sc.source, field=dataclasses.replace(sc.source.field, seed=seed))
+    return dataclasses.replace(sc, duration=duration, stop_when_reached=sc.stop_when_reached or stop_when_reached)
 
 
 @dataclasses.dataclass
@@ -168,9 +216,9 @@ class Sweep:
 
     def scenario(self, params: dict, seed: int) -> Scenario:
         """The scenario of one run: the base with ``params`` set, on world ``seed``."""
-        sc = random_world(apply(self.base, params), self.spec.worlds.generator, seed)
-        return dataclasses.replace(sc, duration=self.spec.duration,
-                                   stop_when_reached=sc.stop_when_reached or self.spec.stop_when_reached)
+        w = self.spec.worlds
+        return world_scenario(self.base, params, w.generator, seed, self.spec.duration, self.spec.stop_when_reached,
+                              w.shadowing_per_world)
 
     @property
     def varied(self) -> list[str]:
@@ -267,6 +315,10 @@ def _check_grid_values(sweep: Sweep, fail) -> None:
         fail("grid.speed", "a speed applies to a normalized loop (esc.loop: !Normalized) only")
     if sweep.spec.grid.lidar_noise and not isinstance(sweep.base.detection, Lidar):
         fail("grid.lidar_noise", "a lidar noise applies to a base scenario with detection: !Lidar only")
+    fields = sweep.spec.grid.field or [sweep.base.source.field]
+    for key in ("shadowing_db", "correlation_m", "margin"):
+        if getattr(sweep.spec.grid, key) and not all(isinstance(f, LogDistance) for f in fields):
+            fail(f"grid.{key}", "applies to a !LogDistance source field only (the base's, or every grid.field)")
 
 
 def load_sweep(path: typing.Union[str, Path]) -> Sweep:

@@ -167,7 +167,14 @@ def _check_field(c: _Checker, sc, n: int) -> None:
     q = getattr(f, "q", None)
     if q and len(q) != n:
         c.fail("source.field.q", f"expected {n} numbers (one per axis of the world), got {len(q)}")
+    wind = getattr(f, "wind", None)
+    if wind is not None and len(wind) != n:
+        c.fail("source.field.wind", f"expected {n} numbers (one per axis of the world), got {len(wind)}")
     reach = 2.0 * sc.world.workspace.radius  # the farthest the robot gets from the source
+    if wind is not None and 2.0 * reach * math.hypot(*wind) / (2.0 * f.diffusivity) > 700.0:
+        c.fail("source.field.wind", f"|wind| / (2 diffusivity) = {math.hypot(*wind) / (2.0 * f.diffusivity):.3g} /m is "
+               f"too steep for a workspace of radius {sc.world.workspace.radius:g} m: the plume upwind underflows "
+               f"(at most {700.0 / (2.0 * reach):.3g} /m)")
     sigma = getattr(f, "sigma", None)
     if sigma is not None and reach**2 / (2.0 * sigma**2) > 700.0:
         c.fail("source.field.sigma", f"{sigma:g} m is too narrow for a workspace of radius "

@@ -11,7 +11,7 @@ The kinds and where their unions live:
 * ``demodulation``: ``esc.demodulation``, a spec with ``phase(omega, h)``;
 * ``k_policy``: ``navigation.k_policy`` and a sweep's ``grid.k_policy[]``;
 * ``detection``: ``detection``;
-* ``field``: ``source.field``, a spec with ``build(n)`` (a ``model.source_fields`` field) and ``problems()``;
+* ``field``: ``source.field`` and a sweep's ``grid.field[]``, a spec with ``build(n)`` (a ``model.source_fields`` field) and ``problems()``;
 * ``footprint``: every wheeled robot's ``footprint``.
 
 A variant registered twice is registered once.
@@ -37,7 +37,7 @@ KINDS = {
     "demodulation": ((EscConfig, "demodulation"),),
     "k_policy": ((NavigationConfig, "k_policy"), (GridConfig, "k_policy")),
     "detection": ((Scenario, "detection"),),
-    "field": ((SourceConfig, "field"),),
+    "field": ((SourceConfig, "field"), (GridConfig, "field")),
     "footprint": ((_Wheeled, "footprint"), (Mecanum, "footprint"), (Omni, "footprint"), (Unicycle, "footprint")),
 }
 

@@ -43,6 +43,8 @@ __all__ = ["ClearanceSearch", "acceleration_bounds", "bernstein_derivative_matri
 TOUCH_M = 1e-10  # our choice: a part of a step whose bound b falls short of 0 by less than this is not
 # halved further (a grazing contact within 1e-10 m counts as no contact: below the integrator's accuracy)
 MAX_ROUNDS = 80  # our choice: at most 80 halvings of a step (2^-80 of it: far below any time resolution)
+MAX_PARTS = 200_000  # our choice: parts halved in one round; beyond, the bounds cannot clear the path (an
+# interpolant whose pieces' gap J exceeds the clearance: halving shrinks L h, never J), and the search stops
 
 
 @dataclasses.dataclass(frozen=True)
@@ -148,6 +150,10 @@ def search(t, c, lipschitz, clearance_at, tol: float | None = None, jumps=0.0, b
         split = _to_split(ca, cb, L, b - a, J, None if bending is None else bending(ca, cb, step, b - a), best, tol)
         if not split.any():
             break
+        if split.sum() > MAX_PARTS:
+            raise RuntimeError(f"certified clearance: {int(split.sum()):,} parts of the path near t = {a[split][0]:.6g} s "
+                               f"cannot be cleared (the interpolant's gap, up to {J[split].max():.3g} m, against a "
+                               f"clearance of {float(np.min(ca[:, split])):.3g} m): the integration is too coarse there")
         a, b, ca, cb, L, J, step = a[split], b[split], ca[:, split], cb[:, split], L[split], J[split], step[split]
         mid = 0.5 * (a + b)
         cm = np.atleast_2d(np.asarray(clearance_at(mid), dtype=float))

@@ -22,6 +22,8 @@ computed with the agent's own estimates of the parameters (``*_est``; the truth 
 
   so that E S = 0 and E S(p) S(p') = s^2 exp(-|p - p'|^2 / (2 l^2)) over the seeds (s = ``shadowing_db``,
   l = ``correlation_m``, M = ``FEATURES``); it is fixed in the world (not carried with a moving source).
+* ``PlumeField`` (a gas or an odour in a wind): y = Q / (4 pi K r_e) exp(-a (r_e - s)) + b, the steady
+  advection-diffusion of a point source (``PlumeField``'s docstring), not radial; g as the inverse square's.
 
 The agent takes f0 = max(g(y), 0): the navigation function needs f0 >= 0, and g(y) < 0 where the
 measurement exceeds what the agent's model allows at the source (shadowing, a wrong estimate, noise), a
@@ -37,6 +39,7 @@ noisy reading at or below 0 gives a large finite f0, not NaN (tiny = ``Y_FLOOR``
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 
 import numpy as np
@@ -44,7 +47,7 @@ import pydrake.math as dmath
 from pydrake.autodiffutils import AutoDiffXd
 from pydrake.symbolic import Expression, if_then_else
 
-__all__ = ["FEATURES", "G_ROUNDING", "GaussianField", "InverseSquareField", "LogDistanceField", "QuadraticField", "Shadowing",
+__all__ = ["FEATURES", "G_ROUNDING", "GaussianField", "InverseSquareField", "LogDistanceField", "PlumeField", "QuadraticField", "Shadowing",
            "Y_FLOOR"]
 
 FEATURES = 128  # our choice: random Fourier features of the shadowing (its spectrum's samples)
@@ -319,3 +322,128 @@ class LogDistanceField(_Radial):
     def offset(self) -> float:
         """f0 at the source with S = 0: d0_e^2 (10^((p0_e - p0) / (5 n_e)) - 1)."""
         return self.d0_est**2 * (10.0 ** ((self.p0_est - self.p0_dbm) / (5.0 * self.exponent_est)) - 1.0)
+
+
+def _sqrt(v):
+    return np.sqrt(v) if _is_array(v) else dmath.sqrt(v)
+
+
+@dataclasses.dataclass(frozen=True)
+class PlumeField:
+    """A point source of rate Q in a uniform wind u (speed U, direction w) with eddy diffusivity K: the steady
+    solution of the advection-diffusion equation U dc/ds = K lap c, smoothed at the source (its size d0),
+
+        y = Q / (4 pi K r_e) exp(-a (r_e - s)) + b,   r_e = sqrt(r2 + d0^2),  s = (p - p_s) . w,  a = U / (2 K),
+
+    b the background (the floor). Downwind, where r >> K / U, r - s ~ c^2 / (2 s) (c the crosswind distance)
+    and this is the Gaussian plume Q / (2 pi U sigma^2) exp(-c^2 / (2 sigma^2)) with sigma^2 = 2 K s / U;
+    upwind it decays as exp(-U r / K) / r, down to the floor. Its maximum lies on the downwind axis at
+    s* ~ a d0^2 (``peak_offset``), where y = y_pk; the agent's transform is the inverse square's, for a
+    concentration that falls as 1 / r:
+
+        f0 = d0^2 ((Y_e / max(y - b_e, tiny))^2 - 1),   Y_e = (Q_e / Q) (y_pk - b),
+
+    zero at the peak, ~ r2 downwind (r >> d0), growing as exp(2 a (r - s)) across and up the wind. The plume
+    is a 2-D slice (z = 0) of the 3-D solution in the plane, the solution itself in space. Every function is
+    scalar-generic."""
+
+    rate: float = 1.0
+    diffusivity: float = 0.5
+    wind: tuple = (1.0, 0.0)
+    size: float = 0.1
+    floor: float = 1e-6
+    rate_est: float = 1.0
+    floor_est: float = 1e-6
+    identity = False
+
+    @property
+    def speed(self) -> float:
+        return math.sqrt(sum(v * v for v in self.wind))
+
+    @property
+    def direction(self) -> tuple:
+        u = self.speed
+        return tuple(v / u for v in self.wind) if u > 0 else tuple(0.0 for _ in self.wind)
+
+    @property
+    def a(self) -> float:
+        """U / (2 K) [1/m]."""
+        return self.speed / (2.0 * self.diffusivity)
+
+    @functools.cached_property
+    def peak_offset(self) -> float:
+        """s* >= 0, the peak's distance downwind of the source: the root of
+        d/ds log y = -s / (s^2 + d0^2) + a (1 - s / sqrt(s^2 + d0^2)) on the axis (bisection to 1e-15 m)."""
+        a, d0 = self.a, self.size
+        lo, hi = 0.0, max(d0, a * d0 * d0)
+        for _ in range(200):
+            mid = 0.5 * (lo + hi)
+            r = math.hypot(mid, d0)
+            if -mid / (r * r) + a * (1.0 - mid / r) > 0.0:
+                lo = mid
+            else:
+                hi = mid
+            if hi - lo < 1e-15:
+                break
+        return 0.5 * (lo + hi)
+
+    def _plume(self, r_e, s):
+        return self.rate / (4.0 * math.pi * self.diffusivity) / r_e * _exp(-self.a * (r_e - s))
+
+    @functools.cached_property
+    def plume_peak(self) -> float:
+        """y_pk - b: the plume's largest value, at s* downwind."""
+        s = self.peak_offset
+        return self._plume(math.hypot(s, self.size), s)
+
+    def _geometry(self, d):
+        r_e = _sqrt(_r2(d) + self.size * self.size)
+        s = None
+        for di, wi in zip(d, self.direction):
+            s = di * wi if s is None else s + di * wi
+        return r_e, s
+
+    def measure(self, p, d):
+        r_e, s = self._geometry(d)
+        return self._plume(r_e, s) + self.floor
+
+    def _tiny(self) -> float:
+        return Y_FLOOR * self.rate_est / self.rate * self.plume_peak
+
+    def transform(self, y):
+        ratio = (self.rate_est / self.rate * self.plume_peak) / _max(y - self.floor_est, self._tiny())
+        return self.size * self.size * (ratio * ratio - 1.0)
+
+    def transform_slope(self, y):
+        m = _max(y - self.floor_est, self._tiny())
+        big = self.rate_est / self.rate * self.plume_peak
+        return -2.0 * self.size * self.size * big * big / (m * m * m)
+
+    def f0(self, p, d, noise=None):
+        """f0 = max(g(y(p) + noise), 0)."""
+        y = self.measure(p, d)
+        return _max(self.transform(y if noise is None else y + noise), 0.0)
+
+    def grad_f0(self, p, d):
+        """grad f0 = H(g) g'(y) grad y, grad y = (y - b) (-(1 / r_e + a) d / r_e + a w), noise-free."""
+        r_e, s = self._geometry(d)
+        plume = self._plume(r_e, s)
+        y = plume + self.floor
+        slope = self.transform_slope(y)
+        radial = -(1.0 / r_e + self.a) / r_e
+        g = self.transform(y)
+        return tuple(_where_positive(g, slope * plume * (radial * di + self.a * wi))
+                     for di, wi in zip(d, self.direction))
+
+    def weights_for(self, n: int) -> tuple:
+        """The q of f0 ~ sum_i q_i d_i^2 about the peak: half the second difference of f0 along each axis
+        there (h = 1e-4 d0)."""
+        peak = [self.peak_offset * w for w in self.direction]
+        step = 1e-4 * self.size
+        out = []
+        for i in range(n):
+            plus = [c + (step if j == i else 0.0) for j, c in enumerate(peak)]
+            minus = [c - (step if j == i else 0.0) for j, c in enumerate(peak)]
+            f = [float(self.f0(q, q)) for q in (plus, peak, minus)]
+            out.append(max((f[0] - 2.0 * f[1] + f[2]) / (2.0 * step * step), 1e-12))
+        return tuple(out)
