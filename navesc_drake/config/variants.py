@@ -11,7 +11,8 @@ The kinds and where their unions live:
 * ``demodulation``: ``esc.demodulation``, a spec with ``phase(omega, h)``;
 * ``k_policy``: ``navigation.k_policy`` and a sweep's ``grid.k_policy[]``;
 * ``detection``: ``detection``;
-* ``field``: ``source.field``, a spec with ``build(n)`` (a ``model.source_fields`` field) and ``problems()``;
+* ``field``: ``source.field`` and a sweep's ``grid.field[]``, a spec with ``build(n)`` (a ``model.source_fields``
+  field) and ``problems()``;
 * ``sensor``: ``source.sensor[]``, a spec with ``system(period, initial)`` (its LeafSystem) and ``problems()``;
 * ``footprint``: every wheeled robot's ``footprint``.
 
@@ -38,7 +39,7 @@ KINDS = {
     "demodulation": ((EscConfig, "demodulation"),),
     "k_policy": ((NavigationConfig, "k_policy"), (GridConfig, "k_policy")),
     "detection": ((Scenario, "detection"),),
-    "field": ((SourceConfig, "field"),),
+    "field": ((SourceConfig, "field"), (GridConfig, "field")),
     "sensor": ((SourceConfig, "sensor"),),
     "footprint": ((_Wheeled, "footprint"), (Mecanum, "footprint"), (Omni, "footprint"), (Unicycle, "footprint")),
 }
