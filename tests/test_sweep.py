@@ -241,3 +241,34 @@ def test_field_axes_on_the_wrong_field_are_one_line(tmp_path, grid, field):
     spec.write_text(f"base: particle_static\nworlds: {{count: 2}}\ngrid:\n  {grid}\n")
     with pytest.raises(ScenarioError, match=field.replace("[", r"\[").replace("]", r"\]").replace("!", "!")):
         load_sweep(str(spec))
+
+
+def test_sensor_settings_are_grid_axes_that_build_the_chain(tmp_path):
+    from navesc_drake.config.sensors import Dropout, Latency, Quantized, SampleHold
+    from navesc_drake.config.sweep_spec import grid_value
+
+    spec = tmp_path / "sensors.yaml"
+    spec.write_text("base: particle_beacon\nworlds: {count: 1}\ngrid:\n  quantization: [0.0, 1.0]\n"
+                    "  dropout: [0.1]\n  latency: [0.02]\n  sample_period: [0.01]\n")
+    sweep = load_sweep(str(spec))
+    chains = [sweep.scenario(p, s).source.sensor for _, p, s in sweep.runs()]
+    assert chains[0] == [SampleHold(0.01), Dropout(0.1), Latency(0.02)]  # step 0: no quantiser
+    assert chains[1] == [SampleHold(0.01), Quantized(1.0), Dropout(0.1), Latency(0.02)]
+    assert [grid_value(p, sweep.base, "quantization") for p in sweep.points] == [0.0, 1.0]
+    spec.write_text("base: particle_beacon\nworlds: {count: 1}\ngrid:\n  latency: [0.015]\n")
+    from navesc_drake import ScenarioError
+
+    with pytest.raises(ScenarioError, match=r"grid.latency\[0\]: .*whole number"):
+        load_sweep(str(spec))
+
+
+def test_a_plume_wind_can_be_turned_to_blow_towards_each_start():
+    sweep = load_sweep("plume_worlds")
+    for _, params, seed in sweep.runs()[:5]:
+        sc = sweep.scenario(params, seed)
+        wind, d = np.array(sc.source.field.wind), np.array(sc.start) - np.array(sc.source.position)
+        assert np.linalg.norm(wind) == pytest.approx(1.0, rel=1e-12)  # the spec's speed kept
+        assert wind @ d == pytest.approx(np.linalg.norm(d), rel=1e-12)  # along source -> start
+    fixed = load_sweep("field_worlds")
+    plume = [p for p in fixed.points if type(p["field"]).__name__ == "Plume"][0]
+    assert fixed.scenario(plume, 3).source.field.wind == [0.0, 1.0]

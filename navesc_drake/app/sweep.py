@@ -34,7 +34,7 @@ MAP_FIELDS = {"unknown_obstacles": "obstacles", "map_entries": "entries", "obsta
 
 
 def run_one(base_yaml: str, generator: dict, params: dict, seed: int, duration: float,
-            stop_when_reached: bool = False, shadowing_per_world: bool = True) -> dict:
+            stop_when_reached: bool = False, shadowing_per_world: bool = True, wind_towards_start: bool = False) -> dict:
     """Simulate one world (in a worker process): the CSV row's results."""
     from ..analysis.map_accuracy import map_accuracy
     from ..sim.simulation import simulate
@@ -43,7 +43,7 @@ def run_one(base_yaml: str, generator: dict, params: dict, seed: int, duration: 
     try:
         base = parse_scenario(base_yaml)
         sc = world_scenario(base, params, RandomWorldConfig(**generator), seed, duration, stop_when_reached,
-                            shadowing_per_world)
+                            shadowing_per_world, wind_towards_start)
         result = simulate(sc)
         s = result.summary
     except Exception as err:  # one failed world is a row, not the end of the sweep
@@ -131,7 +131,7 @@ def execute(sweep: Sweep, scheduler: str = "", workers: int = 0, progress: bool 
     base_yaml = sweep.base.to_yaml()
     generator = dataclasses.asdict(sweep.spec.worlds.generator)
     args = [(base_yaml, generator, params, seed, sweep.spec.duration, sweep.spec.stop_when_reached,
-             sweep.spec.worlds.shadowing_per_world) for _, params, seed in runs]
+             sweep.spec.worlds.shadowing_per_world, sweep.spec.worlds.wind_towards_start) for _, params, seed in runs]
     scheduler = scheduler or sweep.spec.scheduler
     if scheduler:
         results = _run_on_dask(sweep, args, scheduler, progress, connect_timeout)

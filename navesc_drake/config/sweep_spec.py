@@ -17,6 +17,12 @@ grid times the seeds.
                  source.field's (a !LogDistance field only: the shadowing's standard deviation [dB], its
                  correlation length [m], the agent's margin in standard deviations)
 
+    sample_period, quantization, dropout, latency
+                 source.sensor's (config.sensors): the !SampleHold's period [s], the !Quantized step (in the
+                 units of y), the !Dropout probability, the !Latency delay [s]; each model is added to the
+                 base's chain where it has none (a !SampleHold of 0.01 s first, if the chain has no hold),
+                 and a value of 0 (quantization, dropout, latency) removes it
+
 ``field`` is applied before the three that set its parameters. Each world draws its own shadowing (the
 field's seed is the world's seed) unless ``worlds.shadowing_per_world`` is false.
 """
@@ -33,7 +39,8 @@ from ..errors import ScenarioError
 from ..model.detection import Lidar
 from ..model.k_policy import KPolicy
 from .esc import LoopSpec
-from .fields import FieldSpec, LogDistance
+from .fields import FieldSpec, LogDistance, Plume
+from .sensors import Dropout, Latency, Quantized, SampleHold
 from .loading import bundled_scenarios, load_scenario, read_text, read_yaml
 from .random_worlds import RandomWorldConfig, random_world
 from .scenario import Scenario
@@ -60,6 +67,7 @@ class WorldsConfig:
     count: int = 100
     generator: RandomWorldConfig = dataclasses.field(default_factory=RandomWorldConfig)
     shadowing_per_world: bool = True  # a !LogDistance field's shadowing seed is the world's seed
+    wind_towards_start: bool = False  # a !Plume's wind turned to blow from the source towards the start
 
 
 @dataclasses.dataclass
@@ -81,6 +89,10 @@ class GridConfig:
     shadowing_db: list[float] = dataclasses.field(default_factory=list)
     correlation_m: list[float] = dataclasses.field(default_factory=list)
     margin: list[float] = dataclasses.field(default_factory=list)
+    sample_period: list[float] = dataclasses.field(default_factory=list)
+    quantization: list[float] = dataclasses.field(default_factory=list)
+    dropout: list[float] = dataclasses.field(default_factory=list)
+    latency: list[float] = dataclasses.field(default_factory=list)
 
 
 @dataclasses.dataclass
@@ -125,6 +137,38 @@ def field_label(field) -> str:
                                                   for k, v in values.items()) + ")"
 
 
+DEFAULT_HOLD_S = 0.01  # our choice: the sample period a sensor axis gives a chain with no !SampleHold [s]
+_SENSOR_AXES = {"sample_period": (SampleHold, "period"), "quantization": (Quantized, "step"),
+                "dropout": (Dropout, "probability"), "latency": (Latency, "delay")}
+
+
+def _sensor_setter(key: str):
+    kind, name = _SENSOR_AXES[key]
+
+    def set_value(sc: Scenario, v) -> None:
+        chain = list(sc.source.sensor)
+        if not any(isinstance(m, SampleHold) for m in chain):
+            chain.insert(0, SampleHold(DEFAULT_HOLD_S))
+        at = [i for i, m in enumerate(chain) if isinstance(m, kind)]
+        if v == 0 and kind is not SampleHold:
+            chain = [m for m in chain if not isinstance(m, kind)]
+        elif at:
+            chain[at[0]] = dataclasses.replace(chain[at[0]], **{name: v})
+        else:
+            chain.append(kind(**{name: v}))
+        sc.source = dataclasses.replace(sc.source, sensor=chain)
+    return set_value
+
+
+def _sensor_value(key: str):
+    kind, name = _SENSOR_AXES[key]
+
+    def value(sc: Scenario):
+        found = [getattr(m, name) for m in sc.source.sensor if isinstance(m, kind)]
+        return found[0] if found else (None if kind is SampleHold else 0.0)
+    return value
+
+
 def _setter(section: str, field: str):
     def set_value(sc: Scenario, v) -> None:
         setattr(sc, section, dataclasses.replace(getattr(sc, section), **{field: v}))
@@ -148,6 +192,7 @@ GRID_FIELDS = {
     "shadowing_db": (_field_value("shadowing_db"), _field_setter("shadowing_db")),
     "correlation_m": (_field_value("correlation_m"), _field_setter("correlation_m")),
     "margin": (_field_value("margin"), _field_setter("margin")),
+    **{key: (_sensor_value(key), _sensor_setter(key)) for key in _SENSOR_AXES},
 }
 
 
@@ -165,6 +210,8 @@ def grid_value(params: dict, base: Scenario, key: str):
     if key == "speed":
         loop = params.get("loop", base.esc.loop)
         return None if not loop.normalized else params.get("speed", loop.speed)
+    if key in _SENSOR_AXES:  # the chain the point's sensor values make of the base's
+        return GRID_FIELDS[key][0](apply(base, {k: v for k, v in params.items() if k in _SENSOR_AXES}))
     if key in ("shadowing_db", "correlation_m", "margin"):
         field = params.get("field", base.source.field)
         return None if not isinstance(field, LogDistance) else params.get(key, getattr(field, key))
@@ -186,12 +233,19 @@ def apply(base: Scenario, params: dict) -> Scenario:
 
 
 def world_scenario(base: Scenario, params: dict, generator: RandomWorldConfig, seed: int, duration: float,
-                   stop_when_reached: bool = False, shadowing_per_world: bool = True) -> Scenario:
+                   stop_when_reached: bool = False, shadowing_per_world: bool = True,
+                   wind_towards_start: bool = False) -> Scenario:
     """One run's scenario: ``base`` with the grid values ``params``, on random world ``seed``, for
-    ``duration``; a !LogDistance field's shadowing drawn from the world's seed if ``shadowing_per_world``."""
+    ``duration``; a !LogDistance field's shadowing drawn from the world's seed if ``shadowing_per_world``; a
+    !Plume's wind turned (its speed kept) to blow from the source towards the start if ``wind_towards_start``."""
     sc = random_world(apply(base, params), generator, seed)
-    if shadowing_per_world and isinstance(sc.source.field, LogDistance):
-        sc.source = dataclasses.replace(sc.source, field=dataclasses.replace(sc.source.field, seed=seed))
+    field = sc.source.field
+    if shadowing_per_world and isinstance(field, LogDistance):
+        sc.source = dataclasses.replace(sc.source, field=dataclasses.replace(field, seed=seed))
+    if wind_towards_start and isinstance(field, Plume):
+        d = [a - b for a, b in zip(sc.start, sc.source.position)]
+        scale = math.hypot(*field.wind) / max(math.hypot(*d), 1e-12)
+        sc.source = dataclasses.replace(sc.source, field=dataclasses.replace(field, wind=[scale * v for v in d]))
     return dataclasses.replace(sc, duration=duration, stop_when_reached=sc.stop_when_reached or stop_when_reached)
 
 
@@ -218,7 +272,7 @@ class Sweep:
         """The scenario of one run: the base with ``params`` set, on world ``seed``."""
         w = self.spec.worlds
         return world_scenario(self.base, params, w.generator, seed, self.spec.duration, self.spec.stop_when_reached,
-                              w.shadowing_per_world)
+                              w.shadowing_per_world, w.wind_towards_start)
 
     @property
     def varied(self) -> list[str]:
