@@ -22,8 +22,8 @@ from pydrake.autodiffutils import AutoDiffXd, ExtractGradient, ExtractValue, Ini
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, Simulator_, SimulatorConfig
 
 from ..config.esc import NewtonForwardSpeed
-from ..model.averaging import hessian_at_source
 from ..model.unicycle_seeking import averaged_eigenvalues, averaged_rate, lag_factors, newton_d_star, ring_radius
+from ..sim.ring import measured_curvature as _curvature
 from ..wiring.diagrams import build_diagram
 from .floquet import _NO_INIT_EVENTS, _set_state, _state_values
 from .linearization import source_time_and_position
@@ -43,21 +43,6 @@ class SeekerPrediction:
     d_star: float  # d's averaged equilibrium (1 for the gradient law)
     ring_radius: float  # the axle's circle about the source, k s / omega0 [m]
     kappa: tuple  # (kappa1, kappa2): the wheel lag's and the washout's factors
-
-
-def _curvature(scenario) -> float:
-    """The isotropic Hessian H of what the loop measures at the source: f0's 2 q, or phi's."""
-    field = scenario.make_source_field()
-    q = list(field.q)
-    if getattr(scenario.esc.loop, "measure", "phi") == "f0":
-        hess = np.diag([2.0 * v for v in q])
-    else:
-        m = scenario.make_obstacle_map()
-        hess = hessian_at_source(q, m.beta(*source_time_and_position(scenario)[1]), m.k)
-    eig = np.linalg.eigvalsh(hess)
-    if not np.isclose(eig[0], eig[-1], rtol=1e-9):
-        raise ValueError(f"the averaged model is for an isotropic Hessian; this one has eigenvalues {eig}")
-    return float(eig[0])
 
 
 def seeker_prediction(scenario) -> SeekerPrediction:

@@ -6,6 +6,8 @@ import dataclasses
 
 import numpy as np
 
+from .ring import has_ring, ring_summary
+
 __all__ = ["Result", "limit_tolerance", "summarize", "time_to_reach"]
 
 
@@ -155,7 +157,9 @@ def summarize(result: Result) -> dict:
         result: a Result with its arrays filled in.
     Returns:
         A dict of plain data: status, reached, errors, clearances, the map, and sections for wheeled
-        robots, the averaged model and a moving source.
+        robots, the averaged model and a moving source. For a loop that converges to a ring about the
+        source (``sim.ring``) the section ``ring`` holds its predicted and measured radius, and reached
+        means on the ring (the measured radius within ``ring.RING_TOLERANCE`` of the predicted one).
     """
     sc = result.scenario
     err = result.error
@@ -192,6 +196,9 @@ def summarize(result: Result) -> dict:
     }
     if result.wheel_speeds is not None:
         summary["robot"] = _robot_summary(result)
+    if result.pose is not None and has_ring(sc):  # reached: on the ring, not at the source
+        summary["ring"] = ring_summary(result)
+        summary["reached"] = bool(stop is None and summary["ring"]["on_ring"])
     if result.p_av is not None:
         summary["averaged_model"] = _averaged_summary(result)
     if not sc.make_source_field().is_static:
