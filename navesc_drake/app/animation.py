@@ -1,6 +1,7 @@
 """A run animated as the paper draws it (``navesc run NAME --animate PATH.gif|.mp4``): the level sets of phi
 on the agent's map at that moment (redrawn at each map update), the path of the ESC centre and of the
-robot so far, the robot (its footprint and heading), the source, the wall and the true obstacles. A run in
+robot so far, the robot (its footprint and, with a logged pose, its heading as a triangle), the source (and
+the predicted ring about it for a loop that converges to one), the wall and the true obstacles. A run in
 space is drawn in 3-D instead (``space_animation``): the obstacles, the map's entries at their discovery,
 the paths, the robot and the source under a slowly turning camera.
 
@@ -19,7 +20,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from ..errors import ScenarioError
-from .plotting import draw_world, figure_text, phi_grid
+from .plotting import draw_headings, draw_ring, draw_world, figure_text, phi_grid
 
 __all__ = ["FORMATS", "animate", "ffmpeg_path"]
 
@@ -82,15 +83,15 @@ def _animate_space(result, path: Path, writer, frames: int | None) -> int:
 
 def _draw_robot(ax, footprint, result, i: int) -> None:
     """The footprint about the robot's pose at sample i (a unicycle's axle, behind its sensor q), with a
-    bar from its centre to its front for the heading."""
+    triangle from its centre to its front for the heading (a robot with a logged pose)."""
     heading = result.pose[i, 2] if result.pose is not None else 0.0
     cx, cy = result.pose[i, :2] if result.pose is not None else result.q[i]
     body = footprint.outline(cx, cy, heading)
     if len(body) > 1:
         ax.fill(body[:, 0], body[:, 1], color="tab:orange", alpha=0.8, zorder=5)
-        nose = getattr(footprint, "length", 2 * footprint.radius) / 2
-        ax.plot([cx, cx + nose * np.cos(heading)], [cy, cy + nose * np.sin(heading)], "-", color="0.15",
-                lw=1.5, zorder=6)
+        if result.pose is not None:
+            nose = getattr(footprint, "length", 2 * footprint.radius) / 2
+            draw_headings(ax, [(cx, cy, heading)], nose, facecolors="0.15", edgecolors="0.15")
 
 
 def animate(result, path, frames: int | None = None, fps: int = 12, grid: int = 120) -> int:
@@ -141,6 +142,7 @@ def animate(result, path, frames: int | None = None, fps: int = 12, grid: int = 
         _draw_robot(ax, sc.make_footprint(), result, i)
         ax.plot(result.q[i, 0], result.q[i, 1], "o", color="tab:orange", ms=4, zorder=6)
         ax.plot(*result.source[i], "o", mfc="none", mec="tab:green", ms=9, mew=2, zorder=6)
+        draw_ring(ax, result, i)
         ax.set_title(f"{name}   t = {t:6.1f} s   k = {m.k:g}", fontsize=9, **props)
         ax.legend(loc="upper right", fontsize=7)
 

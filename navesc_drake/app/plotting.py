@@ -22,7 +22,8 @@ from ..model.shapes import QuadricStack
 from .text import length
 
 __all__ = [
-    "draw_world", "figure_text", "phi_grid", "plot_continuous_vs_discrete", "plot_deviation", "plot_deviation_scaling",
+    "draw_headings", "draw_ring", "draw_world", "figure_text", "heading_wedges", "phi_grid",
+    "plot_continuous_vs_discrete", "plot_deviation", "plot_deviation_scaling", "predicted_ring_radius",
     "plot_discoveries", "plot_loops", "plot_sweep", "plot_tracking", "plot_trajectory", "plot_wheel_speeds",
     "plot_newton_unicycle", "plot_work_precision", "tracking_predictable",
 ]
@@ -121,6 +122,65 @@ def draw_world(ax, world, obstacle_map=None):
     ax.set_ylabel("y [m]")
 
 
+def heading_wedges(poses, size: float) -> np.ndarray:
+    """(N, 3, 2) triangles, one per pose (x, y, theta): the tip ``size`` ahead of (x, y) along theta, the
+    base 0.8 size wide through (x, y)."""
+    poses = np.atleast_2d(np.asarray(poses, dtype=float))
+    x, y, th = poses.T
+    e = np.column_stack([np.cos(th), np.sin(th)])
+    n = np.column_stack([-np.sin(th), np.cos(th)])
+    c = np.column_stack([x, y])
+    return np.stack([c + size * e, c + 0.4 * size * n, c - 0.4 * size * n], axis=1)
+
+
+def draw_headings(ax, poses, size: float, **style):
+    """The heading of each pose as a filled triangle (``heading_wedges``), one artist for all of them."""
+    style = {"facecolors": "tab:orange", "edgecolors": "0.15", "linewidths": 0.4, "zorder": 6} | style
+    return ax.add_collection(matplotlib.collections.PolyCollection(list(heading_wedges(poses, size)), **style))
+
+
+def predicted_ring_radius(result) -> float | None:
+    """The averaged model's ring about the source (the summary's ``ring``), None for a loop without one."""
+    ring = (result.summary or {}).get("ring")
+    return None if ring is None else ring.get("predicted_radius_m")
+
+
+def draw_ring(ax, result, i: int = -1):
+    """The predicted ring as a dashed circle about the source at sample i (nothing without a ring)."""
+    radius = predicted_ring_radius(result)
+    if radius is None:
+        return None
+    s = np.linspace(0.0, 2.0 * np.pi, 181)
+    cx, cy = result.source[i]
+    return ax.plot(cx + radius * np.cos(s), cy + radius * np.sin(s), "--", color="red", lw=1.2, zorder=6,
+                   label=f"predicted ring ({length(radius)})")[0]
+
+
+def _heading_size(footprint, world) -> float:
+    """The heading triangle's length: the footprint's half-length (its radius), at least 3 % of the
+    workspace's radius (so that a small robot's heading shows in a large world)."""
+    half = getattr(footprint, "length", 2.0 * footprint.radius) / 2.0
+    return max(half, 0.03 * world.workspace.radius)
+
+
+def _ring_inset(ax, result) -> None:
+    """A zoom on the ring (3 radii about the source): the last fifth of the run's axle trail, 16 of its
+    headings, the predicted ring dashed."""
+    radius, (cx, cy) = predicted_ring_radius(result), result.source[-1]
+    inset = ax.inset_axes([0.06, 0.62, 0.32, 0.32])
+    keep = result.t >= result.t[0] + 0.8 * (result.t[-1] - result.t[0])
+    pose = result.pose[keep]
+    inset.plot(pose[:, 0], pose[:, 1], color="k", lw=0.6)
+    draw_headings(inset, pose[:: max(1, len(pose) // 16)], 0.25 * radius)
+    draw_ring(inset, result)
+    inset.plot(cx, cy, "o", color="red", mfc="none", ms=6, mew=1.5)
+    inset.set_xlim(cx - 1.5 * radius, cx + 1.5 * radius)
+    inset.set_ylim(cy - 1.5 * radius, cy + 1.5 * radius)
+    inset.set_aspect("equal")
+    inset.tick_params(labelsize=6)
+    inset.set_title("the axle on the ring (last 20 %)", fontsize=7)
+
+
 def plot_trajectory(result, path=None, show_robot: bool = True):
     """The paper's figure for one run; saved to ``path`` if given. Returns the Figure."""
     sc = result.scenario
@@ -147,6 +207,7 @@ def plot_trajectory(result, path=None, show_robot: bool = True):
         for x, y, th in result.pose[::every]:
             pts = fp.outline(x, y, th)
             ax.plot(pts[:, 0], pts[:, 1], color="tab:blue", lw=0.6, alpha=0.5, zorder=4)
+        draw_headings(ax, result.pose[::every], _heading_size(fp, world))  # the heading at the same poses
         for o in nav_map.obstacles:  # the agent's inflated obstacles
             pts = o.outline()
             ax.plot(pts[:, 0], pts[:, 1], "--", color="0.4", lw=0.8, zorder=3)
@@ -165,6 +226,8 @@ def plot_trajectory(result, path=None, show_robot: bool = True):
         ax.plot(src[:, 0], src[:, 1], "--", color="red", lw=1.5, zorder=6, label="source path")
         ax.plot(*src[-1], "o", color="red", mfc="none", ms=10, mew=2, zorder=6)
     ax.plot(*src[0], "o", color="red", mfc="none", ms=10, mew=2, zorder=6, label="source")
+    if draw_ring(ax, result) is not None:
+        _ring_inset(ax, result)
     s = result.summary
     status = "reached" if s.get("reached") else "not reached"
     if s.get("stop_time_s") is not None:  # ended by the CollisionMonitor

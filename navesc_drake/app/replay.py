@@ -4,7 +4,9 @@ Built from the logged Result, so it works for every implementation (compiled inc
 run is Meshcat's 2-D view (``Set2dRenderMode``: world x to the right, world z up, so a point (x, y) of the
 run is drawn at (x, 0, y)). The page shows the wall and the true obstacles as outlines, the agent's map
 filled (each entry appearing at its discovery, replaced when the lidar refits it), the lidar's hits, the
-robot with its footprint and heading (about its pose: a unicycle's axle, its sensor ahead), the ESC centre p_hat, the source, and the trail of p_hat growing
+robot with its footprint and heading (about its pose: a unicycle's axle, its sensor ahead; a bar and a wedge at
+the front), the ESC centre p_hat, the source (with the predicted ring about it, for a loop that converges to
+one: the summary's ``ring``), and the trail of p_hat growing
 behind it (the robot itself circles p_hat with the dither). The animation is Meshcat's recording (``StartRecording`` / ``PublishRecording``), sampled at
 ``fps`` frames per simulated second and played at real time; ``StaticHtml()`` inlines the viewer, so the
 file opens offline.
@@ -42,6 +44,8 @@ CENTRE = Rgba(0.0, 0.0, 0.0, 1.0)
 SOURCE = Rgba(0.1, 0.6, 0.2, 1.0)
 TRAIL = Rgba(0.1, 0.1, 0.1, 1.0)
 HITS = Rgba(0.8, 0.1, 0.1, 1.0)
+FRONT = Rgba(0.2, 0.1, 0.0, 1.0)
+RING = Rgba(0.8, 0.1, 0.1, 1.0)
 ROOT = "run"  # every path of the scene; its transform puts the workspace's centre at Meshcat's origin
 FLAT = RotationMatrix.MakeXRotation(np.pi / 2)  # a cylinder's axis (z) turned out of the plane (along y)
 
@@ -135,11 +139,24 @@ def _robot(meshcat: Meshcat, result) -> None:
     else:
         meshcat.SetObject(f"{ROOT}/robot/body", Sphere(0.012 * scale), ROBOT)
         nose = 0.0
-    if nose > 0:  # the heading: a short bar from the centre to the front
+    if nose > 0:  # the heading: a short bar from the centre to the front, and a wedge at the front
         meshcat.SetObject(f"{ROOT}/robot/heading", Box(nose, 2 * THIN, 0.15 * nose), Rgba(0.2, 0.1, 0.0, 1.0))
         meshcat.SetTransform(f"{ROOT}/robot/heading", RigidTransform([0.5 * nose, -THIN, 0.0]))
+        meshcat.SetTriangleMesh(f"{ROOT}/robot/front", _wedge(nose), np.array([[0], [1], [2]], dtype=np.int32),
+                                FRONT)
     meshcat.SetObject(f"{ROOT}/p_hat", Sphere(0.01 * scale), CENTRE)
     meshcat.SetObject(f"{ROOT}/source", Sphere(0.015 * scale), SOURCE)
+    radius = (result.summary or {}).get("ring", {}).get("predicted_radius_m")
+    if radius is not None:  # the predicted ring, about the source (it moves with it)
+        s = np.linspace(0.0, 2.0 * np.pi, 121)
+        meshcat.SetLine(f"{ROOT}/source/ring", _in_plane(radius * np.column_stack([np.cos(s), np.sin(s)])),
+                        2.0, RING)
+
+
+def _wedge(nose: float) -> np.ndarray:
+    """The front wedge's corners in the robot's frame (x ahead, z its left in the plane, in front of the
+    disc along -y): its tip at the front, its base 0.6 nose wide half-way to it."""
+    return np.array([[nose, 0.5 * nose, 0.5 * nose], [-3 * THIN] * 3, [0.0, 0.3 * nose, -0.3 * nose]])
 
 
 def _frames(result, fps: float) -> np.ndarray:
