@@ -1,7 +1,8 @@
 """A run animated as the paper draws it (``navesc run NAME --animate PATH.gif|.mp4``): the level sets of phi
 on the agent's map at that moment (redrawn at each map update), the path of the ESC centre and of the
 robot so far, the robot (its footprint and, with a logged pose, its heading as a triangle), the source (and
-the predicted ring about it for a loop that converges to one), the wall and the true obstacles. A run in
+the predicted ring about it for a loop that converges to one), the wall and the true obstacles; for a robot
+with a logged pose, a zoom about it in the lower left corner. A run in
 space is drawn in 3-D instead (``space_animation``): the obstacles, the map's entries at their discovery,
 the paths, the robot and the source under a slowly turning camera.
 
@@ -20,7 +21,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from ..errors import ScenarioError
-from .plotting import draw_headings, draw_ring, draw_world, figure_text, phi_grid
+from .plotting import draw_headings, draw_ring, draw_world, figure_text, phi_grid, predicted_ring_radius
 
 __all__ = ["FORMATS", "animate", "ffmpeg_path"]
 
@@ -94,6 +95,26 @@ def _draw_robot(ax, footprint, result, i: int) -> None:
             draw_headings(ax, [(cx, cy, heading)], nose, facecolors="0.15", edgecolors="0.15")
 
 
+def _draw_zoom(ax, footprint, result, i: int) -> None:
+    """A zoom about the robot at sample i (a robot with a logged pose): its footprint and heading, the axle's
+    trail, p_hat's, the source and the predicted ring, in a square of half-width 2.2 ring radii or 4
+    footprint radii (the larger)."""
+    ring = predicted_ring_radius(result) or 0.0
+    half = max(2.2 * ring, 4.0 * max(footprint.radius, getattr(footprint, "length", 0.0) / 2.0), 1e-3)
+    cx, cy = result.pose[i, :2]
+    ax.plot(result.pose[: i + 1, 0], result.pose[: i + 1, 1], "-", color="0.4", lw=0.6)
+    ax.plot(result.p_hat[: i + 1, 0], result.p_hat[: i + 1, 1], "k-", lw=0.8)
+    _draw_robot(ax, footprint, result, i)
+    ax.plot(*result.source[i], "o", mfc="none", mec="tab:green", ms=7, mew=1.5)
+    draw_ring(ax, result, i)
+    ax.set_xlim(cx - half, cx + half)
+    ax.set_ylim(cy - half, cy + half)
+    ax.set_aspect("equal")
+    ax.set_xticks([])
+    ax.set_yticks([])
+    ax.set_facecolor("white")
+
+
 def animate(result, path, frames: int | None = None, fps: int = 12, grid: int = 120) -> int:
     """Write the animation of ``result`` to ``path`` (.gif or .mp4): the planar one (level sets of phi),
     or for a run in space the 3-D one of ``space_animation``.
@@ -145,6 +166,10 @@ def animate(result, path, frames: int | None = None, fps: int = 12, grid: int = 
         draw_ring(ax, result, i)
         ax.set_title(f"{name}   t = {t:6.1f} s   k = {m.k:g}", fontsize=9, **props)
         ax.legend(loc="upper right", fontsize=7)
+        if result.pose is not None:  # a new zoom each frame (ax.clear() lets go of the last one)
+            for old in [a for a in fig.axes if a is not ax]:
+                old.remove()
+            _draw_zoom(ax.inset_axes([0.01, 0.01, 0.3, 0.3]), sc.make_footprint(), result, i)
 
     anim = matplotlib.animation.FuncAnimation(fig, draw, frames=idx, interval=1000 / fps)
     anim.save(str(path), writer=writer)
