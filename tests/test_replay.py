@@ -2,6 +2,7 @@
 
 import base64
 import json
+import math
 import os
 import re
 import subprocess
@@ -287,3 +288,37 @@ def test_unicycle_replay_and_animation_draw_it_about_its_axle_with_its_heading(t
         x, y, z, w = tracks[".quaternion"][frame]
         assert abs(2 * np.arctan2(-y, w) - h) % (2 * np.pi) == pytest.approx(0.0, abs=1e-6) or \
             abs(abs(2 * np.arctan2(-y, w) - h) % (2 * np.pi) - 2 * np.pi) < 1e-6
+
+
+def test_turn_rate_replay_turns_the_unicycle_and_its_front_wedge_by_the_logged_heading(tmp_path):
+    """turtlebot_ring's page: the robot's frames turned by the csv's heading (within 1e-6 rad), its front
+    wedge's tip along that heading, and the predicted ring (the summary's) about the source."""
+    from pydrake.common.eigen_geometry import Quaternion
+    from pydrake.math import RotationMatrix
+
+    code = main(["run", "turtlebot_ring", "--duration", "200", "--out", str(tmp_path / "run"), "--quiet",
+                 "--html", str(tmp_path / "r.html")])
+    assert code == 0
+    commands = _commands((tmp_path / "r.html").read_text())
+    objects = {c["path"]: c["object"] for c in commands if c["type"] == "set_object"}
+    vertices = lambda path: np.frombuffer(  # noqa: E731
+        objects[path]["geometries"][0]["data"]["attributes"]["position"]["array"].data, "<f4").reshape(-1, 3)
+    summary = json.loads((tmp_path / "run" / "summary.json").read_text())
+    ring = vertices("/drake/run/source/ring")
+    assert np.allclose(np.hypot(ring[:, 0], ring[:, 2]), summary["ring"]["predicted_radius_m"], rtol=1e-6)
+    tip = vertices("/drake/run/robot/front")[0].astype(float)  # in the robot's frame: x ahead
+    assert tip[0] == pytest.approx(0.105, rel=1e-6) and tip[2] == 0.0  # at the disc's front
+    clip = next(a["clip"] for c in commands if c["type"] == "set_animation" for a in c["animations"]
+                if a["path"] == "/drake/run/robot")
+    tracks = {tr["name"]: {k["time"]: np.array(k["value"]) for k in tr["keys"]} for tr in clip["tracks"]}
+    csv = np.genfromtxt(tmp_path / "run" / "trajectory.csv", delimiter=",", names=True)
+    assert np.ptp(csv["heading"]) > 2 * np.pi  # it turns round: the check compares every heading
+    for frame, (x, y, z, w) in tracks[".quaternion"].items():
+        row = int(np.argmin(np.abs(csv["t"] - frame / clip["fps"])))
+        h = csv["heading"][row]
+        R = RotationMatrix(Quaternion(w, x, y, z)).matrix()
+        drawn = math.atan2(R[2, 0], R[0, 0])  # the body's x (ahead) in the plane (world x, world z)
+        assert abs(math.remainder(drawn - h, 2 * math.pi)) < 1e-6, (frame, drawn, h)
+        ahead = R @ tip
+        assert abs(math.remainder(math.atan2(ahead[2], ahead[0]) - h, 2 * math.pi)) < 1e-6  # the wedge points ahead
+    assert len(tracks[".quaternion"]) == 2001  # 200 s at 10 frames a second

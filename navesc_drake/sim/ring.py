@@ -1,22 +1,25 @@
 """The ring a unicycle seeker circles the source on, predicted and measured (the summary's ``ring``).
 
-Two loops converge to a ring rather than a point (``model.unicycle_seeking``): the turn-rate seeker
-(``!TurnRate``), whose axle's mean circles the source at rho*^2 = V_bar / (-kappa H)
-(``angular_ring_radius``), and a forward-speed seeker (``!ForwardSpeed``, ``!NewtonForwardSpeed``) with
-its sensor off the axle (s != 0), whose axle circles it at k s / omega0 (``ring_radius``). Both need an
-isotropic Hessian H of what the loop measures at the source. The measured ring is the axle's distance to
-the source over the last ``RING_WINDOW`` of the run: its mean, its spread (max - min) and its standard
+The turn-rate seeker (``!TurnRate``) converges to a ring rather than a point: its axle's mean circles the
+source at rho*^2 = V_bar / (-kappa H) (``model.unicycle_seeking.angular_ring_radius``), for an isotropic
+Hessian H of what the loop measures at the source. The measured ring is the axle's distance to the
+source over the last ``RING_WINDOW`` of the run: its mean, its spread (max - min) and its standard
 deviation. Such a run has reached when it ends on the ring: the measured radius within ``RING_TOLERANCE``
 of the predicted one.
+
+A forward-speed seeker with its sensor off the axle also has an averaged ring, k s / omega0
+(``ring_radius``), but of the axle's mean over the dither, which with the forward-speed laws' large dither
+(a / omega of a metre in the Todorovski-Krstic setting) is not the axle's mean distance: it is not
+stated here.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ..config.esc import ForwardSpeed, NewtonForwardSpeed, TurnRate
+from ..config.esc import TurnRate
 from ..model.averaging import hessian_at_source
-from ..model.unicycle_seeking import angular_ring_radius, averaged_rate, ring_radius
+from ..model.unicycle_seeking import angular_ring_radius
 
 __all__ = ["RING_TOLERANCE", "RING_WINDOW", "has_ring", "measured_curvature", "predicted_ring", "ring_summary"]
 
@@ -45,24 +48,19 @@ def measured_curvature(scenario) -> float:
 
 
 def has_ring(scenario) -> bool:
-    """Whether the scenario's loop converges to a ring about the source: ``!TurnRate``, or a forward-speed
-    seeker with its sensor off the axle."""
-    loop = scenario.esc.loop
-    if isinstance(loop, TurnRate):
-        return True
-    return isinstance(loop, (ForwardSpeed, NewtonForwardSpeed)) and scenario.robot.sensor_offset != 0.0
+    """Whether the scenario's loop converges to a ring about the source (``!TurnRate``)."""
+    return isinstance(scenario.esc.loop, TurnRate)
 
 
 def predicted_ring(scenario) -> float:
-    """The averaged model's ring radius about the source [m] (inf where the averaged model has none)."""
+    """The averaged model's ring radius about the source [m] (inf where it has none: C R_eff >= 0).
+
+    Raises:
+        ValueError: for an anisotropic Hessian at the source.
+    """
     e, loop, robot = scenario.esc, scenario.esc.loop, scenario.robot
-    H = measured_curvature(scenario)
-    if isinstance(loop, TurnRate):
-        return angular_ring_radius(e.C, loop.speed, loop.amplitude, H, e.omega, e.h, robot.sensor_offset,
-                                   robot.time_constant)
-    k = averaged_rate(e.C, e.alpha, H, e.omega, e.h, robot.time_constant, isinstance(loop, NewtonForwardSpeed),
-                      loop.omega0)
-    return ring_radius(k, loop.omega0, robot.sensor_offset)
+    return angular_ring_radius(e.C, loop.speed, loop.amplitude, measured_curvature(scenario), e.omega, e.h,
+                               robot.sensor_offset, robot.time_constant)
 
 
 def ring_summary(result) -> dict:
