@@ -84,6 +84,11 @@ def test_the_summary_states_the_ring_predicted_and_measured(ring_run):
     assert abs(ring["measured_radius_m"] / ring["predicted_radius_m"] - 1.0) < 0.03  # measured: 0.7 %
     assert ring["spread_m"] < 0.05 * ring["predicted_radius_m"]  # on the ring, not passing through it
     assert ring["on_ring"] and r.summary["reached"] and ring["tolerance_rel"] == RING_TOLERANCE
+    off = np.abs(np.hypot(*(r.pose[:, :2] - r.source).T) / ring["predicted_radius_m"] - 1.0)
+    assert ring["max_off_ring_rel"] == pytest.approx(off[keep].max(), rel=1e-12)
+    t_ring = r.summary["time_to_reach_s"]
+    assert t_ring == ring["time_to_ring_s"] and 100.0 < t_ring < 160.0  # measured: 141.4 s
+    assert off[r.t >= t_ring].max() <= RING_TOLERANCE < off[r.t < t_ring][-1]  # on it from then, not before
 
 
 @pytest.mark.slow
@@ -112,3 +117,11 @@ def test_the_trajectory_figure_draws_the_headings_and_the_ring(ring_run, tmp_pat
     assert np.allclose(np.hypot(*(xy - r.source[-1]).T), r.summary["ring"]["predicted_radius_m"], atol=1e-12)
     assert (tmp_path / "t.png").stat().st_size > 10_000
     plt.close(fig)
+
+
+@pytest.mark.slow
+def test_a_ring_run_cut_short_has_not_reached():
+    r = simulate(load_scenario("turtlebot_ring"), 60.0)  # still on its way in at 60 s (on the ring from 141 s)
+    ring = r.summary["ring"]
+    assert not ring["on_ring"] and not r.summary["reached"] and ring["max_off_ring_rel"] > RING_TOLERANCE
+    assert r.summary["time_to_reach_s"] is None

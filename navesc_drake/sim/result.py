@@ -159,7 +159,8 @@ def summarize(result: Result) -> dict:
         A dict of plain data: status, reached, errors, clearances, the map, and sections for wheeled
         robots, the averaged model and a moving source. For a loop that converges to a ring about the
         source (``sim.ring``) the section ``ring`` holds its predicted and measured radius, and reached
-        means on the ring (the measured radius within ``ring.RING_TOLERANCE`` of the predicted one).
+        means on the ring (the axle's distance within ``ring.RING_TOLERANCE`` of the predicted radius
+        over the last fifth of the run), the time to reach the time from which it stays so.
     """
     sc = result.scenario
     err = result.error
@@ -199,6 +200,7 @@ def summarize(result: Result) -> dict:
     if result.pose is not None and has_ring(sc):  # reached: on the ring, not at the source
         summary["ring"] = ring_summary(result)
         summary["reached"] = bool(stop is None and summary["ring"]["on_ring"])
+        summary["time_to_reach_s"] = summary["ring"]["time_to_ring_s"]
     if result.p_av is not None:
         summary["averaged_model"] = _averaged_summary(result)
     if not sc.make_source_field().is_static:

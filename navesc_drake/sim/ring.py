@@ -4,8 +4,9 @@ The turn-rate seeker (``!TurnRate``) converges to a ring rather than a point: it
 source at rho*^2 = V_bar / (-kappa H) (``model.unicycle_seeking.angular_ring_radius``), for an isotropic
 Hessian H of what the loop measures at the source. The measured ring is the axle's distance to the
 source over the last ``RING_WINDOW`` of the run: its mean, its spread (max - min) and its standard
-deviation. Such a run has reached when it ends on the ring: the measured radius within ``RING_TOLERANCE``
-of the predicted one.
+deviation. Such a run has reached when it ends on the ring: the axle's distance within ``RING_TOLERANCE``
+of the predicted radius at every sample of the window; its time to reach is the time from which that
+distance stays so.
 
 A forward-speed seeker with its sensor off the axle also has an averaged ring, k s / omega0
 (``ring_radius``), but of the axle's mean over the dither, which with the forward-speed laws' large dither
@@ -24,7 +25,7 @@ from ..model.unicycle_seeking import angular_ring_radius
 __all__ = ["RING_TOLERANCE", "RING_WINDOW", "has_ring", "measured_curvature", "predicted_ring", "ring_summary"]
 
 RING_WINDOW = 0.2  # the last fifth of the run: the measured ring's window
-RING_TOLERANCE = 0.1  # on the ring: the measured radius within 10 % of the predicted one
+RING_TOLERANCE = 0.1  # on the ring: the axle's distance within 10 % of the predicted radius
 
 
 def measured_curvature(scenario) -> float:
@@ -64,11 +65,12 @@ def predicted_ring(scenario) -> float:
 
 
 def ring_summary(result) -> dict:
-    """The summary's ``ring``: predicted and measured radius of the axle's circle about the source."""
-    t, axle, source = result.t, result.pose[:, :2], result.source
+    """The summary's ``ring``: predicted and measured radius of the axle's circle about the source, and
+    whether (and from when) the axle stays within ``RING_TOLERANCE`` of the predicted radius."""
+    t, source = result.t, result.source
+    dist_all = np.hypot(*(result.pose[:, :2] - source).T)  # the axle's distance to the source
     t_from = float(t[0] + (1.0 - RING_WINDOW) * (t[-1] - t[0]))
-    keep = t >= t_from
-    dist = np.hypot(*(axle[keep] - source[keep]).T)
+    dist = dist_all[t >= t_from]
     measured = float(dist.mean())
     try:
         predicted, why = float(predicted_ring(result.scenario)), None
@@ -76,7 +78,8 @@ def ring_summary(result) -> dict:
         predicted, why = None, str(err)
     if predicted is not None and not np.isfinite(predicted):
         predicted, why = None, "the averaged model has no finite ring (it needs C R_eff < 0)"
-    rel = None if predicted is None else (measured - predicted) / predicted
+    off = None if predicted is None else np.abs(dist_all / predicted - 1.0)  # relative distance to the ring
+    worst = None if off is None else float(np.max(off[t >= t_from]))
     return {
         "predicted_radius_m": predicted,
         "prediction_note": why,
@@ -84,7 +87,17 @@ def ring_summary(result) -> dict:
         "spread_m": float(dist.max() - dist.min()),
         "std_m": float(dist.std()),
         "window_s": [t_from, float(t[-1])],
-        "radius_error_rel": rel,
+        "radius_error_rel": None if predicted is None else measured / predicted - 1.0,
+        "max_off_ring_rel": worst,
         "tolerance_rel": RING_TOLERANCE,
-        "on_ring": bool(rel is not None and abs(rel) <= RING_TOLERANCE),
+        "on_ring": bool(worst is not None and worst <= RING_TOLERANCE),
+        "time_to_ring_s": None if off is None else _time_within(t, off, RING_TOLERANCE),
     }
+
+
+def _time_within(t, error, tolerance: float) -> float | None:
+    """The first time after which ``error`` stays within ``tolerance`` (None if it ends outside)."""
+    outside = np.nonzero(error > tolerance)[0]
+    if len(outside) == 0:
+        return float(t[0])
+    return None if outside[-1] == len(t) - 1 else float(t[outside[-1] + 1])
