@@ -163,9 +163,11 @@ def _heading_size(footprint, world) -> float:
     return max(half, 0.03 * world.workspace.radius)
 
 
-def _ring_inset(ax, result) -> None:
-    """A zoom on the ring (3 radii about the source): the last fifth of the run's axle trail, 16 of its
-    headings, the predicted ring dashed."""
+def _ring_and_zoom(ax, result) -> None:
+    """The predicted ring dashed about the source (nothing without a ring), and a zoom on it (3 radii about
+    the source): the last fifth of the run's axle trail, 16 of its headings, the ring."""
+    if draw_ring(ax, result) is None:  # a loop without a ring: neither
+        return
     radius, (cx, cy) = predicted_ring_radius(result), result.source[-1]
     inset = ax.inset_axes([0.06, 0.62, 0.32, 0.32])
     keep = result.t >= result.t[0] + 0.8 * (result.t[-1] - result.t[0])
@@ -226,8 +228,7 @@ def plot_trajectory(result, path=None, show_robot: bool = True):
         ax.plot(src[:, 0], src[:, 1], "--", color="red", lw=1.5, zorder=6, label="source path")
         ax.plot(*src[-1], "o", color="red", mfc="none", ms=10, mew=2, zorder=6)
     ax.plot(*src[0], "o", color="red", mfc="none", ms=10, mew=2, zorder=6, label="source")
-    if draw_ring(ax, result) is not None:
-        _ring_inset(ax, result)
+    _ring_and_zoom(ax, result)
     s = result.summary
     status = "reached" if s.get("reached") else "not reached"
     if s.get("stop_time_s") is not None:  # ended by the CollisionMonitor
