@@ -249,3 +249,23 @@ def test_the_sampled_loop_drives_the_unicycle_the_same_on_both_paths_and_reaches
     r = simulate(sc)
     s = r.summary
     assert s["reached"] and not s["collided"] and s["robot"]["limits_respected"]
+
+
+def test_the_wheels_deliver_at_most_their_limit_whatever_the_state():
+    """A lag state past w_max (an integrator's overshoot) is delivered as sat(w): the logged wheel speeds and
+    the kinematics stay within the limit; below it the state is delivered as it is."""
+    from navesc_drake.model.unicycle import DiffDrive
+    from navesc_drake.systems.plants.unicycle_plant import UnicyclePlant
+
+    drive = DiffDrive()
+    plant = UnicyclePlant(drive, (0.0, 0.0, 0.3))
+    ctx = plant.CreateDefaultContext()
+    plant.get_input_port(0).FixValue(ctx, [0.0, 0.0])
+    w = drive.max_wheel_speed
+    for state, delivered in [((1.001 * w, 0.5 * w), (w, 0.5 * w / 1.001)), ((0.3 * w, -0.2 * w), (0.3 * w, -0.2 * w))]:
+        ctx.SetContinuousState([0.0, 0.0, 0.3, *state])
+        out = plant.GetOutputPort("wheel_speeds").Eval(ctx)
+        assert out == pytest.approx(delivered, rel=1e-15)
+        v, omega = drive.twist(*delivered)
+        d = plant.EvalTimeDerivatives(ctx).CopyToVector()
+        assert d[:3] == pytest.approx([v * np.cos(0.3), v * np.sin(0.3), omega], rel=1e-15)

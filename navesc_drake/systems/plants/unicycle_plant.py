@@ -7,8 +7,10 @@ commanded twist (v, Omega) (an OffsetPointController's). In order:
 1. inverse kinematics: (w_L, w_R)_raw = ((v - Omega track / 2) / r, (v + Omega track / 2) / r), both
    scaled down together if one exceeds w_max (the turn ratio v / Omega kept):
    w_cmd = w_raw / max(1, max_i |w_raw,i| / w_max);
-2. first-order wheel-speed dynamics (time constant tau): w' = (w_cmd - w) / tau;
-3. forward kinematics: v = r (w_R + w_L) / 2, Omega = r (w_R - w_L) / track, and
+2. first-order wheel-speed dynamics (time constant tau): w' = (w_cmd - w) / tau; the wheels deliver
+   sat(w), the state scaled as in 1. (the motor cannot pass its limit): the exact flow keeps |w| <= w_max,
+   and sat removes the integrator's overshoot of it (below its accuracy) from the kinematics and the logs;
+3. forward kinematics of the delivered sat(w): v = r (w_R + w_L) / 2, Omega = r (w_R - w_L) / track, and
    x' = v cos theta, y' = v sin theta, theta' = Omega.
 
 Ports: input ``twist`` (2: v, Omega); outputs ``q`` (2: the sensor, (x, y) + s (cos theta, sin theta)),
@@ -68,7 +70,7 @@ def UnicyclePlant_(T):
             d = self._drive
             x = context.get_continuous_state_vector().CopyToVector()
             w_cmd = self.commanded_wheel_speeds(self.get_input_port(0).Eval(context))
-            v, omega = d.twist(x[3], x[4])
+            v, omega = d.twist(*d.saturated(x[3], x[4]))
             set_vector(derivatives.get_mutable_vector(),
                        [v * dmath.cos(x[2]), v * dmath.sin(x[2]), omega,
                         (w_cmd[0] - x[3]) / d.time_constant, (w_cmd[1] - x[4]) / d.time_constant])
@@ -83,7 +85,7 @@ def UnicyclePlant_(T):
 
         def _calc_wheels(self, context, output):
             x = context.get_continuous_state_vector().CopyToVector()
-            set_vector(output, (x[3], x[4]))
+            set_vector(output, self._drive.saturated(x[3], x[4]))
 
     return Impl
 
