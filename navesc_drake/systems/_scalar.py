@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from pydrake.systems.framework import BasicVector_
 
+__all__ = ["basic_vector", "set_vector"]
+
 
 def basic_vector(T, values):
     """A BasicVector_[T] holding the float ``values`` (used for default states)."""
