@@ -205,6 +205,10 @@ def models_used(scenario) -> dict:
     else:
         averaged = "the averaged model p_av' = K [I + (h/omega) J] grad phi"
     floquet = "the probe loop (the probe at p_hat + alpha z)"
+    if type(e.loop).__name__ == "Newton":
+        floquet = "the Newton loop (the probe at p_hat + alpha S(t), Gamma in the state)"
+    elif type(e.loop).__name__ == "Attenuating":
+        floquet = "the attenuating loop (the probe at p_hat + a z, the amplitude a and the mean square s in the state)"
     if scenario.is_wheeled:
         floquet = (f"the whole loop with the {scenario.robot.name} (its pose and wheel speeds in the monodromy; "
                    "the speed and wheel limits differentiated on the side the orbit is on)")
