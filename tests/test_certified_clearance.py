@@ -134,3 +134,19 @@ def test_the_least_clearance_is_that_of_the_continuous_path(name):
     # the coarse log alone misses the least clearance by far more
     coarse = _fine_least_clearance(result)
     assert np.max(coarse - sampled) > 1e-5
+
+
+def test_a_path_its_bounds_cannot_clear_is_an_error_not_an_endless_halving():
+    """A jump bound J above the clearance: halving shrinks L h, never J, so no part is ever cleared; the search
+    stops once a round would halve more than MAX_PARTS parts, with an error naming the time."""
+    from navesc_drake.model.certified_clearance import MAX_PARTS, search
+
+    calls = []
+
+    def at(times):
+        calls.append(len(times))
+        return np.full((1, len(times)), 0.5)
+
+    with pytest.raises(RuntimeError, match=r"cannot be cleared .* 1 m, against a clearance of 0.5 m"):
+        search(np.array([0.0, 1.0]), np.array([[0.5, 0.5]]), 0.1, at, jumps=1.0)
+    assert max(calls) <= MAX_PARTS and sum(calls) < 2 * MAX_PARTS

@@ -24,8 +24,9 @@ start: [0.6, 1.9, 1.2]        # our choice: the paper's start (0, 2.5) moved off
 duration: 120.0               # our choice: long enough to settle
 goal_tolerance: 0.05          # our choice: "reached" means |p_hat - p*| <= 5 cm at the end
 log_period: 0.01              # our choice: 16 samples per dither period (2 pi / 40 s)
-simulator:                    # our choice: as particle_static
+simulator:                    # our choice: as particle_static but for the accuracy
   integration_scheme: runge_kutta5   # our choice: 5th-order explicit RK with error control
-  accuracy: 1.0e-07                  # our choice
+  accuracy: 1.0e-06                  # our choice: the path within 5.8e-5 m of a 1e-10 run over the whole run (measured;
+                                     # the planar scenarios' 1e-7: 6.9e-6 m, at 1.9 times the wall time)
   max_step_size: 0.02                # our choice: 1/8 of a dither period
   use_error_control: true            # our choice

@@ -38,7 +38,7 @@ start: [0.6, 1.9, 1.2]        # our choice (as particle_spheres)
 duration: 120.0               # our choice
 goal_tolerance: 0.05          # our choice
 log_period: 0.01              # our choice
-simulator:                    # our choice (as particle_spheres)
+simulator:                    # our choice: as particle_static
   integration_scheme: runge_kutta5   # our choice: 5th-order explicit RK with error control
   accuracy: 1.0e-07                  # our choice
   max_step_size: 0.02                # our choice: 1/8 of a dither period

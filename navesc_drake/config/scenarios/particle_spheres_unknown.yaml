@@ -30,6 +30,7 @@ goal_tolerance: 0.05          # our choice
 log_period: 0.01              # our choice
 simulator:                    # our choice (as particle_spheres)
   integration_scheme: runge_kutta5   # our choice: 5th-order explicit RK with error control
-  accuracy: 1.0e-07                  # our choice
+  accuracy: 1.0e-06                  # our choice: the path within 3.1e-5 m of a 1e-10 run over the whole run (measured;
+                                     # the planar scenarios' 1e-7: 6.9e-6 m, at 1.9 times the wall time)
   max_step_size: 0.02                # our choice: 1/8 of a dither period
   use_error_control: true            # our choice
