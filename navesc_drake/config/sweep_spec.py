@@ -3,7 +3,7 @@
 A spec (YAML, read like a scenario: checked against ``SweepSpec``, then pydrake's ``yaml_load_typed``)
 names a base scenario, the random-world generator (``random_worlds``) and its seeds, and a grid: for each
 grid field a list of values (empty: the base scenario's value). The runs are the Cartesian product of the
-grid times the seeds.
+grid times the seeds::
 
     grid field   scenario field
     alpha        esc.alpha          omega   esc.omega       C      esc.C         h   esc.h
@@ -16,7 +16,6 @@ grid times the seeds.
     shadowing_db, correlation_m, margin
                  source.field's (a !LogDistance field only: the shadowing's standard deviation [dB], its
                  correlation length [m], the agent's margin in standard deviations)
-
     sample_period, quantization, dropout, latency
                  source.sensor's (config.sensors): the !SampleHold's period [s], the !Quantized step (in the
                  units of y), the !Dropout probability, the !Latency delay [s]; each model is added to the
