@@ -278,7 +278,10 @@ def test_the_bundled_plume_reaches_on_both_paths():
     assert fast.summary["reached"] and not fast.summary["collided"]
     peak = sc.make_source_field().measurement.peak_offset
     assert np.linalg.norm(fast.p_hat[-1] - np.array([0.0, peak])) < 5e-3  # at the plume's peak, s* downwind
-    tight = dataclasses.replace(sc, simulator=dataclasses.replace(sc.simulator, accuracy=1e-10, max_step_size=0.005))
+    from pydrake.systems.analysis import SimulatorConfig
+
+    tight = dataclasses.replace(sc, simulator=SimulatorConfig(integration_scheme="runge_kutta5", accuracy=1e-10,
+                                                              max_step_size=0.005))
     a, b = simulate(tight, duration=20.0), simulate(tight, duration=20.0, implementation="modular")
     assert np.abs(a.p_hat - b.p_hat).max() < 1e-6
 
