@@ -240,6 +240,59 @@ def test_the_rings_radius_has_its_closed_form_and_grows_as_the_gain_falls():
     assert math.isinf(angular_ring_radius(50.0, 0.06, 0.2, 2.0, 5.0, 0.0, 0.08))  # C > 0 climbs: no ring
 
 
+def _averaged_ring_field(state, C, V, a, H, omega, h, s, tau):
+    """The averaged turn-rate loop in (rho, beta, nu), written out here from its derivation: the heading's
+    oscillation Theta = G_tau (a - j C xi_s / omega) (xi_s = J_s - nu), the lever (s - j V / omega) G_tau G_h, and
+    the demodulation's mean -(C / 2) Im[...]."""
+    from scipy.special import j0
+
+    rho, beta, nu = state
+    g_tau, g_h = 1.0 / (1.0 + 1j * omega * tau), 1j * omega / (1j * omega + h)
+    v_bar, s_bar = V * j0(a * abs(g_tau)), s * j0(a * abs(g_tau))
+    xi = H / 2.0 * (rho**2 + s_bar**2 + 2.0 * rho * s_bar * math.cos(beta)) - nu
+    n_grad = -H * rho * math.sin(beta)  # grad J . n
+    heading = (a - 1j * C * xi / omega) * g_tau  # the heading's complex amplitude, over -j
+    turn = -(C / 2.0) * (n_grad * (s - 1j * V / omega) * g_h * (-1j) * heading).imag
+    return np.array([v_bar * math.cos(beta), turn - v_bar * math.sin(beta) / rho, h * xi])
+
+
+@pytest.mark.parametrize("omega,tau,h,C,s", [(5.0, 0.05, 0.5, -50.0, 0.08), (5.0, 0.0, 0.5, -50.0, 0.08),
+                                             (10.0, 0.02, 1.0, -80.0, 0.05)])
+def test_the_rings_averaged_matrix_is_the_jacobian_of_the_averaged_loop(omega, tau, h, C, s):
+    """angular_ring_matrix is the central-difference Jacobian of the averaged field above at its ring, which
+    is an equilibrium of it (rho*, beta = pi / 2, nu = J_s)."""
+    from scipy.special import j0
+
+    from navesc_drake.model.unicycle_seeking import angular_ring_matrix, angular_ring_radius
+
+    V, a, H = 0.06, 0.2, 2.0
+    rho = angular_ring_radius(C, V, a, H, omega, h, s, tau)
+    s_bar = s * j0(a / math.hypot(1.0, omega * tau))
+    x0 = np.array([rho, math.pi / 2.0, H / 2.0 * (rho**2 + s_bar**2)])
+    f = lambda x: _averaged_ring_field(x, C, V, a, H, omega, h, s, tau)  # noqa: E731
+    assert np.abs(f(x0)).max() < 1e-12
+    step = 1e-6
+    jac = np.column_stack([(f(x0 + step * e) - f(x0 - step * e)) / (2 * step) for e in np.eye(3)])
+    assert np.allclose(angular_ring_matrix(C, V, a, H, omega, h, s, tau), jac, rtol=1e-6, atol=1e-8)
+
+
+def test_with_no_cross_lever_the_ring_is_neutral_and_the_washout_decouples():
+    """I_eff = Im[(s - j V / omega) G_h] = 0 at s = (V / omega) Re G_h / Im G_h (lag-free): no coupling, so the
+    eigenvalues are the first order's +-j sqrt(2 K V_bar) and the washout's -h."""
+    from scipy.special import j0
+
+    from navesc_drake.model.unicycle_seeking import angular_ring_matrix, angular_ring_radius, lever
+
+    V, a, H, omega, h, C = 0.06, 0.2, 2.0, 5.0, 0.5, -50.0
+    g_h = 1j * omega / (1j * omega + h)
+    s = (V / omega) * g_h.real / g_h.imag
+    assert abs(lever(s, V, omega, h, 0.0).imag) < 1e-15
+    rho = angular_ring_radius(C, V, a, H, omega, h, s, 0.0)
+    lam = sorted(np.linalg.eigvals(np.array(angular_ring_matrix(C, V, a, H, omega, h, s, 0.0))), key=lambda z: z.imag)
+    w = math.sqrt(2.0) * V * j0(a) / rho
+    assert np.allclose(lam, [-1j * w, -h, 1j * w], atol=1e-12)
+
+
 @pytest.mark.slow
 def test_the_turtlebot_circles_the_source_on_the_predicted_ring():
     """turtlebot_ring: the axle's mean on a ring of 0.284 m about the source, predicted 0.282 m; the
@@ -256,14 +309,35 @@ def test_the_turtlebot_circles_the_source_on_the_predicted_ring():
     assert floquet.residuals[-1] < 1e-9
     x, y = (floquet.orbit_initial_state[floquet.state_names.index(a)] for a in "xy")
     assert math.hypot(x, y) == pytest.approx(pred.radius, rel=0.05)
-    assert floquet.matching([1j * pred.frequency], 5.0)[0].real < 0
+    # the averaged ring's damped pair and washout mode against the Floquet exponents (measured 9.0 % and 7.0 % of the averaged)
+    for lam, mu in zip(pred.eigenvalues, floquet.matching(pred.eigenvalues, 5.0)):
+        assert abs(mu - lam) < 0.1 * abs(lam) and mu.real < 0
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("omega,tau,h,C,s", [(10.0, 0.05, 0.5, -50.0, 0.08), (5.0, 0.05, 0.5, -25.0, 0.08),
+                                             (5.0, 0.05, 0.5, -50.0, 0.15), (8.0, 0.02, 1.0, -80.0, 0.05)])
+def test_the_rings_averaged_eigenvalues_are_the_floquet_exponents_off_the_bundled_settings(omega, tau, h, C, s):
+    """Other frequencies, lags, washouts, gains and levers (the wheels unbounded): every averaged eigenvalue
+    within 10 % of its Floquet exponent (measured at most 6.7 %)."""
+    from navesc_drake.analysis.unicycle_seeking import ring_floquet, ring_prediction
+
+    sc = load_scenario("turtlebot_ring")
+    sc = dataclasses.replace(sc, esc=dataclasses.replace(sc.esc, omega=omega, h=h, C=C),
+                             robot=dataclasses.replace(sc.robot, time_constant=tau, sensor_offset=s, max_speed=100.0,
+                                                       max_turn_rate=1000.0))
+    pred = ring_prediction(sc)
+    fl = ring_floquet(sc)
+    assert fl.residuals[-1] < 1e-9
+    for lam, mu in zip(pred.eigenvalues, fl.matching(pred.eigenvalues, omega)):
+        assert abs(mu - lam) < 0.1 * abs(lam)
 
 
 @pytest.mark.slow
 def test_the_rings_averaged_eigenvalues_are_the_floquet_exponents_for_an_ideal_unicycle():
-    """At omega = 20 with lag-free wheels the true loop's pair is the averaged +-j sqrt(2) V_bar / rho*
-    within 10 % (measured 0.8 %); the damping is of higher order in 1 / omega (and the wheels' lag adds to it:
-    on turtlebot_ring the pair is -0.109 +- 0.333j against +-0.298j)."""
+    """At omega = 20 with lag-free wheels the first order's neutral pair +-j sqrt(2) V_bar / rho* is within 10 %
+    of the true loop's (measured 0.8 %), and the averaged loop with the washout's coupling gives the pair's
+    small damping too: -0.0026 +- 0.3087j against -0.0024 +- 0.3087j, the washout's mode -0.4986 against -0.4975."""
     from navesc_drake.analysis.unicycle_seeking import ring_floquet, ring_prediction
 
     sc = load_scenario("turtlebot_ring")
@@ -271,9 +345,12 @@ def test_the_rings_averaged_eigenvalues_are_the_floquet_exponents_for_an_ideal_u
                              robot=dataclasses.replace(sc.robot, time_constant=0.001, max_speed=100.0,
                                                        max_turn_rate=1000.0))
     pred = ring_prediction(sc)
-    pair = ring_floquet(sc).matching([1j * pred.frequency, -1j * pred.frequency], 20.0)
-    for lam, mu in zip((1j * pred.frequency, -1j * pred.frequency), pair):
+    fl = ring_floquet(sc)
+    first_order = (1j * pred.frequency, -1j * pred.frequency)
+    for lam, mu in zip(first_order, fl.matching(first_order, 20.0)):
         assert abs(mu - lam) < 0.1 * abs(lam)
+    for lam, mu in zip(pred.eigenvalues, fl.matching(pred.eigenvalues, 20.0)):
+        assert abs(mu - lam) < 0.02 * abs(lam)
 
 
 @pytest.mark.slow

@@ -1,6 +1,7 @@
 """Unknown environments: the online map, discovery by proximity and lidar, k policies, bumpless updates."""
 
 import json
+import math
 
 import numpy as np
 import pytest
@@ -59,6 +60,50 @@ def test_adaptive_k_for_the_inner_omni_obstacles():
     assert any(np.hypot(x - 0.47, abs(y) - 1.0) < 0.05 for x, y in minima), minima
     assert local_minima(ObstacleMap(ws, obs, 4.0), field) == []
     assert adaptive_k(ObstacleMap(ws, obs, 3.0), field, 3.0) == 4.0
+
+
+@pytest.mark.parametrize("measurement", ["plume", "margin"])
+def test_the_goal_of_a_transform_off_the_source_is_not_a_spurious_minimum(measurement):
+    """phi = 0 where f0 = 0, which need not be at the source: a plume's peak lies s* downwind of it (9 mm
+    here), and an RSSI transform whose p0 is taken too low is 0 on a disc about it. local_minima ends there, and must
+    not count it: once it did, the adaptive policy climbed to k_max on every plume map and flattened phi."""
+    from navesc_drake.model.source_fields import LogDistanceField, PlumeField
+
+    ws = DiscWorkspace((0.0, 0.0), 3.0)
+    obs = (DiscObstacle((1.2, 0.4), 0.25),)
+    if measurement == "plume":
+        m = PlumeField(1.0, 0.5, (0.88, 0.47), 0.1, 1e-6, 1.0, 1e-6)
+        zero = np.array(m.direction) * m.peak_offset
+        assert 5e-3 < m.peak_offset < 2e-2
+    else:  # the agent takes p0 3 dB too low: f0 = 0 on the disc 20 log10(1 + r^2 / d0^2) <= 3 dB, r <= 6.4 cm
+        m = LogDistanceField(-40.0, 2.0, 0.1, -43.0, 2.0, 0.1, None)
+        zero = np.array([0.04, 0.03])
+    field = SourceField(m.weights_for(2), (0.0, 0.0), measurement=m)
+    assert field.f0(*zero) == pytest.approx(0.0, abs=1e-9) and np.hypot(*zero) > 1e-3
+    assert local_minima(ObstacleMap(ws, obs, 2.0), field) == []
+    assert adaptive_k(ObstacleMap(ws, obs, 0.0), field, 0.0) == 2.0  # n + 1, not k_max
+
+
+def test_a_shadowed_fields_own_minima_do_not_raise_k():
+    """8 dB of shadowing at 0.5 m gives f0 minima of its own; with one obstacle on the map phi has them too,
+    and they are the field's (phi without the obstacle has each within 0.3 m), so the adaptive policy stops at
+    n + 1 = 2 instead of climbing to k_max. The omni world's spurious minimum (an obstacle's) still counts."""
+    from navesc_drake.model.k_policy import field_minimum
+    from navesc_drake.model.source_fields import LogDistanceField, Shadowing
+
+    ws = DiscWorkspace((0.0, 0.0), 3.0)
+    obs = (DiscObstacle((1.2, 0.4), 0.25),)
+    m = LogDistanceField(-40.0, 2.0, 0.1, -40.0, 2.0, 0.1, Shadowing.draw(8.0, 0.5, 4, 2))
+    field = SourceField(m.weights_for(2), (0.0, 0.0), measurement=m)
+    minima = local_minima(ObstacleMap(ws, obs, 2.0), field)
+    assert len(minima) >= 3
+    assert all(field_minimum(ObstacleMap(ws, obs, 2.0), field, q) for q in minima)
+    assert adaptive_k(ObstacleMap(ws, obs, 0.0), field, 0.0) == 2.0
+    omni_ws = DiscWorkspace((1.5, 0.0), 2.2)
+    omni = tuple(DiscObstacle(c, 0.13 + 0.2) for c in [(1.0, 0.0), (1.5, 1.0), (1.5, -1.0)])
+    quadratic = SourceField((1.0, 1.0), (2.0, 0.0))
+    spurious = local_minima(ObstacleMap(omni_ws, omni, 3.0), quadratic)
+    assert spurious and not any(field_minimum(ObstacleMap(omni_ws, omni, 3.0), quadratic, q) for q in spurious)
 
 
 def test_the_plus_one_rule_with_the_reset_settles_where_the_check_finds_a_spurious_minimum():

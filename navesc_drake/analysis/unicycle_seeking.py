@@ -225,8 +225,10 @@ class RingPrediction:
     H: float  # the measured map's curvature at the source
     radius: float  # rho* [m], the axle's mean circle
     speed: float  # V_bar = V J0(a |G_tau|), the mean speed along the mean heading [m/s]
-    frequency: float  # sqrt(2) V_bar / rho*: the averaged (rho, beta) oscillation about the ring [rad/s]
+    frequency: float  # sqrt(2) V_bar / rho*: the first-order (rho, beta) oscillation about the ring [rad/s]
     effective_offset: float  # R_eff [m]
+    matrix: list  # the averaged loop about the ring in (rho, beta, nu) (model.unicycle_seeking.angular_ring_matrix)
+    eigenvalues: tuple  # of ``matrix``: the ring's damped pair and the washout's mode
 
 
 def ring_prediction(scenario) -> RingPrediction:
@@ -234,19 +236,25 @@ def ring_prediction(scenario) -> RingPrediction:
     kappa grad J . n; in polar coordinates about the source (rho, and beta the heading from the outward
     radius) rho' = V_bar cos beta, beta' = sin beta (K rho - V_bar / rho), K = -kappa H: the ring
     rho*^2 = V_bar / K at beta = +-pi/2, and about it the linearisation [[0, -+V_bar], [+-2 K, 0]] with
-    eigenvalues +-j sqrt(2 K V_bar) = +-j sqrt(2) V_bar / rho*: neutral to first order (the true loop's
-    damping comes from beyond it)."""
+    eigenvalues +-j sqrt(2 K V_bar) = +-j sqrt(2) V_bar / rho*: neutral to first order. The washout's slow
+    part in the turn-rate command couples the washout's state nu in and damps the ring
+    (``angular_ring_matrix``): ``eigenvalues`` are that 3 x 3 matrix's."""
     from scipy.special import j0
 
-    from ..model.unicycle_seeking import angular_ring_radius, effective_offset
+    from ..model.unicycle_seeking import angular_ring_matrix, angular_ring_radius, effective_offset
 
     e, loop, robot = scenario.esc, scenario.esc.loop, scenario.robot
     H = _curvature(scenario)
     rho = angular_ring_radius(e.C, loop.speed, loop.amplitude, H, e.omega, e.h, robot.sensor_offset,
                               robot.time_constant)
     v_bar = loop.speed * float(j0(loop.amplitude * abs(1.0 / (1.0 + 1j * e.omega * robot.time_constant))))
+    A = angular_ring_matrix(e.C, loop.speed, loop.amplitude, H, e.omega, e.h, robot.sensor_offset,
+                            robot.time_constant)
+    eigenvalues = tuple(sorted(np.linalg.eigvals(np.array(A)), key=lambda x: (-x.real, -x.imag))) \
+        if math.isfinite(rho) else (math.nan,) * 3
     return RingPrediction(H, rho, v_bar, math.sqrt(2.0) * v_bar / rho,
-                          effective_offset(robot.sensor_offset, loop.speed, e.omega, e.h, robot.time_constant))
+                          effective_offset(robot.sensor_offset, loop.speed, e.omega, e.h, robot.time_constant),
+                          A, eigenvalues)
 
 
 def measured_ring(t, p_hat, source, t_from: float) -> tuple[float, float]:

@@ -431,7 +431,10 @@ def _linearize_seeker(args, scenario) -> int:
     """A unicycle seeker: its averaged model in the turning coordinates beside the true loop's Floquet
     exponents (``analysis.unicycle_seeking``)."""
     from ..analysis.unicycle_seeking import seeker_floquet, seeker_prediction
+    from ..sim.ring import has_ring
 
+    if has_ring(scenario):
+        return _linearize_ring(args, scenario)
     try:
         pred = seeker_prediction(scenario)
         fl = seeker_floquet(scenario)
@@ -454,6 +457,58 @@ def _linearize_seeker(args, scenario) -> int:
     print(f"  averaged eigenvalues {_fmt(np.array(pred.eigenvalues))}")
     print(f"  Floquet exponents (T = {fl.period:.4g} s; Im modulo omega0) {_fmt(fl.exponents)}")
     print(f"  nearest the averaged: {_fmt(matched)}")
+    return 0
+
+
+def _linearize_ring(args, scenario) -> int:
+    """A seeker that converges to a ring (``!TurnRate``): the averaged loop linearised about the ring beside
+    the Floquet exponents of the true loop's relative periodic orbit on it (``analysis.unicycle_seeking``).
+    That orbit exists for an isotropic field with nothing but the source in it (the loop measuring f0 of a
+    quadratic with q_x = q_y); elsewhere only the averaged model is printed, and the reason."""
+    from ..analysis.unicycle_seeking import ring_floquet, ring_prediction
+
+    try:
+        pred = ring_prediction(scenario)
+    except (ValueError, ArithmeticError) as err:
+        problem = (str(err).splitlines() or [type(err).__name__])[0][:200]
+        raise ScenarioError(f"cannot linearise this scenario: {problem}", "", args.scenario) from None
+    data = {"scenario": scenario.name, "model": "averaged about the ring in (rho, beta, nu): "
+            "model.unicycle_seeking.angular_ring_matrix",
+            "H": pred.H, "ring_radius_m": pred.radius, "mean_speed_m_s": pred.speed,
+            "effective_offset_m": pred.effective_offset, "A": pred.matrix,
+            "first_order_pair": _pairs(np.array([1j * pred.frequency, -1j * pred.frequency])),
+            "averaged_eigenvalues": _pairs(np.array(pred.eigenvalues))}
+    floquet_why = None
+    if getattr(scenario.esc.loop, "measure", "phi") != "f0" or scenario.world.obstacles:
+        floquet_why = ("the ring is a relative periodic orbit only for an isotropic field with nothing else in "
+                       "it: measure f0 of a quadratic with q_x = q_y and no obstacles")
+    else:
+        try:
+            fl = ring_floquet(scenario)
+        except (RuntimeError, ValueError, ArithmeticError, np.linalg.LinAlgError) as err:
+            floquet_why = f"the shooting failed: {(str(err).splitlines() or [type(err).__name__])[0][:200]}"
+        else:
+            orbit = fl.orbit_initial_state[[fl.state_names.index("x"), fl.state_names.index("y")]]
+            matched = fl.matching(pred.eigenvalues, scenario.esc.omega)
+            data.update({"period_s": fl.period, "state_names": fl.state_names, "shooting_residuals": fl.residuals,
+                         "orbit_radius_m": float(np.linalg.norm(orbit - np.asarray(scenario.source.position))),
+                         "floquet_multipliers": _pairs(fl.multipliers), "floquet_exponents": _pairs(fl.exponents),
+                         "floquet_matching_averaged": _pairs(matched)})
+    if floquet_why:
+        data["floquet_not_computed"] = floquet_why
+    if args.json:
+        print(json.dumps(data, indent=2))
+        return 0
+    print(f"{scenario.name}: !{type(scenario.esc.loop).__name__}, {data['model']}")
+    print(f"  H = {pred.H:.6g}, ring radius rho* = {pred.radius:.4g} m, mean speed {pred.speed:.4g} m/s, "
+          f"R_eff = {pred.effective_offset:.4g} m")
+    print(f"  first order (neutral) +-{pred.frequency:.4g}j;  averaged eigenvalues {_fmt(np.array(pred.eigenvalues))}")
+    if floquet_why:
+        print(f"  Floquet exponents: not computed: {floquet_why}")
+    else:
+        print(f"  Floquet exponents (T = {data['period_s']:.4g} s, the turn about the source taken out) "
+              f"{_fmt(fl.exponents)}; orbit radius {data['orbit_radius_m']:.4g} m")
+        print(f"  nearest the averaged: {_fmt(matched)}")
     return 0
 
 

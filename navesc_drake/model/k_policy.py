@@ -19,6 +19,11 @@ YAML variant of ``navigation.k_policy`` (``!Fixed {}``, ``!Increment {}``,
   non-stalling loop: k fixed at 1, 2, 3, 4 reaches on 67, 93, 99, 100 of them; the adaptive check alone
   (k = 1 on most maps) on 75; with k >= n + 1 on 100, by proximity and by lidar. The paper's fixed k = 6 for
   its five known obstacles is n + 1; its +1 rule from k = 0 gives k = n, the flat case.
+
+  A field that is not a navigation function's f0 (a shadowed RSSI) has minima of its own, which no k
+  removes; ``Adaptive`` does not count them (``field_minimum``), nor the goal where f0 = 0 off the source
+  (a plume's peak). Raising k for them flattened phi: at k = 30 with f0 > 1, phi is 1 to rounding on both
+  sides of an obstacle's boundary, and the barrier is lost.
 """
 
 
@@ -28,7 +33,8 @@ import numpy as np
 
 from .navigation import ObstacleMap, grad_phi_at, phi_at
 
-__all__ = ["Adaptive", "Fixed", "GRID", "Increment", "KPolicy", "adaptive_k", "local_minima"]
+__all__ = ["Adaptive", "FIELD_MINIMUM_RADIUS", "Fixed", "GOAL_PHI", "GRID", "Increment", "KPolicy", "adaptive_k",
+           "field_minimum", "local_minima"]
 
 
 def _free(obstacle_map: ObstacleMap, p, margin: float = 0.0):
@@ -43,22 +49,17 @@ def _norms(v) -> np.ndarray:
     return np.hypot(v[:, 0], v[:, 1]) if v.shape[1] == 2 else np.sqrt((v * v).sum(axis=1))
 
 
+GOAL_PHI = 1e-12  # our choice: phi at or below this is the goal's (phi = 0 only where f0 = 0; a spurious
+# minimum has phi of order 0.01 to 1, the descent ends within 1e-9 m of f0's zero, where phi ~ 1e-18)
+FIELD_MINIMUM_RADIUS = 0.1  # our choice: a minimum of phi within 0.1 workspace radii of one of phi without the
+# obstacles is the field's (the obstacles move a field's minimum by less than their size)
 GRID = {2: 30, 3: 16}  # our choice: starts per axis of the search, about 700 in the disc and 2,100 in the ball
 
 
-def local_minima(obstacle_map: ObstacleMap, field, t: float = 0.0, grid: int | None = None,
-                 iterations: int = 4000, source_tolerance: float = 1e-3) -> list[tuple]:
-    """Local minima of phi on the free space of ``obstacle_map`` other than the source: a descent with an
-    adaptive step from every start of a grid over the workspace (``grid`` per axis, ``GRID`` by the
-    dimension), each end kept where phi's Hessian is positive definite and its gradient vanishes."""
-    ws = obstacle_map.workspace
-    n = len(ws.center)
-    grid = GRID.get(n, 16) if grid is None else grid
-    g = np.linspace(-1.0, 1.0, grid) * ws.radius * 0.98
-    axes = np.meshgrid(*(ws.center[i] + g for i in range(n)))
-    p = np.column_stack([a.ravel() for a in axes])
-    p = p[_free(obstacle_map, p, margin=1e-3)]
-    step = np.full(len(p), 0.05 * ws.radius)
+def _descend(obstacle_map: ObstacleMap, field, p: np.ndarray, t: float, step0: float,
+             iterations: int = 4000) -> np.ndarray:
+    """Each row of ``p`` moved down phi by a descent with an adaptive step (from ``step0``), kept in free space."""
+    step = np.full(len(p), step0)
     with np.errstate(all="ignore"):
         val = phi_at(obstacle_map, field, *p.T, t=t)
         for _ in range(iterations):
@@ -74,8 +75,29 @@ def local_minima(obstacle_map: ObstacleMap, field, t: float = 0.0, grid: int | N
             p = np.where(better[:, None], cand, p)
             val = np.where(better, cv, val)
             step = np.where(better, step * 1.5, step * 0.5)
+    return p
+
+
+def local_minima(obstacle_map: ObstacleMap, field, t: float = 0.0, grid: int | None = None,
+                 iterations: int = 4000, source_tolerance: float = 1e-3) -> list[tuple]:
+    """Local minima of phi on the free space of ``obstacle_map`` other than the source: a descent with an
+    adaptive step from every start of a grid over the workspace (``grid`` per axis, ``GRID`` by the
+    dimension), each end kept where phi's Hessian is positive definite and its gradient vanishes.
+
+    A minimum where phi = 0 (f0 = 0: where the agent's transform puts the source) is the goal, not a
+    spurious one, wherever it lies: a plume's peak lies a little downwind of its source, and a transform
+    with a margin or a wrong estimate can be 0 on a whole disc about it."""
+    ws = obstacle_map.workspace
+    n = len(ws.center)
+    grid = GRID.get(n, 16) if grid is None else grid
+    g = np.linspace(-1.0, 1.0, grid) * ws.radius * 0.98
+    axes = np.meshgrid(*(ws.center[i] + g for i in range(n)))
+    p = np.column_stack([a.ravel() for a in axes])
+    p = _descend(obstacle_map, field, p[_free(obstacle_map, p, margin=1e-3)], t, 0.05 * ws.radius, iterations)
     source = np.array(field.source_position(t), dtype=float)
-    ends = p[_norms(p - source) > source_tolerance]
+    with np.errstate(all="ignore"):
+        at_goal = phi_at(obstacle_map, field, *p.T, t=t) <= GOAL_PHI
+    ends = p[(_norms(p - source) > source_tolerance) & ~at_goal]
     found: list[np.ndarray] = []
     for q in ends:
         if any(_norms((q - f)[None])[0] < 1e-2 for f in found):
@@ -83,6 +105,19 @@ def local_minima(obstacle_map: ObstacleMap, field, t: float = 0.0, grid: int | N
         if _is_minimum(obstacle_map, field, q, t):
             found.append(q)
     return [tuple(map(float, f)) for f in found]
+
+
+def field_minimum(obstacle_map: ObstacleMap, field, q, t: float = 0.0) -> bool:
+    """Whether the minimum ``q`` of phi is the field's own: phi with the obstacles taken away (the workspace
+    and k kept) has a local minimum within ``FIELD_MINIMUM_RADIUS`` workspace radii of q. Such a minimum
+    (shadowing's, a wrong estimate's) is f0's: no k removes it, and raising k for it only flattens phi."""
+    bare = dataclasses.replace(obstacle_map, obstacles=())
+    q = np.asarray(q, dtype=float)
+    end = _descend(bare, field, q[None, :].copy(), t, 0.01 * obstacle_map.workspace.radius)[0]
+    with np.errstate(all="ignore"):
+        at_goal = phi_at(bare, field, *end, t=t) <= GOAL_PHI
+    near = _norms((end - q)[None])[0] <= FIELD_MINIMUM_RADIUS * obstacle_map.workspace.radius
+    return bool(near and not at_goal and _is_minimum(bare, field, end, t))
 
 
 def _is_minimum(obstacle_map, field, q, t, d: float = 1e-6) -> bool:
@@ -101,13 +136,15 @@ def _is_minimum(obstacle_map, field, q, t, d: float = 1e-6) -> bool:
 
 def adaptive_k(obstacle_map: ObstacleMap, field, k_min: float, k_max: int = 30, t: float = 0.0,
                k_above_obstacles: bool = True) -> float:
-    """The smallest integer k >= max(k_min, 1) whose phi has no spurious local minimum on this map and, with
-    ``k_above_obstacles``, k >= n + 1 for the n obstacles of the map (at most k_max)."""
+    """The smallest integer k >= max(k_min, 1) whose phi has no spurious local minimum on this map but the
+    field's own (``field_minimum``: no k removes those) and, with ``k_above_obstacles``, k >= n + 1 for the
+    n obstacles of the map (at most k_max)."""
     if k_above_obstacles:
         k_min = max(k_min, min(len(obstacle_map.obstacles) + 1, k_max))
     k = max(int(np.ceil(k_min)), 1)
     while k <= k_max:
-        if not local_minima(dataclasses.replace(obstacle_map, k=float(k)), field, t):
+        at_k = dataclasses.replace(obstacle_map, k=float(k))
+        if all(field_minimum(at_k, field, q, t) for q in local_minima(at_k, field, t)):
             return float(k)
         k += 1
     return float(max(k_max, k_min))  # none up to k_max: the largest allowed, never below the current k

@@ -55,7 +55,7 @@ import pydrake.math as dmath
 __all__ = ["averaged_eigenvalues", "averaged_matrix", "averaged_rate", "dither_displacement", "forward_speed",
            "lag_factors", "newton_d_rate", "newton_d_star", "ring_radius",
            "turning_factor", "turn_rate", "heading_dither_offset", "effective_offset",
-           "angular_ring_radius"]
+           "angular_ring_radius", "angular_ring_matrix", "lever"]
 
 
 def forward_speed(C, d, e, a, omega, t):
@@ -130,12 +130,17 @@ def heading_dither_offset(speed: float, amplitude: float, omega: float, t):
     return -(speed * amplitude / omega) * dmath.cos(omega * t)
 
 
-def effective_offset(sensor_offset: float, speed: float, omega: float, h: float, tau: float) -> float:
-    """R_eff = Re[(s - j V / omega) G_tau(j omega) G_h(j omega)]: the sensor's lever across the heading as the
-    demodulation sees it (the sensor s ahead of the axle swings by s theta_d, the axle by the integral of
-    V theta_d; the wheels' lag and the washout on the way)."""
+def lever(sensor_offset: float, speed: float, omega: float, h: float, tau: float) -> complex:
+    """X = (s - j V / omega) G_tau(j omega) G_h(j omega): the complex lever from the heading's oscillation to the
+    washed-out measurement's, per unit of grad J . n (the sensor s ahead of the axle swings by s theta_d
+    across the heading, the axle by the integral of V theta_d; the wheels' lag and the washout on the way)."""
     g = (1.0 / (1.0 + 1j * omega * tau)) * (1j * omega / (1j * omega + h))
-    return ((sensor_offset - 1j * speed / omega) * g).real
+    return (sensor_offset - 1j * speed / omega) * g
+
+
+def effective_offset(sensor_offset: float, speed: float, omega: float, h: float, tau: float) -> float:
+    """R_eff = Re[X] (``lever``): the sensor's lever across the heading as the demodulation sees it."""
+    return lever(sensor_offset, speed, omega, h, tau).real
 
 
 def angular_ring_radius(C: float, speed: float, amplitude: float, H: float, omega: float, h: float,
@@ -154,3 +159,38 @@ def angular_ring_radius(C: float, speed: float, amplitude: float, H: float, omeg
     if not kappa < 0:
         return math.inf
     return math.sqrt(speed * j0(amplitude * gain) / (-kappa * H))
+
+
+def angular_ring_matrix(C: float, speed: float, amplitude: float, H: float, omega: float, h: float,
+                        sensor_offset: float, tau: float = 0.0) -> list[list[float]]:
+    """The averaged loop linearised about its ring, in (delta rho, delta beta, delta nu): rho the axle's mean
+    distance to the source, beta its mean heading from the outward radius, nu the washout's state.
+
+    The turn-rate command Omega = a omega cos(omega t) + C xi sin(omega t) carries, besides the dither, the
+    slow part xi_s = J_s - nu of the washed-out measurement (J_s: J at the sensor's mean, (H / 2)(rho^2 +
+    s_bar^2 + 2 rho s_bar cos beta), s_bar = s J0(a |G_tau|)). It adds -(C xi_s / omega) cos(omega t) to the
+    heading's oscillation, and through the lever X = R_eff + j I_eff (``lever``) the demodulation sees it:
+
+        theta_bar' = (C / 2) (grad J . n) (a R_eff + (C xi_s / omega) I_eff),   nu' = h xi_s,
+
+    with grad J . n = -H rho sin beta. On the ring xi_s = 0 (rho*, ``angular_ring_radius``); about it, with
+    K = -kappa H and g = -C^2 H rho* I_eff / (2 omega),
+
+        [[0, -V_bar, 0], [2 K + g H rho*, -g H rho* s_bar, -g], [h H rho*, -h H rho* s_bar, -h]]
+
+    (the first-order ring's [[0, -V_bar], [2 K, 0]], neutral, and the washout's coupling, of order C^2 V / omega^2,
+    which damps it: the true loop's damping). inf entries where there is no ring."""
+    from scipy.special import j0
+
+    gain = abs(1.0 / (1.0 + 1j * omega * tau))
+    rho = angular_ring_radius(C, speed, amplitude, H, omega, h, sensor_offset, tau)
+    if not math.isfinite(rho):
+        return [[math.inf] * 3 for _ in range(3)]
+    X = lever(sensor_offset, speed, omega, h, tau)
+    K = -C * amplitude * X.real * H / 2.0
+    v_bar = speed * float(j0(amplitude * gain))
+    s_bar = sensor_offset * float(j0(amplitude * gain))
+    g = -C * C * H * rho * X.imag / (2.0 * omega)
+    return [[0.0, -v_bar, 0.0],
+            [2.0 * K + g * H * rho, -g * H * rho * s_bar, -g],
+            [h * H * rho, -h * H * rho * s_bar, -h]]

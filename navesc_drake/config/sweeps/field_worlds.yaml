@@ -1,6 +1,7 @@
 # unknown_worlds (the same 100 worlds, gains and adaptive k) for every source field with the agent's estimates
 # right and no shadowing or noise: the quadratic, a Gaussian, a light (inverse square), a radio beacon (RSSI) and a
-# gas plume in a steady wind.
+# gas plume in a steady wind, turned in each world to blow from the source towards the start (a plume is found
+# from inside it; plume_worlds keeps the wind fixed).
 name: field_worlds
 base: particle_unknown_adaptive  # proximity at 0.5 m, the filter reset on, k = 0 and the adaptive policy
 duration: 200.0  # our choice: the horizon of the success criterion [s]
@@ -17,6 +18,7 @@ worlds:
     gap: 0.1  # our choice: between obstacles, and obstacle to wall [m]
     point_clearance: 0.3  # our choice: obstacle to start and to source [m]
     unknown: true  # our choice: every obstacle unknown, to be discovered
+  wind_towards_start: true  # our choice: the plume's start downwind of its source (the other fields have no wind)
 grid:
   C: [-10.0]  # paper: the particle run's C (the base's -50 is for its own world)
   loop: [!Normalized {}]  # our choice: the LogBarrier + speed-normalised ESC
@@ -26,6 +28,6 @@ grid:
     - !Gaussian {sigma: 1.5}
     - !InverseSquare {}
     - !LogDistance {}
-    - !Plume {wind: [0.0, 1.0]}
+    - !Plume {wind: [0.0, 1.0]}  # our choice: 1 m/s (its direction set per world)
 stop_when_reached: true  # our choice: a run ends once p_hat has stayed at the source for 5 s
 workers: 0  # our choice: one local process per core
