@@ -189,7 +189,7 @@ def test_vectorized_tape_computes_a_repeated_subexpression_once():
 
 def test_quintic_hermite_is_exact_for_quintics_and_respects_pieces():
     rng = np.random.default_rng(3)
-    breaks = np.sort(np.r_[0.0, rng.uniform(0, 2, 20), 2.0])
+    breaks = np.linspace(0.0, 2.0, 22) + np.r_[0.0, rng.uniform(-0.03, 0.03, 20), 0.0]  # steps within 2x
     coef = rng.normal(size=6)
     p, dp = np.polynomial.Polynomial(coef), np.polynomial.Polynomial(coef).deriv()
     t = np.linspace(0, 2, 501)
@@ -202,6 +202,26 @@ def test_quintic_hermite_is_exact_for_quintics_and_respects_pieces():
     np.testing.assert_allclose(out[:, 0], np.abs(t - 1) ** 3, atol=1e-12)
     across = sample(np.r_[b[:9], b[10:]], np.r_[v[:9], v[10:]], np.r_[d[:9], d[10:]], t)
     assert np.abs(across[:, 0] - np.abs(t - 1) ** 3).max() > 1e-6  # one piece: the stencil crosses the kink
+
+
+def test_a_step_cut_short_beside_a_long_one_does_not_amplify_the_data(monkeypatch):
+    """Steps of 0.02 s, one cut to 1 ms and the next to 0.2 ms (an integrator's steps at a chunk's end), and
+    a path that moves 1e-6 m inside the short step with zero slopes at its ends (it wiggles there): the
+    interpolant stays within 1e-5 m of the data. A quintic across the 20:1 steps made 0.6 mm of it (the
+    stencil rule off); still exact for a cubic, the cubic on the short steps being exact for it."""
+    from navesc_drake.sim import hermite
+    from navesc_drake.sim.hermite import step_speed_bounds
+
+    b = np.r_[0.0, 0.02, 0.04, 0.06, 0.061, 0.0612, 0.0812, 0.1012]
+    x = np.where(b > 0.0605, 1e-6, 0.0)[:, None]
+    t = np.linspace(b[0], b[-1], 2001)
+    assert np.abs(sample(b, x, np.zeros_like(x), t)).max() < 1e-5
+    assert step_speed_bounds(b, x, np.zeros_like(x), None, [0])[1].max() < 1e-5  # the jumps at the switches
+    cubic = np.polynomial.Polynomial([0.3, -1.0, 2.0, 5.0])
+    out = sample(b, cubic(b)[:, None], cubic.deriv()(b)[:, None], t)
+    np.testing.assert_allclose(out[:, 0], cubic(t), atol=1e-12)
+    monkeypatch.setattr(hermite, "STEP_RATIO", np.inf)
+    assert np.abs(sample(b, x, np.zeros_like(x), t)).max() > 1e-4  # 5.9e-4 m: 590 times the data
 
 
 def test_a_map_slot_is_its_shape_or_nothing():

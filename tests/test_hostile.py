@@ -215,6 +215,7 @@ def test_a_run_of_500_obstacles_writes_its_figure_in_bounded_time(tmp_path, caps
 
 # 5. a run predicted to take long says so when it starts ----------------------------------------------------
 
+@pytest.mark.slow
 def test_a_long_run_says_so_before_it_starts(tmp_path):
     path = tmp_path / "slow.yaml"
     path.write_text("simulator: {max_step_size: 1.0e-5}\nduration: 100\n")  # 1e7 steps, 5e4 a 0.5 s chunk
@@ -244,6 +245,7 @@ def test_the_prediction_names_the_field_responsible():
 
 # 6. validating 500 obstacles and 50,000 waypoints ------------------------------------------------------------
 
+@pytest.mark.slow
 def test_validating_500_obstacles_and_50000_waypoints_is_vectorised():
     """Each waypoint was checked against each obstacle in Python (67 s for `navesc show`)."""
     from navesc_drake.config.obstacles import Disc, Ellipse

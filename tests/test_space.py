@@ -59,6 +59,7 @@ def test_a_sphere_and_an_ellipsoid_have_their_closed_forms():
         assert np.allclose(ad.derivatives(), shape.grad_beta(*p), rtol=1e-13)
 
 
+@pytest.mark.slow
 def test_the_ellipsoid_distance_is_exact_against_its_surface():
     """The signed distance equals the least distance to a dense sampling of the surface (outside and
     inside, near the axes too), and is 0 on it."""

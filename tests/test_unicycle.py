@@ -229,6 +229,29 @@ def test_the_turtlebot_reaches_the_source_without_collision_within_its_limits(na
 
 
 @pytest.mark.slow
+def test_the_turtlebots_periodic_orbit_turns_once_a_period_and_the_shooting_converges():
+    """The differential drive follows the dither's circle, so its heading gains 2 pi a period: the shooting
+    takes the heading modulo 2 pi (it stalled at a residual of 6.2 before), converges to 1e-12, and the
+    orbit's p_hat is at the source. Its slow pair, -0.249 +- 0.306i, against the averaged model with the plant,
+    -0.275 +- 0.374i (first-order averaging at omega = 1 rad/s, 2.7 times the slow rate; the other slow
+    exponents, -0.806 +- 0.070i, against -0.633)."""
+    from navesc_drake.analysis.floquet import floquet_analysis
+    from navesc_drake.analysis.plant_averaging import linearize_averaged_with_plant
+
+    sc = load_scenario("turtlebot_known")
+    fl = floquet_analysis(sc)
+    assert fl.newton_residuals[-1] < 1e-10
+    names = fl.state_names
+    p_hat = fl.orbit_initial_state[[names.index("p_hat_x"), names.index("p_hat_y")]]
+    assert np.linalg.norm(p_hat - np.asarray(sc.source.position)) < 1e-3
+    pair = [x for x in linearize_averaged_with_plant(sc).eigenvalues_full if -1.0 < x.real < 0 and x.imag > 0]
+    assert len(pair) == 1
+    nearest = min(fl.exponents, key=lambda x: abs(x - pair[0]))
+    assert abs(nearest.real - pair[0].real) < 0.15 * abs(pair[0].real)  # 9.5 %
+    assert abs(nearest - pair[0]) < 0.2 * abs(pair[0])  # 15.6 %
+
+
+@pytest.mark.slow
 def test_without_anti_windup_the_centre_outruns_the_turtlebot():
     sc = load_scenario("turtlebot_known")
     r = simulate(dataclasses.replace(sc, robot=dataclasses.replace(sc.robot, anti_windup=False)))

@@ -84,11 +84,12 @@ def test_the_goal_of_a_transform_off_the_source_is_not_a_spurious_minimum(measur
     assert adaptive_k(ObstacleMap(ws, obs, 0.0), field, 0.0) == 2.0  # n + 1, not k_max
 
 
+@pytest.mark.slow
 def test_a_shadowed_fields_own_minima_do_not_raise_k():
     """8 dB of shadowing at 0.5 m gives f0 minima of its own; with one obstacle on the map phi has them too,
     and they are the field's (phi without the obstacle has each within 0.3 m), so the adaptive policy stops at
     n + 1 = 2 instead of climbing to k_max. The omni world's spurious minimum (an obstacle's) still counts."""
-    from navesc_drake.model.k_policy import field_minimum
+    from navesc_drake.model.k_policy import field_minima
     from navesc_drake.model.source_fields import LogDistanceField, Shadowing
 
     ws = DiscWorkspace((0.0, 0.0), 3.0)
@@ -97,13 +98,13 @@ def test_a_shadowed_fields_own_minima_do_not_raise_k():
     field = SourceField(m.weights_for(2), (0.0, 0.0), measurement=m)
     minima = local_minima(ObstacleMap(ws, obs, 2.0), field)
     assert len(minima) >= 3
-    assert all(field_minimum(ObstacleMap(ws, obs, 2.0), field, q) for q in minima)
+    assert field_minima(ObstacleMap(ws, obs, 2.0), field, minima).all()
     assert adaptive_k(ObstacleMap(ws, obs, 0.0), field, 0.0) == 2.0
     omni_ws = DiscWorkspace((1.5, 0.0), 2.2)
     omni = tuple(DiscObstacle(c, 0.13 + 0.2) for c in [(1.0, 0.0), (1.5, 1.0), (1.5, -1.0)])
     quadratic = SourceField((1.0, 1.0), (2.0, 0.0))
     spurious = local_minima(ObstacleMap(omni_ws, omni, 3.0), quadratic)
-    assert spurious and not any(field_minimum(ObstacleMap(omni_ws, omni, 3.0), quadratic, q) for q in spurious)
+    assert spurious and not field_minima(ObstacleMap(omni_ws, omni, 3.0), quadratic, spurious).any()
 
 
 def test_the_plus_one_rule_with_the_reset_settles_where_the_check_finds_a_spurious_minimum():

@@ -19,6 +19,7 @@ The map is the scenario's known one or ``obstacle_map``.
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import numpy as np
 from pydrake.autodiffutils import AutoDiffXd, ExtractGradient, ExtractValue, InitializeAutoDiff
@@ -270,10 +271,14 @@ def floquet_analysis(scenario, tol: float = 1e-12, max_iter: int = 12,
     t0 = np.ceil(t0 / T) * T  # whole periods: the loop is periodic in t with period T from here on
     pm = PeriodMap(scenario, t0, steps_per_period, obstacle_map=obstacle_map)
     x = pm.initial_guess(source)
+    names = [pm.state_names[i] for i in pm.core]
+    angles = [i for i, name in enumerate(names) if name == "theta"]  # a heading: periodic modulo 2 pi (a
+    # differential drive that follows the dither's circle turns once a period)
     residuals = []
     for _ in range(max_iter):
         xT, M = pm.monodromy(x)
         r = xT - x
+        r[angles] = (r[angles] + math.pi) % (2.0 * math.pi) - math.pi
         residuals.append(float(np.linalg.norm(r)))
         if residuals[-1] < tol:
             break
@@ -282,4 +287,4 @@ def floquet_analysis(scenario, tol: float = 1e-12, max_iter: int = 12,
     mu = np.linalg.eigvals(M)
     exponents = np.log(mu.astype(complex)) / T
     order = np.lexsort((exponents.imag, exponents.real))
-    return FloquetAnalysis(T, x, [pm.state_names[i] for i in pm.core], M, mu[order], exponents[order], residuals)
+    return FloquetAnalysis(T, x, names, M, mu[order], exponents[order], residuals)

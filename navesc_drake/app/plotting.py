@@ -473,10 +473,31 @@ def plot_continuous_vs_discrete(continuous, discrete, path=None):
     return _finish(fig, path)
 
 
+def _point_labels(points: list[dict], width: int = 34) -> list[str]:
+    """Each grid point by the parameters that take two or more values between the points (none: "every run"),
+    a variant ``Name(...)`` by its name where the names differ (its values are in summary.json), wrapped at
+    ``width`` characters."""
+    import re
+    import textwrap
+
+    def values(k):
+        return {str(p["params"].get(k)) for p in points} - {"None"}
+
+    def show(k, v):
+        names = {re.sub(r"\(.*", "", x) for x in values(k)}
+        return re.sub(r"\(.*", "", v) if len(names) > 1 else v
+
+    keys = [k for k in points[0]["params"] if len(values(k)) > 1]
+    labels = [", ".join(f"{k} = {show(k, str(p['params'][k]))}" for k in keys if p["params"].get(k) is not None)
+              or "every run" for p in points]
+    return ["\n".join(textwrap.wrap(label, width, break_on_hyphens=False)) for label in labels]
+
+
 def plot_sweep(doc: dict, rows: list[dict], success_path=None, clearance_path=None):
     """The sweep's summary plots: success rate per grid point (with collisions) and the fraction of
     worlds reached by time t; the histogram of the minimum clearance per grid point."""
     points = doc["points"]
+    labels = _point_labels(points)
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11, 4.2), constrained_layout=True)
     x = np.arange(len(points))
@@ -484,7 +505,7 @@ def plot_sweep(doc: dict, rows: list[dict], success_path=None, clearance_path=No
     ax.bar(x, rates, color=[colors[i % len(colors)] for i in x])
     for i, p in enumerate(points):
         ax.text(i, rates[i] + 1.5, f"{p['reached']}/{p['runs']}\n{p['collisions']} collided", ha="center", fontsize=8)
-    ax.set_xticks(x, [p["label"].replace(", ", "\n") for p in points], fontsize=8)
+    ax.set_xticks(x, _point_labels(points, max(10, 70 // len(points))), fontsize=8)
     ax.set_ylim(0, 118)
     ax.set_ylabel("reached the source [%]")
     name, props = figure_text(doc["name"])
@@ -494,7 +515,7 @@ def plot_sweep(doc: dict, rows: list[dict], success_path=None, clearance_path=No
         times = np.sort([r["time_to_reach_s"] for r in rows if r["point"] == p["point"] and r["reached"]])
         t = np.concatenate([[0.0], times, [horizon]])
         frac = 100 * np.concatenate([[0.0], np.arange(1, len(times) + 1), [len(times)]]) / p["runs"]
-        ax2.step(t, frac, where="post", color=colors[i % len(colors)], label=p["label"])
+        ax2.step(t, frac, where="post", color=colors[i % len(colors)], label=labels[i])
     ax2.set_xlim(0, horizon)
     ax2.set_ylim(0, 102)
     ax2.set_xlabel("t [s]")
@@ -508,7 +529,7 @@ def plot_sweep(doc: dict, rows: list[dict], success_path=None, clearance_path=No
     bins = np.linspace(min(0.0, min(clear)), max(max(clear) * 1.02, 1e-3), 30)
     for i, p in enumerate(points):
         c = [r["min_clearance_m"] for r in rows if r["point"] == p["point"] and r["min_clearance_m"] is not None]
-        ax3.hist(c, bins=bins, histtype="step", lw=1.6, color=colors[i % len(colors)], label=p["label"])
+        ax3.hist(c, bins=bins, histtype="step", lw=1.6, color=colors[i % len(colors)], label=labels[i])
     ax3.axvline(0.0, color="k", lw=1)
     ax3.set_xlabel("minimum clearance to obstacles and wall over the run [m]")
     ax3.set_ylabel("worlds")

@@ -21,7 +21,7 @@ YAML variant of ``navigation.k_policy`` (``!Fixed {}``, ``!Increment {}``,
   its five known obstacles is n + 1; its +1 rule from k = 0 gives k = n, the flat case.
 
   A field that is not a navigation function's f0 (a shadowed RSSI) has minima of its own, which no k
-  removes; ``Adaptive`` does not count them (``field_minimum``), nor the goal where f0 = 0 off the source
+  removes; ``Adaptive`` does not count them (``field_minima``), nor the goal where f0 = 0 off the source
   (a plume's peak). Raising k for them flattened phi: at k = 30 with f0 > 1, phi is 1 to rounding on both
   sides of an obstacle's boundary, and the barrier is lost.
 """
@@ -34,7 +34,7 @@ import numpy as np
 from .navigation import ObstacleMap, grad_phi_at, phi_at
 
 __all__ = ["Adaptive", "FIELD_MINIMUM_RADIUS", "Fixed", "GOAL_PHI", "GRID", "Increment", "KPolicy", "adaptive_k",
-           "field_minimum", "local_minima"]
+           "field_minima", "local_minima"]
 
 
 def _free(obstacle_map: ObstacleMap, p, margin: float = 0.0):
@@ -107,17 +107,20 @@ def local_minima(obstacle_map: ObstacleMap, field, t: float = 0.0, grid: int | N
     return [tuple(map(float, f)) for f in found]
 
 
-def field_minimum(obstacle_map: ObstacleMap, field, q, t: float = 0.0) -> bool:
-    """Whether the minimum ``q`` of phi is the field's own: phi with the obstacles taken away (the workspace
-    and k kept) has a local minimum within ``FIELD_MINIMUM_RADIUS`` workspace radii of q. Such a minimum
-    (shadowing's, a wrong estimate's) is f0's: no k removes it, and raising k for it only flattens phi."""
+def field_minima(obstacle_map: ObstacleMap, field, points, t: float = 0.0) -> np.ndarray:
+    """For each minimum of phi in ``points``, whether it is the field's own: phi with the obstacles taken away
+    (the workspace and k kept) has a local minimum within ``FIELD_MINIMUM_RADIUS`` workspace radii of it. Such
+    a minimum (shadowing's, a wrong estimate's) is f0's: no k removes it, and raising k for it only flattens
+    phi."""
+    points = np.atleast_2d(np.asarray(points, dtype=float))
+    if not points.size:
+        return np.zeros(0, dtype=bool)
     bare = dataclasses.replace(obstacle_map, obstacles=())
-    q = np.asarray(q, dtype=float)
-    end = _descend(bare, field, q[None, :].copy(), t, 0.01 * obstacle_map.workspace.radius)[0]
+    ends = _descend(bare, field, points.copy(), t, 0.01 * obstacle_map.workspace.radius)
     with np.errstate(all="ignore"):
-        at_goal = phi_at(bare, field, *end, t=t) <= GOAL_PHI
-    near = _norms((end - q)[None])[0] <= FIELD_MINIMUM_RADIUS * obstacle_map.workspace.radius
-    return bool(near and not at_goal and _is_minimum(bare, field, end, t))
+        at_goal = phi_at(bare, field, *ends.T, t=t) <= GOAL_PHI
+    near = _norms(ends - points) <= FIELD_MINIMUM_RADIUS * obstacle_map.workspace.radius
+    return np.array([bool(n and not g and _is_minimum(bare, field, e, t)) for n, g, e in zip(near, at_goal, ends)])
 
 
 def _is_minimum(obstacle_map, field, q, t, d: float = 1e-6) -> bool:
@@ -137,14 +140,14 @@ def _is_minimum(obstacle_map, field, q, t, d: float = 1e-6) -> bool:
 def adaptive_k(obstacle_map: ObstacleMap, field, k_min: float, k_max: int = 30, t: float = 0.0,
                k_above_obstacles: bool = True) -> float:
     """The smallest integer k >= max(k_min, 1) whose phi has no spurious local minimum on this map but the
-    field's own (``field_minimum``: no k removes those) and, with ``k_above_obstacles``, k >= n + 1 for the
+    field's own (``field_minima``: no k removes those) and, with ``k_above_obstacles``, k >= n + 1 for the
     n obstacles of the map (at most k_max)."""
     if k_above_obstacles:
         k_min = max(k_min, min(len(obstacle_map.obstacles) + 1, k_max))
     k = max(int(np.ceil(k_min)), 1)
     while k <= k_max:
         at_k = dataclasses.replace(obstacle_map, k=float(k))
-        if all(field_minimum(at_k, field, q, t) for q in local_minima(at_k, field, t)):
+        if field_minima(at_k, field, local_minima(at_k, field, t), t).all():
             return float(k)
         k += 1
     return float(max(k_max, k_min))  # none up to k_max: the largest allowed, never below the current k

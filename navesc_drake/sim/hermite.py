@@ -7,6 +7,8 @@ time and its nearer neighbour): error O(h^6), below the integration error of the
 
 The trajectory may come in pieces (the derivative jumps between them: a map update, a discrete update, a
 new noise sample); a stencil never crosses a piece boundary, and a piece of two step ends gets the cubic.
+Nor does a stencil join a step to one more than ``STEP_RATIO`` times longer or shorter (a step the integrator
+cut short beside a full one): the step takes its other neighbour, or the cubic on itself.
 Vectorised over the times and the state's components. ``step_speed_bounds`` bounds the speed of some
 components over each step, for whichever stencil ``sample`` uses there.
 """
@@ -17,19 +19,40 @@ import numpy as np
 
 from ..model.certified_clearance import acceleration_bounds, speed_bounds
 
-__all__ = ["sample", "stencil_switches", "step_speed_bounds"]
+__all__ = ["STEP_RATIO", "sample", "stencil_switches", "step_speed_bounds"]
 
 
-def _first(breaks, lo, hi, t, width) -> np.ndarray:
-    """For each time, the index of the first of ``width`` consecutive breaks around it within its piece
-    (breaks lo..hi)."""
+STEP_RATIO = 8.0  # our choice: a stencil whose two steps differ in length by more than 8 times is not used (its
+# quintic amplifies what the steps' data disagree by as the ratio to the fourth power: a path that wiggles inside
+# a short step, beside a long one, made a jump of 0.18 m from data 1e-6 m apart)
+
+
+def _usable(breaks, i, lo, hi) -> tuple[np.ndarray, np.ndarray]:
+    """For steps i of pieces lo..hi: whether the stencil with the left neighbour (from i - 1) and the one with
+    the right neighbour (to i + 2) exist and have steps within ``STEP_RATIO`` of step i's length."""
+    h = breaks[i + 1] - breaks[i]
+    has_left, has_right = i - 1 >= lo, i + 2 <= hi
+    hl = breaks[i] - breaks[np.maximum(i - 1, lo)]
+    hr = breaks[np.minimum(i + 2, hi)] - breaks[i + 1]
+
+    def ok(g):
+        with np.errstate(invalid="ignore"):  # 0 x inf where a neighbour is missing: False, and masked anyway
+            return (g <= STEP_RATIO * h) & (h <= STEP_RATIO * g)
+    return has_left & ok(hl), has_right & ok(hr)
+
+
+def _first(breaks, lo, hi, t, width) -> tuple[np.ndarray, np.ndarray]:
+    """For each time, (the index of the first of the consecutive breaks around it within its piece (breaks
+    lo..hi), how many: ``width``, or 2 where neither three-break stencil is usable (``_usable``)). Of two
+    usable stencils, the one whose outer break is nearer."""
     i = np.clip(np.searchsorted(breaks, t, side="right") - 1, lo, hi - 1)
     if width < 3:
-        return np.clip(i, lo, hi - width + 1)
+        return np.clip(i, lo, hi - width + 1), np.full(len(i), width)
+    left_ok, right_ok = _usable(breaks, i, lo, hi)
     left_gap = t - breaks[np.maximum(i - 1, lo)]
     right_gap = breaks[np.minimum(i + 2, hi)] - t
-    use_left = (i + 2 > hi) | ((i - 1 >= lo) & (left_gap < right_gap))
-    return np.clip(np.where(use_left, i - 1, i), lo, hi - 2)
+    use_left = left_ok & (~right_ok | (left_gap < right_gap))
+    return np.where(use_left, i - 1, i), np.where(left_ok | right_ok, 3, 2)
 
 
 def _coefficients(z, X, F) -> tuple[np.ndarray, np.ndarray]:
@@ -94,10 +117,31 @@ def sample(breaks, values, derivatives, t, starts=None) -> np.ndarray:
         if w == 1:
             out[rows] = values[lo[rows]]
             continue
-        first = _first(breaks, lo[rows], hi[rows], t[rows], w)
-        idx = first[:, None] + np.arange(w)[None, :]
-        out[rows] = _newton(breaks[idx], values[idx], derivatives[idx], t[rows])
+        first, used = _first(breaks, lo[rows], hi[rows], t[rows], w)
+        for u in (2, 3):
+            sub = used == u
+            if sub.any():
+                idx = first[sub, None] + np.arange(u)[None, :]
+                out[rows[sub]] = _newton(breaks[idx], values[idx], derivatives[idx], t[rows[sub]])
     return out
+
+
+def _stencil_bounds(breaks, values, derivatives, i, h, used, first, width, switch, bounds, accelerations):
+    """Raise ``bounds`` and ``accelerations`` of the steps i where ``used`` to those of the stencil of ``width``
+    breaks from ``first``; its values at ``switch`` (NaN where not used)."""
+    value = np.full((len(i), values.shape[1]), np.nan)
+    sub = np.flatnonzero(used)
+    if not len(sub):
+        return value
+    idx = first[sub, None] + np.arange(width)[None, :]
+    coefficients, nodes = _coefficients(breaks[idx], values[idx], derivatives[idx])
+    j, hs = i[sub], h[sub]
+    v = np.stack([_horner(coefficients, nodes, breaks[j] + sj * hs) for sj in np.linspace(0.0, 1.0, 2 * width)],
+                 axis=1)
+    bounds[j] = np.maximum(bounds[j], speed_bounds(v, hs))
+    accelerations[j] = np.maximum(accelerations[j], acceleration_bounds(v, hs))
+    value[sub] = _horner(coefficients, nodes, switch[sub])
+    return value
 
 
 def step_speed_bounds(breaks, values, derivatives, starts, columns) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -105,7 +149,8 @@ def step_speed_bounds(breaks, values, derivatives, starts, columns) -> tuple[np.
     the jump of x_columns inside it, and sup |x_columns''(t)|.
 
     Within a step ``sample`` uses one of two stencils (the step and its left or its right neighbour), each
-    a polynomial of degree 5 (3 on a piece of two step ends); the speed bound holds for both. It is the
+    a polynomial of degree 5 (3 on a piece of two step ends, or where neither neighbour is within
+    ``STEP_RATIO`` of the step); the speed bound holds for those it uses. It is the
     norm of the derivative's Bernstein coefficients (``certified_clearance.speed_bounds``). Where the
     stencil changes, at the middle of the outer neighbours, the two polynomials differ by the interpolation
     error: that jump is returned, so that |x(t) - x(s)| <= bound |t - s| + jump on the step. An interval
@@ -135,20 +180,17 @@ def step_speed_bounds(breaks, values, derivatives, starts, columns) -> tuple[np.
         if not len(rows):
             continue
         i, lo, hi = steps[rows], lo_all[rows], hi_all[rows]
-        firsts = [lo] if w == 2 else [np.clip(i - 1, lo, hi - 2), np.clip(i, lo, hi - 2)]
-        degree = 2 * w - 1
-        s = np.linspace(0.0, 1.0, degree + 1)
+        if w == 2:
+            stencils = [(np.ones(len(i), bool), lo, 2)]
+        else:
+            left_ok, right_ok = _usable(breaks, i, lo, hi)
+            stencils = [(left_ok, i - 1, 3), (right_ok, i, 3), (~(left_ok | right_ok), i, 2)]
         switch = 0.5 * (breaks[np.maximum(i - 1, lo)] + breaks[np.minimum(i + 2, hi)])
-        at_switch = []
-        for first in firsts:
-            idx = first[:, None] + np.arange(w)[None, :]
-            coefficients, nodes = _coefficients(breaks[idx], values[idx], derivatives[idx])
-            v = np.stack([_horner(coefficients, nodes, breaks[i] + sj * h[rows]) for sj in s], axis=1)
-            bounds[i] = np.maximum(bounds[i], speed_bounds(v, h[rows]))
-            accelerations[i] = np.maximum(accelerations[i], acceleration_bounds(v, h[rows]))
-            at_switch.append(_horner(coefficients, nodes, switch))
-        if len(at_switch) == 2:
-            jumps[i] = np.linalg.norm(at_switch[0] - at_switch[1], axis=1)
+        at_switch = [_stencil_bounds(breaks, values, derivatives, i, h[rows], used, first, u, switch,
+                                     bounds, accelerations) for used, first, u in stencils]
+        if w == 3:
+            both = np.flatnonzero(left_ok & right_ok)
+            jumps[i[both]] = np.linalg.norm(at_switch[0][both] - at_switch[1][both], axis=1)
     return bounds, jumps, accelerations
 
 
@@ -163,8 +205,8 @@ def stencil_switches(breaks, starts=None) -> tuple[np.ndarray, np.ndarray]:
     counts = np.maximum(ends - starts, 0)
     lo, hi = np.repeat(starts, counts), np.repeat(ends, counts)
     steps = np.concatenate([np.arange(a, b) for a, b in zip(starts, ends)] + [np.zeros(0)]).astype(int)
-    inner = (steps - 1 >= lo) & (steps + 2 <= hi)
-    steps = steps[inner]
+    left_ok, right_ok = _usable(breaks, steps, lo, hi)
+    steps = steps[left_ok & right_ok]
     switch = 0.5 * (breaks[steps - 1] + breaks[steps + 2])
     inside = (switch > breaks[steps]) & (switch < breaks[steps + 1])
     return switch[inside], steps[inside]
