@@ -263,12 +263,14 @@ def test_sensor_settings_are_grid_axes_that_build_the_chain(tmp_path):
 
 
 def test_a_plume_wind_can_be_turned_to_blow_towards_each_start():
-    sweep = load_sweep("plume_worlds")
-    for _, params, seed in sweep.runs()[:5]:
-        sc = sweep.scenario(params, seed)
+    sweep = load_sweep("field_worlds")
+    plume = [p for p in sweep.points if type(p["field"]).__name__ == "Plume"][0]
+    for seed in sweep.seeds[:5]:
+        sc = sweep.scenario(plume, seed)
         wind, d = np.array(sc.source.field.wind), np.array(sc.start) - np.array(sc.source.position)
         assert np.linalg.norm(wind) == pytest.approx(1.0, rel=1e-12)  # the spec's speed kept
         assert wind @ d == pytest.approx(np.linalg.norm(d), rel=1e-12)  # along source -> start
-    fixed = load_sweep("field_worlds")
-    plume = [p for p in fixed.points if type(p["field"]).__name__ == "Plume"][0]
-    assert fixed.scenario(plume, 3).source.field.wind == [0.0, 1.0]
+    quadratic = [p for p in sweep.points if type(p["field"]).__name__ == "Quadratic"][0]
+    assert not hasattr(sweep.scenario(quadratic, 3).source.field, "wind")  # the other fields untouched
+    fixed = load_sweep("plume_worlds")
+    assert fixed.scenario(fixed.points[0], 3).source.field.wind == [0.0, 1.0]
