@@ -373,3 +373,19 @@ def test_drake_linearizes_a_field_at_the_source_as_its_quadratic():
     assert lin.relative_error < 1e-9
     base = linearize_averaged(parse_scenario("start: [0, 2.5]\n"))
     assert np.allclose(lin.A, 0.64 * base.A, rtol=1e-9)
+
+
+def test_the_plume_linearises_at_its_peak_and_a_shadowed_beacon_says_why_it_cannot():
+    """f0 = 0 at the plume's peak, s* downwind of the source: the averaged model's equilibrium is there, and
+    Drake's A matches the closed form (on the peak's q) to 1e-6. A shadowed beacon's phi is not stationary
+    at the source: a ValueError that says so, not Drake's 'not an equilibrium'."""
+    from navesc_drake.analysis.linearization import linearize_averaged
+
+    sc = load_scenario("particle_plume")
+    field = sc.make_source_field()
+    lin = linearize_averaged(sc)
+    peak = np.array(sc.source.position) + field.measurement.peak_offset * np.array(field.measurement.direction)
+    np.testing.assert_allclose(lin.source, peak, atol=1e-12)
+    assert lin.relative_error < 1e-6 and np.all(lin.eigenvalues.real < 0)
+    with pytest.raises(ValueError, match="not 0: the agent's f0 has its minimum elsewhere"):
+        linearize_averaged(load_scenario("particle_beacon_shadowed"))

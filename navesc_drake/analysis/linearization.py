@@ -45,10 +45,23 @@ JACOBIAN_STEP = 1e-6  # our choice: the central differences of the averaged Newt
 
 
 def source_time_and_position(scenario):
-    """The time from which the source stands still, and where."""
+    """The time from which the source stands still, and where f0 = 0 then: the source, or a plume's peak a
+    little downwind of it (``SourceField.goal_position``)."""
     field = scenario.make_source_field()
     t = field.arrival_time()
-    return t, np.array(field.source_position(t), dtype=float)
+    return t, np.array(field.goal_position(t), dtype=float)
+
+
+def _check_stationary(scenario, nav_map, point, t) -> None:
+    """Raise ValueError where grad phi does not vanish at ``point``: a shadowed or mis-estimated field has
+    its minimum elsewhere (or a plateau f0 = 0), and the averaged model no equilibrium there."""
+    from ..model.navigation import grad_phi_at
+
+    g = np.array(grad_phi_at(nav_map, scenario.make_source_field(), *point, t=t), dtype=float)
+    if not np.linalg.norm(g) < 1e-6:
+        raise ValueError(f"grad phi = {np.linalg.norm(g):.3g} at the source, not 0: the agent's f0 has its minimum "
+                         "elsewhere (shadowing, or estimates off the truth), so the averaged model has no "
+                         "equilibrium there to linearise at")
 
 
 @dataclasses.dataclass
@@ -152,6 +165,7 @@ def linearize_averaged(scenario, obstacle_map=None) -> AveragedLinearization:
     context = diagram.CreateDefaultContext()
     averaged.navigation.set_obstacle_map(averaged.navigation.GetMyMutableContextFromRoot(context), nav_map)
     t, source = source_time_and_position(scenario)
+    _check_stationary(scenario, nav_map, source, t)
     context.SetTime(t)
     context.SetContinuousState(np.r_[source, np.zeros(context.num_continuous_states() - len(source))])  # s* = 0
     lin = Linearize(

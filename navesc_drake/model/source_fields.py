@@ -394,6 +394,10 @@ class PlumeField:
     def _plume(self, r_e, s):
         return self.rate / (4.0 * math.pi * self.diffusivity) / r_e * _exp(-self.a * (r_e - s))
 
+    def goal_offset(self, n: int) -> tuple:
+        """The peak's offset from the source, s* w (n coordinates): where f0 = 0 with the estimates right."""
+        return tuple(self.peak_offset * w for w in self.direction[:n])
+
     @functools.cached_property
     def plume_peak(self) -> float:
         """y_pk - b: the plume's largest value, at s* downwind."""
