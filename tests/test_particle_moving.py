@@ -109,3 +109,32 @@ def test_a_path_of_length_zero_is_a_static_source():
 
     f = SourceField(q=(1.0, 1.0), position=(1.0, 2.0), waypoints=((1.0, 2.0),), speed=0.2)
     assert f.is_static and f.final_position == (1.0, 2.0) and len(f.breakpoints()[0]) == 1
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("field", ["Gaussian", "InverseSquare", "LogDistance", "Plume"])
+def test_every_source_field_tracks_the_moving_source(field):
+    """The paper's moving source with each field of the agent's estimates right: p_hat ends within 5 cm of
+    where f0 = 0 at the final position (the plume's peak, 9 mm downwind of it), with no collision, on the
+    compiled path; the modular Diagram agrees with it to 1e-6 m over the first 12 s at a tight tolerance."""
+    from pydrake.systems.analysis import SimulatorConfig
+
+    from navesc_drake import simulate
+    from navesc_drake.config import fields
+
+    made = {"Gaussian": fields.Gaussian(sigma=1.5), "InverseSquare": fields.InverseSquare(),
+            "LogDistance": fields.LogDistance(), "Plume": fields.Plume(wind=[0.0, 1.0])}[field]
+    base = load_scenario("particle_moving")
+    sc = dataclasses.replace(base, source=dataclasses.replace(base.source, field=made))
+    r = simulate(sc)
+    s = r.summary
+    goal = np.array(sc.make_source_field().goal_position(500.0))
+    assert s["run"]["implementation"] == "fast" and "fallback" not in s["run"]
+    assert not s["collided"] and np.hypot(*(r.p_hat[-1] - goal)) < 0.05
+    # the plume's f0 grows as exp(2 a (r - s)) off its axis: at 1e-10 the two paths' integration errors part by
+    # 3.3e-6 m over 20 s, at 1e-12 by 4e-9 m over 15 s
+    accuracy, step = (1e-12, 0.002) if field == "Plume" else (1e-10, 0.005)
+    tight = dataclasses.replace(sc, simulator=SimulatorConfig(integration_scheme="runge_kutta5", accuracy=accuracy,
+                                                              max_step_size=step))
+    fast, modular = simulate(tight, 12.0), simulate(tight, 12.0, implementation="modular")  # the source moves from 10 s
+    assert np.abs(fast.p_hat - modular.p_hat).max() < 1e-6
