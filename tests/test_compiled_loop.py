@@ -224,6 +224,18 @@ def test_a_step_cut_short_beside_a_long_one_does_not_amplify_the_data(monkeypatc
     assert np.abs(sample(b, x, np.zeros_like(x), t)).max() > 1e-4  # 5.9e-4 m: 590 times the data
 
 
+def test_a_jump_is_reported_only_where_the_stencil_switches_inside_a_step():
+    """On uneven steps the switch between the two stencils, at the middle of the outer neighbours, can lie
+    outside the step; one stencil then holds the whole step and there is no jump to report."""
+    from navesc_drake.sim.hermite import stencil_switches, step_speed_bounds
+
+    b = np.array([0.0, 0.02, 0.14, 0.16, 0.18, 0.30])
+    x = np.random.default_rng(5).normal(scale=1e-3, size=(len(b), 1))
+    jumps = step_speed_bounds(b, x, np.zeros_like(x), None, [0])[1]
+    _, steps = stencil_switches(b)
+    assert set(np.flatnonzero(jumps)) <= set(steps) and np.all(jumps[np.setdiff1d(np.arange(len(jumps)), steps)] == 0)
+
+
 def test_a_map_slot_is_its_shape_or_nothing():
     """An active slot's beta equals the shape's own, an inactive one is 1 (it leaves beta alone)."""
     shapes = (DiscObstacle((0.5, -0.2), 0.3), EllipseObstacle((-1.0, 0.4), (0.5, 0.2), 0.7))

@@ -59,9 +59,9 @@ def _check_stationary(scenario, nav_map, point, t) -> None:
 
     g = np.array(grad_phi_at(nav_map, scenario.make_source_field(), *point, t=t), dtype=float)
     if not np.linalg.norm(g) < 1e-6:
-        raise ValueError(f"grad phi = {np.linalg.norm(g):.3g} at the source, not 0: the agent's f0 has its minimum "
-                         "elsewhere (shadowing, or estimates off the truth), so the averaged model has no "
-                         "equilibrium there to linearise at")
+        raise ValueError(f"grad phi = {np.linalg.norm(g):.3g} at the source (where f0 = 0 for the truth), not 0: "
+                         "the agent's f0 has its minimum elsewhere (shadowing, or estimates off the truth), so the "
+                         "averaged model has no equilibrium there to linearise at")
 
 
 @dataclasses.dataclass

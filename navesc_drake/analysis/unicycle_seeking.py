@@ -228,7 +228,7 @@ class RingPrediction:
     frequency: float  # sqrt(2) V_bar / rho*: the first-order (rho, beta) oscillation about the ring [rad/s]
     effective_offset: float  # R_eff [m]
     matrix: list  # the averaged loop about the ring in (rho, beta, nu) (model.unicycle_seeking.angular_ring_matrix)
-    eigenvalues: tuple  # of ``matrix``: the ring's damped pair and the washout's mode
+    eigenvalues: tuple  # of ``matrix`` (the ring's damped pair, the washout's mode), by real part, largest first
 
 
 def ring_prediction(scenario) -> RingPrediction:

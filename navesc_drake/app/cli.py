@@ -465,6 +465,7 @@ def _linearize_ring(args, scenario) -> int:
     the Floquet exponents of the true loop's relative periodic orbit on it (``analysis.unicycle_seeking``).
     That orbit exists for an isotropic field with nothing but the source in it (the loop measuring f0 of a
     quadratic with q_x = q_y); elsewhere only the averaged model is printed, and the reason."""
+    from ..analysis.linearization import source_time_and_position
     from ..analysis.unicycle_seeking import ring_floquet, ring_prediction
 
     try:
@@ -472,6 +473,9 @@ def _linearize_ring(args, scenario) -> int:
     except (ValueError, ArithmeticError) as err:
         problem = (str(err).splitlines() or [type(err).__name__])[0][:200]
         raise ScenarioError(f"cannot linearise this scenario: {problem}", "", args.scenario) from None
+    if not math.isfinite(pred.radius):
+        raise ScenarioError("cannot linearise this scenario: the averaged loop has no ring (C R_eff >= 0: the "
+                            "turn-rate law climbs J instead of descending it)", "esc.C", args.scenario)
     data = {"scenario": scenario.name, "model": "averaged about the ring in (rho, beta, nu): "
             "model.unicycle_seeking.angular_ring_matrix",
             "H": pred.H, "ring_radius_m": pred.radius, "mean_speed_m_s": pred.speed,
@@ -489,9 +493,10 @@ def _linearize_ring(args, scenario) -> int:
             floquet_why = f"the shooting failed: {(str(err).splitlines() or [type(err).__name__])[0][:200]}"
         else:
             orbit = fl.orbit_initial_state[[fl.state_names.index("x"), fl.state_names.index("y")]]
+            centre = source_time_and_position(scenario)[1]
             matched = fl.matching(pred.eigenvalues, scenario.esc.omega)
             data.update({"period_s": fl.period, "state_names": fl.state_names, "shooting_residuals": fl.residuals,
-                         "orbit_radius_m": float(np.linalg.norm(orbit - np.asarray(scenario.source.position))),
+                         "orbit_radius_m": float(np.linalg.norm(orbit - centre)),
                          "floquet_multipliers": _pairs(fl.multipliers), "floquet_exponents": _pairs(fl.exponents),
                          "floquet_matching_averaged": _pairs(matched)})
     if floquet_why:

@@ -475,22 +475,22 @@ def plot_continuous_vs_discrete(continuous, discrete, path=None):
 
 def _point_labels(points: list[dict], width: int = 34) -> list[str]:
     """Each grid point by the parameters that take two or more values between the points (none: "every run"),
-    a variant ``Name(...)`` by its name where the names differ (its values are in summary.json), wrapped at
-    ``width`` characters."""
+    a variant ``Name(...)`` by its name alone where the names tell the points apart (its values are in
+    summary.json), wrapped at ``width`` characters."""
     import re
     import textwrap
 
-    def values(k):
-        return {str(p["params"].get(k)) for p in points} - {"None"}
+    keys = list(dict.fromkeys(k for p in points for k in p["params"]))
+    keys = [k for k in keys if len({str(p["params"].get(k)) for p in points}) > 1]
 
-    def show(k, v):
-        names = {re.sub(r"\(.*", "", x) for x in values(k)}
-        return re.sub(r"\(.*", "", v) if len(names) > 1 else v
+    def label(p, short):
+        parts = [(k, str(p["params"].get(k))) for k in keys if p["params"].get(k) is not None]
+        return ", ".join(f"{k} = {re.sub(r'[(].*', '', v) if short else v}" for k, v in parts) or "every run"
 
-    keys = [k for k in points[0]["params"] if len(values(k)) > 1]
-    labels = [", ".join(f"{k} = {show(k, str(p['params'][k]))}" for k in keys if p["params"].get(k) is not None)
-              or "every run" for p in points]
-    return ["\n".join(textwrap.wrap(label, width, break_on_hyphens=False)) for label in labels]
+    labels = [label(p, True) for p in points]
+    if len(set(labels)) < len(labels):  # the names alone do not tell them apart
+        labels = [label(p, False) for p in points]
+    return ["\n".join(textwrap.wrap(x, width, break_on_hyphens=False)) for x in labels]
 
 
 def plot_sweep(doc: dict, rows: list[dict], success_path=None, clearance_path=None):

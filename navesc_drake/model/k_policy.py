@@ -177,8 +177,9 @@ class Increment:
 
 @dataclasses.dataclass
 class Adaptive:
-    """The smallest k >= the current one whose phi has no spurious local minimum and, with
-    ``k_above_obstacles``, k >= n + 1 for the n obstacles of the map (at most ``k_max``)."""
+    """The smallest k >= the current one whose phi has no spurious local minimum (the goal where phi = 0 and
+    the field's own minima do not count: ``adaptive_k``) and, with ``k_above_obstacles``, k >= n + 1 for the
+    n obstacles of the map (at most ``k_max``)."""
 
     name = "adaptive"
     k_max: int = 30

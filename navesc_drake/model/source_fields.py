@@ -396,7 +396,8 @@ class PlumeField:
 
     def goal_offset(self, n: int) -> tuple:
         """The peak's offset from the source, s* w (n coordinates): where f0 = 0 with the estimates right."""
-        return tuple(self.peak_offset * w for w in self.direction[:n])
+        offset = [self.peak_offset * w for w in self.direction[:n]]
+        return tuple(offset + [0.0] * (n - len(offset)))  # a wind in the plane of a 3-D world: no vertical part
 
     @functools.cached_property
     def plume_peak(self) -> float:

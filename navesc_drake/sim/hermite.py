@@ -98,8 +98,9 @@ def sample(breaks, values, derivatives, t, starts=None) -> np.ndarray:
         t: the times, each within the span of the breaks.
         starts: the index of each piece's first break (default: one piece).
     Returns:
-        (m, d): the quintic Hermite on three breaks of a time's piece (the cubic on a piece of two, the
-        value itself on a piece of one). A time on a boundary belongs to the earlier piece.
+        (m, d): the quintic Hermite on three breaks of a time's piece (the cubic on a piece of two, or on a
+        step with no neighbour within ``STEP_RATIO`` of its length; the value itself on a piece of one). A
+        time on a boundary belongs to the earlier piece.
     """
     breaks = np.asarray(breaks, dtype=float)
     values, derivatives = np.asarray(values, dtype=float), np.asarray(derivatives, dtype=float)
@@ -188,17 +189,18 @@ def step_speed_bounds(breaks, values, derivatives, starts, columns) -> tuple[np.
         switch = 0.5 * (breaks[np.maximum(i - 1, lo)] + breaks[np.minimum(i + 2, hi)])
         at_switch = [_stencil_bounds(breaks, values, derivatives, i, h[rows], used, first, u, switch,
                                      bounds, accelerations) for used, first, u in stencils]
-        if w == 3:
-            both = np.flatnonzero(left_ok & right_ok)
+        if w == 3:  # a jump only where the switch lies inside the step (elsewhere one stencil holds it all)
+            inside = (switch > breaks[i]) & (switch < breaks[i + 1])
+            both = np.flatnonzero(left_ok & right_ok & inside)
             jumps[i[both]] = np.linalg.norm(at_switch[0][both] - at_switch[1][both], axis=1)
     return bounds, jumps, accelerations
 
 
 def stencil_switches(breaks, starts=None) -> tuple[np.ndarray, np.ndarray]:
     """Where ``sample`` changes stencil inside a step: (the times, the index of the step each lies in). On
-    a step i of a piece of three or more step ends, between the stencils that start at i - 1 and at i,
-    at the middle of the outer neighbours, (breaks[i - 1] + breaks[i + 2]) / 2, where that lies inside the
-    step. Between two switches the interpolant is one polynomial."""
+    a step i with both neighbours within ``STEP_RATIO`` of its length, between the stencils that start at
+    i - 1 and at i, at the middle of the outer neighbours, (breaks[i - 1] + breaks[i + 2]) / 2, where that
+    lies inside the step. Between two switches the interpolant is one polynomial."""
     breaks = np.asarray(breaks, dtype=float)
     starts = np.array([0] if starts is None else starts, dtype=int)
     ends = np.r_[starts[1:] - 1, len(breaks) - 1]

@@ -1,6 +1,6 @@
 # field_worlds' gas plume with the wind fixed in the world, 1 m/s along +y, so that the start lies anywhere about
 # the plume: up or across the wind it is outside the plume's cone, where f0 grows as exp(2 a (r - s)) and phi is
-# flat (field_worlds turns the wind towards each start).
+# close to 1 (field_worlds turns the wind towards each start).
 name: plume_worlds
 base: particle_unknown_adaptive  # proximity at 0.5 m, the filter reset on, k = 0 and the adaptive policy
 duration: 200.0  # our choice: the horizon of the success criterion [s]
