@@ -85,7 +85,32 @@ def test_sweep_writes_rows_summary_and_plots(local_sweep):
     assert [p["label"] for p in doc["points"]] == ["loop = paper", f"loop = {NORMALIZED}"]
     for name in ("success_rate.png", "clearance_histogram.png"):
         assert (d / "out" / name).stat().st_size > 10_000
+    assert not (d / "out" / "success_curve.png").exists()  # its one varied axis is a loop, not a number
     assert f"loop = {NORMALIZED}" in proc.stdout
+
+
+def test_a_numeric_axis_gets_the_rate_against_it_and_where_the_failures_ended(tmp_path):
+    """plot_sweep_curve: one line per value of the other varied parameter, a point per value of the numeric
+    one at its rate; the failures' final distances beside it."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from navesc_drake.app.plotting import numeric_axis, plot_sweep_curve
+
+    points, rows = [], []
+    for i, (db, ell) in enumerate([(0.0, 0.5), (4.0, 0.5), (0.0, 1.0), (4.0, 1.0)]):
+        points.append({"point": i, "params": {"field": "LogDistance(d0=0.1)", "shadowing_db": db, "correlation_m": ell,
+                                              "margin": 3.0}, "runs": 2, "success_rate": 1.0 - db / 8.0,
+                       "collisions": int(db == 4.0 and ell == 1.0)})
+        rows += [{"point": i, "reached": True, "final_error_m": 0.01},
+                 {"point": i, "reached": db == 0.0, "final_error_m": 0.5 + db / 10.0}]
+    assert numeric_axis(points) == "shadowing_db" and numeric_axis(points[:1]) is None
+    fig = plot_sweep_curve({"name": "test", "points": points}, rows, tmp_path / "curve.png")
+    rate, ends = fig.axes
+    lines = [line for line in rate.get_lines() if line.get_marker() == "o"]
+    assert len(lines) == 2 and all(list(line.get_ydata()) == [100.0, 50.0] for line in lines)
+    assert sorted(np.round(np.concatenate([line.get_ydata() for line in ends.get_lines()]), 6)) == [0.9, 0.9]
+    assert (tmp_path / "curve.png").stat().st_size > 10_000
 
 
 def test_sweep_row_is_the_run_of_that_world(local_sweep):

@@ -22,10 +22,10 @@ from ..model.shapes import QuadricStack
 from .text import length
 
 __all__ = [
-    "draw_headings", "draw_ring", "draw_world", "figure_text", "heading_wedges", "phi_grid",
-    "plot_continuous_vs_discrete", "plot_deviation", "plot_deviation_scaling", "predicted_ring_radius",
-    "plot_discoveries", "plot_loops", "plot_sweep", "plot_tracking", "plot_trajectory", "plot_wheel_speeds",
-    "plot_newton_unicycle", "plot_work_precision", "tracking_predictable",
+    "draw_headings", "draw_ring", "draw_world", "figure_text", "heading_wedges", "numeric_axis", "phi_grid",
+    "plot_continuous_vs_discrete", "plot_deviation", "plot_deviation_scaling", "plot_discoveries", "plot_loops",
+    "plot_newton_unicycle", "plot_sweep", "plot_sweep_curve", "plot_tracking", "plot_trajectory",
+    "plot_wheel_speeds", "plot_work_precision", "predicted_ring_radius", "tracking_predictable"
 ]
 
 
@@ -537,6 +537,63 @@ def plot_sweep(doc: dict, rows: list[dict], success_path=None, clearance_path=No
     ax3.legend(fontsize=8)
     _finish(fig2, clearance_path)
     return fig, fig2
+
+
+def numeric_axis(points: list[dict]) -> str | None:
+    """The first grid parameter that takes two or more numeric values between the points (None: none)."""
+    for k in dict.fromkeys(k for p in points for k in p["params"]):
+        values = [p["params"].get(k) for p in points]
+        if all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in values) and len(set(values)) > 1:
+            return k
+    return None
+
+
+def plot_sweep_curve(doc: dict, rows: list[dict], path=None):
+    """A sweep over a numeric axis (``numeric_axis``): the reach rate against it, a line for each value of
+    the other varied parameters, collisions marked in red (left); where the runs that did not reach ended,
+    their final distance to the source (right)."""
+    points = doc["points"]
+    axis = numeric_axis(points)
+    if axis is None:
+        return None
+    others = [k for k in dict.fromkeys(k for p in points for k in p["params"])
+              if k != axis and len({str(p["params"].get(k)) for p in points}) > 1]
+    groups: dict = {}
+    for p in points:
+        groups.setdefault(tuple(str(p["params"].get(k)) for k in others), []).append(p)
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11, 4.2), constrained_layout=True)
+    for g, (key, members) in enumerate(groups.items()):
+        members = sorted(members, key=lambda p: p["params"][axis])
+        x = [p["params"][axis] for p in members]
+        name = ", ".join(f"{k} = {v}" for k, v in zip(others, key)) or "every run"
+        ax.plot(x, [100 * p["success_rate"] for p in members], "o-", color=colors[g % len(colors)], label=name)
+        hit = [(xi, 100 * p["success_rate"], p["collisions"]) for xi, p in zip(x, members) if p["collisions"]]
+        for xi, yi, n in hit:
+            ax.plot(xi, yi, "x", color="red", ms=10, mew=2)
+            ax.annotate(f"{n} collided", (xi, yi), textcoords="offset points", xytext=(4, -12), color="red", fontsize=8)
+        spread = 0.012 * (max(x) - min(x) or 1.0)
+        for j, p in enumerate(members):
+            ends = [r["final_error_m"] for r in rows if r["point"] == p["point"] and not r["reached"]
+                    and r["final_error_m"] is not None]
+            offset = (g - (len(groups) - 1) / 2) * 3 * spread
+            ax2.plot(x[j] + offset + spread * np.linspace(-1, 1, max(len(ends), 1))[: len(ends)], ends, ".",
+                     color=colors[g % len(colors)], ms=4, alpha=0.7, label=name if j == 0 else None)
+    ax.set_xlabel(axis)
+    ax.set_ylabel("reached the source [%]")
+    ax.set_ylim(-2, 105)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    name, props = figure_text(doc["name"])
+    ax.set_title(f"{name}: {points[0]['runs']} random worlds per point", **props)
+    ax2.set_xlabel(axis)
+    ax2.set_ylabel("final distance to the source [m]")
+    ax2.set_title("where the runs that did not reach ended")
+    ax2.set_ylim(bottom=0.0)
+    ax2.grid(alpha=0.3)
+    if ax2.get_legend_handles_labels()[0]:
+        ax2.legend(fontsize=8)
+    return _finish(fig, path)
 
 
 def plot_loops(results: dict, path=None, gradient_flow: bool = False):

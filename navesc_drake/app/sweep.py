@@ -190,11 +190,12 @@ def label(sweep: Sweep, params: dict) -> str:
 
 
 def write(sweep: Sweep, rows: list[dict], summary: list[dict], out: Path, wall_time: float) -> None:
-    """results.csv, summary.json, success_rate.png and clearance_histogram.png, all or nothing."""
+    """results.csv, summary.json, success_rate.png and clearance_histogram.png (and success_curve.png for a
+    numeric grid axis: ``plotting.plot_sweep_curve``), all or nothing."""
     import matplotlib
 
     matplotlib.use("Agg")
-    from .plotting import plot_sweep
+    from .plotting import numeric_axis, plot_sweep, plot_sweep_curve
 
     with output_folder(out, "sweep") as tmp:
         columns = ["point", "seed", *GRID_FIELDS, *RESULT_FIELDS]
@@ -214,3 +215,5 @@ def write(sweep: Sweep, rows: list[dict], summary: list[dict], out: Path, wall_t
         }
         (tmp / "summary.json").write_text(json.dumps(doc, indent=2) + "\n")
         plot_sweep(doc, rows, tmp / "success_rate.png", tmp / "clearance_histogram.png")
+        if numeric_axis(doc["points"]) is not None:  # a numeric grid axis: the rate against it
+            plot_sweep_curve(doc, rows, tmp / "success_curve.png")
