@@ -143,7 +143,7 @@ def test_fast_and_modular_agree(name):
 def _check_against_floquet(sc):
     pred = seeker_prediction(sc)
     floquet = seeker_floquet(sc, steps_per_period=4000)
-    assert floquet.residuals[-1] < 1e-8
+    assert floquet.newton_residuals[-1] < 1e-8
     pair = floquet.matching(pred.eigenvalues, sc.esc.loop.omega0)
     for lam, mu in zip(pred.eigenvalues, pair):
         assert mu.real == pytest.approx(lam.real, rel=0.1)
@@ -306,7 +306,7 @@ def test_the_turtlebot_circles_the_source_on_the_predicted_ring():
     radius, wobble = measured_ring(r.t, r.p_hat, sc.source.position, 150.0)
     assert radius == pytest.approx(pred.radius, rel=0.05) and wobble < 0.1 * radius
     floquet = ring_floquet(sc)
-    assert floquet.residuals[-1] < 1e-9
+    assert floquet.newton_residuals[-1] < 1e-9
     x, y = (floquet.orbit_initial_state[floquet.state_names.index(a)] for a in "xy")
     assert math.hypot(x, y) == pytest.approx(pred.radius, rel=0.05)
     # the averaged ring's damped pair and washout mode against the Floquet exponents (measured 9.0 % and 7.0 % of the averaged)
@@ -328,7 +328,7 @@ def test_the_rings_averaged_eigenvalues_are_the_floquet_exponents_off_the_bundle
                                                        max_turn_rate=1000.0))
     pred = ring_prediction(sc)
     fl = ring_floquet(sc)
-    assert fl.residuals[-1] < 1e-9
+    assert fl.newton_residuals[-1] < 1e-9
     for lam, mu in zip(pred.eigenvalues, fl.matching(pred.eigenvalues, omega)):
         assert abs(mu - lam) < 0.1 * abs(lam)
 

@@ -25,7 +25,7 @@ from ..config.esc import NewtonForwardSpeed
 from ..model.unicycle_seeking import averaged_eigenvalues, averaged_rate, lag_factors, newton_d_star, ring_radius
 from ..sim.ring import measured_curvature as _curvature
 from ..wiring.diagrams import build_diagram
-from .floquet import _NO_INIT_EVENTS, _set_state, _state_values
+from .floquet import _NO_INIT_EVENTS, FloquetAnalysis, _set_state, _state_values
 from .linearization import source_time_and_position
 
 __all__ = ["RingPrediction", "SeekerFloquet", "SeekerPrediction", "measured_ring", "record_run", "reproduction",
@@ -57,17 +57,9 @@ def seeker_prediction(scenario) -> SeekerPrediction:
                             ring_radius(k, loop.omega0, robot.sensor_offset), kappa)
 
 
-@dataclasses.dataclass
-class SeekerFloquet:
-    """The orbit's start, the state names, the monodromy, multipliers and exponents log(mu) / T."""
-
-    period: float
-    orbit_initial_state: np.ndarray
-    state_names: list
-    monodromy: np.ndarray
-    multipliers: np.ndarray
-    exponents: np.ndarray
-    residuals: list
+class SeekerFloquet(FloquetAnalysis):
+    """A seeker's FloquetAnalysis: the orbit's start, the state names, the monodromy, multipliers, exponents
+    log(mu) / T and the shooting's residuals, with the exponents matched to the averaged eigenvalues."""
 
     def matching(self, predicted, omega0: float) -> np.ndarray:
         """For each predicted (averaged) eigenvalue the exponent nearest it, the imaginary parts compared

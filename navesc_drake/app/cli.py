@@ -446,7 +446,7 @@ def _linearize_seeker(args, scenario) -> int:
             "zeta' = [[-k, omega0], [-omega0, 0]] zeta (model.unicycle_seeking)",
             "H": pred.H, "k": pred.k, "d_star": pred.d_star, "ring_radius_m": pred.ring_radius,
             "kappa": list(pred.kappa), "averaged_eigenvalues": _pairs(np.array(pred.eigenvalues)),
-            "period_s": fl.period, "state_names": fl.state_names, "shooting_residuals": fl.residuals,
+            "period_s": fl.period, "state_names": fl.state_names, "shooting_residuals": fl.newton_residuals,
             "floquet_multipliers": _pairs(fl.multipliers), "floquet_exponents": _pairs(fl.exponents),
             "floquet_matching_averaged": _pairs(matched)}
     if args.json:
@@ -495,7 +495,7 @@ def _linearize_ring(args, scenario) -> int:
             orbit = fl.orbit_initial_state[[fl.state_names.index("x"), fl.state_names.index("y")]]
             centre = source_time_and_position(scenario)[1]
             matched = fl.matching(pred.eigenvalues, scenario.esc.omega)
-            data.update({"period_s": fl.period, "state_names": fl.state_names, "shooting_residuals": fl.residuals,
+            data.update({"period_s": fl.period, "state_names": fl.state_names, "shooting_residuals": fl.newton_residuals,
                          "orbit_radius_m": float(np.linalg.norm(orbit - centre)),
                          "floquet_multipliers": _pairs(fl.multipliers), "floquet_exponents": _pairs(fl.exponents),
                          "floquet_matching_averaged": _pairs(matched)})
