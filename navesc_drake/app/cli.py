@@ -393,7 +393,7 @@ def _cmd_linearize(args) -> int:
     except ScenarioError:
         raise
     except (RuntimeError, ValueError, ArithmeticError, np.linalg.LinAlgError) as err:
-        problem = (str(err).splitlines() or [type(err).__name__])[0][:200]
+        problem = _first_line(err)
         raise ScenarioError(f"cannot linearise this scenario: {problem}", "", args.scenario) from None
     h = scenario.esc.h
     data = {
@@ -427,6 +427,11 @@ def _cmd_linearize(args) -> int:
     return 0
 
 
+def _first_line(err: BaseException, width: int = 200) -> str:
+    """An error's first line, at most ``width`` characters (its type's name if it has no message)."""
+    return (str(err).splitlines() or [type(err).__name__])[0][:width]
+
+
 def _linearize_seeker(args, scenario) -> int:
     """A unicycle seeker: its averaged model in the turning coordinates beside the true loop's Floquet
     exponents (``analysis.unicycle_seeking``)."""
@@ -439,7 +444,7 @@ def _linearize_seeker(args, scenario) -> int:
         pred = seeker_prediction(scenario)
         fl = seeker_floquet(scenario)
     except (RuntimeError, ValueError, ArithmeticError, np.linalg.LinAlgError) as err:
-        problem = (str(err).splitlines() or [type(err).__name__])[0][:200]
+        problem = _first_line(err)
         raise ScenarioError(f"cannot linearise this scenario: {problem}", "", args.scenario) from None
     matched = fl.matching(pred.eigenvalues, scenario.esc.loop.omega0)
     data = {"scenario": scenario.name, "model": "averaged in the coordinates turning with the heading: "
@@ -471,7 +476,7 @@ def _linearize_ring(args, scenario) -> int:
     try:
         pred = ring_prediction(scenario)
     except (ValueError, ArithmeticError) as err:
-        problem = (str(err).splitlines() or [type(err).__name__])[0][:200]
+        problem = _first_line(err)
         raise ScenarioError(f"cannot linearise this scenario: {problem}", "", args.scenario) from None
     if not math.isfinite(pred.radius):
         raise ScenarioError("cannot linearise this scenario: the averaged loop has no ring (C R_eff >= 0: the "
@@ -490,7 +495,7 @@ def _linearize_ring(args, scenario) -> int:
         try:
             fl = ring_floquet(scenario)
         except (RuntimeError, ValueError, ArithmeticError, np.linalg.LinAlgError) as err:
-            floquet_why = f"the shooting failed: {(str(err).splitlines() or [type(err).__name__])[0][:200]}"
+            floquet_why = f"the shooting failed: {_first_line(err)}"
         else:
             orbit = fl.orbit_initial_state[[fl.state_names.index("x"), fl.state_names.index("y")]]
             centre = source_time_and_position(scenario)[1]

@@ -100,11 +100,10 @@ class SourceField:
     def goal_position(self, t) -> tuple:
         """Where f0 = 0 when the source stands at p_s(t): p_s itself, or (a plume) its peak, ``goal_offset``
         downwind of it (float)."""
-        offset = getattr(self.measurement, "goal_offset", None)
         source = tuple(float(v) for v in self.source_position(t))
-        if offset is None:
+        if self.measurement is None:
             return source
-        return tuple(a + b for a, b in zip(source, offset(len(source))))
+        return tuple(a + b for a, b in zip(source, self.measurement.goal_offset(len(source))))
 
     def breakpoints(self) -> tuple[np.ndarray, np.ndarray]:
         """(times (m,), positions (m, n)): p_s(t) is the linear interpolation of these, held before the

@@ -114,6 +114,10 @@ class QuadraticField:
     q: tuple
     identity = True
 
+    def goal_offset(self, n: int) -> tuple:
+        """Where f0 = 0, from the source: at it."""
+        return (0.0,) * n
+
     @property
     def weights(self) -> tuple:
         """The q of the quadratic f0 ~ sum_i q_i d_i^2 near the source (here exactly)."""
@@ -141,6 +145,10 @@ class _Radial:
     """y = h(r2) (+ S(p)), f0 = g(y): the chain rule shared by the radial fields."""
 
     identity = False
+
+    def goal_offset(self, n: int) -> tuple:
+        """Where f0 = 0 with the estimates right, from the source: at it (a radial field)."""
+        return (0.0,) * n
 
     def shadow(self, p):
         return None
