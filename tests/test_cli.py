@@ -43,6 +43,8 @@ BAD = {
     "unknown robot type": ("robot: !Tank {}\n", "robot: unknown type !Tank; one of !Particle, !Mecanum, !Omni"),
     "unknown loop type": ("esc: {loop: !Fast {}}\n", "esc.loop: unknown type !Fast"),
     "unknown k policy": ("navigation: {k_policy: !Random {}}\n", "navigation.k_policy: unknown type !Random"),
+    "barrier gap": ("navigation: {k: 0, k_policy: !Adaptive {barrier_gap: -1e-11}}\n",
+                    "navigation.k_policy.barrier_gap: must be in [0, 1)"),
     "variant given as a string": ("detection: proximity\n", "detection: expected one of !NoDetection, !Proximity, !Lidar"),
     "field of another variant": ("esc: {loop: !Paper {speed: 0.1}}\n", "esc.loop.speed: unknown key"),
     "bad variant field": ("esc: {loop: !Normalized {speed: -1}}\n", "esc.loop.speed: must be positive"),

@@ -1,5 +1,6 @@
 """Unknown environments: the online map, discovery by proximity and lidar, k policies, bumpless updates."""
 
+import dataclasses
 import json
 import math
 
@@ -105,6 +106,88 @@ def test_a_shadowed_fields_own_minima_do_not_raise_k():
     quadratic = SourceField((1.0, 1.0), (2.0, 0.0))
     spurious = local_minima(ObstacleMap(omni_ws, omni, 3.0), quadratic)
     assert spurious and not field_minima(ObstacleMap(omni_ws, omni, 3.0), quadratic, spurious).any()
+
+
+def _scaled_world(q: float):
+    """Five discs in the particle's 3 m workspace, the source at the origin, f0 = q |p|^2."""
+    ws = DiscWorkspace((0.0, 0.0), 3.0)
+    obs = tuple(DiscObstacle(c, 0.25) for c in [(1.2, 0.4), (-1.0, 1.3), (0.3, -1.5), (-1.6, -0.8), (1.5, 1.6)])
+    return ws, obs, SourceField((q, q), (0.0, 0.0))
+
+
+@pytest.mark.parametrize("shape", ["disc", "ellipse", "sphere", "ellipsoid"])
+def test_offset_points_lie_at_the_distance_outside_the_shape(shape):
+    """offset_points uses beta and grad beta alone; each point is at the stated distance from the shape."""
+    from navesc_drake.model.ellipse import EllipseObstacle
+    from navesc_drake.model.ellipsoid import EllipsoidObstacle
+    from navesc_drake.model.shapes import offset_points
+
+    o = {"disc": DiscObstacle((0.4, -0.2), 0.3), "ellipse": EllipseObstacle((0.4, -0.2), (0.5, 0.15), 0.7),
+         "sphere": DiscObstacle((0.4, -0.2, 1.0), 0.3),
+         "ellipsoid": EllipsoidObstacle((0.4, -0.2, 1.0), (0.5, 0.3, 0.15), (0.3, -0.4, 1.1))}[shape]
+    for d in (1e-3, 0.05):
+        q = offset_points(o, d, 64)
+        np.testing.assert_allclose(o.signed_distance(*q.T), d, rtol=1e-6, atol=1e-9)
+
+
+def test_the_barrier_gap_is_one_minus_phi_in_50_digits():
+    """barrier_gap against 1 - f0 / (f0^k + beta)^(1/k) in 50-digit decimals at the same points, for gaps
+    down to 1e-15, where 1 - phi in floats has no digit left."""
+    from decimal import Decimal, getcontext
+
+    from navesc_drake.model.k_policy import BARRIER_DISTANCE, barrier_gap
+    from navesc_drake.model.shapes import offset_points
+
+    getcontext().prec = 50
+    ws, obs, field = _scaled_world(16.0)
+    for k in (2.0, 5.0, 8.0):
+        m = ObstacleMap(ws, obs, k)
+        exact = []
+        for o in obs:
+            for q in offset_points(o, BARRIER_DISTANCE * ws.radius, 64):
+                beta = Decimal(1)
+                for sh in m.shapes():
+                    beta *= Decimal(float(sh.beta(*q)))
+                f0 = Decimal(float(field.f0(*q)))
+                exact.append(1 - f0 / (f0 ** int(k) + beta) ** (Decimal(1) / Decimal(int(k))))
+        assert barrier_gap(m, field) == pytest.approx(float(min(exact)), rel=1e-9)
+
+
+def test_adaptive_k_stops_short_of_losing_the_barrier():
+    """f0 = 16 |p|^2 (a transform that scales f0 up, as a shadowing margin does): 1 - phi 3 mm outside the
+    discs falls by about f0 ~ 30 per unit of k, to 4e-12 at k = 6 = n + 1. The policy stops at k = 5, the
+    largest k whose gap is at least 1e-11, without that limit it takes 6, and it never lowers a k it has."""
+    from navesc_drake.model.k_policy import BARRIER_GAP, barrier_gap
+
+    ws, obs, field = _scaled_world(16.0)
+    gaps = {k: barrier_gap(ObstacleMap(ws, obs, float(k)), field) for k in range(1, 8)}
+    assert all(gaps[k + 1] < gaps[k] / 10 for k in range(1, 7))
+    assert gaps[5] >= BARRIER_GAP > gaps[6]
+    assert adaptive_k(ObstacleMap(ws, obs, 0.0), field, 0.0) == 5.0
+    assert adaptive_k(ObstacleMap(ws, obs, 0.0), field, 0.0, least_gap=0.0) == 6.0
+    assert adaptive_k(ObstacleMap(ws, obs, 7.0), field, 7.0) == 7.0
+    _, _, unit = _scaled_world(1.0)  # f0 = |p|^2: the gap at n + 1 is 7e-5, and the limit does not bind
+    assert barrier_gap(ObstacleMap(ws, obs, 6.0), unit) > 1e-5
+    assert adaptive_k(ObstacleMap(ws, obs, 0.0), unit, 0.0) == 6.0
+
+
+@pytest.mark.slow
+def test_the_shadowed_world_that_crashed_keeps_its_barrier():
+    """shadowing_worlds, 4 dB at 0.5 m, world 17: the 3-sigma margin scales f0 up about 16 times, and with k
+    raised to 8 at the second discovery 1 - phi 3 mm from the disc was 9e-16; the agent drove into it at 7.7 s.
+    With k held where the barrier is readable (5) the run is collision-free."""
+    from navesc_drake.config.sweep_spec import load_sweep
+    from navesc_drake.model.k_policy import BARRIER_GAP, barrier_gap
+
+    sweep = load_sweep("shadowing_worlds")
+    point = next(p for p in sweep.points if p["shadowing_db"] == 4.0 and p["correlation_m"] == 0.5)
+    sc = sweep.scenario(point, 17)
+    r = simulate(sc)
+    log = r.summary["map"]["discoveries"]
+    assert len(log) >= 2 and not r.summary["collided"]
+    assert r.summary["min_clearance_m"] > 0.01
+    assert barrier_gap(r.final_map, sc.make_source_field()) >= BARRIER_GAP
+    assert barrier_gap(dataclasses.replace(r.final_map, k=8.0), sc.make_source_field()) < 1e-13
 
 
 def test_the_plus_one_rule_with_the_reset_settles_where_the_check_finds_a_spurious_minimum():

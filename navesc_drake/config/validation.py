@@ -233,6 +233,9 @@ def _check_navigation(c: _Checker, sc) -> None:
         c.fail("navigation.k_policy.k_max", f"must be from 1 to {K_MAX:g}, got {k_max}")
     if k_max is not None and nav.k > k_max:
         c.fail("navigation.k", f"must be at most navigation.k_policy.k_max = {k_max}, got {nav.k:g}")
+    least = getattr(nav.k_policy, "barrier_gap", None)
+    if least is not None and not 0.0 <= least < 1.0:
+        c.fail("navigation.k_policy.barrier_gap", f"must be in [0, 1), got {least}")
 
 
 def _check_detection(c: _Checker, sc) -> None:

@@ -24,6 +24,16 @@ YAML variant of ``navigation.k_policy`` (``!Fixed {}``, ``!Increment {}``,
   removes; ``Adaptive`` does not count them (``field_minima``), nor the goal where f0 = 0 off the source
   (a plume's peak). Raising k for them flattened phi: at k = 30 with f0 > 1, phi is 1 to rounding on both
   sides of an obstacle's boundary, and the barrier is lost.
+
+  Nor does ``Adaptive`` raise k past where the barrier is lost to rounding. Near an obstacle's boundary
+  1 - phi ~ beta / (k f0^k): where f0 > 1 there (an f0 scaled up, as the 3-sigma margin of a shadowed RSSI
+  scales it by about 16) it falls geometrically with k, and the loop reads 1 - phi only to its resolution
+  (the log barrier adds delta = 1e-12 to it; phi itself is a float near 1). On one shadowed world k = 8 left
+  1 - phi = 9e-16 at 3 mm from a disc (3e-11 at k = 5), and the agent drove into it. So k stays at most the largest value at
+  which 1 - phi, 1e-3 workspace radii outside every known obstacle, is at least ``barrier_gap`` (1e-11,
+  ten times delta; ``barrier_resolved``), and never falls: a spurious minimum may then remain, and the agent
+  may stall at it, but it keeps its barrier. The f0 = |p - p_s|^2 worlds keep 1 - phi far above it there
+  at the k they need (2.7e-4 to 0.78 on the bundled maps).
 """
 
 
@@ -31,10 +41,12 @@ import dataclasses
 
 import numpy as np
 
-from .navigation import ObstacleMap, grad_phi_at, phi_at
+from .log_barrier import DELTA
+from .navigation import ObstacleMap, grad_phi_at, phi_at, phi_gap
+from .shapes import offset_points
 
-__all__ = ["Adaptive", "FIELD_MINIMUM_RADIUS", "Fixed", "GOAL_PHI", "GRID", "Increment", "KPolicy", "adaptive_k",
-           "field_minima", "local_minima"]
+__all__ = ["Adaptive", "BARRIER_DISTANCE", "BARRIER_GAP", "FIELD_MINIMUM_RADIUS", "Fixed", "GOAL_PHI", "GRID",
+           "Increment", "KPolicy", "adaptive_k", "barrier_gap", "barrier_resolved", "field_minima", "local_minima"]
 
 
 def _free(obstacle_map: ObstacleMap, p, margin: float = 0.0):
@@ -54,6 +66,10 @@ GOAL_PHI = 1e-12  # our choice: phi at or below this is the goal's (phi = 0 only
 FIELD_MINIMUM_RADIUS = 0.1  # our choice: a minimum of phi within 0.1 workspace radii of one of phi without the
 # obstacles is the field's (the obstacles move a field's minimum by less than their size)
 GRID = {2: 30, 3: 16}  # our choice: starts per axis of the search, about 700 in the disc and 2,100 in the ball
+BARRIER_GAP = 10.0 * DELTA  # our choice: the least 1 - phi by an obstacle that the loop still reads (ten
+# times the log barrier's delta), Adaptive.barrier_gap's default
+BARRIER_DISTANCE = 1e-3  # our choice: where that gap is read, in workspace radii outside each known obstacle
+BARRIER_RAYS = {2: 64, 3: 256}  # our choice: points per obstacle at which it is read
 
 
 def _descend(obstacle_map: ObstacleMap, field, p: np.ndarray, t: float, step0: float,
@@ -137,16 +153,45 @@ def _is_minimum(obstacle_map, field, q, t, d: float = 1e-6) -> bool:
                 and _norms(grad[None])[0] < 1e-6 * max(scale, 1e-300) ** 0.5 + 1e-9)
 
 
+def barrier_gap(obstacle_map: ObstacleMap, field, t: float = 0.0) -> float:
+    """The least 1 - phi at ``BARRIER_DISTANCE`` workspace radii outside each known obstacle
+    (``BARRIER_RAYS`` points on each, those in free space), in the log domain (``phi_gap``): how much of
+    the barrier the loop has to read next to an obstacle. 1 with no obstacle."""
+    ws = obstacle_map.workspace
+    n = len(ws.center)
+    gaps = [1.0]
+    for o in obstacle_map.obstacles:
+        q = offset_points(o, BARRIER_DISTANCE * ws.radius, BARRIER_RAYS.get(n, 256))
+        q = q[_free(obstacle_map, q)]
+        if len(q):
+            with np.errstate(all="ignore"):
+                gaps.append(float(np.min(phi_gap(obstacle_map, field.f0(*q.T, t=t), *q.T))))
+    return min(gaps)
+
+
+def barrier_resolved(obstacle_map: ObstacleMap, field, t: float = 0.0, least: float = BARRIER_GAP) -> bool:
+    """Whether ``barrier_gap`` is at least ``least`` (always, for ``least`` = 0)."""
+    return least <= 0.0 or barrier_gap(obstacle_map, field, t) >= least
+
+
 def adaptive_k(obstacle_map: ObstacleMap, field, k_min: float, k_max: int = 30, t: float = 0.0,
-               k_above_obstacles: bool = True) -> float:
+               k_above_obstacles: bool = True, least_gap: float = BARRIER_GAP) -> float:
     """The smallest integer k >= max(k_min, 1) whose phi has no spurious local minimum on this map but the
     field's own (``field_minima``: no k removes those) and, with ``k_above_obstacles``, k >= n + 1 for the
-    n obstacles of the map (at most k_max)."""
+    n obstacles of the map (at most k_max); but never one whose barrier is below ``least_gap``
+    (``barrier_resolved``): then the largest k below it that keeps the barrier, and never below k_min."""
+    k_now = k_min
     if k_above_obstacles:
         k_min = max(k_min, min(len(obstacle_map.obstacles) + 1, k_max))
     k = max(int(np.ceil(k_min)), 1)
     while k <= k_max:
         at_k = dataclasses.replace(obstacle_map, k=float(k))
+        if not barrier_resolved(at_k, field, t, least_gap):
+            for lower in range(k - 1, int(np.floor(k_now)), -1):  # the largest k above k_now that keeps it
+                if lower >= 1 and barrier_resolved(dataclasses.replace(obstacle_map, k=float(lower)), field, t,
+                                                   least_gap):
+                    return float(lower)
+            return float(k_now)
         if field_minima(at_k, field, local_minima(at_k, field, t), t).all():
             return float(k)
         k += 1
@@ -179,15 +224,19 @@ class Increment:
 class Adaptive:
     """The smallest k >= the current one whose phi has no spurious local minimum (the goal where phi = 0 and
     the field's own minima do not count: ``adaptive_k``) and, with ``k_above_obstacles``, k >= n + 1 for the
-    n obstacles of the map (at most ``k_max``)."""
+    n obstacles of the map (at most ``k_max``), short of where 1 - phi next to an obstacle falls below
+    ``barrier_gap``."""
 
     name = "adaptive"
     k_max: int = 30
     k_above_obstacles: bool = True
+    barrier_gap: float = BARRIER_GAP  # our choice (see BARRIER_GAP); 0 lets k rise past the barrier's loss
 
     def next_k(self, obstacle_map: ObstacleMap, field, t: float = 0.0) -> float:
-        """The smallest k >= the current one with no spurious minimum (and k >= n + 1), at most k_max."""
-        return adaptive_k(obstacle_map, field, obstacle_map.k, self.k_max, t, self.k_above_obstacles)
+        """The smallest k >= the current one with no spurious minimum (and k >= n + 1), at most k_max and
+        no higher than keeps the barrier readable (``barrier_gap``)."""
+        return adaptive_k(obstacle_map, field, obstacle_map.k, self.k_max, t, self.k_above_obstacles,
+                          self.barrier_gap)
 
 
 KPolicy = Fixed | Increment | Adaptive

@@ -234,24 +234,24 @@ def phi_value(obstacle_map: ObstacleMap, f0, *p):
     return phi_from_f0(f0, obstacle_map.beta(*p), obstacle_map.k, obstacle_map.k0_weight)
 
 
-def phi_gap(obstacle_map: ObstacleMap, f0, *p) -> float:
-    """1 - phi at one point, in floats without cancellation: 1 - phi = -expm1(-softplus(L) / k) with
-    L = log beta - k log f0. Positive on the free space even where phi itself rounds to 1
+def phi_gap(obstacle_map: ObstacleMap, f0, *p):
+    """1 - phi at the point p (floats or numpy arrays), without cancellation: 1 - phi = -expm1(-softplus(L) / k)
+    with L = log beta - k log f0. Positive on the free space even where phi itself rounds to 1
     (1 - phi < 1.1e-16, e.g. far from the source for large k), 0 on the boundary and inside obstacles."""
     k = obstacle_map.k
     _check(obstacle_map, p)
-    p, f0 = tuple(float(c) for c in p), float(f0)
-    betas = [float(sh.beta(*p)) for sh in obstacle_map.shapes()]
-    if min(betas) <= 0.0:
-        return 0.0
-    if f0 <= 0.0:
-        return 1.0
-    # log phi = -softplus(L) / k with L = log beta - k log f0 (phi = (1 + beta / f0^k)^(-1/k)),
-    # or -softplus(log beta - log(w f0)) for k = 0: no difference of two large logs
-    log_beta = math.fsum(math.log(b) for b in betas)
-    L = log_beta - (math.log(obstacle_map.k0_weight * f0) if k == 0 else k * math.log(f0))
-    softplus = L + math.log1p(math.exp(-L)) if L > 0 else math.log1p(math.exp(L))
-    return -math.expm1(-softplus / (1.0 if k == 0 else k))
+    p = tuple(np.asarray(c, dtype=float) for c in p)
+    f0 = np.asarray(f0, dtype=float)
+    betas = np.array([np.broadcast_to(np.asarray(sh.beta(*p), dtype=float), f0.shape) for sh in obstacle_map.shapes()])
+    blocked = (betas <= 0.0).any(axis=0)
+    with np.errstate(all="ignore"):
+        # log phi = -softplus(L) / k with L = log beta - k log f0 (phi = (1 + beta / f0^k)^(-1/k)),
+        # or -softplus(log beta - log(w f0)) for k = 0: no difference of two large logs
+        log_beta = np.log(np.where(betas > 0.0, betas, 1.0)).sum(axis=0)
+        L = log_beta - (np.log(obstacle_map.k0_weight * f0) if k == 0 else k * np.log(f0))
+        gap = -np.expm1(-np.logaddexp(0.0, L) / (1.0 if k == 0 else k))
+    gap = np.where(blocked, 0.0, np.where(f0 <= 0.0, 1.0, gap))
+    return float(gap) if gap.ndim == 0 else gap
 
 
 def phi_and_gradient(obstacle_map: ObstacleMap, f0, grad_f0, *p):

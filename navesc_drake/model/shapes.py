@@ -20,8 +20,8 @@ from typing import Protocol, Sequence
 
 import numpy as np
 
-__all__ = ["TOUCH", "ConvexShape", "QuadricStack", "containment_margin", "overlap_margin", "product_and_gradient",
-           "segments_meet_frame", "unit_disc_minimum"]
+__all__ = ["TOUCH", "ConvexShape", "QuadricStack", "containment_margin", "offset_points", "overlap_margin",
+           "product_and_gradient", "segments_meet_frame", "sphere_directions", "unit_disc_minimum"]
 
 # our choice: a margin (normalised beta, about 2 gap / size) at or below this is contact: well above the
 # rounding of the computation (1e-15) and far below any gap a scenario means
@@ -101,6 +101,36 @@ def ray_quadratic_roots(a, b, c):
     r2 = (-b + sq) / a
     r = np.where(r1 > 1e-12, r1, np.where(r2 > 1e-12, r2, np.inf))
     return np.where(ok, r, np.full(np.shape(b), np.inf))
+
+
+def sphere_directions(dimension: int, count: int) -> np.ndarray:
+    """``count`` unit vectors spread evenly over the circle (n = 2) or, on a Fibonacci lattice, the sphere
+    (n = 3); (count, n)."""
+    i = np.arange(count) + 0.5
+    if dimension == 2:
+        a = 2.0 * np.pi * i / count
+        return np.column_stack([np.cos(a), np.sin(a)])
+    z = 1.0 - 2.0 * i / count
+    a = np.pi * (1.0 + 5.0**0.5) * i
+    r = np.sqrt(1.0 - z * z)
+    return np.column_stack([r * np.cos(a), r * np.sin(a), z])
+
+
+def offset_points(shape: ConvexShape, distance: float, count: int) -> np.ndarray:
+    """Points at ``distance`` outside an obstacle's boundary, one per ray of ``sphere_directions`` from its
+    center, from ``beta`` and ``grad_beta`` alone (so any convex shape has them): the boundary point of each
+    ray by bisection of beta on [0, bounding_radius], moved ``distance`` along the outward normal
+    grad beta / |grad beta| (for a convex shape its distance to the shape is then ``distance``)."""
+    c = np.asarray(shape.center, dtype=float)
+    u = sphere_directions(len(c), count)
+    lo, hi = np.zeros(count), np.full(count, 1.000001 * float(shape.bounding_radius))
+    for _ in range(60):  # 2^-60 of the bounding radius
+        mid = 0.5 * (lo + hi)
+        outside = np.asarray(shape.beta(*(c + mid[:, None] * u).T), dtype=float) > 0.0
+        lo, hi = np.where(outside, lo, mid), np.where(outside, mid, hi)
+    b = c + hi[:, None] * u
+    g = np.column_stack([np.broadcast_to(np.asarray(v, dtype=float), (count,)) for v in shape.grad_beta(*b.T)])
+    return b + distance * g / np.linalg.norm(g, axis=1)[:, None]
 
 
 def product_and_gradient(shapes: Sequence[ConvexShape], *p):
