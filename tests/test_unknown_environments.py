@@ -130,6 +130,26 @@ def test_offset_points_lie_at_the_distance_outside_the_shape(shape):
         np.testing.assert_allclose(o.signed_distance(*q.T), d, rtol=1e-6, atol=1e-9)
 
 
+@pytest.mark.parametrize("n", [2, 3])
+def test_a_thin_shapes_least_gap_is_found_at_its_tips(n):
+    """The rays are even in the shape's frame and include its axes: on an ellipse of aspect 20 (an ellipsoid
+    of 16) the least 1 - phi from the default rays is the one from 100 times as many. Rays even in angle
+    miss the tips, where |grad beta| and with it the gap is least: 64 of them read a gap 52 times too large."""
+    from navesc_drake.model.ellipse import EllipseObstacle
+    from navesc_drake.model.ellipsoid import EllipsoidObstacle
+    from navesc_drake.model.k_policy import BARRIER_RAYS, barrier_gap
+    from navesc_drake.model.navigation import phi_gap
+    from navesc_drake.model.shapes import offset_points
+
+    o = (EllipseObstacle((1.0, 0.5), (1.0, 0.05), 0.4) if n == 2
+         else EllipsoidObstacle((1.0, 0.5, 0.2), (0.8, 0.1, 0.05), (0.3, -0.2, 0.5)))
+    m = ObstacleMap(DiscWorkspace((0.0,) * n, 3.0), (o,), 5.0)
+    field = SourceField((16.0,) * n, (0.0,) * n)
+    q = offset_points(o, 3e-3, 100 * BARRIER_RAYS[n])
+    dense = phi_gap(m, field.f0(*q.T), *q.T).min()
+    assert barrier_gap(m, field) == pytest.approx(dense, rel=1e-6)
+
+
 def test_the_barrier_gap_is_one_minus_phi_in_50_digits():
     """barrier_gap against 1 - f0 / (f0^k + beta)^(1/k) in 50-digit decimals at the same points, for gaps
     down to 1e-15, where 1 - phi in floats has no digit left."""
@@ -156,8 +176,8 @@ def test_the_barrier_gap_is_one_minus_phi_in_50_digits():
 def test_adaptive_k_stops_short_of_losing_the_barrier():
     """f0 = 16 |p|^2 (a transform that scales f0 up, as a shadowing margin does): 1 - phi 3 mm outside the
     discs falls by about f0 ~ 30 per unit of k, to 4e-12 at k = 6 = n + 1. The policy stops at k = 5, the
-    largest k whose gap is at least 1e-11, without that limit it takes 6, and it never lowers a k it has."""
-    from navesc_drake.model.k_policy import BARRIER_GAP, barrier_gap
+    largest k whose gap is at least 1e-11; without that limit it takes 6."""
+    from navesc_drake.model.k_policy import BARRIER_GAP, Adaptive, barrier_gap
 
     ws, obs, field = _scaled_world(16.0)
     gaps = {k: barrier_gap(ObstacleMap(ws, obs, float(k)), field) for k in range(1, 8)}
@@ -165,7 +185,12 @@ def test_adaptive_k_stops_short_of_losing_the_barrier():
     assert gaps[5] >= BARRIER_GAP > gaps[6]
     assert adaptive_k(ObstacleMap(ws, obs, 0.0), field, 0.0) == 5.0
     assert adaptive_k(ObstacleMap(ws, obs, 0.0), field, 0.0, least_gap=0.0) == 6.0
-    assert adaptive_k(ObstacleMap(ws, obs, 7.0), field, 7.0) == 7.0
+    assert Adaptive().next_k(ObstacleMap(ws, obs, 0.0), field) == 5.0  # the policy passes its barrier_gap
+    assert Adaptive(barrier_gap=0.0).next_k(ObstacleMap(ws, obs, 0.0), field) == 6.0
+    # a k that the new map has taken the barrier from comes down to 5; one that keeps it (5.5: 3.5e-11) stays
+    assert adaptive_k(ObstacleMap(ws, obs, 7.0), field, 7.0) == 5.0
+    assert adaptive_k(ObstacleMap(ws, obs, 5.5), field, 5.5) == 5.5
+    assert adaptive_k(ObstacleMap(ws, obs, 7.0), field, 7.0, least_gap=0.0) == 7.0
     _, _, unit = _scaled_world(1.0)  # f0 = |p|^2: the gap at n + 1 is 7e-5, and the limit does not bind
     assert barrier_gap(ObstacleMap(ws, obs, 6.0), unit) > 1e-5
     assert adaptive_k(ObstacleMap(ws, obs, 0.0), unit, 0.0) == 6.0

@@ -1,6 +1,6 @@
 """How the order k of the navigation function changes when the map grows: one type per policy, each a
-YAML variant of ``navigation.k_policy`` (``!Fixed {}``, ``!Increment {}``,
-``!Adaptive {k_max: 30, k_above_obstacles: true}``) with one method, ``next_k(new_map, field, t)``.
+YAML variant of ``navigation.k_policy`` (``!Fixed {}``, ``!Increment {}``, ``!Adaptive {k_max: 30,
+k_above_obstacles: true, barrier_gap: 1e-11}``) with one method, ``next_k(new_map, field, t)``.
 
 * ``Fixed``: k stays.
 * ``Increment``: the paper's rule, k + 1 at every discovery (from k = 0 in an unknown world).
@@ -25,15 +25,19 @@ YAML variant of ``navigation.k_policy`` (``!Fixed {}``, ``!Increment {}``,
   (a plume's peak). Raising k for them flattened phi: at k = 30 with f0 > 1, phi is 1 to rounding on both
   sides of an obstacle's boundary, and the barrier is lost.
 
-  Nor does ``Adaptive`` raise k past where the barrier is lost to rounding. Near an obstacle's boundary
+  Nor does ``Adaptive`` keep a k at which the barrier is lost to rounding. Near an obstacle's boundary
   1 - phi ~ beta / (k f0^k): where f0 > 1 there (an f0 scaled up, as the 3-sigma margin of a shadowed RSSI
   scales it by about 16) it falls geometrically with k, and the loop reads 1 - phi only to its resolution
-  (the log barrier adds delta = 1e-12 to it; phi itself is a float near 1). On one shadowed world k = 8 left
-  1 - phi = 9e-16 at 3 mm from a disc (3e-11 at k = 5), and the agent drove into it. So k stays at most the largest value at
-  which 1 - phi, 1e-3 workspace radii outside every known obstacle, is at least ``barrier_gap`` (1e-11,
-  ten times delta; ``barrier_resolved``), and never falls: a spurious minimum may then remain, and the agent
-  may stall at it, but it keeps its barrier. The f0 = |p - p_s|^2 worlds keep 1 - phi far above it there
-  at the k they need (2.7e-4 to 0.78 on the bundled maps).
+  (the log barrier adds delta = 1e-12 to it; phi itself is a float near 1). On one shadowed world k = 8
+  left 1 - phi = 9e-16 at 3 mm from a disc (3e-11 at k = 5), and the agent drove into it. So k is at most
+  the largest value at which 1 - phi, 1e-3 workspace radii outside every known obstacle, is at least
+  ``barrier_gap`` (1e-11, ten times delta; ``barrier_resolved``), lower than the current k if a discovery
+  has taken the barrier from it: a spurious minimum may then remain, and the agent may stall at it, but it
+  keeps its barrier by the obstacles (the workspace's wall is not checked: there the pull to the source and
+  the wall's push both point inwards). Quadratic f0 keep 1 - phi far above the level there at the k they
+  need (1e-6 to 0.78 on the bundled maps). A gap below it is no collision by itself: particle_plume's
+  fixed k = 6 leaves 4e-18 by an obstacle upwind of the source, where the inverted plume is f0 = 730, and
+  its agent, which starts downwind, never goes there.
 """
 
 
@@ -69,7 +73,7 @@ GRID = {2: 30, 3: 16}  # our choice: starts per axis of the search, about 700 in
 BARRIER_GAP = 10.0 * DELTA  # our choice: the least 1 - phi by an obstacle that the loop still reads (ten
 # times the log barrier's delta), Adaptive.barrier_gap's default
 BARRIER_DISTANCE = 1e-3  # our choice: where that gap is read, in workspace radii outside each known obstacle
-BARRIER_RAYS = {2: 64, 3: 256}  # our choice: points per obstacle at which it is read
+BARRIER_RAYS = {2: 64, 3: 256}  # our choice: rays per obstacle at which it is read (and 2n along its axes)
 
 
 def _descend(obstacle_map: ObstacleMap, field, p: np.ndarray, t: float, step0: float,
@@ -161,7 +165,7 @@ def barrier_gap(obstacle_map: ObstacleMap, field, t: float = 0.0) -> float:
     n = len(ws.center)
     gaps = [1.0]
     for o in obstacle_map.obstacles:
-        q = offset_points(o, BARRIER_DISTANCE * ws.radius, BARRIER_RAYS.get(n, 256))
+        q = offset_points(o, BARRIER_DISTANCE * ws.radius, BARRIER_RAYS[n])
         q = q[_free(obstacle_map, q)]
         if len(q):
             with np.errstate(all="ignore"):
@@ -179,7 +183,9 @@ def adaptive_k(obstacle_map: ObstacleMap, field, k_min: float, k_max: int = 30, 
     """The smallest integer k >= max(k_min, 1) whose phi has no spurious local minimum on this map but the
     field's own (``field_minima``: no k removes those) and, with ``k_above_obstacles``, k >= n + 1 for the
     n obstacles of the map (at most k_max); but never one whose barrier is below ``least_gap``
-    (``barrier_resolved``): then the largest k below it that keeps the barrier, and never below k_min."""
+    (``barrier_resolved``). Then the largest k below the first such one that keeps the barrier: k_min (the
+    current k) itself if it does, a lower k if the new map has taken the barrier from the current one, and
+    k_min if no k >= 1 keeps it."""
     k_now = k_min
     if k_above_obstacles:
         k_min = max(k_min, min(len(obstacle_map.obstacles) + 1, k_max))
@@ -187,10 +193,11 @@ def adaptive_k(obstacle_map: ObstacleMap, field, k_min: float, k_max: int = 30, 
     while k <= k_max:
         at_k = dataclasses.replace(obstacle_map, k=float(k))
         if not barrier_resolved(at_k, field, t, least_gap):
-            for lower in range(k - 1, int(np.floor(k_now)), -1):  # the largest k above k_now that keeps it
-                if lower >= 1 and barrier_resolved(dataclasses.replace(obstacle_map, k=float(lower)), field, t,
-                                                   least_gap):
-                    return float(lower)
+            lower = sorted({float(j) for j in range(1, k)} | ({float(k_now)} if 0 < k_now < k else set()),
+                           reverse=True)
+            for j in lower:
+                if barrier_resolved(dataclasses.replace(obstacle_map, k=j), field, t, least_gap):
+                    return j
             return float(k_now)
         if field_minima(at_k, field, local_minima(at_k, field, t), t).all():
             return float(k)

@@ -240,9 +240,10 @@ def phi_gap(obstacle_map: ObstacleMap, f0, *p):
     (1 - phi < 1.1e-16, e.g. far from the source for large k), 0 on the boundary and inside obstacles."""
     k = obstacle_map.k
     _check(obstacle_map, p)
-    p = tuple(np.asarray(c, dtype=float) for c in p)
-    f0 = np.asarray(f0, dtype=float)
-    betas = np.array([np.broadcast_to(np.asarray(sh.beta(*p), dtype=float), f0.shape) for sh in obstacle_map.shapes()])
+    shape = np.broadcast_shapes(np.shape(f0), *(np.shape(c) for c in p))
+    p = tuple(np.broadcast_to(np.asarray(c, dtype=float), shape) for c in p)
+    f0 = np.broadcast_to(np.asarray(f0, dtype=float), shape)
+    betas = np.array([np.broadcast_to(np.asarray(sh.beta(*p), dtype=float), shape) for sh in obstacle_map.shapes()])
     blocked = (betas <= 0.0).any(axis=0)
     with np.errstate(all="ignore"):
         # log phi = -softplus(L) / k with L = log beta - k log f0 (phi = (1 + beta / f0^k)^(-1/k)),

@@ -20,8 +20,9 @@ from typing import Protocol, Sequence
 
 import numpy as np
 
-__all__ = ["TOUCH", "ConvexShape", "QuadricStack", "containment_margin", "offset_points", "overlap_margin",
-           "product_and_gradient", "segments_meet_frame", "sphere_directions", "unit_disc_minimum"]
+__all__ = ["OFFSET_BISECTIONS", "OFFSET_BRACKET", "TOUCH", "ConvexShape", "QuadricStack", "containment_margin",
+           "offset_points", "overlap_margin", "product_and_gradient", "segments_meet_frame", "sphere_directions",
+           "unit_disc_minimum"]
 
 # our choice: a margin (normalised beta, about 2 gap / size) at or below this is contact: well above the
 # rounding of the computation (1e-15) and far below any gap a scenario means
@@ -116,20 +117,29 @@ def sphere_directions(dimension: int, count: int) -> np.ndarray:
     return np.column_stack([r * np.cos(a), r * np.sin(a), z])
 
 
+OFFSET_BISECTIONS = 60  # our choice: halvings of the bracket [0, bounding_radius], to 2^-60 of it
+OFFSET_BRACKET = 1.000001  # our choice: the bracket's outer end, just beyond the bounding radius (beta > 0)
+
+
 def offset_points(shape: ConvexShape, distance: float, count: int) -> np.ndarray:
-    """Points at ``distance`` outside an obstacle's boundary, one per ray of ``sphere_directions`` from its
-    center, from ``beta`` and ``grad_beta`` alone (so any convex shape has them): the boundary point of each
-    ray by bisection of beta on [0, bounding_radius], moved ``distance`` along the outward normal
+    """Points at ``distance`` outside an obstacle's boundary, from ``beta`` and ``grad_beta`` alone (so any
+    convex shape has them), (count + 2n, n). The rays leave the shape's center along L u / |L u| for
+    ``count`` directions u of ``sphere_directions`` and the 2n directions +-e_i, with L of the shape's
+    ``frame``: even in the frame's parameter rather than in angle, so a thin shape's tips are sampled as
+    densely as its flanks, and each tip of its principal axes once exactly. The boundary point of each ray
+    is found by bisection of beta on [0, bounding_radius], and moved ``distance`` along the outward normal
     grad beta / |grad beta| (for a convex shape its distance to the shape is then ``distance``)."""
     c = np.asarray(shape.center, dtype=float)
-    u = sphere_directions(len(c), count)
-    lo, hi = np.zeros(count), np.full(count, 1.000001 * float(shape.bounding_radius))
-    for _ in range(60):  # 2^-60 of the bounding radius
+    n = len(c)
+    u = np.vstack([sphere_directions(n, count), np.eye(n), -np.eye(n)]) @ np.asarray(shape.frame()[1], dtype=float).T
+    u /= np.linalg.norm(u, axis=1)[:, None]
+    lo, hi = np.zeros(len(u)), np.full(len(u), OFFSET_BRACKET * float(shape.bounding_radius))
+    for _ in range(OFFSET_BISECTIONS):
         mid = 0.5 * (lo + hi)
         outside = np.asarray(shape.beta(*(c + mid[:, None] * u).T), dtype=float) > 0.0
         lo, hi = np.where(outside, lo, mid), np.where(outside, mid, hi)
     b = c + hi[:, None] * u
-    g = np.column_stack([np.broadcast_to(np.asarray(v, dtype=float), (count,)) for v in shape.grad_beta(*b.T)])
+    g = np.column_stack([np.broadcast_to(np.asarray(v, dtype=float), (len(u),)) for v in shape.grad_beta(*b.T)])
     return b + distance * g / np.linalg.norm(g, axis=1)[:, None]
 
 
