@@ -175,7 +175,7 @@ def test_the_barrier_gap_is_one_minus_phi_in_50_digits():
 
 def test_adaptive_k_stops_short_of_losing_the_barrier():
     """f0 = 16 |p|^2 (a transform that scales f0 up, as a shadowing margin does): 1 - phi 3 mm outside the
-    discs falls by about f0 ~ 30 per unit of k, to 4e-12 at k = 6 = n + 1. The policy stops at k = 5, the
+    discs falls by about f0 ~ 100 per unit of k, to 3.3e-12 at k = 6 = n + 1. The policy stops at k = 5, the
     largest k whose gap is at least 1e-11; without that limit it takes 6."""
     from navesc_drake.model.k_policy import BARRIER_GAP, Adaptive, barrier_gap
 
@@ -191,7 +191,7 @@ def test_adaptive_k_stops_short_of_losing_the_barrier():
     assert adaptive_k(ObstacleMap(ws, obs, 7.0), field, 7.0) == 5.0
     assert adaptive_k(ObstacleMap(ws, obs, 5.5), field, 5.5) == 5.5
     assert adaptive_k(ObstacleMap(ws, obs, 7.0), field, 7.0, least_gap=0.0) == 7.0
-    _, _, unit = _scaled_world(1.0)  # f0 = |p|^2: the gap at n + 1 is 7e-5, and the limit does not bind
+    _, _, unit = _scaled_world(1.0)  # f0 = |p|^2: the gap at n + 1 is 5.5e-5, and the limit does not bind
     assert barrier_gap(ObstacleMap(ws, obs, 6.0), unit) > 1e-5
     assert adaptive_k(ObstacleMap(ws, obs, 0.0), unit, 0.0) == 6.0
 

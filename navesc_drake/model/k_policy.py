@@ -5,7 +5,7 @@ k_above_obstacles: true, barrier_gap: 1e-11}``) with one method, ``next_k(new_ma
 * ``Fixed``: k stays.
 * ``Increment``: the paper's rule, k + 1 at every discovery (from k = 0 in an unknown world).
 * ``Adaptive``: the smallest k, not below the current one, for which phi on the current map has no local
-  minimum other than the source. A Rimon-Koditschek function is a navigation function for k large enough,
+  minimum other than the source (and short of losing the barrier to rounding; see below). A Rimon-Koditschek function is a navigation function for k large enough,
   but "large enough" depends on the map; the paper's +1 rule can fall short (in the bundled omni world,
   k = 3 after three discoveries leaves a spurious minimum that k = 4 removes). Its check uses the true
   source potential, which the agent itself would not have.
@@ -232,7 +232,7 @@ class Adaptive:
     """The smallest k >= the current one whose phi has no spurious local minimum (the goal where phi = 0 and
     the field's own minima do not count: ``adaptive_k``) and, with ``k_above_obstacles``, k >= n + 1 for the
     n obstacles of the map (at most ``k_max``), short of where 1 - phi next to an obstacle falls below
-    ``barrier_gap``."""
+    ``barrier_gap``, and below the current k where the new map has taken the barrier from it."""
 
     name = "adaptive"
     k_max: int = 30
@@ -241,7 +241,7 @@ class Adaptive:
 
     def next_k(self, obstacle_map: ObstacleMap, field, t: float = 0.0) -> float:
         """The smallest k >= the current one with no spurious minimum (and k >= n + 1), at most k_max and
-        no higher than keeps the barrier readable (``barrier_gap``)."""
+        no higher than keeps the barrier readable (``barrier_gap``), lower if the current k does not."""
         return adaptive_k(obstacle_map, field, obstacle_map.k, self.k_max, t, self.k_above_obstacles,
                           self.barrier_gap)
 
