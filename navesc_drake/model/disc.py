@@ -13,10 +13,11 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import types
 
 import numpy as np
 
-from .shapes import ray_quadratic_roots
+from .shapes import ray_quadratic_roots, segment_nearest
 
 __all__ = ["DiscObstacle", "DiscWorkspace"]
 
@@ -46,81 +47,78 @@ def _check_point(center, p) -> None:
         raise ValueError(f"a point of {len(p)} coordinates for a shape in R^{len(center)}")
 
 
-def _segment_distance(center, radius, starts, ends) -> np.ndarray:
-    """Distance from each closed segment [starts[i], ends[i]] (N x n each) to the ball (0 where it meets it)."""
-    c = np.asarray(center, dtype=float)
-    n = len(c)
-    a = np.asarray(starts, dtype=float).reshape(-1, n) - c
-    v = np.asarray(ends, dtype=float).reshape(-1, n) - c - a
-    vv = np.sum(v * v, axis=1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        s = np.clip(np.where(vv > 0, -np.sum(a * v, axis=1) / vv, 0.0), 0.0, 1.0)
-    nearest = a + s[:, None] * v
-    norm = np.hypot(nearest[:, 0], nearest[:, 1]) if n == 2 else np.linalg.norm(nearest, axis=1)
-    return np.maximum(norm - radius, 0.0)
-
-
-def _circle(center, radius, n: int) -> np.ndarray:
-    s = np.linspace(0.0, 2.0 * np.pi, n)
-    return np.column_stack([center[0] + radius * np.cos(s), center[1] + radius * np.sin(s)])
-
-
-def _disc_rays(center, radius, origin, directions) -> np.ndarray:
-    o = np.asarray(origin, dtype=float) - np.asarray(center, dtype=float)
-    d = np.asarray(directions, dtype=float)
-    return ray_quadratic_roots(np.ones(len(d)), d @ o, np.full(len(d), o @ o - radius * radius))
+# the maths of one pose in plain floats (a witness function's per-step call), beside numpy's for arrays
+_FLOATS = types.SimpleNamespace(cos=math.cos, sin=math.sin, hypot=math.hypot, maximum=max, minimum=min)
 
 
 @dataclasses.dataclass(frozen=True)
-class DiscWorkspace:
-    """The workspace X = {p : |p - c| <= R} in R^n; beta_0(p) = R^2 - |p - c|^2."""
+class _Ball:
+    """What the ball workspace and a ball obstacle share: their beta is SIGN (|p - c|^2 - r^2), SIGN = -1 for
+    the workspace (positive inside), +1 for an obstacle (positive outside)."""
 
     center: tuple
     radius: float
+
+    SIGN = 1.0
 
     @property
     def dimension(self) -> int:
         return len(self.center)
 
-    def beta(self, *p):
-        return self.radius**2 - _squared_distance(self.center, p)
-
     def quadric(self):
-        """beta_0 = r^2 - |p - c|^2 as the planar quadric (c, (-1, 0, -1), -r^2); None in space."""
-        return (self.center, (-1.0, 0.0, -1.0), -self.radius**2) if self.dimension == 2 else None
+        """beta = SIGN (|p - c|^2 - r^2) as the planar quadric (c, (SIGN, 0, SIGN), SIGN r^2); None in space."""
+        return (self.center, (self.SIGN, 0.0, self.SIGN), self.SIGN * self.radius**2) if self.dimension == 2 else None
 
     def grad_beta(self, *p):
-        return tuple(-2.0 * (pi - ci) for pi, ci in zip(p, self.center))
+        """grad beta = 2 SIGN (p - c)."""
+        k = 2.0 * self.SIGN
+        return tuple(k * (pi - ci) for pi, ci in zip(p, self.center))
+
+    def ray_distances(self, origin, directions) -> np.ndarray:
+        """Distance along each unit direction from ``origin`` to the sphere |p - c| = r (for the workspace,
+        from inside to the wall)."""
+        o = np.asarray(origin, dtype=float) - np.asarray(self.center, dtype=float)
+        d = np.asarray(directions, dtype=float)
+        return ray_quadratic_roots(np.ones(len(d)), d @ o, np.full(len(d), o @ o - self.radius * self.radius))
+
+    def outline(self, n: int = 200) -> np.ndarray:
+        s = np.linspace(0.0, 2.0 * np.pi, n)
+        return np.column_stack([self.center[0] + self.radius * np.cos(s), self.center[1] + self.radius * np.sin(s)])
+
+    def rectangle_clearance(self, x, y, theta, half_length: float, half_width: float) -> np.ndarray:
+        """Signed clearance of the rectangle centred at (x, y), turned by theta (``_rectangle`` in numpy)."""
+        return self._rectangle(np, x, y, theta, half_length, half_width)
+
+    def rectangle_clearance_at(self, x: float, y: float, theta: float, half_length: float,
+                               half_width: float) -> float:
+        """``rectangle_clearance`` for one pose in plain floats (a witness function's per-step call)."""
+        return self._rectangle(_FLOATS, x, y, theta, half_length, half_width)
+
+
+@dataclasses.dataclass(frozen=True)
+class DiscWorkspace(_Ball):
+    """The workspace X = {p : |p - c| <= R} in R^n; beta_0(p) = R^2 - |p - c|^2."""
+
+    SIGN = -1.0
+
+    def beta(self, *p):
+        return self.radius**2 - _squared_distance(self.center, p)
 
     def signed_distance(self, *p):
         _check_point(self.center, p)
         return self.radius - _distance(self.center, p)
 
     def outline(self, n: int = 400) -> np.ndarray:
-        return _circle(self.center, self.radius, n)
+        return super().outline(n)
 
-    def ray_distances(self, origin, directions) -> np.ndarray:
-        """Distance from ``origin`` (inside) along each unit direction to the wall."""
-        return _disc_rays(self.center, self.radius, origin, directions)
-
-    def rectangle_clearance(self, x, y, theta, half_length: float, half_width: float) -> np.ndarray:
-        """R minus the farthest corner's distance to the centre: exact for a rectangle inside a disc."""
-        c, s = np.cos(theta), np.sin(theta)
-        far = np.zeros_like(np.asarray(x, dtype=float))
-        for sx, sy in ((1, 1), (1, -1), (-1, 1), (-1, -1)):
-            px = x + c * sx * half_length - s * sy * half_width - self.center[0]
-            py = y + s * sx * half_length + c * sy * half_width - self.center[1]
-            far = np.maximum(far, np.hypot(px, py))
-        return self.radius - far
-
-    def rectangle_clearance_at(self, x: float, y: float, theta: float, half_length: float,
-                               half_width: float) -> float:
-        """``rectangle_clearance`` for one pose in plain floats (a witness function's per-step call)."""
-        c, s = math.cos(theta), math.sin(theta)
+    def _rectangle(self, m, x, y, theta, half_length: float, half_width: float):
+        """R minus the farthest corner's distance to the centre: exact for a rectangle inside a disc (m: the
+        maths, numpy or plain floats)."""
+        c, s = m.cos(theta), m.sin(theta)
         far = 0.0
         for sx, sy in ((1, 1), (1, -1), (-1, 1), (-1, -1)):
-            far = max(far, math.hypot(x + c * sx * half_length - s * sy * half_width - self.center[0],
-                                      y + s * sx * half_length + c * sy * half_width - self.center[1]))
+            far = m.maximum(far, m.hypot(x + c * sx * half_length - s * sy * half_width - self.center[0],
+                                         y + s * sx * half_length + c * sy * half_width - self.center[1]))
         return self.radius - far
 
     def distance_at(self, *p: float) -> float:
@@ -129,29 +127,16 @@ class DiscWorkspace:
 
 
 @dataclasses.dataclass(frozen=True)
-class DiscObstacle:
+class DiscObstacle(_Ball):
     """The open ball O_i = {p : |p - c_i| < r_i} in R^n (a disc, or a sphere); beta_i(p) = |p - c_i|^2 - r_i^2.
 
     ``known`` says whether the agent knows the obstacle from the start (the paper's set K).
     """
 
-    center: tuple
-    radius: float
     known: bool = True
-
-    @property
-    def dimension(self) -> int:
-        return len(self.center)
 
     def beta(self, *p):
         return _squared_distance(self.center, p) - self.radius**2
-
-    def quadric(self):
-        """beta = |p - c|^2 - r^2 as the planar quadric (c, (1, 0, 1), r^2); None in space."""
-        return (self.center, (1.0, 0.0, 1.0), self.radius**2) if self.dimension == 2 else None
-
-    def grad_beta(self, *p):
-        return tuple(2.0 * (pi - ci) for pi, ci in zip(p, self.center))
 
     @property
     def bounding_radius(self) -> float:
@@ -173,9 +158,6 @@ class DiscObstacle:
         """``signed_distance`` for one point in plain floats."""
         return _float_distance(p, self.center) - self.radius
 
-    def outline(self, n: int = 200) -> np.ndarray:
-        return _circle(self.center, self.radius, n)
-
     def frame(self) -> tuple[np.ndarray, np.ndarray]:
         """(c, r I): the closed ball is {c + r u : |u| <= 1}."""
         return np.asarray(self.center, dtype=float), self.radius * np.eye(self.dimension)
@@ -183,16 +165,11 @@ class DiscObstacle:
     def segment_distance(self, starts, ends) -> np.ndarray:
         """Distance from each closed segment [starts[i], ends[i]] (N x n each) to the ball (exact; 0 where the
         segment meets it): the distance from the centre to the segment's nearest point, less the radius."""
-        if self.dimension != 2:
-            return _segment_distance(self.center, self.radius, starts, ends)
         c = np.asarray(self.center, dtype=float)
-        a = np.asarray(starts, dtype=float).reshape(-1, 2) - c
-        v = np.asarray(ends, dtype=float).reshape(-1, 2) - c - a
-        vv = np.sum(v * v, axis=1)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            s = np.clip(np.where(vv > 0, -np.sum(a * v, axis=1) / vv, 0.0), 0.0, 1.0)
-        nearest = a + s[:, None] * v
-        return np.maximum(np.hypot(nearest[:, 0], nearest[:, 1]) - self.radius, 0.0)
+        nearest = segment_nearest(np.asarray(starts, dtype=float).reshape(-1, self.dimension) - c,
+                                  np.asarray(ends, dtype=float).reshape(-1, self.dimension) - c)
+        norm = np.hypot(nearest[:, 0], nearest[:, 1]) if self.dimension == 2 else np.linalg.norm(nearest, axis=1)
+        return np.maximum(norm - self.radius, 0.0)
 
     def segments_meet(self, starts, ends) -> np.ndarray:
         """Whether each closed segment meets the closed disc: ``segment_distance`` is 0."""
@@ -202,26 +179,14 @@ class DiscObstacle:
         """The disc of radius r + margin (exact)."""
         return self if margin == 0.0 else dataclasses.replace(self, radius=self.radius + margin)
 
-    def ray_distances(self, origin, directions) -> np.ndarray:
-        return _disc_rays(self.center, self.radius, origin, directions)
-
-    def rectangle_clearance(self, x, y, theta, half_length: float, half_width: float) -> np.ndarray:
-        """Distance from the disc's centre to the rectangle, minus the radius (exact)."""
-        c, s = np.cos(theta), np.sin(theta)
+    def _rectangle(self, m, x, y, theta, half_length: float, half_width: float):
+        """Distance from the disc's centre to the rectangle, minus the radius (exact; m: the maths, numpy or
+        plain floats)."""
+        c, s = m.cos(theta), m.sin(theta)
         dx, dy = self.center[0] - x, self.center[1] - y
         u, v = c * dx + s * dy, -s * dx + c * dy  # the disc centre in the body frame
-        qx, qy = np.abs(u) - half_length, np.abs(v) - half_width
-        outside = np.hypot(np.maximum(qx, 0), np.maximum(qy, 0))
-        inside = np.minimum(np.maximum(qx, qy), 0)
-        return outside + inside - self.radius
-
-    def rectangle_clearance_at(self, x: float, y: float, theta: float, half_length: float,
-                               half_width: float) -> float:
-        """``rectangle_clearance`` for one pose in plain floats."""
-        c, s = math.cos(theta), math.sin(theta)
-        dx, dy = self.center[0] - x, self.center[1] - y
-        qx, qy = abs(c * dx + s * dy) - half_length, abs(-s * dx + c * dy) - half_width
-        return math.hypot(max(qx, 0.0), max(qy, 0.0)) + min(max(qx, qy), 0.0) - self.radius
+        qx, qy = abs(u) - half_length, abs(v) - half_width
+        return m.hypot(m.maximum(qx, 0.0), m.maximum(qy, 0.0)) + m.minimum(m.maximum(qx, qy), 0.0) - self.radius
 
     def same_as(self, other, tolerance: float) -> bool:
         if type(other) is not type(self) or other.dimension != self.dimension:

@@ -21,8 +21,8 @@ from typing import Protocol, Sequence
 import numpy as np
 
 __all__ = ["OFFSET_BISECTIONS", "OFFSET_BRACKET", "TOUCH", "ConvexShape", "QuadricStack", "containment_margin",
-           "offset_points", "overlap_margin", "product_and_gradient", "segments_meet_frame", "sphere_directions",
-           "unit_disc_minimum"]
+           "offset_points", "overlap_margin", "product_and_gradient", "segment_nearest", "segments_meet_frame",
+           "sphere_directions", "unit_disc_minimum"]
 
 # our choice: a margin (normalised beta, about 2 gap / size) at or below this is contact: well above the
 # rounding of the computation (1e-15) and far below any gap a scenario means
@@ -281,11 +281,16 @@ def segments_meet_frame(center, L, starts, ends) -> np.ndarray:
     frame u = L^(-1) (p - center) the segment's nearest point to the origin is at most 1 away (exact)."""
     inv = np.linalg.inv(np.asarray(L, dtype=float))
     n = len(inv)
-    a = (np.asarray(starts, dtype=float).reshape(-1, n) - center) @ inv.T
-    b = (np.asarray(ends, dtype=float).reshape(-1, n) - center) @ inv.T
+    nearest = segment_nearest((np.asarray(starts, dtype=float).reshape(-1, n) - center) @ inv.T,
+                              (np.asarray(ends, dtype=float).reshape(-1, n) - center) @ inv.T)
+    return np.sum(nearest * nearest, axis=1) <= 1.0
+
+
+def segment_nearest(a, b) -> np.ndarray:
+    """The point of each closed segment [a[i], b[i]] (N x n each) nearest to the origin: a + s (b - a) with
+    s = -a . (b - a) / |b - a|^2 clipped to [0, 1] (s = 0 for a segment of one point)."""
     v = b - a
     vv = np.sum(v * v, axis=1)
     with np.errstate(divide="ignore", invalid="ignore"):
         s = np.clip(np.where(vv > 0, -np.sum(a * v, axis=1) / vv, 0.0), 0.0, 1.0)
-    nearest = a + s[:, None] * v
-    return np.sum(nearest * nearest, axis=1) <= 1.0
+    return a + s[:, None] * v
