@@ -26,6 +26,7 @@ import numpy as np
 from ..model.navigation import phi_at
 from ..sim.simulation import simulate_side_by_side
 from .floquet import floquet_analysis
+from .linearization import _central_jacobian
 
 __all__ = ["demodulation_equilibrium", "deviation_scaling", "fit_loglog_slope", "residual_neighbourhood"]
 
@@ -88,8 +89,7 @@ def demodulation_equilibrium(scenario, n: int = 256, iterations: int = 20) -> np
     d = 1e-6
     for _ in range(iterations):
         r = g(p)
-        Jm = np.column_stack([(g(p + d * e) - g(p - d * e)) / (2 * d) for e in np.eye(2)])
-        step = np.linalg.solve(Jm, r)
+        step = np.linalg.solve(_central_jacobian(g, p, d), r)
         p = p - step
         if np.linalg.norm(step) < 1e-15:
             break

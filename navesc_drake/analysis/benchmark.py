@@ -80,17 +80,26 @@ def reference_final(scenario, duration: float) -> np.ndarray:
     return sol.y[:2, -1]
 
 
-def run_scipy(scenario, duration: float, method: str, rtol: float, repeats: int) -> dict:
-    """One scipy method at one rtol: the best wall time of ``repeats`` solves, its evaluations and final p_hat."""
+def _best_of(repeats: int, run):
+    """(the shortest wall time of ``repeats`` calls of ``run()``, the last call's result)."""
+    best, out = math.inf, None
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        out = run()
+        best = min(best, time.perf_counter() - t0)
+    return best, out
+
+
+def run_scipy(scenario, duration: float, method: str, rtol: float, repeats: int, t_eval=None) -> dict:
+    """One scipy method at one rtol: the best wall time of ``repeats`` solves, its evaluations, final p_hat
+    and samples (the solution returned at ``t_eval``, if given, else at its steps)."""
     from scipy.integrate import solve_ivp
 
     rhs, y0 = scipy_problem(scenario)
-    best, sol = math.inf, None
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        sol = solve_ivp(rhs, (0.0, duration), y0, method=method, rtol=rtol, atol=rtol * 1e-3)
-        best = min(best, time.perf_counter() - t0)
-    return {"wall_s": best, "setup_s": 0.0, "evaluations": int(sol.nfev), "p_hat": sol.y[:2, -1]}
+    best, sol = _best_of(repeats, lambda: solve_ivp(rhs, (0.0, duration), y0, method=method, rtol=rtol,
+                                                    atol=rtol * 1e-3, t_eval=t_eval))
+    return {"wall_s": best, "setup_s": 0.0, "evaluations": int(sol.nfev), "p_hat": sol.y[:2, -1],
+            "samples": int(len(sol.t))}
 
 
 # -- the project's paths -----------------------------------------------------------------------------------
@@ -277,28 +286,16 @@ def _simulate_row(base, duration, config, ref, repeats) -> dict:
     from ..sim.simulation import simulate
 
     sc = dataclasses.replace(base, simulator=config)
-    best, result = math.inf, None
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        result = simulate(sc, duration=duration)
-        best = min(best, time.perf_counter() - t0)
+    best, result = _best_of(repeats, lambda: simulate(sc, duration=duration))
     run = result.summary["run"]
     return {"wall_s": best, "evaluations": run["derivative_evaluations"], "samples": int(len(result.t)),
             "error_m": float(np.hypot(*(result.p_hat[-1] - ref)))}
 
 
 def _scipy_logged_row(base, duration, method, rtol, log_period, ref, repeats) -> dict:
-    from scipy.integrate import solve_ivp
-
-    rhs, y0 = scipy_problem(base)
-    t_eval = log_times(duration, log_period)
-    best, sol = math.inf, None
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        sol = solve_ivp(rhs, (0.0, duration), y0, method=method, rtol=rtol, atol=rtol * 1e-3, t_eval=t_eval)
-        best = min(best, time.perf_counter() - t0)
-    return {"wall_s": best, "evaluations": int(sol.nfev), "samples": int(len(sol.t)),
-            "error_m": float(np.hypot(*(sol.y[:2, -1] - ref)))}
+    r = run_scipy(base, duration, method, rtol, repeats, t_eval=log_times(duration, log_period))
+    return {"wall_s": r["wall_s"], "evaluations": r["evaluations"], "samples": r["samples"],
+            "error_m": float(np.hypot(*(r["p_hat"] - ref)))}
 
 
 def _logged_plan(quick: bool, omega: float):

@@ -51,8 +51,7 @@ def _sampled_labels(n: int) -> list[str]:
     return [f"{name}_{a}" for name in ("p_hat", "v", "r") for a in axes] + ["t_n"]
 
 
-_LABELS = {1: ["eta"], 2: ["p_hat_x", "p_hat_y"], 3: ["p_hat_x", "p_hat_y", "s"], 7: _sampled_labels(2),
-           10: _sampled_labels(3)}
+_LABELS = {1: ["eta"], 2: ["p_hat_x", "p_hat_y"], 3: ["p_hat_x", "p_hat_y", "s"]}
 # the loop's own state (the plant's too, where it is in the Diagram); the sampled integrator's memory is not
 CORE = ("eta", "p_hat_x", "p_hat_y", "p_hat_z", "s", "x", "y", "theta") + tuple(f"w_{i}" for i in range(8)) + tuple(
     f"gamma_{a}{b}" for a, b in ("xx", "xy", "xz", "yy", "yz", "zz")) + ("alpha",)  # Newton's Gamma, the amplitude
@@ -105,7 +104,45 @@ def _state_names(built, dimension: int = 2) -> list[str]:
 _NO_INIT_EVENTS = InitializeParams(suppress_initialization_events=True)
 
 
-class PeriodMap:
+class _Flow:
+    """A Diagram's flow from t0 to t_end (default 0 and T) with a fixed-step integrator (steps of at most
+    T / steps_per_period), in float and in the AutoDiffXd-converted Diagram; the state given is the state
+    (no initialization events: the filter must not reset eta). ``monodromy`` is on the states ``core``,
+    ``full`` makes the whole state of them."""
+
+    t0, core = 0.0, slice(None)
+
+    def __init__(self, diagram, T: float, steps_per_period: int, scheme: str = "runge_kutta3"):
+        self.T, self.t_end = T, T
+        self.config = SimulatorConfig(
+            integration_scheme=scheme, max_step_size=T / steps_per_period, use_error_control=False
+        )
+        self.diagram, self.diagram_ad = diagram, diagram.ToAutoDiffXd()
+        self._sim, self._sim_ad = Simulator(diagram), Simulator_[AutoDiffXd](self.diagram_ad)
+        for sim in (self._sim, self._sim_ad):
+            ApplySimulatorConfig(self.config, sim)
+
+    def _advance(self, x0, t0: float, t_end: float, ad: bool = False) -> np.ndarray:
+        """The whole state at t_end from the whole state x0 at t0."""
+        sim = self._sim_ad if ad else self._sim
+        ctx = sim.get_mutable_context()
+        ctx.SetTime(AutoDiffXd(t0) if ad else t0)
+        _set_state(ctx, x0)
+        sim.Initialize(_NO_INIT_EVENTS)
+        sim.AdvanceTo(t_end)
+        return _state_values(ctx)
+
+    def full(self, core) -> np.ndarray:
+        return core
+
+    def monodromy(self, x0) -> tuple[np.ndarray, np.ndarray]:
+        """(Phi_T(x0), d Phi_T / d x0) on the states ``core``: x0 seeded with the identity."""
+        x_ad = InitializeAutoDiff(np.asarray(x0, dtype=float)).flatten()
+        xT = self._advance(self.full(x_ad), self.t0, self.t_end, ad=True)[self.core]
+        return ExtractValue(xT).flatten(), ExtractGradient(xT)
+
+
+class PeriodMap(_Flow):
     """Phi_T: the flow of the probe loop over one dither period from time t0, with a fixed-step integrator.
 
     ``__call__(x0)`` integrates in float; ``monodromy(x0)`` integrates the AutoDiffXd-converted Diagram
@@ -117,9 +154,6 @@ class PeriodMap:
         self.scenario = scenario
         self.T = scenario.esc.loop_period(scenario.dimension)
         self.t0 = t0
-        self.config = SimulatorConfig(
-            integration_scheme=scheme, max_step_size=self.T / steps_per_period, use_error_control=False
-        )
         fixed = dataclasses.replace(scenario, detection=NoDetection()) if scenario.has_online_map else scenario
         if scenario.source.noise_std > 0:  # a periodic orbit is the noise-free loop's: the noise is left out
             fixed = dataclasses.replace(fixed, source=dataclasses.replace(fixed.source, noise_std=0.0))
@@ -128,13 +162,8 @@ class PeriodMap:
         # a wheeled robot: the whole loop, plant included (with the sampled ESC a hybrid Diagram)
         self.with_plant = scenario.is_wheeled
         self.built = build_diagram(fixed, with_loggers=False) if self.with_plant else build_probe_loop(fixed)
-        self.diagram = self.built.diagram
-        self.diagram_ad = self.diagram.ToAutoDiffXd()
+        super().__init__(self.built.diagram, self.T, steps_per_period, scheme)
         self.state_names = _state_names(self.built, scenario.dimension)
-        self._sim = Simulator(self.diagram)
-        ApplySimulatorConfig(self.config, self._sim)
-        self._sim_ad = Simulator_[AutoDiffXd](self.diagram_ad)
-        ApplySimulatorConfig(self.config, self._sim_ad)
         self.obstacle_map = obstacle_map
         # the sampled ESC: start and end on the update times as Drake places them (k T_s), so that a period
         # holds exactly the updates at t0, t0 + T_s, ..., t0 + T - T_s (the one at the end is still pending)
@@ -187,24 +216,22 @@ class PeriodMap:
         at_source = getattr(self.built.loop.esc, "state_at_source", None)
         if at_source is not None:  # the attenuating dither: (alpha, s) = (alpha_min, 0) at the source
             tail = at_source()
-            return np.r_[p_hat, tail] if isinstance(p_hat[0], float) else np.r_[p_hat, [AutoDiffXd(v) for v in tail]]
-        if labels is not None and len(labels) > len(p_hat):  # the Newton loop: Gamma = H^-1 at the source
+        elif labels is not None and len(labels) > len(p_hat):  # the Newton loop: Gamma = H^-1 at the source
             m = self.obstacle_map or self.scenario.make_obstacle_map()
             source = source_time_and_position(self.scenario)[1]
             H = hessian_at_source(self.scenario.make_source_field().q, m.beta(*source), m.k)
-            gamma = gamma_entries(np.linalg.inv(H), len(p_hat))
-            return np.r_[p_hat, gamma] if isinstance(p_hat[0], float) else \
-                np.r_[p_hat, [AutoDiffXd(g) for g in gamma]]
-        if n != 3 * len(p_hat) + 1:  # not the sampled integrator's memory
-            return np.r_[p_hat, np.zeros(n - len(p_hat))] if isinstance(p_hat[0], float) else \
-                np.r_[p_hat, [AutoDiffXd(0.0)] * (n - len(p_hat))]
-        e = self.scenario.esc
-        Ts, a = e.sample_period, e.alpha
-        z0 = np.array(dither(e.omega, self.t0 - Ts, n=len(p_hat)))
-        z1 = np.array(dither(e.omega, self.t0, n=len(p_hat)))
-        r = p_hat + a * z0
-        v = a * (z1 - z0) / Ts
-        return np.r_[p_hat, v, r, self.t0 - Ts]
+            tail = gamma_entries(np.linalg.inv(H), len(p_hat))
+        elif n == 3 * len(p_hat) + 1:  # the sampled integrator's memory
+            e = self.scenario.esc
+            Ts, a = e.sample_period, e.alpha
+            z0 = np.array(dither(e.omega, self.t0 - Ts, n=len(p_hat)))
+            z1 = np.array(dither(e.omega, self.t0, n=len(p_hat)))
+            r = p_hat + a * z0
+            v = a * (z1 - z0) / Ts
+            return np.r_[p_hat, v, r, self.t0 - Ts]
+        else:
+            tail = np.zeros(n - len(p_hat))
+        return np.r_[p_hat, tail] if isinstance(p_hat[0], float) else np.r_[p_hat, [AutoDiffXd(v) for v in tail]]
 
     def full(self, core) -> np.ndarray:
         """The Diagram's whole state from the loop's own (float or AutoDiffXd)."""
@@ -221,23 +248,8 @@ class PeriodMap:
         return out
 
     def __call__(self, x0, periods: int = 1) -> np.ndarray:
-        ctx = self._sim.get_mutable_context()
-        ctx.SetTime(self.t0)
-        _set_state(ctx, self.full(np.asarray(x0, dtype=float)).astype(float))
-        self._sim.Initialize(_NO_INIT_EVENTS)  # x0 is the state: the filter must not reset eta
-        self._sim.AdvanceTo(self.end(periods))
-        return _state_values(ctx)[self.core]
-
-    def monodromy(self, x0) -> tuple[np.ndarray, np.ndarray]:
-        """(Phi_T(x0), d Phi_T / d x0) on the loop's own state."""
-        ctx = self._sim_ad.get_mutable_context()
-        x_ad = InitializeAutoDiff(np.asarray(x0, dtype=float)).flatten()
-        ctx.SetTime(AutoDiffXd(self.t0))
-        _set_state(ctx, self.full(x_ad))
-        self._sim_ad.Initialize(_NO_INIT_EVENTS)
-        self._sim_ad.AdvanceTo(self.t_end)
-        xT = _state_values(ctx)[self.core]
-        return ExtractValue(xT).flatten(), ExtractGradient(xT)
+        full = self.full(np.asarray(x0, dtype=float)).astype(float)
+        return self._advance(full, self.t0, self.end(periods))[self.core]
 
 
 @dataclasses.dataclass
@@ -251,6 +263,17 @@ class FloquetAnalysis:
     multipliers: np.ndarray
     exponents: np.ndarray
     newton_residuals: list
+
+    @classmethod
+    def of(cls, T: float, x, names, M, residuals, descending: bool = False, turned_back=None):
+        """The analysis of the orbit from x with monodromy M: the multipliers are the eigenvalues of M (of
+        ``turned_back``, the turn back times M, for a relative orbit), ordered by the exponents log(mu) / T
+        (-inf where mu underflows to 0): by real part, then imaginary part, or by real part descending."""
+        mu = np.linalg.eigvals(M if turned_back is None else turned_back)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            exponents = np.log(mu.astype(complex)) / T
+        order = np.argsort(-exponents.real) if descending else np.lexsort((exponents.imag, exponents.real))
+        return cls(T, x, names, M, mu[order], exponents[order], residuals)
 
 
 def floquet_analysis(scenario, tol: float = 1e-12, max_iter: int = 12,
@@ -284,7 +307,4 @@ def floquet_analysis(scenario, tol: float = 1e-12, max_iter: int = 12,
             break
         x = x - np.linalg.solve(M - np.eye(len(x)), r)
     xT, M = pm.monodromy(x)
-    mu = np.linalg.eigvals(M)
-    exponents = np.log(mu.astype(complex)) / T
-    order = np.lexsort((exponents.imag, exponents.real))
-    return FloquetAnalysis(T, x, names, M, mu[order], exponents[order], residuals)
+    return FloquetAnalysis.of(T, x, names, M, residuals)

@@ -30,8 +30,7 @@ from pydrake.systems.framework import DiagramBuilder, InputPortSelection, Output
 from pydrake.systems.primitives import Linearize
 
 from ..model.attenuation import attenuating_eigenvalues, averaged_attenuating_field
-from ..model.averaging import averaged_jacobian_at_source
-from ..model.averaging import hessian_at_source
+from ..model.averaging import averaged_jacobian_at_source, hessian_at_source
 from ..model.log_barrier import DELTA as BARRIER_DELTA
 from ..model.navigation import grad_phi_at, phi_at
 from ..model.newton import gamma_entries, gamma_matrix, newton_gate, symmetric_size
@@ -42,6 +41,16 @@ __all__ = ["AveragedLinearization", "linearization_map", "linearize_averaged", "
 
 HESSIAN_STEP = 1e-4  # our choice: the central differences of grad phi for grad^2 phi [m]
 JACOBIAN_STEP = 1e-6  # our choice: the central differences of the averaged Newton field
+
+
+def _central_jacobian(f, x, step: float) -> np.ndarray:
+    """df/dx by central differences: column j is (f(x + step e_j) - f(x - step e_j)) / (2 step)."""
+    return np.column_stack([(f(x + step * e) - f(x - step * e)) / (2 * step) for e in np.eye(len(x))])
+
+
+def _grad_phi(nav_map, field, t: float = 0.0):
+    """p -> the closed-form grad phi(p) (float)."""
+    return lambda p: np.array(grad_phi_at(nav_map, field, *p, t=t), dtype=float)
 
 
 def source_time_and_position(scenario):
@@ -55,9 +64,7 @@ def source_time_and_position(scenario):
 def _check_stationary(scenario, nav_map, point, t) -> None:
     """Raise ValueError where grad phi does not vanish at ``point``: a shadowed or mis-estimated field has
     its minimum elsewhere (or a plateau f0 = 0), and the averaged model no equilibrium there."""
-    from ..model.navigation import grad_phi_at
-
-    g = np.array(grad_phi_at(nav_map, scenario.make_source_field(), *point, t=t), dtype=float)
+    g = _grad_phi(nav_map, scenario.make_source_field(), t)(point)
     if not np.linalg.norm(g) < 1e-6:
         raise ValueError(f"grad phi = {np.linalg.norm(g):.3g} at the source (where f0 = 0 for the truth), not 0: "
                          "the agent's f0 has its minimum elsewhere (shadowing, or estimates off the truth), so the "
@@ -84,13 +91,10 @@ def newton_averaged_field(scenario, nav_map=None, t: float = 0.0):
     module's docstring), from the closed-form grad phi of the source field and ``nav_map``."""
     nav_map = scenario.make_obstacle_map() if nav_map is None else nav_map
     field, loop, n = scenario.make_source_field(), scenario.esc.loop, scenario.dimension
-
-    def grad(p):
-        return np.array(grad_phi_at(nav_map, field, *p, t=t), dtype=float)
+    grad = _grad_phi(nav_map, field, t)
 
     def hessian(p):
-        d = HESSIAN_STEP
-        H = np.column_stack([(grad(p + d * e) - grad(p - d * e)) / (2 * d) for e in np.eye(n)])
+        H = _central_jacobian(grad, p, HESSIAN_STEP)
         return 0.5 * (H + H.T)
 
     def f(x):
@@ -107,18 +111,14 @@ def _linearize_newton(scenario, nav_map) -> AveragedLinearization:
     f = newton_averaged_field(scenario, nav_map, t)
     H = hessian_at_source(scenario.make_source_field().q, nav_map.beta(*source), nav_map.k)
     x0 = np.r_[source, gamma_entries(np.linalg.inv(H), n)]
-    d = JACOBIAN_STEP
-    A = np.column_stack([(f(x0 + d * e) - f(x0 - d * e)) / (2 * d) for e in np.eye(len(x0))])
+    A = _central_jacobian(f, x0, JACOBIAN_STEP)
     m = symmetric_size(n)
     # the Riccati filter's dependence on p, d Gamma' / d p_k = -omega_r Gamma (d_k grad^2 phi) Gamma at the
     # source, with d_k grad^2 phi from differences of the closed-form gradient (not of the averaged field)
     gamma = np.linalg.inv(H)
-    h = 1e-4
-
-    def hessian(p):
-        return np.column_stack([(np.asarray(grad_phi_at(nav_map, scenario.make_source_field(), *(p + h * e), t=t))
-                                 - np.asarray(grad_phi_at(nav_map, scenario.make_source_field(), *(p - h * e), t=t)))
-                                / (2 * h) for e in np.eye(n)])
+    h = HESSIAN_STEP
+    grad = _grad_phi(nav_map, scenario.make_source_field(), t)
+    hessian = lambda p: _central_jacobian(grad, p, h)  # noqa: E731
     p_star = np.asarray(source, dtype=float)
     coupling = np.column_stack([
         gamma_entries(-loop.omega_r * gamma @ ((hessian(p_star + h * e) - hessian(p_star - h * e)) / (2 * h)) @ gamma, n)
@@ -136,8 +136,7 @@ def _linearize_attenuating(scenario, nav_map) -> AveragedLinearization:
     n, field = len(source), scenario.make_source_field()
     f = averaged_attenuating_field(scenario.esc, lambda p: grad_phi_at(nav_map, field, *p, t=t), n)
     x0 = np.r_[source, scenario.esc.loop.alpha_min, 0.0]
-    d = JACOBIAN_STEP
-    A = np.column_stack([(f(x0 + d * e) - f(x0 - d * e)) / (2 * d) for e in np.eye(len(x0))])
+    A = _central_jacobian(f, x0, JACOBIAN_STEP)
     A_cf, ev_cf = attenuating_eigenvalues(scenario.esc, field.q, nav_map.beta(*source), nav_map.k)
     ev = np.linalg.eigvals(A).astype(complex)
     return AveragedLinearization(A, ev[np.lexsort((ev.imag, ev.real))], A_cf, ev_cf, source)

@@ -16,6 +16,7 @@ import numpy as np
 
 from ..model.averaging import averaged_matrix
 from ..model.navigation import grad_phi_at
+from .linearization import _central_jacobian, _grad_phi
 
 __all__ = ["CriticalPoint", "averaged_field", "critical_points"]
 
@@ -49,9 +50,7 @@ def averaged_field(scenario, obstacle_map=None, n: int = 60, t: float = 0.0):
 
 
 def _hessian(m, field, p, t, d: float = 1e-6) -> np.ndarray:
-    H = np.zeros((2, 2))
-    for j, e in enumerate(np.eye(2)):
-        H[:, j] = (np.array(grad_phi_at(m, field, *(p + d * e), t=t)) - np.array(grad_phi_at(m, field, *(p - d * e), t=t))) / (2 * d)
+    H = _central_jacobian(_grad_phi(m, field, t), p, d)
     return 0.5 * (H + H.T)
 
 

@@ -137,18 +137,13 @@ class PlantAveragedLinearization:
 def linearize_averaged_with_plant(scenario, obstacle_map=None, delta: float = 0.01, **kwargs) -> PlantAveragedLinearization:
     """A_plant = dF/dp_hat at the source (the static or final source position), by central differences of
     ``averaged_field_with_plant`` with step ``delta`` [m]."""
-    from .linearization import source_time_and_position
+    from .linearization import _central_jacobian, source_time_and_position
 
     obstacle_map = scenario.make_obstacle_map() if obstacle_map is None else obstacle_map
     if not obstacle_map.k > 0:
         raise ValueError("the map has k = 0 (phi_0 of an empty map): the averaged model is linearised at k > 0")
     _, ps = source_time_and_position(scenario)
-    A = np.zeros((2, 2))
-    for j in range(2):
-        d = np.zeros(2)
-        d[j] = delta
-        A[:, j] = (averaged_field_with_plant(scenario, ps + d, obstacle_map, **kwargs)
-                   - averaged_field_with_plant(scenario, ps - d, obstacle_map, **kwargs)) / (2 * delta)
+    A = _central_jacobian(lambda p: averaged_field_with_plant(scenario, p, obstacle_map, **kwargs), ps, delta)
     e = scenario.esc
     q = scenario.make_source_field().q
     hessian = hessian_at_source(q, float(obstacle_map.beta(ps[0], ps[1])), obstacle_map.k)

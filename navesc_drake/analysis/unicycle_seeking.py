@@ -18,14 +18,13 @@ import dataclasses
 import math
 
 import numpy as np
-from pydrake.autodiffutils import AutoDiffXd, ExtractGradient, ExtractValue, InitializeAutoDiff
-from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, Simulator_, SimulatorConfig
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
 
 from ..config.esc import NewtonForwardSpeed
 from ..model.unicycle_seeking import averaged_eigenvalues, averaged_rate, lag_factors, newton_d_star, ring_radius
 from ..sim.ring import measured_curvature as _curvature
 from ..wiring.diagrams import build_diagram
-from .floquet import _NO_INIT_EVENTS, FloquetAnalysis, _set_state, _state_values
+from .floquet import FloquetAnalysis, _Flow, _set_state, _state_values
 from .linearization import source_time_and_position
 
 __all__ = ["RingPrediction", "SeekerFloquet", "SeekerPrediction", "measured_ring", "record_run", "reproduction",
@@ -71,39 +70,27 @@ class SeekerFloquet(FloquetAnalysis):
         return np.array([min(finite, key=lambda x: distance(x, lam)) for lam in predicted])
 
 
-class _PeriodMap:
-    """The loop's flow over one period T from t0 (fixed-step RK3), in float and in AutoDiffXd."""
+class _PeriodMap(_Flow):
+    """The loop's flow over one period T from t = 0 (fixed-step RK3, at most 1.5 wheel lags a step: within
+    RK3's stability, 2.5), in float and in AutoDiffXd."""
 
     def __init__(self, scenario, steps_per_period: int):
         self.scenario = scenario
         self.T = scenario.esc.loop_period()
-        config = SimulatorConfig(integration_scheme="runge_kutta3", max_step_size=self.T / steps_per_period,
-                                 use_error_control=False)
         self.built = build_diagram(scenario, with_loggers=False)
-        self.diagram = self.built.diagram
-        self._sims = (Simulator(self.diagram), Simulator_[AutoDiffXd](self.diagram.ToAutoDiffXd()))
-        for sim in self._sims:
-            ApplySimulatorConfig(config, sim)
+        super().__init__(self.built.diagram, self.T,
+                         max(steps_per_period, math.ceil(self.T / (1.5 * scenario.robot.time_constant))))
         ctx = self.diagram.CreateDefaultContext()
         n = len(_state_values(ctx))
         _set_state(ctx, np.arange(n, dtype=float))
         plant = self.built.loop.plant.plant.GetMyContextFromRoot(ctx)
-        names = {int(v): f"plant_{i}" for i, v in enumerate(_state_values(plant))}
+        labels = {0: "x", 1: "y", 2: "theta", 3: "w_L", 4: "w_R"}
+        names = {int(v): labels.get(i, f"plant_{i}") for i, v in enumerate(_state_values(plant))}
         names[int(_state_values(self.built.loop.filter.GetMyContextFromRoot(ctx))[0])] = "eta"
         for v in _state_values(self.built.loop.esc.GetMyContextFromRoot(ctx)):
             names[int(v)] = "d"
-        labels = {"plant_0": "x", "plant_1": "y", "plant_2": "theta", "plant_3": "w_L", "plant_4": "w_R"}
-        self.names = [labels.get(names[i], names[i]) for i in range(n)]
+        self.names = [names[i] for i in range(n)]
         self.theta = self.names.index("theta")
-
-    def __call__(self, x0, ad: bool = False):
-        sim = self._sims[1 if ad else 0]
-        ctx = sim.get_mutable_context()
-        ctx.SetTime(AutoDiffXd(0.0) if ad else 0.0)
-        _set_state(ctx, x0)
-        sim.Initialize(_NO_INIT_EVENTS)
-        sim.AdvanceTo(self.T)
-        return _state_values(ctx)
 
 
 def _orbit_guess(pm: _PeriodMap, prediction: SeekerPrediction) -> np.ndarray:
@@ -127,7 +114,6 @@ def seeker_floquet(scenario, steps_per_period: int = 1500, tol: float = 1e-9, ma
     exponents over T = 2 pi / omega0 (``scenario.esc.loop.omega0`` must divide ``esc.omega``). The fixed
     RK3 step is at most 1.5 wheel lags (within RK3's stability, 2.5)."""
     e = scenario.esc
-    steps_per_period = max(steps_per_period, math.ceil(e.loop_period() / (1.5 * scenario.robot.time_constant)))
     ratio = e.omega / e.loop.omega0
     if abs(ratio - round(ratio)) > 1e-9:
         raise ValueError(f"omega / omega0 = {ratio:g} is not a whole number: the loop is not periodic in t")
@@ -136,8 +122,7 @@ def seeker_floquet(scenario, steps_per_period: int = 1500, tol: float = 1e-9, ma
     free = [i for i in range(len(x)) if i != pm.theta]
     residuals = []
     for _ in range(max_iter):
-        xT_ad = pm(InitializeAutoDiff(x).flatten(), ad=True)
-        xT, M = ExtractValue(xT_ad).flatten(), ExtractGradient(xT_ad)
+        xT, M = pm.monodromy(x)
         r = xT - x
         r[pm.theta] -= 2.0 * math.pi * math.copysign(1.0, e.loop.omega0)
         residuals.append(float(np.linalg.norm(r[free])))
@@ -145,11 +130,7 @@ def seeker_floquet(scenario, steps_per_period: int = 1500, tol: float = 1e-9, ma
             break
         step = np.linalg.lstsq((M - np.eye(len(x)))[np.ix_(free, free)], r[free], rcond=None)[0]
         x[free] = x[free] - step
-    mu = np.linalg.eigvals(M)
-    with np.errstate(divide="ignore", invalid="ignore"):  # the wheels' multipliers underflow to 0
-        exponents = np.log(mu.astype(complex)) / pm.T
-    order = np.argsort(-exponents.real)
-    return SeekerFloquet(pm.T, x, pm.names, M, mu[order], exponents[order], residuals)
+    return SeekerFloquet.of(pm.T, x, pm.names, M, residuals, descending=True)  # the wheels' mu underflow to 0
 
 
 def record_run(scenario, duration: float, dt: float = 0.002, every: int = 10) -> dict:
@@ -289,8 +270,7 @@ def ring_floquet(scenario, steps_per_period: int = 400, tol: float = 1e-10, max_
     relative periodic orbit: Phi_T(x0) = x0 turned by gamma. Shooting solves for x0 (on the ray y = y*)
     and gamma; the multipliers are the eigenvalues of the turn back by -gamma times the monodromy (one is
     1, the symmetry's)."""
-    pm = _PeriodMap(scenario, max(steps_per_period, math.ceil(scenario.esc.loop_period()
-                                                              / (1.5 * scenario.robot.time_constant))))
+    pm = _PeriodMap(scenario, steps_per_period)
     pred = ring_prediction(scenario)
     source = source_time_and_position(scenario)[1]
     x = _state_values(pm.diagram.CreateDefaultContext()).copy()
@@ -303,8 +283,7 @@ def ring_floquet(scenario, steps_per_period: int = 400, tol: float = 1e-10, max_
     free = [i for i in range(len(x)) if i != names.index("y")]
     residuals = []
     for _ in range(max_iter):
-        xT_ad = pm(InitializeAutoDiff(x).flatten(), ad=True)
-        xT, M = ExtractValue(xT_ad).flatten(), ExtractGradient(xT_ad)
+        xT, M = pm.monodromy(x)
         turned, d_gamma = _turned(pm, x, gamma, source)
         r = xT - turned
         residuals.append(float(np.linalg.norm(r)))
@@ -314,8 +293,4 @@ def ring_floquet(scenario, steps_per_period: int = 400, tol: float = 1e-10, max_
         step = np.linalg.solve(jac, r)
         x[free] -= step[:-1]
         gamma -= step[-1]
-    mu = np.linalg.eigvals(_rotation(pm, -gamma) @ M)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        exponents = np.log(mu.astype(complex)) / pm.T
-    order = np.argsort(-exponents.real)
-    return SeekerFloquet(pm.T, x, names, M, mu[order], exponents[order], residuals)
+    return SeekerFloquet.of(pm.T, x, names, M, residuals, True, _rotation(pm, -gamma) @ M)
