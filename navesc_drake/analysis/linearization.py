@@ -201,10 +201,13 @@ def linearization_map(scenario):
 def models_used(scenario) -> dict:
     """What the averaged linearisation and the Floquet analysis are of, for ``scenario``."""
     e = scenario.esc
+    floquet = "the probe loop (the probe at p_hat + alpha z)"
     if getattr(e.loop, "name", None) == "newton":
+        floquet = "the Newton loop (the probe at p_hat + alpha S(t), Gamma in the state)"
         averaged = ("the averaged Newton loop p_av' = -K Gamma grad phi, Gamma' = omega_r (Gamma - Gamma grad^2 phi Gamma) "
                     "(its Jacobian by central differences; closed form -K on p_av, -omega_r on Gamma, and -omega_r Gamma (d_k grad^2 phi) Gamma from p into Gamma)")
     elif getattr(e.loop, "name", None) == "attenuating":
+        floquet = "the attenuating loop (the probe at p_hat + a z, the amplitude a and the mean square s in the state)"
         averaged = ("the averaged attenuating loop p_av' = M grad phi, alpha' = -lambda (alpha - min(alpha_max, alpha_min + "
                     "kappa s)), s' = omega_l (mean nu^2 - s) (its Jacobian by central differences; closed form "
                     "blockdiag(M grad^2 phi, [[-lambda, lambda kappa], [0, -omega_l]]))")
@@ -217,11 +220,6 @@ def models_used(scenario) -> dict:
         averaged = "the averaged model p_av' = blockdiag(K [I + (h/omega) J], K_3) grad phi"
     else:
         averaged = "the averaged model p_av' = K [I + (h/omega) J] grad phi"
-    floquet = "the probe loop (the probe at p_hat + alpha z)"
-    if type(e.loop).__name__ == "Newton":
-        floquet = "the Newton loop (the probe at p_hat + alpha S(t), Gamma in the state)"
-    elif type(e.loop).__name__ == "Attenuating":
-        floquet = "the attenuating loop (the probe at p_hat + a z, the amplitude a and the mean square s in the state)"
     if scenario.is_wheeled:
         floquet = (f"the whole loop with the {scenario.robot.name} (its pose and wheel speeds in the monodromy; "
                    "the speed and wheel limits differentiated on the side the orbit is on)")
