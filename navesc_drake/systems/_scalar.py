@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
-from pydrake.systems.framework import BasicVector_
+import functools
+import sys
 
-__all__ = ["basic_vector", "set_vector"]
+from pydrake.systems.framework import BasicVector_
+from pydrake.systems.scalar_conversion import TemplateSystem
+
+__all__ = ["basic_vector", "set_vector", "template_system"]
 
 
 def basic_vector(T, values):
@@ -19,3 +23,33 @@ def set_vector(output, values):
     for i, v in enumerate(values):
         output.SetAtIndex(i, v)
 
+
+def template_system(name):
+    """``TemplateSystem.define(name)`` for a factory whose class defines ``_construct`` only.
+
+    Its ``_construct`` keeps the arguments it was called with, and the scalar conversion's
+    ``_construct_copy`` constructs again from the original's: a system here holds nothing on ``self`` that
+    its arguments do not determine (its state and parameters live in the Context).
+    """
+    scope = sys.modules[sys._getframe(1).f_globals["__name__"]]
+
+    def decorator(factory):
+        def instantiate(T):
+            cls = factory(T)
+            construct = cls._construct
+
+            @functools.wraps(construct)
+            def _construct(self, *args, converter=None, **kwargs):
+                self._construct_args = (args, kwargs)
+                construct(self, *args, converter=converter, **kwargs)
+
+            def _construct_copy(self, other, converter=None):
+                args, kwargs = other._construct_args
+                _construct(self, *args, converter=converter, **kwargs)
+
+            cls._construct, cls._construct_copy = _construct, _construct_copy
+            return cls
+
+        return TemplateSystem.define(name, scope=scope)(instantiate)
+
+    return decorator

@@ -18,20 +18,18 @@ Ports: input ``e`` (1); outputs ``p_hat`` (n, state only), ``reference`` (n, sta
 from __future__ import annotations
 
 from pydrake.systems.framework import LeafSystem_
-from pydrake.systems.scalar_conversion import TemplateSystem
 
 from ...model.attenuation import amplitude_rate, capped_square, normalized_measurement, s_cap, s_start
-from ...model.dither import capped, dither, reference, reference_velocity
-from .._scalar import basic_vector, set_vector
+from ...model.dither import dither, reference, reference_velocity
+from .._scalar import basic_vector, set_vector, template_system
+from ._centre import CentreIntegrator
 
 __all__ = ["AttenuatingIntegrator", "AttenuatingIntegrator_"]
 
-_AXES = "xyz"
 
-
-@TemplateSystem.define("AttenuatingIntegrator_")
+@template_system("AttenuatingIntegrator_")
 def AttenuatingIntegrator_(T):
-    class Impl(LeafSystem_[T]):
+    class Impl(CentreIntegrator, LeafSystem_[T]):
         """p_hat' = C z nu, nu = (alpha_max / alpha) e; s' = omega_l (min(nu^2, s_cap) - s);
         alpha' = -lambda (alpha - min(alpha_max, alpha_min + kappa s)).
 
@@ -57,26 +55,18 @@ def AttenuatingIntegrator_(T):
             LeafSystem_[T].__init__(self, converter)
             self._args = (float(omega), float(alpha_max), float(C), float(alpha_min), float(kappa), float(rate),
                           float(lpf), bool(scaled))
-            self._p_hat0 = tuple(float(v) for v in p_hat0)
+            self._omega, self._C = self._args[0], self._args[2]
             self._max_speed = None if max_speed is None else float(max_speed)
-            self._phases = (float(phase), float(phase3))
-            n = self._n = len(self._p_hat0)
+            self._phase, self._phase3 = float(phase), float(phase3)
+            n = len(p_hat0)
             if n not in (2, 3):
                 raise ValueError(f"AttenuatingIntegrator: p_hat0 has {n} components, expected 2 or 3")
             self._cap = s_cap(self._args[3], self._args[1], self._args[4])
-            x0 = list(self._p_hat0) + [self._args[1], s_start(self._args[3], self._args[1], self._args[4])]
+            x0 = [float(v) for v in p_hat0] + [self._args[1], s_start(self._args[3], self._args[1], self._args[4])]
             self.DeclareContinuousState(basic_vector(T, x0))
-            e = self.DeclareVectorInputPort("e", 1)
-            state = {self.all_state_ticket()}
-            self.DeclareVectorOutputPort("p_hat", n, self._calc_p_hat, prerequisites_of_calc=state)
-            self.DeclareVectorOutputPort("reference", n, self._calc_reference,
-                                         prerequisites_of_calc=state | {self.time_ticket()})
-            self.DeclareVectorOutputPort("reference_velocity", n, self._calc_reference_velocity,
-                                         prerequisites_of_calc={self.time_ticket(), e.ticket()} | state)
-            self.DeclareVectorOutputPort("amplitude", 1, self._calc_amplitude, prerequisites_of_calc=state)
-
-        def _construct_copy(self, other, converter=None):
-            Impl._construct(self, *other._args, other._p_hat0, other._max_speed, *other._phases, converter=converter)
+            self._declare_centre(n)
+            self.DeclareVectorOutputPort("amplitude", 1, self._calc_amplitude,
+                                         prerequisites_of_calc={self.all_state_ticket()})
 
         omega = property(lambda self: self._args[0])
         alpha = property(lambda self: self._args[1])
@@ -85,7 +75,7 @@ def AttenuatingIntegrator_(T):
         @property
         def state_labels(self) -> list[str]:
             """Names of the state's components: p_hat_x, ..., alpha, s."""
-            return [f"p_hat_{_AXES[i]}" for i in range(self._n)] + ["alpha", "s"]
+            return self._p_hat_labels() + ["alpha", "s"]
 
         def state_at_source(self) -> list[float]:
             """(alpha, s) at the source's periodic orbit, to first order: (alpha_min, 0)."""
@@ -96,15 +86,9 @@ def AttenuatingIntegrator_(T):
             n = self._n
             return [x.GetAtIndex(i) for i in range(n)], x.GetAtIndex(n), x.GetAtIndex(n + 1)
 
-        def _z(self, context):
-            return dither(self._args[0], context.get_time(), self._phases[0], self._n, self._phases[1])
-
         def _nu(self, context, alpha):
             e = self.get_input_port(0).Eval(context)[0]
             return normalized_measurement(e, alpha, self._args[1], self._args[7])
-
-        def _p_hat_dot(self, context, nu):
-            return capped(*(self._args[2] * zi * nu for zi in self._z(context)), max_speed=self._max_speed)
 
         def _alpha_dot(self, alpha, s):
             _, alpha_max, _, alpha_min, kappa, rate, _, _ = self._args
@@ -115,10 +99,7 @@ def AttenuatingIntegrator_(T):
             nu = self._nu(context, alpha)
             ds = self._args[6] * (capped_square(nu, self._cap) - s)
             set_vector(derivatives.get_mutable_vector(),
-                       list(self._p_hat_dot(context, nu)) + [self._alpha_dot(alpha, s), ds])
-
-        def _calc_p_hat(self, context, output):
-            set_vector(output, self._state(context)[0])
+                       list(self._demodulated(context.get_time(), nu)) + [self._alpha_dot(alpha, s), ds])
 
         def _calc_amplitude(self, context, output):
             output.SetAtIndex(0, self._state(context)[1])
@@ -129,8 +110,8 @@ def AttenuatingIntegrator_(T):
 
         def _calc_reference_velocity(self, context, output):
             _, alpha, s = self._state(context)
-            v = reference_velocity(self._p_hat_dot(context, self._nu(context, alpha)), self._args[0], alpha,
-                                   context.get_time())
+            v = reference_velocity(self._demodulated(context.get_time(), self._nu(context, alpha)), self._args[0],
+                                   alpha, context.get_time())
             da = self._alpha_dot(alpha, s)
             z = dither(self._args[0], context.get_time(), 0.0, self._n)
             set_vector(output, [vi + da * zi for vi, zi in zip(v, z)])

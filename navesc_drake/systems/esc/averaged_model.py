@@ -28,15 +28,14 @@ from __future__ import annotations
 
 import pydrake.math as dmath
 from pydrake.systems.framework import LeafSystem_
-from pydrake.systems.scalar_conversion import TemplateSystem
 
 from ...model.averaging import averaged_gain, averaged_matrix, default_s0, mean_square_of_e
-from .._scalar import basic_vector, set_vector
+from .._scalar import basic_vector, set_vector, template_system
 
 __all__ = ["AveragedModel", "AveragedModel_"]
 
 
-@TemplateSystem.define("AveragedModel_")
+@template_system("AveragedModel_")
 def AveragedModel_(T):
     class Impl(LeafSystem_[T]):
         """p_av' = K [I + (h/omega) J] grad phi(p_av), K = C alpha omega^2 / (2 (omega^2 + h^2)).
@@ -57,27 +56,19 @@ def AveragedModel_(T):
                        phase=0.0, phase3=0.0, converter=None):
             LeafSystem_[T].__init__(self, converter)
             self._args = (float(omega), float(alpha), float(C), float(h))
-            self._phase = float(phase)
-            self._p_av0 = tuple(float(v) for v in p_av0)
-            self._phase3 = float(phase3)
-            n = len(self._p_av0)
+            p_av0 = tuple(float(v) for v in p_av0)
+            n = self._n = len(p_av0)
             if n != 2 and speed is not None:
                 raise ValueError("the non-stalling loop's averaged model is planar")
-            self._M = averaged_matrix(*self._args, self._phase, n, self._phase3)
+            self._M = averaged_matrix(*self._args, float(phase), n, float(phase3))
             self._speed = None if speed is None else float(speed)
             self._omega_l = float(speed_filter)
-            self._s0 = default_s0(float(alpha)) if s0 is None else float(s0)
-            x0 = self._p_av0 if self._speed is None else self._p_av0 + (self._s0,)
-            self.DeclareContinuousState(basic_vector(T, x0))
+            s0 = default_s0(float(alpha)) if s0 is None else float(s0)
+            self.DeclareContinuousState(basic_vector(T, p_av0 if self._speed is None else p_av0 + (s0,)))
             self.DeclareVectorInputPort("grad_phi", n)
             self.DeclareVectorOutputPort(
                 "p_av", n, self._calc_p_av, prerequisites_of_calc={self.all_state_ticket()}
             )
-
-        def _construct_copy(self, other, converter=None):
-            Impl._construct(self, *other._args, p_av0=other._p_av0, speed=other._speed,
-                            speed_filter=other._omega_l, s0=other._s0, phase=other._phase, phase3=other._phase3,
-                            converter=converter)
 
         @property
         def gain(self) -> float:
@@ -100,7 +91,7 @@ def AveragedModel_(T):
 
         def _calc_p_av(self, context, output):
             x = context.get_continuous_state_vector()
-            set_vector(output, [x.GetAtIndex(i) for i in range(len(self._p_av0))])
+            set_vector(output, [x.GetAtIndex(i) for i in range(self._n)])
 
     return Impl
 

@@ -17,17 +17,17 @@ state and time) and ``reference_velocity`` (n, feedthrough from e).
 from __future__ import annotations
 
 from pydrake.systems.framework import LeafSystem_
-from pydrake.systems.scalar_conversion import TemplateSystem
 
-from ...model.dither import capped, dither, reference, reference_velocity
-from .._scalar import basic_vector, set_vector
+from ...model.dither import reference, reference_velocity
+from .._scalar import basic_vector, set_vector, template_system
+from ._centre import CentreIntegrator
 
 __all__ = ["DemodulatorIntegrator", "DemodulatorIntegrator_"]
 
 
-@TemplateSystem.define("DemodulatorIntegrator_")
+@template_system("DemodulatorIntegrator_")
 def DemodulatorIntegrator_(T):
-    class Impl(LeafSystem_[T]):
+    class Impl(CentreIntegrator, LeafSystem_[T]):
         """p_hat' = C z(omega t) e; outputs p_hat, q_ref = p_hat + alpha z and v_ref = d q_ref / dt.
 
         Args:
@@ -51,51 +51,22 @@ def DemodulatorIntegrator_(T):
             self._alpha = float(alpha)
             self._C = float(C)
             self._max_speed = None if max_speed is None else float(max_speed)
-            self._p_hat0 = tuple(float(v) for v in p_hat0)
-            n = len(self._p_hat0)
-            self.DeclareContinuousState(basic_vector(T, self._p_hat0))
-            e = self.DeclareVectorInputPort("e", 1)
-            state = {self.all_state_ticket()}
-            self.DeclareVectorOutputPort(
-                "p_hat", n, self._calc_p_hat, prerequisites_of_calc=state
-            )
-            self.DeclareVectorOutputPort(
-                "reference",
-                n,
-                self._calc_reference,
-                prerequisites_of_calc=state | {self.time_ticket()},
-            )
-            self.DeclareVectorOutputPort(
-                "reference_velocity",
-                n,
-                self._calc_reference_velocity,
-                prerequisites_of_calc={self.time_ticket(), e.ticket()} | state,
-            )
-
-        def _construct_copy(self, other, converter=None):
-            Impl._construct(
-                self, other._omega, other._alpha, other._C, other._p_hat0, other._max_speed, other._phase,
-                other._phase3, converter=converter,
-            )
+            p_hat0 = tuple(float(v) for v in p_hat0)
+            self.DeclareContinuousState(basic_vector(T, p_hat0))
+            self._declare_centre(len(p_hat0))
 
         omega = property(lambda self: self._omega)
         alpha = property(lambda self: self._alpha)
         C = property(lambda self: self._C)
 
         def _p_hat_dot(self, context):
-            z = dither(self._omega, context.get_time(), self._phase, len(self._p_hat0), self._phase3)
-            e = self.get_input_port(0).Eval(context)[0]
-            return capped(*(self._C * zi * e for zi in z), max_speed=self._max_speed)
+            return self._demodulated(context.get_time(), self.get_input_port(0).Eval(context)[0])
 
         def DoCalcTimeDerivatives(self, context, derivatives):
             set_vector(derivatives.get_mutable_vector(), self._p_hat_dot(context))
 
-        def _calc_p_hat(self, context, output):
-            output.SetFromVector(context.get_continuous_state_vector().CopyToVector())
-
         def _calc_reference(self, context, output):
-            p = context.get_continuous_state_vector().CopyToVector()
-            set_vector(output, reference(p, self._omega, self._alpha, context.get_time()))
+            set_vector(output, reference(self._p_hat(context), self._omega, self._alpha, context.get_time()))
 
         def _calc_reference_velocity(self, context, output):
             v = self._p_hat_dot(context)

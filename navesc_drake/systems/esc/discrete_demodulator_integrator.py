@@ -19,17 +19,17 @@ State: p_hat, v, r (n each) and t_n (the time of the last sample). Ports: input 
 from __future__ import annotations
 
 from pydrake.systems.framework import LeafSystem_
-from pydrake.systems.scalar_conversion import TemplateSystem
 
-from ...model.dither import capped, dither
-from .._scalar import basic_vector, set_vector
+from ...model.dither import dither
+from .._scalar import basic_vector, set_vector, template_system
+from ._centre import CentreIntegrator
 
 __all__ = ["DiscreteDemodulatorIntegrator", "DiscreteDemodulatorIntegrator_"]
 
 
-@TemplateSystem.define("DiscreteDemodulatorIntegrator_")
+@template_system("DiscreteDemodulatorIntegrator_")
 def DiscreteDemodulatorIntegrator_(T):
-    class Impl(LeafSystem_[T]):
+    class Impl(CentreIntegrator, LeafSystem_[T]):
         """p_hat[n+1] = p_hat[n] + T_s C z(omega t_n) e[n]; the command is held between samples.
 
         Args:
@@ -50,30 +50,14 @@ def DiscreteDemodulatorIntegrator_(T):
             self._max_speed = None if max_speed is None else float(max_speed)
             self._omega, self._alpha, self._C = float(omega), float(alpha), float(C)
             self._period = float(period)
-            self._p_hat0 = tuple(float(v) for v in p_hat0)
-            n = self._n = len(self._p_hat0)
+            p_hat0 = tuple(float(v) for v in p_hat0)
+            n = len(p_hat0)
             # state: p_hat (n), held command v (n), reference at the last sample r (n), its time t_n (1)
             z0 = dither(self._omega, 0.0, n=n)
-            r0 = tuple(p + self._alpha * float(z) for p, z in zip(self._p_hat0, z0))
-            self._state = self.DeclareDiscreteState(
-                basic_vector(T, self._p_hat0 + (0.0,) * n + r0 + (0.0,))
-            )
-            self.DeclareVectorInputPort("e", 1)
-            state = {self.all_state_ticket()}
-            self.DeclareVectorOutputPort("p_hat", n, self._calc_p_hat, prerequisites_of_calc=state)
-            self.DeclareVectorOutputPort(
-                "reference", n, self._calc_reference, prerequisites_of_calc=state | {self.time_ticket()}
-            )
-            self.DeclareVectorOutputPort(
-                "reference_velocity", n, self._calc_velocity, prerequisites_of_calc=state
-            )
+            r0 = tuple(p + self._alpha * float(z) for p, z in zip(p_hat0, z0))
+            self._state = self.DeclareDiscreteState(basic_vector(T, p_hat0 + (0.0,) * n + r0 + (0.0,)))
+            self._declare_centre(n, feedthrough=False)
             self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update)
-
-        def _construct_copy(self, other, converter=None):
-            Impl._construct(
-                self, other._omega, other._alpha, other._C, other._period, other._p_hat0, other._max_speed,
-                other._phase, other._phase3, converter=converter,
-            )
 
         omega = property(lambda self: self._omega)
         alpha = property(lambda self: self._alpha)
@@ -86,19 +70,15 @@ def DiscreteDemodulatorIntegrator_(T):
             e = self.get_input_port(0).Eval(context)[0]
             n, Ts, a = self._n, self._period, self._alpha
             z = dither(self._omega, t, n=n)
-            d = z if self._phase == 0.0 and self._phase3 == 0.0 else dither(self._omega, t, self._phase, n,
-                                                                             self._phase3)
-            # anti-windup (max_speed): the centre moves no faster than v_max
-            u = capped(*(self._C * di * e for di in d), max_speed=self._max_speed)
+            u = self._demodulated(t, e)  # anti-windup (max_speed): the centre moves no faster than v_max
             w = dither(self._omega, t + Ts, n=n)
             new = [x[i] + Ts * u[i] for i in range(n)]
             r = [x[i] + a * z[i] for i in range(n)]
             v = [(new[i] + a * w[i] - r[i]) / Ts for i in range(n)]
             set_vector(discrete_state.get_mutable_vector(0), (*new, *v, *r, t))
 
-        def _calc_p_hat(self, context, output):
-            x = context.get_discrete_state(self._state).CopyToVector()
-            set_vector(output, tuple(x[: self._n]))
+        def _p_hat(self, context):
+            return tuple(context.get_discrete_state(self._state).CopyToVector()[: self._n])
 
         def _calc_reference(self, context, output):
             x = context.get_discrete_state(self._state).CopyToVector()
@@ -106,7 +86,7 @@ def DiscreteDemodulatorIntegrator_(T):
             dt = context.get_time() - x[3 * n]
             set_vector(output, tuple(x[2 * n + i] + dt * x[n + i] for i in range(n)))
 
-        def _calc_velocity(self, context, output):
+        def _calc_reference_velocity(self, context, output):
             x = context.get_discrete_state(self._state).CopyToVector()
             set_vector(output, tuple(x[self._n : 2 * self._n]))
 

@@ -10,17 +10,17 @@ from __future__ import annotations
 
 import math
 
-from pydrake.systems.framework import EventStatus, LeafSystem_
-from pydrake.systems.scalar_conversion import TemplateSystem
+from pydrake.systems.framework import LeafSystem_
 
-from .._scalar import basic_vector
+from .._scalar import basic_vector, template_system
+from .high_pass_filter import WashoutPorts
 
 __all__ = ["DiscreteHighPassFilter", "DiscreteHighPassFilter_"]
 
 
-@TemplateSystem.define("DiscreteHighPassFilter_")
+@template_system("DiscreteHighPassFilter_")
 def DiscreteHighPassFilter_(T):
-    class Impl(LeafSystem_[T]):
+    class Impl(WashoutPorts, LeafSystem_[T]):
         """eta[n+1] = eta[n] + (1 - exp(-h T_s)) (y[n] - eta[n]); e = y - eta.
 
         Args:
@@ -37,42 +37,24 @@ def DiscreteHighPassFilter_(T):
                 raise ValueError(f"DiscreteHighPassFilter: h and period must be positive, got {h}, {period}")
             self._h = float(h)
             self._period = float(period)
-            self._initialize_from_input = bool(initialize_from_input)
             self._a = 1.0 - math.exp(-self._h * self._period)
             self._state = self.DeclareDiscreteState(basic_vector(T, [0.0]))
-            y = self.DeclareVectorInputPort("y", 1)
-            self.DeclareVectorOutputPort(
-                "e", 1, self._calc_e, prerequisites_of_calc={y.ticket(), self.all_state_ticket()}
-            )
-            self.DeclareVectorOutputPort(
-                "eta", 1, self._calc_eta, prerequisites_of_calc={self.all_state_ticket()}
-            )
+            self._declare_washout(bool(initialize_from_input))
             self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update)
-            if self._initialize_from_input:
-                self.DeclareInitializationUnrestrictedUpdateEvent(self._initialize)
-
-        def _construct_copy(self, other, converter=None):
-            Impl._construct(self, other._h, other._period, other._initialize_from_input, converter=converter)
 
         h = property(lambda self: self._h)
         period = property(lambda self: self._period)
 
-        def _initialize(self, context, state):
-            y = self.get_input_port(0).Eval(context)[0]
-            state.get_mutable_discrete_state().get_mutable_vector(0).SetAtIndex(0, y)
-            return EventStatus.Succeeded()
+        def _eta(self, context):
+            return context.get_discrete_state(self._state).GetAtIndex(0)
+
+        def _eta_vector(self, state):
+            return state.get_mutable_discrete_state().get_mutable_vector(0)
 
         def _update(self, context, discrete_state):
             y = self.get_input_port(0).Eval(context)[0]
-            eta = context.get_discrete_state(self._state).GetAtIndex(0)
+            eta = self._eta(context)
             discrete_state.get_mutable_vector(0).SetAtIndex(0, eta + self._a * (y - eta))
-
-        def _calc_eta(self, context, output):
-            output.SetAtIndex(0, context.get_discrete_state(self._state).GetAtIndex(0))
-
-        def _calc_e(self, context, output):
-            y = self.get_input_port(0).Eval(context)[0]
-            output.SetAtIndex(0, y - context.get_discrete_state(self._state).GetAtIndex(0))
 
     return Impl
 

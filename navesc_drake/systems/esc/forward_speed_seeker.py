@@ -17,10 +17,9 @@ from __future__ import annotations
 
 import pydrake.math as dmath
 from pydrake.systems.framework import LeafSystem_
-from pydrake.systems.scalar_conversion import TemplateSystem
 
 from ...model.unicycle_seeking import dither_displacement, forward_speed
-from .._scalar import set_vector
+from .._scalar import set_vector, template_system
 
 __all__ = ["ForwardSpeedSeeker", "ForwardSpeedSeeker_", "dither_centre"]
 
@@ -33,9 +32,28 @@ def dither_centre(pose, a, omega, t, sensor_offset, omega0):
     return pose[0] + along * c - across * s, pose[1] + along * s + across * c
 
 
-@TemplateSystem.define("ForwardSpeedSeeker_")
+class SeekerPorts:
+    """Mixin of the unicycle seekers: inputs ``e`` (1) and ``pose`` (3); outputs ``twist`` (2: time, e and the
+    state if ``stateful``) and ``p_hat`` (2: time and pose), by the class's ``_calc_twist`` and ``_calc_p_hat``
+    (by default the forward-speed seekers' dither centre: ``self._args`` begins omega, alpha, C, omega0)."""
+
+    def _declare_seeker(self, stateful=False):
+        e = self.DeclareVectorInputPort("e", 1)
+        pose = self.DeclareVectorInputPort("pose", 3)
+        twist = {self.time_ticket(), e.ticket()} | ({self.all_state_ticket()} if stateful else set())
+        self.DeclareVectorOutputPort("twist", 2, self._calc_twist, prerequisites_of_calc=twist)
+        self.DeclareVectorOutputPort("p_hat", 2, self._calc_p_hat,
+                                     prerequisites_of_calc={self.time_ticket(), pose.ticket()})
+
+    def _calc_p_hat(self, context, output):
+        omega, alpha, _, omega0 = self._args[:4]
+        set_vector(output, dither_centre(self.get_input_port(1).Eval(context), alpha * omega, omega,
+                                         context.get_time(), self._sensor_offset, omega0))
+
+
+@template_system("ForwardSpeedSeeker_")
 def ForwardSpeedSeeker_(T):
-    class Impl(LeafSystem_[T]):
+    class Impl(SeekerPorts, LeafSystem_[T]):
         """v = C e sin(omega t) + alpha omega cos(omega t), Omega = omega0.
 
         Args:
@@ -50,30 +68,18 @@ def ForwardSpeedSeeker_(T):
 
         def _construct(self, omega, alpha, C, omega0, sensor_offset=0.0, converter=None):
             LeafSystem_[T].__init__(self, converter)
-            self._args = (float(omega), float(alpha), float(C), float(omega0), float(sensor_offset))
-            e = self.DeclareVectorInputPort("e", 1)
-            pose = self.DeclareVectorInputPort("pose", 3)
-            self.DeclareVectorOutputPort("twist", 2, self._calc_twist,
-                                         prerequisites_of_calc={self.time_ticket(), e.ticket()})
-            self.DeclareVectorOutputPort("p_hat", 2, self._calc_p_hat,
-                                         prerequisites_of_calc={self.time_ticket(), pose.ticket()})
-
-        def _construct_copy(self, other, converter=None):
-            Impl._construct(self, *other._args, converter=converter)
+            self._args = (float(omega), float(alpha), float(C), float(omega0))
+            self._sensor_offset = float(sensor_offset)
+            self._declare_seeker()
 
         omega = property(lambda self: self._args[0])
         alpha = property(lambda self: self._args[1])
         omega0 = property(lambda self: self._args[3])
 
         def _calc_twist(self, context, output):
-            omega, alpha, C, omega0, _ = self._args
+            omega, alpha, C, omega0 = self._args
             e = self.get_input_port(0).Eval(context)[0]
             set_vector(output, (forward_speed(C, 1.0, e, alpha * omega, omega, context.get_time()), omega0))
-
-        def _calc_p_hat(self, context, output):
-            omega, alpha, _, omega0, s = self._args
-            set_vector(output, dither_centre(self.get_input_port(1).Eval(context), alpha * omega, omega,
-                                             context.get_time(), s, omega0))
 
     return Impl
 

@@ -12,16 +12,39 @@ Ports: input ``y`` (1); outputs ``e`` (1, direct feedthrough) and ``eta`` (1, th
 from __future__ import annotations
 
 from pydrake.systems.framework import EventStatus, LeafSystem_
-from pydrake.systems.scalar_conversion import TemplateSystem
 
-from .._scalar import basic_vector
+from .._scalar import basic_vector, template_system
 
 __all__ = ["HighPassFilter", "HighPassFilter_"]
 
 
-@TemplateSystem.define("HighPassFilter_")
+class WashoutPorts:
+    """Mixin of both high-pass filters (this one and the DiscreteHighPassFilter): the input ``y``, the outputs
+    ``e = y - eta`` (feedthrough) and ``eta``, and eta(0) = y(0); the class reads its state with ``_eta`` and
+    ``_eta_vector``."""
+
+    def _declare_washout(self, initialize_from_input):
+        y = self.DeclareVectorInputPort("y", 1)
+        state = {self.all_state_ticket()}
+        self.DeclareVectorOutputPort("e", 1, self._calc_e, prerequisites_of_calc={y.ticket()} | state)
+        self.DeclareVectorOutputPort("eta", 1, self._calc_eta, prerequisites_of_calc=state)
+        if initialize_from_input:
+            self.DeclareInitializationUnrestrictedUpdateEvent(self._initialize)
+
+    def _initialize(self, context, state):
+        self._eta_vector(state).SetAtIndex(0, self.get_input_port(0).Eval(context)[0])
+        return EventStatus.Succeeded()
+
+    def _calc_eta(self, context, output):
+        output.SetAtIndex(0, self._eta(context))
+
+    def _calc_e(self, context, output):
+        output.SetAtIndex(0, self.get_input_port(0).Eval(context)[0] - self._eta(context))
+
+
+@template_system("HighPassFilter_")
 def HighPassFilter_(T):
-    class Impl(LeafSystem_[T]):
+    class Impl(WashoutPorts, LeafSystem_[T]):
         """e = y - eta with eta' = h (y - eta): the washout s / (s + h).
 
         Args:
@@ -36,45 +59,22 @@ def HighPassFilter_(T):
             if not h > 0.0:
                 raise ValueError(f"HighPassFilter: h must be positive, got {h}")
             self._h = float(h)
-            self._initialize_from_input = bool(initialize_from_input)
             self.DeclareContinuousState(basic_vector(T, [0.0]))
-            y = self.DeclareVectorInputPort("y", 1)
-            self.DeclareVectorOutputPort(
-                "e",
-                1,
-                self._calc_e,
-                prerequisites_of_calc={y.ticket(), self.all_state_ticket()},
-            )
-            self.DeclareVectorOutputPort(
-                "eta", 1, self._calc_eta, prerequisites_of_calc={self.all_state_ticket()}
-            )
-            if self._initialize_from_input:
-                self.DeclareInitializationUnrestrictedUpdateEvent(self._initialize)
-
-        def _construct_copy(self, other, converter=None):
-            Impl._construct(self, other._h, other._initialize_from_input, converter=converter)
+            self._declare_washout(bool(initialize_from_input))
 
         @property
         def h(self) -> float:
             return self._h
 
-        def _initialize(self, context, state):
-            y = self.get_input_port(0).Eval(context)[0]
-            state.get_mutable_continuous_state().get_mutable_vector().SetAtIndex(0, y)
-            return EventStatus.Succeeded()
+        def _eta(self, context):
+            return context.get_continuous_state_vector().GetAtIndex(0)
+
+        def _eta_vector(self, state):
+            return state.get_mutable_continuous_state().get_mutable_vector()
 
         def DoCalcTimeDerivatives(self, context, derivatives):
             y = self.get_input_port(0).Eval(context)[0]
-            eta = context.get_continuous_state_vector().GetAtIndex(0)
-            derivatives.get_mutable_vector().SetAtIndex(0, self._h * (y - eta))
-
-        def _calc_eta(self, context, output):
-            output.SetAtIndex(0, context.get_continuous_state_vector().GetAtIndex(0))
-
-        def _calc_e(self, context, output):
-            y = self.get_input_port(0).Eval(context)[0]
-            eta = context.get_continuous_state_vector().GetAtIndex(0)
-            output.SetAtIndex(0, y - eta)
+            derivatives.get_mutable_vector().SetAtIndex(0, self._h * (y - self._eta(context)))
 
     return Impl
 

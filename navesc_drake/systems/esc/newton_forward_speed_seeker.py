@@ -17,18 +17,17 @@ from __future__ import annotations
 import math
 
 from pydrake.systems.framework import LeafSystem_
-from pydrake.systems.scalar_conversion import TemplateSystem
 
 from ...model.unicycle_seeking import forward_speed, newton_d_rate
-from .._scalar import basic_vector, set_vector
-from .forward_speed_seeker import dither_centre
+from .._scalar import basic_vector, set_vector, template_system
+from .forward_speed_seeker import SeekerPorts
 
 __all__ = ["NewtonForwardSpeedSeeker", "NewtonForwardSpeedSeeker_"]
 
 
-@TemplateSystem.define("NewtonForwardSpeedSeeker_")
+@template_system("NewtonForwardSpeedSeeker_")
 def NewtonForwardSpeedSeeker_(T):
-    class Impl(LeafSystem_[T]):
+    class Impl(SeekerPorts, LeafSystem_[T]):
         """v = C d e sin(omega t) + a cos(omega t), Omega = omega0,
         d' = omega_d d (1 - sgn(C) d (8 omega^2 / a^2) e cos 2 omega t).
 
@@ -42,20 +41,11 @@ def NewtonForwardSpeedSeeker_(T):
 
         def _construct(self, omega, alpha, C, omega0, omega_d, d0=1.0, sensor_offset=0.0, converter=None):
             LeafSystem_[T].__init__(self, converter)
-            self._args = (float(omega), float(alpha), float(C), float(omega0), float(omega_d), float(d0),
-                          float(sensor_offset))
+            self._args = (float(omega), float(alpha), float(C), float(omega0), float(omega_d), float(d0))
+            self._sensor_offset = float(sensor_offset)
             self.DeclareContinuousState(basic_vector(T, [self._args[5]]))
-            e = self.DeclareVectorInputPort("e", 1)
-            pose = self.DeclareVectorInputPort("pose", 3)
-            state = {self.all_state_ticket()}
-            self.DeclareVectorOutputPort("twist", 2, self._calc_twist,
-                                         prerequisites_of_calc=state | {self.time_ticket(), e.ticket()})
-            self.DeclareVectorOutputPort("p_hat", 2, self._calc_p_hat,
-                                         prerequisites_of_calc={self.time_ticket(), pose.ticket()})
-            self.DeclareVectorOutputPort("d", 1, self._calc_d, prerequisites_of_calc=state)
-
-        def _construct_copy(self, other, converter=None):
-            Impl._construct(self, *other._args, converter=converter)
+            self._declare_seeker(stateful=True)
+            self.DeclareVectorOutputPort("d", 1, self._calc_d, prerequisites_of_calc={self.all_state_ticket()})
 
         omega = property(lambda self: self._args[0])
         alpha = property(lambda self: self._args[1])
@@ -77,11 +67,6 @@ def NewtonForwardSpeedSeeker_(T):
             e = self.get_input_port(0).Eval(context)[0]
             v = forward_speed(C, self._d(context), e, alpha * omega, omega, context.get_time())
             set_vector(output, (v, omega0))
-
-        def _calc_p_hat(self, context, output):
-            omega, alpha = self._args[:2]
-            set_vector(output, dither_centre(self.get_input_port(1).Eval(context), alpha * omega, omega,
-                                             context.get_time(), self._args[6], self._args[3]))
 
         def _calc_d(self, context, output):
             output.SetAtIndex(0, self._d(context))

@@ -24,21 +24,19 @@ state and time), ``reference_velocity`` (n, feedthrough from e) and ``gamma`` (n
 from __future__ import annotations
 
 from pydrake.systems.framework import LeafSystem_
-from pydrake.systems.scalar_conversion import TemplateSystem
 
 from ...model.dither import capped
 from ...model.newton import (gamma_entries, gamma_matrix, newton_demodulation, newton_gate, newton_perturbation,
                              newton_perturbation_rate, symmetric_size)
-from .._scalar import basic_vector, set_vector
+from .._scalar import basic_vector, set_vector, template_system
+from ._centre import CentreIntegrator
 
 __all__ = ["NewtonIntegrator", "NewtonIntegrator_"]
 
-_AXES = "xyz"
 
-
-@TemplateSystem.define("NewtonIntegrator_")
+@template_system("NewtonIntegrator_")
 def NewtonIntegrator_(T):
-    class Impl(LeafSystem_[T]):
+    class Impl(CentreIntegrator, LeafSystem_[T]):
         """G = M e, H^ = N e, Gamma' = omega_r (Gamma - Gamma H^ Gamma), p_hat' = -K Gamma G.
 
         Args:
@@ -60,26 +58,17 @@ def NewtonIntegrator_(T):
                        phi_on=0.1, phi_off=0.2, converter=None):
             LeafSystem_[T].__init__(self, converter)
             self._args = (float(omega), float(alpha), float(h), float(K), float(omega_r), float(gamma0))
-            self._p_hat0 = tuple(float(v) for v in p_hat0)
             self._max_speed = None if max_speed is None else float(max_speed)
             self._gate = (float(phi_on), float(phi_off))
-            n = self._n = len(self._p_hat0)
+            n = len(p_hat0)
             if n not in (2, 3):
                 raise ValueError(f"NewtonIntegrator: p_hat0 has {n} components, expected 2 or 3")
             eye = [[float(self._args[5]) if i == j else 0.0 for j in range(n)] for i in range(n)]
-            self.DeclareContinuousState(basic_vector(T, list(self._p_hat0) + gamma_entries(eye, n)))
-            e = self.DeclareVectorInputPort("e", 1)
+            self.DeclareContinuousState(basic_vector(T, [float(v) for v in p_hat0] + gamma_entries(eye, n)))
+            self._declare_centre(n)
             self.DeclareVectorInputPort("y", 1)
-            state = {self.all_state_ticket()}
-            self.DeclareVectorOutputPort("p_hat", n, self._calc_p_hat, prerequisites_of_calc=state)
-            self.DeclareVectorOutputPort("reference", n, self._calc_reference,
-                                         prerequisites_of_calc=state | {self.time_ticket()})
-            self.DeclareVectorOutputPort("reference_velocity", n, self._calc_reference_velocity,
-                                         prerequisites_of_calc={self.time_ticket(), e.ticket()} | state)
-            self.DeclareVectorOutputPort("gamma", n * n, self._calc_gamma, prerequisites_of_calc=state)
-
-        def _construct_copy(self, other, converter=None):
-            Impl._construct(self, *other._args, other._p_hat0, other._max_speed, *other._gate, converter=converter)
+            self.DeclareVectorOutputPort("gamma", n * n, self._calc_gamma,
+                                         prerequisites_of_calc={self.all_state_ticket()})
 
         omega = property(lambda self: self._args[0])
         alpha = property(lambda self: self._args[1])
@@ -89,16 +78,13 @@ def NewtonIntegrator_(T):
         @property
         def state_labels(self) -> list[str]:
             """Names of the state's components: p_hat_x, ..., then gamma_xx, gamma_xy, ..."""
-            n = self._n
-            return [f"p_hat_{_AXES[i]}" for i in range(n)] + [
-                f"gamma_{_AXES[i]}{_AXES[j]}" for i in range(n) for j in range(i, n)]
+            axes = "xyz"[: self._n]
+            return self._p_hat_labels() + [f"gamma_{a}{b}" for i, a in enumerate(axes) for b in axes[i:]]
 
         def _state(self, context):
             x = context.get_continuous_state_vector()
             n = self._n
-            p = [x.GetAtIndex(i) for i in range(n)]
-            g = gamma_matrix([x.GetAtIndex(n + i) for i in range(symmetric_size(n))], n)
-            return p, g
+            return self._p_hat(context), gamma_matrix([x.GetAtIndex(n + i) for i in range(symmetric_size(n))], n)
 
         def _step(self, context, M, e, Gam):
             """p_hat' = -K Gamma G, G = M e, capped."""
@@ -126,9 +112,6 @@ def NewtonIntegrator_(T):
         def DoCalcTimeDerivatives(self, context, derivatives):
             step, riccati = self._derivatives(context)
             set_vector(derivatives.get_mutable_vector(), list(step) + list(riccati))
-
-        def _calc_p_hat(self, context, output):
-            set_vector(output, self._state(context)[0])
 
         def _calc_reference(self, context, output):
             p, _ = self._state(context)

@@ -29,18 +29,18 @@ from __future__ import annotations
 
 import pydrake.math as dmath
 from pydrake.systems.framework import LeafSystem_
-from pydrake.systems.scalar_conversion import TemplateSystem
 
 from ...model.averaging import default_s0
 from ...model.dither import dither, reference, reference_velocity
-from .._scalar import basic_vector, set_vector
+from .._scalar import basic_vector, set_vector, template_system
+from ._centre import CentreIntegrator
 
 __all__ = ["NormalizedDemodulatorIntegrator", "NormalizedDemodulatorIntegrator_"]
 
 
-@TemplateSystem.define("NormalizedDemodulatorIntegrator_")
+@template_system("NormalizedDemodulatorIntegrator_")
 def NormalizedDemodulatorIntegrator_(T):
-    class Impl(LeafSystem_[T]):
+    class Impl(CentreIntegrator, LeafSystem_[T]):
         """p_hat' = C z e / sqrt(1 + C^2 s / (2 V^2)),  s' = omega_l (e^2 - s).
 
         Args:
@@ -65,28 +65,11 @@ def NormalizedDemodulatorIntegrator_(T):
             self._C = float(C)
             self._V = float(speed)
             self._omega_l = float(speed_filter)
-            self._p_hat0 = (float(p_hat0[0]), float(p_hat0[1]))
-            self._s0 = default_s0(self._alpha) if s0 is None else float(s0)
-            self.DeclareContinuousState(basic_vector(T, self._p_hat0 + (self._s0,)))
-            e = self.DeclareVectorInputPort("e", 1)
-            state = {self.all_state_ticket()}
-            self.DeclareVectorOutputPort("p_hat", 2, self._calc_p_hat, prerequisites_of_calc=state)
-            self.DeclareVectorOutputPort(
-                "reference", 2, self._calc_reference, prerequisites_of_calc=state | {self.time_ticket()}
-            )
-            self.DeclareVectorOutputPort(
-                "reference_velocity",
-                2,
-                self._calc_reference_velocity,
-                prerequisites_of_calc={self.time_ticket(), e.ticket()} | state,
-            )
-            self.DeclareVectorOutputPort("speed_gain", 1, self._calc_gain, prerequisites_of_calc=state)
-
-        def _construct_copy(self, other, converter=None):
-            Impl._construct(
-                self, other._omega, other._alpha, other._C, other._V, other._omega_l, other._p_hat0, other._s0,
-                other._phase, converter=converter,
-            )
+            s0 = default_s0(self._alpha) if s0 is None else float(s0)
+            self.DeclareContinuousState(basic_vector(T, (float(p_hat0[0]), float(p_hat0[1]), s0)))
+            self._declare_centre(2)
+            self.DeclareVectorOutputPort("speed_gain", 1, self._calc_gain,
+                                         prerequisites_of_calc={self.all_state_ticket()})
 
         omega = property(lambda self: self._omega)
         alpha = property(lambda self: self._alpha)
@@ -109,14 +92,8 @@ def NormalizedDemodulatorIntegrator_(T):
             vx, vy = self._p_hat_dot(context, e)
             set_vector(derivatives.get_mutable_vector(), (vx, vy, self._omega_l * (e * e - s)))
 
-        def _calc_p_hat(self, context, output):
-            x = context.get_continuous_state_vector()
-            set_vector(output, (x.GetAtIndex(0), x.GetAtIndex(1)))
-
         def _calc_reference(self, context, output):
-            x = context.get_continuous_state_vector()
-            p = (x.GetAtIndex(0), x.GetAtIndex(1))
-            set_vector(output, reference(p, self._omega, self._alpha, context.get_time()))
+            set_vector(output, reference(self._p_hat(context), self._omega, self._alpha, context.get_time()))
 
         def _calc_reference_velocity(self, context, output):
             v = self._p_hat_dot(context, self.get_input_port(0).Eval(context)[0])

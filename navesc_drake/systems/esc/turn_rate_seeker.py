@@ -15,17 +15,17 @@ from __future__ import annotations
 
 import pydrake.math as dmath
 from pydrake.systems.framework import LeafSystem_
-from pydrake.systems.scalar_conversion import TemplateSystem
 
 from ...model.unicycle_seeking import heading_dither_offset, turn_rate
-from .._scalar import set_vector
+from .._scalar import set_vector, template_system
+from .forward_speed_seeker import SeekerPorts
 
 __all__ = ["TurnRateSeeker", "TurnRateSeeker_"]
 
 
-@TemplateSystem.define("TurnRateSeeker_")
+@template_system("TurnRateSeeker_")
 def TurnRateSeeker_(T):
-    class Impl(LeafSystem_[T]):
+    class Impl(SeekerPorts, LeafSystem_[T]):
         """v = V, Omega = a omega cos(omega t) + C xi sin(omega t).
 
         Args:
@@ -40,15 +40,7 @@ def TurnRateSeeker_(T):
         def _construct(self, omega, amplitude, C, speed, converter=None):
             LeafSystem_[T].__init__(self, converter)
             self._args = (float(omega), float(amplitude), float(C), float(speed))
-            e = self.DeclareVectorInputPort("e", 1)
-            pose = self.DeclareVectorInputPort("pose", 3)
-            self.DeclareVectorOutputPort("twist", 2, self._calc_twist,
-                                         prerequisites_of_calc={self.time_ticket(), e.ticket()})
-            self.DeclareVectorOutputPort("p_hat", 2, self._calc_p_hat,
-                                         prerequisites_of_calc={self.time_ticket(), pose.ticket()})
-
-        def _construct_copy(self, other, converter=None):
-            Impl._construct(self, *other._args, converter=converter)
+            self._declare_seeker()
 
         omega = property(lambda self: self._args[0])
 

@@ -15,15 +15,14 @@ from __future__ import annotations
 
 import pydrake.math as dmath
 from pydrake.systems.framework import LeafSystem_
-from pydrake.systems.scalar_conversion import TemplateSystem
 
 from ...model.wheel_geometry import WheelGeometry
-from .._scalar import set_vector
+from .._scalar import set_vector, template_system
 
 __all__ = ["BaseCommand", "BaseCommand_"]
 
 
-@TemplateSystem.define("BaseCommand_")
+@template_system("BaseCommand_")
 def BaseCommand_(T):
     class Impl(LeafSystem_[T]):
         """The body twist (R(theta)^T lim(v_cmd), -k_theta (theta - theta_0)) for a world velocity command.
@@ -42,9 +41,6 @@ def BaseCommand_(T):
             self.DeclareVectorInputPort("velocity", 2)
             self.DeclareVectorInputPort("pose", 3)
             self.DeclareVectorOutputPort("twist", 3, self._calc)
-
-        def _construct_copy(self, other, converter=None):
-            Impl._construct(self, other._geometry, other._heading, converter=converter)
 
         def twist(self, theta, v):
             """Steps 1 to 3 for world velocity v at heading theta."""

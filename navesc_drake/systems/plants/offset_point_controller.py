@@ -16,15 +16,14 @@ output ``twist`` (2: v, Omega).
 from __future__ import annotations
 
 from pydrake.systems.framework import LeafSystem_
-from pydrake.systems.scalar_conversion import TemplateSystem
 
 from ...model.unicycle import offset_point, offset_point_twist
-from .._scalar import set_vector
+from .._scalar import set_vector, template_system
 
 __all__ = ["OffsetPointController", "OffsetPointController_"]
 
 
-@TemplateSystem.define("OffsetPointController_")
+@template_system("OffsetPointController_")
 def OffsetPointController_(T):
     class Impl(LeafSystem_[T]):
         """(v, Omega) = M(theta)^-1 (v_ref + k (q_ref - q_b)), q_b the point b ahead of the axle.
@@ -45,9 +44,6 @@ def OffsetPointController_(T):
             self.DeclareVectorInputPort("reference_velocity", 2)
             self.DeclareVectorInputPort("pose", 3)
             self.DeclareVectorOutputPort("twist", 2, self._calc)
-
-        def _construct_copy(self, other, converter=None):
-            Impl._construct(self, other._gain, other._offset, converter=converter)
 
         def twist(self, reference, reference_velocity, pose):
             """(v, Omega) for the reference, its velocity and the axle's pose."""

@@ -10,14 +10,13 @@ it sits exactly at q = p_hat + alpha z(omega t).
 from __future__ import annotations
 
 from pydrake.systems.framework import LeafSystem_
-from pydrake.systems.scalar_conversion import TemplateSystem
 
-from .._scalar import basic_vector
+from .._scalar import basic_vector, template_system
 
 __all__ = ["ParticlePlant", "ParticlePlant_"]
 
 
-@TemplateSystem.define("ParticlePlant_")
+@template_system("ParticlePlant_")
 def ParticlePlant_(T):
     class Impl(LeafSystem_[T]):
         """q' = u.
@@ -36,9 +35,6 @@ def ParticlePlant_(T):
             self.DeclareVectorOutputPort(
                 "q", len(self._q0), self._calc_q, prerequisites_of_calc={self.all_state_ticket()}
             )
-
-        def _construct_copy(self, other, converter=None):
-            Impl._construct(self, other._q0, converter=converter)
 
         def DoCalcTimeDerivatives(self, context, derivatives):
             derivatives.get_mutable_vector().SetFromVector(self.get_input_port(0).Eval(context))

@@ -20,14 +20,13 @@ from __future__ import annotations
 import numpy as np
 import pydrake.math as dmath
 from pydrake.systems.framework import LeafSystem_
-from pydrake.systems.scalar_conversion import TemplateSystem
 
-from .._scalar import set_vector
+from .._scalar import set_vector, template_system
 
 __all__ = ["QuadrotorPosition", "QuadrotorPosition_", "QuadrotorTracker", "QuadrotorTracker_"]
 
 
-@TemplateSystem.define("QuadrotorTracker_")
+@template_system("QuadrotorTracker_")
 def QuadrotorTracker_(T):
     class Impl(LeafSystem_[T]):
         """u = clip(u_hover + K (x_ref - x), 0, u_max), x_ref = (q_ref - q0, 0, v_ref, 0).
@@ -49,9 +48,6 @@ def QuadrotorTracker_(T):
             self.DeclareVectorInputPort("state", 12)
             self.DeclareVectorOutputPort("thrusts", 4, self._calc)
 
-        def _construct_copy(self, other, converter=None):
-            Impl._construct(self, *other._args, converter=converter)
-
         def _calc(self, context, output):
             K, u_hover, u_max, q0 = self._args
             r = self.get_input_port(0).Eval(context)
@@ -71,7 +67,7 @@ def QuadrotorTracker_(T):
     return Impl
 
 
-@TemplateSystem.define("QuadrotorPosition_")
+@template_system("QuadrotorPosition_")
 def QuadrotorPosition_(T):
     class Impl(LeafSystem_[T]):
         """q = x_pos + q0, and the attitude (roll, pitch, yaw) = x[3:6] passed through.
@@ -88,9 +84,6 @@ def QuadrotorPosition_(T):
             self.DeclareVectorInputPort("state", 12)
             self.DeclareVectorOutputPort("q", 3, self._calc)
             self.DeclareVectorOutputPort("attitude", 3, self._attitude)
-
-        def _construct_copy(self, other, converter=None):
-            Impl._construct(self, other._q0, converter=converter)
 
         def _calc(self, context, output):
             x = self.get_input_port(0).Eval(context)

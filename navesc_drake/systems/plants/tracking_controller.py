@@ -11,14 +11,13 @@ Ports: inputs ``reference`` (2), ``reference_velocity`` (2) and ``q`` (2); outpu
 from __future__ import annotations
 
 from pydrake.systems.framework import LeafSystem_
-from pydrake.systems.scalar_conversion import TemplateSystem
 
-from .._scalar import set_vector
+from .._scalar import set_vector, template_system
 
 __all__ = ["TrackingController", "TrackingController_"]
 
 
-@TemplateSystem.define("TrackingController_")
+@template_system("TrackingController_")
 def TrackingController_(T):
     class Impl(LeafSystem_[T]):
         """v_cmd = v_ref + K_p (q_ref - q).
@@ -36,9 +35,6 @@ def TrackingController_(T):
             self.DeclareVectorInputPort("reference_velocity", 2)
             self.DeclareVectorInputPort("q", 2)
             self.DeclareVectorOutputPort("velocity", 2, self._calc)
-
-        def _construct_copy(self, other, converter=None):
-            Impl._construct(self, other._gain, converter=converter)
 
         def _calc(self, context, output):
             r = self.get_input_port(0).Eval(context)

@@ -21,15 +21,14 @@ from __future__ import annotations
 
 import pydrake.math as dmath
 from pydrake.systems.framework import LeafSystem_
-from pydrake.systems.scalar_conversion import TemplateSystem
 
 from ...model.unicycle import DiffDrive, offset_point
-from .._scalar import basic_vector, set_vector
+from .._scalar import basic_vector, set_vector, template_system
 
 __all__ = ["UnicyclePlant", "UnicyclePlant_"]
 
 
-@TemplateSystem.define("UnicyclePlant_")
+@template_system("UnicyclePlant_")
 def UnicyclePlant_(T):
     class Impl(LeafSystem_[T]):
         """A differential drive following a commanded twist within its wheel limit:
@@ -46,17 +45,13 @@ def UnicyclePlant_(T):
         def _construct(self, drive: DiffDrive, pose0=(0.0, 0.0, 0.0), sensor_offset: float = 0.0, converter=None):
             LeafSystem_[T].__init__(self, converter)
             self._drive = drive
-            self._pose0 = tuple(float(v) for v in pose0)
             self._sensor = float(sensor_offset)
-            self.DeclareContinuousState(basic_vector(T, self._pose0 + (0.0, 0.0)))
+            self.DeclareContinuousState(basic_vector(T, list(pose0) + [0.0, 0.0]))
             self.DeclareVectorInputPort("twist", 2)
             state = {self.all_state_ticket()}
             self.DeclareVectorOutputPort("q", 2, self._calc_q, prerequisites_of_calc=state)
             self.DeclareVectorOutputPort("pose", 3, self._calc_pose, prerequisites_of_calc=state)
             self.DeclareVectorOutputPort("wheel_speeds", 2, self._calc_wheels, prerequisites_of_calc=state)
-
-        def _construct_copy(self, other, converter=None):
-            Impl._construct(self, other._drive, other._pose0, other._sensor, converter=converter)
 
         @property
         def drive(self) -> DiffDrive:

@@ -16,10 +16,9 @@ from __future__ import annotations
 
 import pydrake.math as dmath
 from pydrake.systems.framework import LeafSystem_
-from pydrake.systems.scalar_conversion import TemplateSystem
 
 from ...model.wheel_geometry import WheelGeometry
-from .._scalar import basic_vector, set_vector
+from .._scalar import basic_vector, set_vector, template_system
 
 __all__ = ["WheeledPlant", "WheeledPlant_"]
 
@@ -28,7 +27,7 @@ def _abs(v):
     return dmath.sqrt(v * v + 1e-30)
 
 
-@TemplateSystem.define("WheeledPlant_")
+@template_system("WheeledPlant_")
 def WheeledPlant_(T):
     class Impl(LeafSystem_[T]):
         """A holonomic base following a commanded body twist within its wheel limit:
@@ -44,19 +43,15 @@ def WheeledPlant_(T):
         def _construct(self, geometry: WheelGeometry, pose0=(0.0, 0.0, 0.0), converter=None):
             LeafSystem_[T].__init__(self, converter)
             self._geometry = geometry
-            self._pose0 = tuple(float(v) for v in pose0)
             self._W = geometry.W
             self._Wp = geometry.W_plus
             n = geometry.n_wheels
-            self.DeclareContinuousState(basic_vector(T, self._pose0 + (0.0,) * n))
+            self.DeclareContinuousState(basic_vector(T, list(pose0) + [0.0] * n))
             self.DeclareVectorInputPort("twist", 3)
             state = {self.all_state_ticket()}
             self.DeclareVectorOutputPort("q", 2, self._calc_q, prerequisites_of_calc=state)
             self.DeclareVectorOutputPort("pose", 3, self._calc_pose, prerequisites_of_calc=state)
             self.DeclareVectorOutputPort("wheel_speeds", n, self._calc_wheels, prerequisites_of_calc=state)
-
-        def _construct_copy(self, other, converter=None):
-            Impl._construct(self, other._geometry, other._pose0, converter=converter)
 
         @property
         def geometry(self) -> WheelGeometry:

@@ -15,15 +15,14 @@ Ports: input ``y`` (1); output ``y_out`` (1, direct feedthrough of y on the kept
 from __future__ import annotations
 
 from pydrake.systems.framework import LeafSystem_
-from pydrake.systems.scalar_conversion import TemplateSystem
 
 from ...model.sensor_models import dropout_kept, dropout_next, dropout_state
-from .._scalar import basic_vector
+from .._scalar import basic_vector, template_system
 
 __all__ = ["Dropout", "Dropout_"]
 
 
-@TemplateSystem.define("Dropout_")
+@template_system("Dropout_")
 def Dropout_(T):
     class Impl(LeafSystem_[T]):
         """y_out = h + kept(s) (y - h); h+ = y_out, s+ = (A s + B) mod M.
@@ -42,16 +41,12 @@ def Dropout_(T):
             LeafSystem_[T].__init__(self, converter)
             if not (0.0 <= probability < 1.0 and period > 0.0):
                 raise ValueError(f"Dropout: need 0 <= probability < 1 and period > 0, got {probability}, {period}")
-            self._p, self._period, self._seed = float(probability), float(period), int(seed)
-            self._initial = float(initial)
-            self._state = self.DeclareDiscreteState(basic_vector(T, [self._initial, dropout_state(self._seed)]))
+            self._p, self._period = float(probability), float(period)
+            self._state = self.DeclareDiscreteState(basic_vector(T, [float(initial), dropout_state(int(seed))]))
             y = self.DeclareVectorInputPort("y", 1)
             self.DeclareVectorOutputPort("y_out", 1, self._calc,
                                          prerequisites_of_calc={y.ticket(), self.all_state_ticket()})
             self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update)
-
-        def _construct_copy(self, other, converter=None):
-            Impl._construct(self, other._p, other._period, other._seed, other._initial, converter=converter)
 
         probability = property(lambda self: self._p)
         period = property(lambda self: self._period)

@@ -12,16 +12,37 @@ Ports: input ``y`` (1); output ``y_out`` (1, the last register, no feedthrough).
 from __future__ import annotations
 
 from pydrake.systems.framework import LeafSystem_
-from pydrake.systems.scalar_conversion import TemplateSystem
 
-from .._scalar import basic_vector
+from .._scalar import basic_vector, template_system
 
 __all__ = ["Latency", "Latency_"]
 
 
-@TemplateSystem.define("Latency_")
+class ShiftRegister:
+    """Mixin of the Latency and of the SampleHold (its one register): N registers x_i, all ``initial`` at the
+    start, shifted every T (x_1+ = y, x_i+ = x_i-1); input ``y`` (1), output ``y_out`` = x_N (1, state only)."""
+
+    def _declare_register(self, T, samples, period, initial):
+        self._n, self._period = samples, period
+        self._state = self.DeclareDiscreteState(basic_vector(T, [initial] * samples))
+        self.DeclareVectorInputPort("y", 1)
+        self.DeclareVectorOutputPort("y_out", 1, self._calc, prerequisites_of_calc={self.all_state_ticket()})
+        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
+
+    def _update(self, context, discrete_state):
+        x = context.get_discrete_state(self._state)
+        v = discrete_state.get_mutable_vector(0)
+        v.SetAtIndex(0, self.get_input_port(0).Eval(context)[0])
+        for i in range(1, self._n):
+            v.SetAtIndex(i, x.GetAtIndex(i - 1))
+
+    def _calc(self, context, output):
+        output.SetAtIndex(0, context.get_discrete_state(self._state).GetAtIndex(self._n - 1))
+
+
+@template_system("Latency_")
 def Latency_(T):
-    class Impl(LeafSystem_[T]):
+    class Impl(ShiftRegister, LeafSystem_[T]):
         """x_1+ = y, x_i+ = x_i-1; y_out = x_N: y delayed by N T.
 
         Args:
@@ -36,28 +57,11 @@ def Latency_(T):
             LeafSystem_[T].__init__(self, converter)
             if not (int(samples) >= 1 and period > 0.0):
                 raise ValueError(f"Latency: need samples >= 1 and period > 0, got {samples}, {period}")
-            self._n, self._period, self._initial = int(samples), float(period), float(initial)
-            self._state = self.DeclareDiscreteState(basic_vector(T, [self._initial] * self._n))
-            self.DeclareVectorInputPort("y", 1)
-            self.DeclareVectorOutputPort("y_out", 1, self._calc, prerequisites_of_calc={self.all_state_ticket()})
-            self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update)
-
-        def _construct_copy(self, other, converter=None):
-            Impl._construct(self, other._n, other._period, other._initial, converter=converter)
+            self._declare_register(T, int(samples), float(period), float(initial))
 
         samples = property(lambda self: self._n)
         period = property(lambda self: self._period)
         delay = property(lambda self: self._n * self._period)
-
-        def _update(self, context, discrete_state):
-            x = context.get_discrete_state(self._state)
-            v = discrete_state.get_mutable_vector(0)
-            v.SetAtIndex(0, self.get_input_port(0).Eval(context)[0])
-            for i in range(1, self._n):
-                v.SetAtIndex(i, x.GetAtIndex(i - 1))
-
-        def _calc(self, context, output):
-            output.SetAtIndex(0, context.get_discrete_state(self._state).GetAtIndex(self._n - 1))
 
     return Impl
 

@@ -27,15 +27,14 @@ Ports: inputs ``phi`` (1), ``offset`` (1) and ``grad_phi`` (2, needed only by ``
 from __future__ import annotations
 
 from pydrake.systems.framework import LeafSystem_
-from pydrake.systems.scalar_conversion import TemplateSystem
 
 from ...model.log_barrier import barrier_gap, psi
-from .._scalar import set_vector
+from .._scalar import set_vector, template_system
 
 __all__ = ["LogBarrier", "LogBarrier_"]
 
 
-@TemplateSystem.define("LogBarrier_")
+@template_system("LogBarrier_")
 def LogBarrier_(T):
     class Impl(LeafSystem_[T]):
         """psi = -log(1 - phi + delta) - offset, grad psi = grad phi / (1 - phi + delta). No parameters.
@@ -55,9 +54,6 @@ def LogBarrier_(T):
             self.DeclareVectorOutputPort(
                 "grad_psi", 2, self._calc_grad_psi, prerequisites_of_calc={phi.ticket(), g.ticket()}
             )
-
-        def _construct_copy(self, other, converter=None):
-            Impl._construct(self, converter=converter)
 
         def _calc_psi(self, context, output):
             phi = self.get_input_port(0).Eval(context)[0]

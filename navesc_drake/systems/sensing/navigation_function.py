@@ -18,15 +18,14 @@ from __future__ import annotations
 
 from pydrake.common.value import Value
 from pydrake.systems.framework import AbstractParameterIndex, LeafSystem_
-from pydrake.systems.scalar_conversion import TemplateSystem
 
 from ...model.navigation import ObstacleMap, phi_and_gradient, phi_value
-from .._scalar import set_vector
+from .._scalar import set_vector, template_system
 
 __all__ = ["NavigationFunction", "NavigationFunction_"]
 
 
-@TemplateSystem.define("NavigationFunction_")
+@template_system("NavigationFunction_")
 def NavigationFunction_(T):
     class Impl(LeafSystem_[T]):
         """phi(q) = f0 / (f0^k + beta(q))^(1/k) and its closed-form gradient.
@@ -40,19 +39,15 @@ def NavigationFunction_(T):
 
         def _construct(self, obstacle_map: ObstacleMap, converter=None):
             LeafSystem_[T].__init__(self, converter)
-            self._default_map = obstacle_map
             self._map_index = self.DeclareAbstractParameter(Value[object](obstacle_map))
             n = obstacle_map.dimension
             q = self.DeclareVectorInputPort("q", n)
             f0 = self.DeclareVectorInputPort("f0", 1)
             g = self.DeclareVectorInputPort("grad_f0", n)
             self._map_port = self.DeclareAbstractInputPort("obstacle_map", Value[object](obstacle_map))
-            base = {
-                q.ticket(),
-                f0.ticket(),
-                self._map_port.ticket(),
-                self.abstract_parameter_ticket(AbstractParameterIndex(self._map_index)),
-            }
+            map_tickets = {self._map_port.ticket(),
+                           self.abstract_parameter_ticket(AbstractParameterIndex(self._map_index))}
+            base = {q.ticket(), f0.ticket()} | map_tickets
             self.DeclareVectorOutputPort("phi", 1, self._calc_phi, prerequisites_of_calc=base)
             self.DeclareVectorOutputPort(
                 "grad_phi",
@@ -61,14 +56,7 @@ def NavigationFunction_(T):
                 prerequisites_of_calc=base | {g.ticket()},
             )
             self.DeclareVectorOutputPort("y", 1, self._calc_y, prerequisites_of_calc=base)
-            self.DeclareVectorOutputPort(
-                "offset", 1, self._calc_offset,
-                prerequisites_of_calc={self._map_port.ticket(),
-                                       self.abstract_parameter_ticket(AbstractParameterIndex(self._map_index))},
-            )
-
-        def _construct_copy(self, other, converter=None):
-            Impl._construct(self, other._default_map, converter=converter)
+            self.DeclareVectorOutputPort("offset", 1, self._calc_offset, prerequisites_of_calc=map_tickets)
 
         def get_obstacle_map(self, context) -> ObstacleMap:
             """The map in use: the ``obstacle_map`` input if connected, else the parameter."""
@@ -80,25 +68,24 @@ def NavigationFunction_(T):
             """Replace the map held in ``context`` (the parameter; a connected input takes precedence)."""
             context.get_mutable_abstract_parameter(self._map_index).set_value(obstacle_map)
 
-        def _calc_phi(self, context, output):
+        def _inputs(self, context):
+            """The map in use, q and f0."""
             m = self.get_obstacle_map(context)
-            q = self.get_input_port(0).Eval(context)
-            f0 = self.get_input_port(1).Eval(context)[0]
+            return m, self.get_input_port(0).Eval(context), self.get_input_port(1).Eval(context)[0]
+
+        def _calc_phi(self, context, output):
+            m, q, f0 = self._inputs(context)
             output.SetAtIndex(0, phi_value(m, f0, *q))
 
         def _calc_y(self, context, output):
-            m = self.get_obstacle_map(context)
-            q = self.get_input_port(0).Eval(context)
-            f0 = self.get_input_port(1).Eval(context)[0]
+            m, q, f0 = self._inputs(context)
             output.SetAtIndex(0, phi_value(m, f0, *q) - m.offset)
 
         def _calc_offset(self, context, output):
             output.SetAtIndex(0, self.get_obstacle_map(context).offset)
 
         def _calc_grad_phi(self, context, output):
-            m = self.get_obstacle_map(context)
-            q = self.get_input_port(0).Eval(context)
-            f0 = self.get_input_port(1).Eval(context)[0]
+            m, q, f0 = self._inputs(context)
             g = self.get_input_port(2).Eval(context)
             set_vector(output, phi_and_gradient(m, f0, tuple(g), *q)[1])
 

@@ -11,14 +11,14 @@ Ports: input ``y`` (1); output ``y_out`` (1, direct feedthrough).
 from __future__ import annotations
 
 from pydrake.systems.framework import LeafSystem_
-from pydrake.systems.scalar_conversion import TemplateSystem
 
 from ...model.sensor_models import quantize
+from .._scalar import template_system
 
 __all__ = ["Quantizer", "Quantizer_"]
 
 
-@TemplateSystem.define("Quantizer_")
+@template_system("Quantizer_")
 def Quantizer_(T):
     class Impl(LeafSystem_[T]):
         """y_out = step floor(y / step + 1/2).
@@ -36,9 +36,6 @@ def Quantizer_(T):
             self._step = float(step)
             y = self.DeclareVectorInputPort("y", 1)
             self.DeclareVectorOutputPort("y_out", 1, self._calc, prerequisites_of_calc={y.ticket()})
-
-        def _construct_copy(self, other, converter=None):
-            Impl._construct(self, other._step, converter=converter)
 
         step = property(lambda self: self._step)
 

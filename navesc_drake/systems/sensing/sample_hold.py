@@ -11,16 +11,16 @@ Ports: input ``y`` (1); output ``y_out`` (1, the held state, no feedthrough).
 from __future__ import annotations
 
 from pydrake.systems.framework import LeafSystem_
-from pydrake.systems.scalar_conversion import TemplateSystem
 
-from .._scalar import basic_vector
+from .._scalar import template_system
+from .latency import ShiftRegister
 
 __all__ = ["SampleHold", "SampleHold_"]
 
 
-@TemplateSystem.define("SampleHold_")
+@template_system("SampleHold_")
 def SampleHold_(T):
-    class Impl(LeafSystem_[T]):
+    class Impl(ShiftRegister, LeafSystem_[T]):
         """x[k] = y(k T); y_out = x.
 
         Args:
@@ -34,23 +34,9 @@ def SampleHold_(T):
             LeafSystem_[T].__init__(self, converter)
             if not period > 0.0:
                 raise ValueError(f"SampleHold: period must be positive, got {period}")
-            self._period = float(period)
-            self._initial = float(initial)
-            self._state = self.DeclareDiscreteState(basic_vector(T, [self._initial]))
-            self.DeclareVectorInputPort("y", 1)
-            self.DeclareVectorOutputPort("y_out", 1, self._calc, prerequisites_of_calc={self.all_state_ticket()})
-            self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update)
-
-        def _construct_copy(self, other, converter=None):
-            Impl._construct(self, other._period, other._initial, converter=converter)
+            self._declare_register(T, 1, float(period), float(initial))
 
         period = property(lambda self: self._period)
-
-        def _update(self, context, discrete_state):
-            discrete_state.get_mutable_vector(0).SetAtIndex(0, self.get_input_port(0).Eval(context)[0])
-
-        def _calc(self, context, output):
-            output.SetAtIndex(0, context.get_discrete_state(self._state).GetAtIndex(0))
 
     return Impl
 

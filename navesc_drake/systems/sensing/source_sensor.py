@@ -20,15 +20,14 @@ averaged model, the true gradient flow and the analysis.
 from __future__ import annotations
 
 from pydrake.systems.framework import LeafSystem_
-from pydrake.systems.scalar_conversion import TemplateSystem
 
 from ...model.source_field import SourceField
-from .._scalar import set_vector
+from .._scalar import set_vector, template_system
 
 __all__ = ["SourceSensor", "SourceSensor_"]
 
 
-@TemplateSystem.define("SourceSensor_")
+@template_system("SourceSensor_")
 def SourceSensor_(T):
     class Impl(LeafSystem_[T]):
         """Measures f0(q, t) = q_x (x - x_s(t))^2 + q_y (y - y_s(t))^2 of a static or moving source.
@@ -70,10 +69,6 @@ def SourceSensor_(T):
             )
             if self._measured_input:
                 self.DeclareVectorOutputPort("y", 1, self._calc_y, prerequisites_of_calc=q_ticket)
-
-        def _construct_copy(self, other, converter=None):
-            Impl._construct(self, other._field, other._source_input, other._noise_input, other._measured_input,
-                            converter=converter)
 
         @property
         def field(self) -> SourceField:

@@ -14,15 +14,14 @@ Ports: output ``p_s`` (2).
 from __future__ import annotations
 
 from pydrake.systems.framework import LeafSystem_
-from pydrake.systems.scalar_conversion import TemplateSystem
 
 from ...model.source_field import SourceField
-from .._scalar import set_vector
+from .._scalar import set_vector, template_system
 
 __all__ = ["SourceTrajectory", "SourceTrajectory_"]
 
 
-@TemplateSystem.define("SourceTrajectory_")
+@template_system("SourceTrajectory_")
 def SourceTrajectory_(T):
     class Impl(LeafSystem_[T]):
         """p_s(t) of a SourceField.
@@ -37,9 +36,6 @@ def SourceTrajectory_(T):
             LeafSystem_[T].__init__(self, converter)
             self._field = field
             self.DeclareVectorOutputPort("p_s", field.dimension, self._calc, prerequisites_of_calc={self.time_ticket()})
-
-        def _construct_copy(self, other, converter=None):
-            Impl._construct(self, other._field, converter=converter)
 
         @property
         def field(self) -> SourceField:
