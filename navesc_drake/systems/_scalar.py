@@ -5,7 +5,7 @@ from __future__ import annotations
 import functools
 import sys
 
-from pydrake.systems.framework import BasicVector_
+from pydrake.systems.framework import BasicVector_, LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 __all__ = ["basic_vector", "set_vector", "template_system"]
@@ -25,11 +25,13 @@ def set_vector(output, values):
 
 
 def template_system(name):
-    """``TemplateSystem.define(name)`` for a factory whose class defines ``_construct`` only.
+    """``TemplateSystem.define(name)`` for a factory whose class defines ``_construct`` only, without the
+    ``converter`` argument.
 
-    Its ``_construct`` keeps the arguments it was called with, and the scalar conversion's
-    ``_construct_copy`` constructs again from the original's: a system here holds nothing on ``self`` that
-    its arguments do not determine (its state and parameters live in the Context).
+    The ``_construct`` it gets initialises the LeafSystem_[T] with the converter, keeps the arguments and runs
+    the class's; the scalar conversion's ``_construct_copy`` constructs again from the original's arguments: a
+    system here holds nothing on ``self`` that its arguments do not determine (its state and parameters live in
+    the Context).
     """
     scope = sys.modules[sys._getframe(1).f_globals["__name__"]]
 
@@ -40,8 +42,9 @@ def template_system(name):
 
             @functools.wraps(construct)
             def _construct(self, *args, converter=None, **kwargs):
+                LeafSystem_[T].__init__(self, converter)
                 self._construct_args = (args, kwargs)
-                construct(self, *args, converter=converter, **kwargs)
+                construct(self, *args, **kwargs)
 
             def _construct_copy(self, other, converter=None):
                 args, kwargs = other._construct_args

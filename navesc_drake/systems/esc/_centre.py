@@ -10,7 +10,7 @@ the state only).
 
 from __future__ import annotations
 
-from ...model.dither import capped, dither
+from ...model.dither import capped, dither, reference, reference_velocity
 from .._scalar import set_vector
 
 __all__ = ["CentreIntegrator"]
@@ -19,13 +19,22 @@ __all__ = ["CentreIntegrator"]
 class CentreIntegrator:
     """Mixin of a LeafSystem_[T] integrating the ESC centre p_hat (n = ``self._n``).
 
-    ``_declare_centre`` declares the shared ports, computed by the class's ``_calc_reference`` and
-    ``_calc_reference_velocity``; ``_demodulated`` reads ``self._omega``, ``self._C``, ``self._phase``,
-    ``self._phase3`` and ``self._max_speed``.
+    ``_set_demodulation`` keeps the parameters, ``_declare_centre`` declares the shared ports; by default
+    q_ref = p_hat + alpha z(omega t) and v_ref = p_hat' + alpha dz/dt (p_hat' the class's ``_p_hat_dot``).
     """
 
+    omega = property(lambda self: self._omega)
+    alpha = property(lambda self: self._alpha)
+    C = property(lambda self: self._C)
+
+    def _set_demodulation(self, omega, alpha, C, max_speed=None, phase=0.0, phase3=0.0):
+        """omega, alpha, C, the anti-windup cap (None: none) and the demodulation's phases."""
+        self._omega, self._alpha, self._C = float(omega), float(alpha), float(C)
+        self._max_speed = None if max_speed is None else float(max_speed)
+        self._phase, self._phase3 = float(phase), float(phase3)
+
     def _declare_centre(self, n, feedthrough=True):
-        """Input ``e`` (1); outputs ``p_hat``, ``reference``, ``reference_velocity`` (n each). Returns ``e``."""
+        """Input ``e`` (1); outputs ``p_hat``, ``reference``, ``reference_velocity`` (n each)."""
         self._n = n
         e = self.DeclareVectorInputPort("e", 1)
         state = {self.all_state_ticket()}
@@ -35,7 +44,6 @@ class CentreIntegrator:
         velocity = state | {self.time_ticket(), e.ticket()} if feedthrough else state
         self.DeclareVectorOutputPort("reference_velocity", n, self._calc_reference_velocity,
                                      prerequisites_of_calc=velocity)
-        return e
 
     def _p_hat(self, context):
         """p_hat, the continuous state's first n components."""
@@ -48,6 +56,13 @@ class CentreIntegrator:
 
     def _calc_p_hat(self, context, output):
         set_vector(output, self._p_hat(context))
+
+    def _calc_reference(self, context, output):
+        set_vector(output, reference(self._p_hat(context), self._omega, self._alpha, context.get_time()))
+
+    def _calc_reference_velocity(self, context, output):
+        v = self._p_hat_dot(context)
+        set_vector(output, reference_velocity(v, self._omega, self._alpha, context.get_time()))
 
     def _demodulated(self, t, signal):
         """C z(omega t + phase) signal, capped to |.| <= max_speed (the anti-windup; None: no cap)."""

@@ -51,13 +51,10 @@ def AttenuatingIntegrator_(T):
         """
 
         def _construct(self, omega, alpha_max, C, alpha_min, kappa, rate, lpf, scaled=True, p_hat0=(0.0, 0.0),
-                       max_speed=None, phase=0.0, phase3=0.0, converter=None):
-            LeafSystem_[T].__init__(self, converter)
+                       max_speed=None, phase=0.0, phase3=0.0):
             self._args = (float(omega), float(alpha_max), float(C), float(alpha_min), float(kappa), float(rate),
                           float(lpf), bool(scaled))
-            self._omega, self._C = self._args[0], self._args[2]
-            self._max_speed = None if max_speed is None else float(max_speed)
-            self._phase, self._phase3 = float(phase), float(phase3)
+            self._set_demodulation(omega, alpha_max, C, max_speed, phase, phase3)
             n = len(p_hat0)
             if n not in (2, 3):
                 raise ValueError(f"AttenuatingIntegrator: p_hat0 has {n} components, expected 2 or 3")
@@ -67,10 +64,6 @@ def AttenuatingIntegrator_(T):
             self._declare_centre(n)
             self.DeclareVectorOutputPort("amplitude", 1, self._calc_amplitude,
                                          prerequisites_of_calc={self.all_state_ticket()})
-
-        omega = property(lambda self: self._args[0])
-        alpha = property(lambda self: self._args[1])
-        C = property(lambda self: self._args[2])
 
         @property
         def state_labels(self) -> list[str]:

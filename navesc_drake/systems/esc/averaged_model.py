@@ -53,8 +53,7 @@ def AveragedModel_(T):
         """
 
         def _construct(self, omega, alpha, C, h, p_av0=(0.0, 0.0), speed=None, speed_filter=4.0, s0=None,
-                       phase=0.0, phase3=0.0, converter=None):
-            LeafSystem_[T].__init__(self, converter)
+                       phase=0.0, phase3=0.0):
             self._args = (float(omega), float(alpha), float(C), float(h))
             p_av0 = tuple(float(v) for v in p_av0)
             n = self._n = len(p_av0)

@@ -18,7 +18,6 @@ from __future__ import annotations
 
 from pydrake.systems.framework import LeafSystem_
 
-from ...model.dither import reference, reference_velocity
 from .._scalar import basic_vector, set_vector, template_system
 from ._centre import CentreIntegrator
 
@@ -42,35 +41,17 @@ def DemodulatorIntegrator_(T):
             input ``e`` (1); outputs ``p_hat`` (n), ``reference`` (n), ``reference_velocity`` (n).
         """
 
-        def _construct(self, omega, alpha, C, p_hat0=(0.0, 0.0), max_speed=None, phase=0.0, phase3=0.0,
-                       converter=None):
-            LeafSystem_[T].__init__(self, converter)
-            self._phase = float(phase)
-            self._phase3 = float(phase3)
-            self._omega = float(omega)
-            self._alpha = float(alpha)
-            self._C = float(C)
-            self._max_speed = None if max_speed is None else float(max_speed)
+        def _construct(self, omega, alpha, C, p_hat0=(0.0, 0.0), max_speed=None, phase=0.0, phase3=0.0):
+            self._set_demodulation(omega, alpha, C, max_speed, phase, phase3)
             p_hat0 = tuple(float(v) for v in p_hat0)
             self.DeclareContinuousState(basic_vector(T, p_hat0))
             self._declare_centre(len(p_hat0))
-
-        omega = property(lambda self: self._omega)
-        alpha = property(lambda self: self._alpha)
-        C = property(lambda self: self._C)
 
         def _p_hat_dot(self, context):
             return self._demodulated(context.get_time(), self.get_input_port(0).Eval(context)[0])
 
         def DoCalcTimeDerivatives(self, context, derivatives):
             set_vector(derivatives.get_mutable_vector(), self._p_hat_dot(context))
-
-        def _calc_reference(self, context, output):
-            set_vector(output, reference(self._p_hat(context), self._omega, self._alpha, context.get_time()))
-
-        def _calc_reference_velocity(self, context, output):
-            v = self._p_hat_dot(context)
-            set_vector(output, reference_velocity(v, self._omega, self._alpha, context.get_time()))
 
     return Impl
 

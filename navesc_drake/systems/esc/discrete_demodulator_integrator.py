@@ -43,12 +43,8 @@ def DiscreteDemodulatorIntegrator_(T):
             input ``e`` (1); outputs ``p_hat`` (n), ``reference`` (n), ``reference_velocity`` (n, held).
         """
 
-        def _construct(self, omega, alpha, C, period, p_hat0=(0.0, 0.0), max_speed=None, phase=0.0, phase3=0.0,
-                       converter=None):
-            LeafSystem_[T].__init__(self, converter)
-            self._phase, self._phase3 = float(phase), float(phase3)
-            self._max_speed = None if max_speed is None else float(max_speed)
-            self._omega, self._alpha, self._C = float(omega), float(alpha), float(C)
+        def _construct(self, omega, alpha, C, period, p_hat0=(0.0, 0.0), max_speed=None, phase=0.0, phase3=0.0):
+            self._set_demodulation(omega, alpha, C, max_speed, phase, phase3)
             self._period = float(period)
             p_hat0 = tuple(float(v) for v in p_hat0)
             n = len(p_hat0)
@@ -59,9 +55,6 @@ def DiscreteDemodulatorIntegrator_(T):
             self._declare_centre(n, feedthrough=False)
             self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update)
 
-        omega = property(lambda self: self._omega)
-        alpha = property(lambda self: self._alpha)
-        C = property(lambda self: self._C)
         period = property(lambda self: self._period)
 
         def _update(self, context, discrete_state):

@@ -31,8 +31,7 @@ def DiscreteHighPassFilter_(T):
             input ``y`` (1); outputs ``e`` (1), ``eta`` (1).
         """
 
-        def _construct(self, h: float, period: float, initialize_from_input: bool = True, converter=None):
-            LeafSystem_[T].__init__(self, converter)
+        def _construct(self, h: float, period: float, initialize_from_input: bool = True):
             if not (h > 0.0 and period > 0.0):
                 raise ValueError(f"DiscreteHighPassFilter: h and period must be positive, got {h}, {period}")
             self._h = float(h)

@@ -45,6 +45,12 @@ class SeekerPorts:
         self.DeclareVectorOutputPort("p_hat", 2, self._calc_p_hat,
                                      prerequisites_of_calc={self.time_ticket(), pose.ticket()})
 
+    def _forward_twist(self, context, d):
+        """(v, Omega) = (C d e sin(omega t) + a cos(omega t), omega0) of the forward-speed seekers."""
+        omega, alpha, C, omega0 = self._args[:4]
+        e = self.get_input_port(0).Eval(context)[0]
+        return forward_speed(C, d, e, alpha * omega, omega, context.get_time()), omega0
+
     def _calc_p_hat(self, context, output):
         omega, alpha, _, omega0 = self._args[:4]
         set_vector(output, dither_centre(self.get_input_port(1).Eval(context), alpha * omega, omega,
@@ -66,8 +72,7 @@ def ForwardSpeedSeeker_(T):
             inputs ``e`` (1), ``pose`` (3); outputs ``twist`` (2), ``p_hat`` (2).
         """
 
-        def _construct(self, omega, alpha, C, omega0, sensor_offset=0.0, converter=None):
-            LeafSystem_[T].__init__(self, converter)
+        def _construct(self, omega, alpha, C, omega0, sensor_offset=0.0):
             self._args = (float(omega), float(alpha), float(C), float(omega0))
             self._sensor_offset = float(sensor_offset)
             self._declare_seeker()
@@ -77,9 +82,7 @@ def ForwardSpeedSeeker_(T):
         omega0 = property(lambda self: self._args[3])
 
         def _calc_twist(self, context, output):
-            omega, alpha, C, omega0 = self._args
-            e = self.get_input_port(0).Eval(context)[0]
-            set_vector(output, (forward_speed(C, 1.0, e, alpha * omega, omega, context.get_time()), omega0))
+            set_vector(output, self._forward_twist(context, 1.0))
 
     return Impl
 

@@ -54,8 +54,7 @@ def HighPassFilter_(T):
             input ``y`` (1); outputs ``e`` (1), ``eta`` (1).
         """
 
-        def _construct(self, h: float, initialize_from_input: bool = True, converter=None):
-            LeafSystem_[T].__init__(self, converter)
+        def _construct(self, h: float, initialize_from_input: bool = True):
             if not h > 0.0:
                 raise ValueError(f"HighPassFilter: h must be positive, got {h}")
             self._h = float(h)

@@ -18,7 +18,7 @@ import math
 
 from pydrake.systems.framework import LeafSystem_
 
-from ...model.unicycle_seeking import forward_speed, newton_d_rate
+from ...model.unicycle_seeking import newton_d_rate
 from .._scalar import basic_vector, set_vector, template_system
 from .forward_speed_seeker import SeekerPorts
 
@@ -39,8 +39,7 @@ def NewtonForwardSpeedSeeker_(T):
             inputs ``e`` (1), ``pose`` (3); outputs ``twist`` (2), ``p_hat`` (2), ``d`` (1).
         """
 
-        def _construct(self, omega, alpha, C, omega0, omega_d, d0=1.0, sensor_offset=0.0, converter=None):
-            LeafSystem_[T].__init__(self, converter)
+        def _construct(self, omega, alpha, C, omega0, omega_d, d0=1.0, sensor_offset=0.0):
             self._args = (float(omega), float(alpha), float(C), float(omega0), float(omega_d), float(d0))
             self._sensor_offset = float(sensor_offset)
             self.DeclareContinuousState(basic_vector(T, [self._args[5]]))
@@ -63,10 +62,7 @@ def NewtonForwardSpeedSeeker_(T):
             derivatives.get_mutable_vector().SetAtIndex(0, rate)
 
         def _calc_twist(self, context, output):
-            omega, alpha, C, omega0 = self._args[:4]
-            e = self.get_input_port(0).Eval(context)[0]
-            v = forward_speed(C, self._d(context), e, alpha * omega, omega, context.get_time())
-            set_vector(output, (v, omega0))
+            set_vector(output, self._forward_twist(context, self._d(context)))
 
         def _calc_d(self, context, output):
             output.SetAtIndex(0, self._d(context))

@@ -55,8 +55,7 @@ def NewtonIntegrator_(T):
         """
 
         def _construct(self, omega, alpha, h, K, omega_r, gamma0, p_hat0=(0.0, 0.0), max_speed=None,
-                       phi_on=0.1, phi_off=0.2, converter=None):
-            LeafSystem_[T].__init__(self, converter)
+                       phi_on=0.1, phi_off=0.2):
             self._args = (float(omega), float(alpha), float(h), float(K), float(omega_r), float(gamma0))
             self._max_speed = None if max_speed is None else float(max_speed)
             self._gate = (float(phi_on), float(phi_off))

@@ -31,7 +31,7 @@ import pydrake.math as dmath
 from pydrake.systems.framework import LeafSystem_
 
 from ...model.averaging import default_s0
-from ...model.dither import dither, reference, reference_velocity
+from ...model.dither import dither
 from .._scalar import basic_vector, set_vector, template_system
 from ._centre import CentreIntegrator
 
@@ -54,15 +54,10 @@ def NormalizedDemodulatorIntegrator_(T):
             input ``e`` (1); outputs ``p_hat``, ``reference``, ``reference_velocity`` (2 each), ``speed_gain`` (1).
         """
 
-        def _construct(self, omega, alpha, C, speed, speed_filter=4.0, p_hat0=(0.0, 0.0), s0=None, phase=0.0,
-                       converter=None):
-            LeafSystem_[T].__init__(self, converter)
-            self._phase = float(phase)
+        def _construct(self, omega, alpha, C, speed, speed_filter=4.0, p_hat0=(0.0, 0.0), s0=None, phase=0.0):
             if not speed > 0 or not speed_filter > 0:
                 raise ValueError("NormalizedDemodulatorIntegrator: speed and speed_filter must be positive")
-            self._omega = float(omega)
-            self._alpha = float(alpha)
-            self._C = float(C)
+            self._set_demodulation(omega, alpha, C, phase=phase)
             self._V = float(speed)
             self._omega_l = float(speed_filter)
             s0 = default_s0(self._alpha) if s0 is None else float(s0)
@@ -71,9 +66,6 @@ def NormalizedDemodulatorIntegrator_(T):
             self.DeclareVectorOutputPort("speed_gain", 1, self._calc_gain,
                                          prerequisites_of_calc={self.all_state_ticket()})
 
-        omega = property(lambda self: self._omega)
-        alpha = property(lambda self: self._alpha)
-        C = property(lambda self: self._C)
         speed = property(lambda self: self._V)
         speed_filter = property(lambda self: self._omega_l)
 
@@ -81,23 +73,16 @@ def NormalizedDemodulatorIntegrator_(T):
             s = context.get_continuous_state_vector().GetAtIndex(2)
             return 1.0 / dmath.sqrt(1.0 + self._C * self._C * dmath.max(s, 0.0) / (2.0 * self._V * self._V))
 
-        def _p_hat_dot(self, context, e):
+        def _p_hat_dot(self, context):
             zx, zy = dither(self._omega, context.get_time(), self._phase)
-            g = self._C * e * self._gain(context)
+            g = self._C * self.get_input_port(0).Eval(context)[0] * self._gain(context)
             return g * zx, g * zy
 
         def DoCalcTimeDerivatives(self, context, derivatives):
             e = self.get_input_port(0).Eval(context)[0]
             s = context.get_continuous_state_vector().GetAtIndex(2)
-            vx, vy = self._p_hat_dot(context, e)
+            vx, vy = self._p_hat_dot(context)
             set_vector(derivatives.get_mutable_vector(), (vx, vy, self._omega_l * (e * e - s)))
-
-        def _calc_reference(self, context, output):
-            set_vector(output, reference(self._p_hat(context), self._omega, self._alpha, context.get_time()))
-
-        def _calc_reference_velocity(self, context, output):
-            v = self._p_hat_dot(context, self.get_input_port(0).Eval(context)[0])
-            set_vector(output, reference_velocity(v, self._omega, self._alpha, context.get_time()))
 
         def _calc_gain(self, context, output):
             output.SetAtIndex(0, self._gain(context))

@@ -37,8 +37,7 @@ def TurnRateSeeker_(T):
             inputs ``e`` (1), ``pose`` (3); outputs ``twist`` (2), ``p_hat`` (2).
         """
 
-        def _construct(self, omega, amplitude, C, speed, converter=None):
-            LeafSystem_[T].__init__(self, converter)
+        def _construct(self, omega, amplitude, C, speed):
             self._args = (float(omega), float(amplitude), float(C), float(speed))
             self._declare_seeker()
 

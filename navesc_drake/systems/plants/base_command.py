@@ -34,8 +34,7 @@ def BaseCommand_(T):
             inputs ``velocity`` (2), ``pose`` (3); output ``twist`` (3).
         """
 
-        def _construct(self, geometry: WheelGeometry, heading: float = 0.0, converter=None):
-            LeafSystem_[T].__init__(self, converter)
+        def _construct(self, geometry: WheelGeometry, heading: float = 0.0):
             self._geometry = geometry
             self._heading = float(heading)
             self.DeclareVectorInputPort("velocity", 2)

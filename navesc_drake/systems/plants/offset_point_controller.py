@@ -35,8 +35,7 @@ def OffsetPointController_(T):
             inputs ``reference`` (2), ``reference_velocity`` (2), ``pose`` (3); output ``twist`` (2).
         """
 
-        def _construct(self, gain: float, offset: float, converter=None):
-            LeafSystem_[T].__init__(self, converter)
+        def _construct(self, gain: float, offset: float):
             self._gain, self._offset = float(gain), float(offset)
             if self._offset == 0.0:
                 raise ValueError("the offset point must lie ahead of the axle (b != 0)")

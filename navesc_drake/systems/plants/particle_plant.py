@@ -27,8 +27,7 @@ def ParticlePlant_(T):
             input ``velocity`` (n); output ``q`` (n).
         """
 
-        def _construct(self, q0=(0.0, 0.0), converter=None):
-            LeafSystem_[T].__init__(self, converter)
+        def _construct(self, q0=(0.0, 0.0)):
             self._q0 = tuple(float(v) for v in q0)
             self.DeclareContinuousState(basic_vector(T, self._q0))
             self.DeclareVectorInputPort("velocity", len(self._q0))

@@ -40,8 +40,7 @@ def QuadrotorTracker_(T):
             inputs ``reference`` (3), ``reference_velocity`` (3), ``state`` (12); output ``thrusts`` (4).
         """
 
-        def _construct(self, K, u_hover: float, max_thrust: float, q0=(0.0, 0.0, 0.0), converter=None):
-            LeafSystem_[T].__init__(self, converter)
+        def _construct(self, K, u_hover: float, max_thrust: float, q0=(0.0, 0.0, 0.0)):
             self._args = (np.asarray(K, dtype=float), float(u_hover), float(max_thrust), tuple(float(v) for v in q0))
             self.DeclareVectorInputPort("reference", 3)
             self.DeclareVectorInputPort("reference_velocity", 3)
@@ -78,8 +77,7 @@ def QuadrotorPosition_(T):
             input ``state`` (12); outputs ``q`` (3) and ``attitude`` (3).
         """
 
-        def _construct(self, q0=(0.0, 0.0, 0.0), converter=None):
-            LeafSystem_[T].__init__(self, converter)
+        def _construct(self, q0=(0.0, 0.0, 0.0)):
             self._q0 = tuple(float(v) for v in q0)
             self.DeclareVectorInputPort("state", 12)
             self.DeclareVectorOutputPort("q", 3, self._calc)

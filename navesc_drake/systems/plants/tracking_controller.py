@@ -28,8 +28,7 @@ def TrackingController_(T):
             inputs ``reference``, ``reference_velocity``, ``q`` (2 each); output ``velocity`` (2).
         """
 
-        def _construct(self, gain: float, converter=None):
-            LeafSystem_[T].__init__(self, converter)
+        def _construct(self, gain: float):
             self._gain = float(gain)
             self.DeclareVectorInputPort("reference", 2)
             self.DeclareVectorInputPort("reference_velocity", 2)

@@ -42,8 +42,7 @@ def UnicyclePlant_(T):
             input ``twist`` (2); outputs ``q`` (2), ``pose`` (3), ``wheel_speeds`` (2).
         """
 
-        def _construct(self, drive: DiffDrive, pose0=(0.0, 0.0, 0.0), sensor_offset: float = 0.0, converter=None):
-            LeafSystem_[T].__init__(self, converter)
+        def _construct(self, drive: DiffDrive, pose0=(0.0, 0.0, 0.0), sensor_offset: float = 0.0):
             self._drive = drive
             self._sensor = float(sensor_offset)
             self.DeclareContinuousState(basic_vector(T, list(pose0) + [0.0, 0.0]))

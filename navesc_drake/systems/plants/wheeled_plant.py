@@ -40,8 +40,7 @@ def WheeledPlant_(T):
             input ``twist`` (3); outputs ``q`` (2), ``pose`` (3), ``wheel_speeds`` (n).
         """
 
-        def _construct(self, geometry: WheelGeometry, pose0=(0.0, 0.0, 0.0), converter=None):
-            LeafSystem_[T].__init__(self, converter)
+        def _construct(self, geometry: WheelGeometry, pose0=(0.0, 0.0, 0.0)):
             self._geometry = geometry
             self._W = geometry.W
             self._Wp = geometry.W_plus

@@ -36,9 +36,7 @@ def Dropout_(T):
             input ``y`` (1); output ``y_out`` (1).
         """
 
-        def _construct(self, probability: float, period: float, seed: int = 0, initial: float = 0.0,
-                       converter=None):
-            LeafSystem_[T].__init__(self, converter)
+        def _construct(self, probability: float, period: float, seed: int = 0, initial: float = 0.0):
             if not (0.0 <= probability < 1.0 and period > 0.0):
                 raise ValueError(f"Dropout: need 0 <= probability < 1 and period > 0, got {probability}, {period}")
             self._p, self._period = float(probability), float(period)

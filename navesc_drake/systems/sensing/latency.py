@@ -53,8 +53,7 @@ def Latency_(T):
             input ``y`` (1); output ``y_out`` (1).
         """
 
-        def _construct(self, samples: int, period: float, initial: float = 0.0, converter=None):
-            LeafSystem_[T].__init__(self, converter)
+        def _construct(self, samples: int, period: float, initial: float = 0.0):
             if not (int(samples) >= 1 and period > 0.0):
                 raise ValueError(f"Latency: need samples >= 1 and period > 0, got {samples}, {period}")
             self._declare_register(T, int(samples), float(period), float(initial))

@@ -43,8 +43,7 @@ def LogBarrier_(T):
             inputs ``phi`` (1), ``offset`` (1), ``grad_phi`` (2); outputs ``psi`` (1), ``grad_psi`` (2).
         """
 
-        def _construct(self, converter=None):
-            LeafSystem_[T].__init__(self, converter)
+        def _construct(self):
             phi = self.DeclareVectorInputPort("phi", 1)
             self._offset = self.DeclareVectorInputPort("offset", 1)
             g = self.DeclareVectorInputPort("grad_phi", 2)

@@ -37,8 +37,7 @@ def NavigationFunction_(T):
             optional); outputs ``phi`` (1), ``grad_phi`` (n), ``offset`` (1), ``y`` (1, phi - offset).
         """
 
-        def _construct(self, obstacle_map: ObstacleMap, converter=None):
-            LeafSystem_[T].__init__(self, converter)
+        def _construct(self, obstacle_map: ObstacleMap):
             self._map_index = self.DeclareAbstractParameter(Value[object](obstacle_map))
             n = obstacle_map.dimension
             q = self.DeclareVectorInputPort("q", n)

@@ -80,10 +80,10 @@ class ObstacleDetector(LeafSystem):
                         f"within {detection.range:g} m of obstacle {i}",
                         WitnessFunctionDirection.kPositiveThenNonPositive,
                         lambda context, i=i: self._proximity(context, i),
-                        UnrestrictedUpdateEvent(lambda context, event, state, i=i: self._on_proximity(context, state, i)),
+                        UnrestrictedUpdateEvent(lambda context, event, state, i=i: self._discover(context, state, i)),
                     )
                 )
-            self.DeclareInitializationUnrestrictedUpdateEvent(self._initially_within_range)
+            self.DeclareInitializationUnrestrictedUpdateEvent(self._discover)
         else:
             self.DeclarePeriodicUnrestrictedUpdateEvent(1.0 / detection.rate, 0.0, self._on_scan)
 
@@ -113,16 +113,13 @@ class ObstacleDetector(LeafSystem):
     def _set(self, state, s: MapState) -> None:
         state.get_mutable_abstract_state(self._state).set_value(s)
 
-    def _on_proximity(self, context, state, i):
+    def _discover(self, context, state, i=None):
+        """Discover the obstacles within range: at t = 0, or at obstacle i's witness (i first; a tie: both at once)."""
         s, q = self.map_state(context), self._q(context)
-        near = [i] + [j for j in self._rules.within_range(s, q) if j != i]  # a tie: both at once
-        s = self._rules.discover(s, near, context.get_time(), q, self._f0(context))
-        self._set(state, s)
-        return EventStatus.Succeeded()
-
-    def _initially_within_range(self, context, state):
-        s, q = self.map_state(context), self._q(context)
-        self._set(state, self._rules.discover(s, self._rules.within_range(s, q), context.get_time(), q, self._f0(context)))
+        near = self._rules.within_range(s, q)
+        if i is not None:
+            near = [i] + [j for j in near if j != i]
+        self._set(state, self._rules.discover(s, near, context.get_time(), q, self._f0(context)))
         return EventStatus.Succeeded()
 
     def _on_scan(self, context, state):

@@ -29,8 +29,7 @@ def Quantizer_(T):
             input ``y`` (1); output ``y_out`` (1).
         """
 
-        def _construct(self, step: float, converter=None):
-            LeafSystem_[T].__init__(self, converter)
+        def _construct(self, step: float):
             if not step > 0.0:
                 raise ValueError(f"Quantizer: step must be positive, got {step}")
             self._step = float(step)

@@ -30,8 +30,7 @@ def SampleHold_(T):
             input ``y`` (1); output ``y_out`` (1).
         """
 
-        def _construct(self, period: float, initial: float = 0.0, converter=None):
-            LeafSystem_[T].__init__(self, converter)
+        def _construct(self, period: float, initial: float = 0.0):
             if not period > 0.0:
                 raise ValueError(f"SampleHold: period must be positive, got {period}")
             self._declare_register(T, 1, float(period), float(initial))

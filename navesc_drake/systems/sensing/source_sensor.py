@@ -43,8 +43,7 @@ def SourceSensor_(T):
         """
 
         def _construct(self, field: SourceField, source_input: bool = False, noise_input: bool = False,
-                       measured_input: bool = False, converter=None):
-            LeafSystem_[T].__init__(self, converter)
+                       measured_input: bool = False):
             self._field = field
             self._source_input = bool(source_input)
             self._noise_input = bool(noise_input)

@@ -32,8 +32,7 @@ def SourceTrajectory_(T):
             output ``p_s`` (n, the field's dimension).
         """
 
-        def _construct(self, field: SourceField, converter=None):
-            LeafSystem_[T].__init__(self, converter)
+        def _construct(self, field: SourceField):
             self._field = field
             self.DeclareVectorOutputPort("p_s", field.dimension, self._calc, prerequisites_of_calc={self.time_ticket()})
 
