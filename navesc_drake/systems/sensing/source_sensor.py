@@ -47,7 +47,6 @@ def SourceSensor_(T):
             self._field = field
             self._source_input = bool(source_input)
             self._noise_input = bool(noise_input)
-            self._measured_input = bool(measured_input)
             n = field.dimension
             q = self.DeclareVectorInputPort("q", n)
             q_ticket = {q.ticket(), self.time_ticket()}
@@ -57,7 +56,7 @@ def SourceSensor_(T):
             if self._noise_input:
                 self._noise_port = self.DeclareVectorInputPort("noise", 1)
                 q_ticket.add(self._noise_port.ticket())
-            if self._measured_input:
+            if measured_input:
                 self._measured_port = self.DeclareVectorInputPort("y_measured", 1)
                 self.DeclareVectorOutputPort("f0", 1, self._calc_f0_of_measured,
                                              prerequisites_of_calc={self._measured_port.ticket()})
@@ -66,7 +65,7 @@ def SourceSensor_(T):
             self.DeclareVectorOutputPort(
                 "grad_f0", n, self._calc_grad_f0, prerequisites_of_calc=q_ticket
             )
-            if self._measured_input:
+            if measured_input:
                 self.DeclareVectorOutputPort("y", 1, self._calc_y, prerequisites_of_calc=q_ticket)
 
         @property
