@@ -20,14 +20,13 @@ from __future__ import annotations
 import numpy as np
 import pydrake.math as dmath
 from pydrake.systems.framework import LeafSystem_
-from pydrake.systems.scalar_conversion import TemplateSystem
 
-from .._scalar import set_vector
+from .._scalar import set_vector, template_system
 
 __all__ = ["QuadrotorPosition", "QuadrotorPosition_", "QuadrotorTracker", "QuadrotorTracker_"]
 
 
-@TemplateSystem.define("QuadrotorTracker_")
+@template_system("QuadrotorTracker_")
 def QuadrotorTracker_(T):
     class Impl(LeafSystem_[T]):
         """u = clip(u_hover + K (x_ref - x), 0, u_max), x_ref = (q_ref - q0, 0, v_ref, 0).
@@ -41,16 +40,12 @@ def QuadrotorTracker_(T):
             inputs ``reference`` (3), ``reference_velocity`` (3), ``state`` (12); output ``thrusts`` (4).
         """
 
-        def _construct(self, K, u_hover: float, max_thrust: float, q0=(0.0, 0.0, 0.0), converter=None):
-            LeafSystem_[T].__init__(self, converter)
+        def _construct(self, K, u_hover: float, max_thrust: float, q0=(0.0, 0.0, 0.0)):
             self._args = (np.asarray(K, dtype=float), float(u_hover), float(max_thrust), tuple(float(v) for v in q0))
             self.DeclareVectorInputPort("reference", 3)
             self.DeclareVectorInputPort("reference_velocity", 3)
             self.DeclareVectorInputPort("state", 12)
             self.DeclareVectorOutputPort("thrusts", 4, self._calc)
-
-        def _construct_copy(self, other, converter=None):
-            Impl._construct(self, *other._args, converter=converter)
 
         def _calc(self, context, output):
             K, u_hover, u_max, q0 = self._args
@@ -71,7 +66,7 @@ def QuadrotorTracker_(T):
     return Impl
 
 
-@TemplateSystem.define("QuadrotorPosition_")
+@template_system("QuadrotorPosition_")
 def QuadrotorPosition_(T):
     class Impl(LeafSystem_[T]):
         """q = x_pos + q0, and the attitude (roll, pitch, yaw) = x[3:6] passed through.
@@ -82,15 +77,11 @@ def QuadrotorPosition_(T):
             input ``state`` (12); outputs ``q`` (3) and ``attitude`` (3).
         """
 
-        def _construct(self, q0=(0.0, 0.0, 0.0), converter=None):
-            LeafSystem_[T].__init__(self, converter)
+        def _construct(self, q0=(0.0, 0.0, 0.0)):
             self._q0 = tuple(float(v) for v in q0)
             self.DeclareVectorInputPort("state", 12)
             self.DeclareVectorOutputPort("q", 3, self._calc)
             self.DeclareVectorOutputPort("attitude", 3, self._attitude)
-
-        def _construct_copy(self, other, converter=None):
-            Impl._construct(self, other._q0, converter=converter)
 
         def _calc(self, context, output):
             x = self.get_input_port(0).Eval(context)

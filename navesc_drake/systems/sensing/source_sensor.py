@@ -20,15 +20,14 @@ averaged model, the true gradient flow and the analysis.
 from __future__ import annotations
 
 from pydrake.systems.framework import LeafSystem_
-from pydrake.systems.scalar_conversion import TemplateSystem
 
 from ...model.source_field import SourceField
-from .._scalar import set_vector
+from .._scalar import set_vector, template_system
 
 __all__ = ["SourceSensor", "SourceSensor_"]
 
 
-@TemplateSystem.define("SourceSensor_")
+@template_system("SourceSensor_")
 def SourceSensor_(T):
     class Impl(LeafSystem_[T]):
         """Measures f0(q, t) = q_x (x - x_s(t))^2 + q_y (y - y_s(t))^2 of a static or moving source.
@@ -44,12 +43,10 @@ def SourceSensor_(T):
         """
 
         def _construct(self, field: SourceField, source_input: bool = False, noise_input: bool = False,
-                       measured_input: bool = False, converter=None):
-            LeafSystem_[T].__init__(self, converter)
+                       measured_input: bool = False):
             self._field = field
             self._source_input = bool(source_input)
             self._noise_input = bool(noise_input)
-            self._measured_input = bool(measured_input)
             n = field.dimension
             q = self.DeclareVectorInputPort("q", n)
             q_ticket = {q.ticket(), self.time_ticket()}
@@ -59,7 +56,7 @@ def SourceSensor_(T):
             if self._noise_input:
                 self._noise_port = self.DeclareVectorInputPort("noise", 1)
                 q_ticket.add(self._noise_port.ticket())
-            if self._measured_input:
+            if measured_input:
                 self._measured_port = self.DeclareVectorInputPort("y_measured", 1)
                 self.DeclareVectorOutputPort("f0", 1, self._calc_f0_of_measured,
                                              prerequisites_of_calc={self._measured_port.ticket()})
@@ -68,12 +65,8 @@ def SourceSensor_(T):
             self.DeclareVectorOutputPort(
                 "grad_f0", n, self._calc_grad_f0, prerequisites_of_calc=q_ticket
             )
-            if self._measured_input:
+            if measured_input:
                 self.DeclareVectorOutputPort("y", 1, self._calc_y, prerequisites_of_calc=q_ticket)
-
-        def _construct_copy(self, other, converter=None):
-            Impl._construct(self, other._field, other._source_input, other._noise_input, other._measured_input,
-                            converter=converter)
 
         @property
         def field(self) -> SourceField:
