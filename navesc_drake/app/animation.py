@@ -22,8 +22,9 @@ import numpy as np
 
 from ..errors import ScenarioError
 from .plotting import draw_headings, draw_ring, draw_world, figure_text, phi_grid, predicted_ring_radius
+from .replay import map_at, map_versions
 
-__all__ = ["FORMATS", "animate", "ffmpeg_path"]
+__all__ = ["FORMATS", "animate", "check_path", "ffmpeg_path"]
 
 FORMATS = (".gif", ".mp4")
 
@@ -40,46 +41,35 @@ def ffmpeg_path() -> str | None:
     return imageio_ffmpeg.get_ffmpeg_exe()
 
 
-def _map_at(result, versions, t):
-    """The agent's map in force at time t."""
-    current = versions[0][1]
-    for t_v, m in versions:
-        if t_v <= t:
-            current = m
-    return current
-
-
-def _versions(result):
-    out = [(0.0, result.scenario.make_obstacle_map())]
-    if result.map_state is not None:
-        out += [(float(r["time_s"]), m) for r, m in zip(result.map_state.log, result.map_state.history)]
-    return out
+def check_path(path: Path) -> None:
+    """Raise a one-line ScenarioError (naming --animate) for a file name that ends in neither .gif nor .mp4,
+    or for an MP4 without ffmpeg."""
+    if path.suffix not in FORMATS:
+        raise ScenarioError("the file name must end in .gif or .mp4", "--animate", str(path))
+    if path.suffix == ".mp4" and ffmpeg_path() is None:
+        raise ScenarioError("MP4 needs ffmpeg: install it (apt-get install ffmpeg) or "
+                            "python -m pip install imageio-ffmpeg; or write a .gif", "--animate", str(path))
 
 
 def _writer(path: Path, fps: int):
+    check_path(path)
     if path.suffix == ".gif":
         return matplotlib.animation.PillowWriter(fps=fps)
-    exe = ffmpeg_path()
-    if exe is None:
-        raise ScenarioError("MP4 needs ffmpeg: install it (apt-get install ffmpeg) or "
-                            "python -m pip install imageio-ffmpeg; or write a .gif", "--animate", str(path))
-    matplotlib.rcParams["animation.ffmpeg_path"] = exe
+    matplotlib.rcParams["animation.ffmpeg_path"] = ffmpeg_path()
     return matplotlib.animation.FFMpegWriter(fps=fps, bitrate=1800)
 
 
-def _animate_space(result, path: Path, writer, frames: int | None) -> int:
-    """Write the 3-D animation of a run in space (``space_animation``); returns the frames written."""
-    from .space_animation import FRAMES, SpaceAnimation
-
-    scene = SpaceAnimation(result, FRAMES if frames is None else frames)
+def _write(fig, samples, draw, path: Path, writer) -> int:
+    """``draw(i)`` for each logged sample i of ``samples``, each grabbed once as a frame of ``path``
+    (FuncAnimation would draw each twice); the figure closed after. Returns the frames written."""
     try:
-        with writer.saving(scene.fig, str(path), scene.fig.dpi):  # each frame drawn once (FuncAnimation: twice)
-            for i in scene.samples:
-                scene.draw(i)
+        with writer.saving(fig, str(path), fig.dpi):
+            for i in samples:
+                draw(i)
                 writer.grab_frame()
     finally:
-        plt.close(scene.fig)
-    return len(scene.samples)
+        plt.close(fig)
+    return len(samples)
 
 
 def _draw_robot(ax, footprint, result, i: int) -> None:
@@ -132,14 +122,15 @@ def animate(result, path, frames: int | None = None, fps: int = 12, grid: int = 
         ScenarioError: for an unknown format, or MP4 without ffmpeg.
     """
     path = Path(path)
-    if path.suffix not in FORMATS:
-        raise ScenarioError("the file name must end in .gif or .mp4", "--animate", str(path))
     writer = _writer(path, fps)
     if result.q.shape[1] == 3:
-        return _animate_space(result, path, writer, frames)
+        from .space_animation import FRAMES, SpaceAnimation
+
+        scene = SpaceAnimation(result, FRAMES if frames is None else frames)
+        return _write(scene.fig, scene.samples, scene.draw, path, writer)
     sc = result.scenario
     world, field = sc.make_world(), sc.make_source_field()
-    versions = _versions(result)
+    versions = map_versions(result)
     idx = np.unique(np.linspace(0, len(result.t) - 1, 80 if frames is None else frames).astype(int))
     fig, ax = plt.subplots(figsize=(5.6, 5.2), dpi=80)
     cache: dict[int, tuple] = {}
@@ -148,7 +139,7 @@ def animate(result, path, frames: int | None = None, fps: int = 12, grid: int = 
     def draw(i):
         ax.clear()
         t = float(result.t[i])
-        m = _map_at(result, versions, t)
+        m = map_at(versions, t)
         key = (id(m), 0.0 if field.is_static else t)  # a moving source's phi moves with it
         if key not in cache:
             cache[key] = phi_grid(m, field, world, n=grid, t=t, mask=m.obstacles)
@@ -171,7 +162,4 @@ def animate(result, path, frames: int | None = None, fps: int = 12, grid: int = 
                 old.remove()
             _draw_zoom(ax.inset_axes([0.01, 0.01, 0.3, 0.3]), sc.make_footprint(), result, i)
 
-    anim = matplotlib.animation.FuncAnimation(fig, draw, frames=idx, interval=1000 / fps)
-    anim.save(str(path), writer=writer)
-    plt.close(fig)
-    return len(idx)
+    return _write(fig, idx, draw, path, writer)

@@ -28,8 +28,8 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ScenarioError
-from .output_folder import (check_output_folder, check_output_path, clear_stale_staging, made_parents, output_folder,
-                            staging_prefix)
+from .output_folder import (check_output_folder, check_output_path, clear_stale_staging, made_parents, os_errors,
+                            output_folder, staging_prefix)
 from .progress import Progress
 
 __all__ = ["EXIT_BAD_INPUT", "EXIT_TERMINATED", "main", "safe_name", "write_outputs"]
@@ -127,8 +127,9 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
-def _warn(source: str, scenario) -> None:
-    for w in scenario.warnings():
+def _warn(source: str, warnings) -> None:
+    """Each warning (a line starting "note: " is a note) as one line on stderr, naming ``source``."""
+    for w in warnings:
         kind = "" if w.startswith("note: ") else "warning: "
         print(f"navesc: {kind}{source}: {w}", file=sys.stderr)
 
@@ -172,37 +173,29 @@ def write_outputs(result, out: Path, html: Path | None = None, animation: Path |
                 if p.parent.resolve() == out.resolve():
                     _write_extra(result, kind, tmp / p.name)
                     continue
-                _flagged(kind, p, lambda: stack.enter_context(made_parents(p.parent)))
-                staging = _staging_file(p, kind)
-                stack.callback(staging.unlink, missing_ok=True)  # removed if the writing fails or is stopped
-                staged.append((staging, p, kind))
-                _flagged(kind, p, lambda: _write_extra(result, kind, staging))
+                with os_errors("cannot write", FLAGS[kind], p):  # the extra's flag and path named
+                    stack.enter_context(made_parents(p.parent))
+                    staging = _staging_file(p)
+                    stack.callback(staging.unlink, missing_ok=True)  # removed if the writing fails or is stopped
+                    staged.append((staging, p, kind))
+                    _write_extra(result, kind, staging)
         for staging, final, kind in staged:  # the folder is in place: each extra follows, one rename
-            _flagged(kind, final, lambda: os.replace(staging, final))
+            with os_errors("cannot write", FLAGS[kind], final):
+                os.replace(staging, final)
     return [p for p, _ in extras]
 
 
-def _flagged(kind: str, final: Path, write):
-    """``write()``, an OSError in it a one-line ScenarioError naming the extra's flag and path."""
-    try:
-        return write()
-    except OSError as err:
-        raise ScenarioError(f"cannot write: {err.strerror or err}", FLAGS[kind], str(final)) from None
-
-
-def _staging_file(final: Path, kind: str) -> Path:
+def _staging_file(final: Path) -> Path:
     """A new hidden file beside ``final`` (in its existing folder), with a file's usual permissions (mkstemp
     makes it private), so that moving it there is one rename; the staging files that killed runs left for
     ``final`` are removed first."""
-    def make():
-        clear_stale_staging(final.parent, final.name)
-        fd, name = tempfile.mkstemp(prefix=staging_prefix(final.name), suffix=final.suffix, dir=final.parent)
-        os.close(fd)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(name, 0o666 & ~umask)
-        return Path(name)
-    return _flagged(kind, final, make)
+    clear_stale_staging(final.parent, final.name)
+    fd, name = tempfile.mkstemp(prefix=staging_prefix(final.name), suffix=final.suffix, dir=final.parent)
+    os.close(fd)
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(name, 0o666 & ~umask)
+    return Path(name)
 
 
 FLAGS = {"html": "--html", "animation": "--animate"}
@@ -229,19 +222,13 @@ def _extra_paths(args, out: Path):
             raise ScenarioError("the file name must end in .html", "--html", str(html))
     animation = args.animate
     if animation is not None:
-        from .animation import FORMATS, ffmpeg_path
+        from .animation import check_path
 
-        if animation.suffix not in FORMATS:
-            raise ScenarioError("the file name must end in .gif or .mp4", "--animate", str(animation))
-        if animation.suffix == ".mp4" and ffmpeg_path() is None:
-            raise ScenarioError("MP4 needs ffmpeg: install it (apt-get install ffmpeg) or python -m pip install "
-                                "imageio-ffmpeg; or write a .gif", "--animate", str(animation))
+        check_path(animation)
     given = [(p, flag) for p, flag in ((html, "--html"), (animation, "--animate")) if p is not None]
     for p, flag in given:
-        try:
+        with os_errors("cannot use", flag, p):  # a name too long, a folder on the way without permission
             same, is_dir = p.resolve() == out.resolve(), p.is_dir()
-        except OSError as err:  # a name too long, a folder on the way without permission
-            raise ScenarioError(f"cannot use: {err.strerror or err}", flag, str(p)) from None
         if same:
             raise ScenarioError("is the output folder itself (--out)", flag, str(p))
         if is_dir:
@@ -296,17 +283,15 @@ def _cmd_run(args) -> int:
     flag = "--out" if args.out is not None else DEFAULT_OUT
     check_output_folder(out, "run", flag)
     html, animation = _extra_paths(args, out)
-    _warn(args.scenario, scenario)
+    _warn(args.scenario, scenario.warnings())
     duration = args.duration if args.duration is not None else scenario.duration
     _warn_long_run(args.scenario, scenario, duration, args.implementation, args.with_averaged)
     bar = Progress(duration, "s", f"{scenario.name} (simulated time)", not args.quiet)
     result = (simulate_side_by_side if args.with_averaged else simulate)(
         scenario, duration=duration, implementation=args.implementation, progress=bar)
     bar.close()
-    try:
+    with os_errors("cannot write", flag, out):
         extras = write_outputs(result, out, html, animation, flag)
-    except OSError as err:
-        raise ScenarioError(f"cannot write: {err.strerror or err}", flag, str(out)) from None
     print(f"{run_line(scenario.name, result.summary)} ({result.summary['run']['wall_time_s']:.2f} s wall) -> {out}"
           + "".join(f", {p}" for p in extras))
     return 0
@@ -377,10 +362,10 @@ def _cmd_linearize(args) -> int:
 
     scenario = load_scenario(args.scenario)
     if not args.json:
-        _warn(args.scenario, scenario)
+        _warn(args.scenario, scenario.warnings())
     if getattr(scenario.esc.loop, "commands_twist", False):
         return _linearize_seeker(args, scenario)
-    try:
+    with _linearising(args.scenario, passed=ScenarioError):
         obstacle_map, map_used = linearization_map(scenario)
         if 0 < obstacle_map.k < 1:
             raise ScenarioError(f"k = {obstacle_map.k:g} < 1: at the source d(f0^k)/dq = k f0^(k-1) grad f0 is "
@@ -390,11 +375,6 @@ def _cmd_linearize(args) -> int:
         fl = floquet_analysis(scenario, obstacle_map=obstacle_map)
         with_plant = scenario.is_wheeled and not scenario.esc.is_normalized
         plant = linearize_averaged_with_plant(scenario, obstacle_map) if with_plant else None
-    except ScenarioError:
-        raise
-    except (RuntimeError, ValueError, ArithmeticError, np.linalg.LinAlgError) as err:
-        problem = _first_line(err)
-        raise ScenarioError(f"cannot linearise this scenario: {problem}", "", args.scenario) from None
     h = scenario.esc.h
     data = {
         "scenario": scenario.name,
@@ -432,6 +412,21 @@ def _first_line(err: BaseException, width: int = 200) -> str:
     return (str(err).splitlines() or [type(err).__name__])[0][:width]
 
 
+FAILURES = (RuntimeError, ValueError, ArithmeticError, np.linalg.LinAlgError)  # a computation that did not work
+
+
+@contextlib.contextmanager
+def _linearising(source: str, failures=FAILURES, passed=()):
+    """A failure (``failures``, but not ``passed``) in the block as the one-line ScenarioError "cannot
+    linearise this scenario" naming ``source``."""
+    try:
+        yield
+    except passed:
+        raise
+    except failures as err:
+        raise ScenarioError(f"cannot linearise this scenario: {_first_line(err)}", "", source) from None
+
+
 def _linearize_seeker(args, scenario) -> int:
     """A unicycle seeker: its averaged model in the turning coordinates beside the true loop's Floquet
     exponents (``analysis.unicycle_seeking``)."""
@@ -440,12 +435,9 @@ def _linearize_seeker(args, scenario) -> int:
 
     if has_ring(scenario):
         return _linearize_ring(args, scenario)
-    try:
+    with _linearising(args.scenario):
         pred = seeker_prediction(scenario)
         fl = seeker_floquet(scenario)
-    except (RuntimeError, ValueError, ArithmeticError, np.linalg.LinAlgError) as err:
-        problem = _first_line(err)
-        raise ScenarioError(f"cannot linearise this scenario: {problem}", "", args.scenario) from None
     matched = fl.matching(pred.eigenvalues, scenario.esc.loop.omega0)
     data = {"scenario": scenario.name, "model": "averaged in the coordinates turning with the heading: "
             "zeta' = [[-k, omega0], [-omega0, 0]] zeta (model.unicycle_seeking)",
@@ -473,11 +465,8 @@ def _linearize_ring(args, scenario) -> int:
     from ..analysis.linearization import source_time_and_position
     from ..analysis.unicycle_seeking import ring_floquet, ring_prediction
 
-    try:
+    with _linearising(args.scenario, (ValueError, ArithmeticError)):
         pred = ring_prediction(scenario)
-    except (ValueError, ArithmeticError) as err:
-        problem = _first_line(err)
-        raise ScenarioError(f"cannot linearise this scenario: {problem}", "", args.scenario) from None
     if not math.isfinite(pred.radius):
         raise ScenarioError("cannot linearise this scenario: the averaged loop has no ring (C R_eff >= 0: the "
                             "turn-rate law climbs J instead of descending it)", "esc.C", args.scenario)
@@ -494,7 +483,7 @@ def _linearize_ring(args, scenario) -> int:
     else:
         try:
             fl = ring_floquet(scenario)
-        except (RuntimeError, ValueError, ArithmeticError, np.linalg.LinAlgError) as err:
+        except FAILURES as err:
             floquet_why = f"the shooting failed: {_first_line(err)}"
         else:
             orbit = fl.orbit_initial_state[[fl.state_names.index("x"), fl.state_names.index("y")]]
@@ -556,12 +545,9 @@ def _cmd_bench(args) -> int:
     progress = None if args.json else (lambda line: print(line, file=sys.stderr))
     result = run_benchmark(quick=args.quick, with_scaling=not args.no_scaling, progress=progress,
                            with_scenarios=not args.no_scenarios)
-    try:
-        with output_folder(args.out, "bench") as tmp:
-            (tmp / "bench.json").write_text(json.dumps(result, indent=2, default=float) + "\n")
-            plot_work_precision(result, tmp / "work_precision.png")
-    except OSError as err:
-        raise ScenarioError(f"cannot write: {err.strerror or err}", "--out", str(args.out)) from None
+    with os_errors("cannot write", "--out", args.out), output_folder(args.out, "bench") as tmp:
+        (tmp / "bench.json").write_text(json.dumps(result, indent=2, default=float) + "\n")
+        plot_work_precision(result, tmp / "work_precision.png")
     if args.json:
         print(json.dumps(result, indent=2, default=float))
     else:
@@ -581,17 +567,12 @@ def _cmd_diagram(args) -> int:
         raise ScenarioError(f"must be >= 0, got {args.depth}", "--depth", "<command line>")
     scenario = load_scenario(args.scenario)
     check_output_path(args.out, "--out")
-    try:
+    with os_errors("cannot use", "--out", args.out):
         if args.out.is_dir():
             raise ScenarioError("is a folder; name a file", "--out", str(args.out))
-    except OSError as err:
-        raise ScenarioError(f"cannot use: {err.strerror or err}", "--out", str(args.out)) from None
     diagram = (build_side_by_side if args.with_averaged else build_diagram)(scenario).diagram
-    try:
-        with made_parents(args.out.parent):
-            render_diagram(diagram, args.out, max_depth=min(args.depth, 2**31 - 1))  # deeper than any Diagram
-    except OSError as err:
-        raise ScenarioError(f"cannot write: {err.strerror or err}", "--out", str(args.out)) from None
+    with os_errors("cannot write", "--out", args.out), made_parents(args.out.parent):
+        render_diagram(diagram, args.out, max_depth=min(args.depth, 2**31 - 1))  # deeper than any Diagram
     print(f"{scenario.name}: diagram -> {args.out}")
     return 0
 
@@ -614,10 +595,8 @@ def _cmd_sweep(args) -> int:
     rows = execute(sweep, scheduler=args.scheduler, workers=args.workers, progress=not args.quiet)
     summary = summarize_rows(sweep, rows)
     wall = time.perf_counter() - t0
-    try:
+    with os_errors("cannot write", "--out", args.out):
         write(sweep, rows, summary, args.out, wall)
-    except OSError as err:
-        raise ScenarioError(f"cannot write: {err.strerror or err}", "--out", str(args.out)) from None
     print(f"{sweep.spec.name}: {len(rows)} runs of {sweep.base.name} on {sweep.spec.worlds.count} random worlds "
           f"({sweep.spec.duration:g} s each) in {wall:.1f} s wall")
     print(f"{'grid point':<36} {'reached':>9} {'rate':>6} {'collided':>8} {'median t':>9} {'min clear':>9}")
@@ -640,10 +619,7 @@ def _warn_sweep(source: str, sweep) -> None:
     from ..config.sweep_spec import MAX_CHECKED_POINTS
 
     scenarios = [sweep.scenario(params, sweep.seeds[0]) for params in (sweep.points or [{}])[:MAX_CHECKED_POINTS]]
-    lines = dict.fromkeys(w for sc in scenarios for w in sc.warnings())
-    for w in lines:
-        kind = "" if w.startswith("note: ") else "warning: "
-        print(f"navesc: {kind}{source}: {w}", file=sys.stderr)
+    _warn(source, dict.fromkeys(w for sc in scenarios for w in sc.warnings()))
 
 
 def _silence_stdout() -> None:
@@ -736,20 +712,17 @@ def _dispatch(args) -> int:
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
         return 0
-    except ScenarioError as err:
-        if _terminated(err):  # an extra's write cut short by SIGTERM: terminated, not bad input
+    except (ScenarioError, OSError) as err:
+        if _terminated(err):  # e.g. an extra's write cut short by SIGTERM: terminated, not bad input
             raise
+        if isinstance(err, OSError):  # a path the system refuses (too long, no permission), or a full stdout
+            if err.filename is None and err.errno not in (errno.ENOSPC, errno.EIO):
+                raise  # neither a path nor the output stream: a fault of the program, with its traceback
+            if err.filename is None:
+                _silence_stdout()  # its buffer cannot be written: nothing more is tried at exit
+            where = f"{err.filename}: " if err.filename is not None else "standard output: "
+            err = f"{where}{err.strerror or err}"
         print(f"navesc: error: {err}", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    except OSError as err:  # a path the system refuses (too long, no permission), or a full stdout
-        if _terminated(err):
-            raise
-        if err.filename is None and err.errno not in (errno.ENOSPC, errno.EIO):
-            raise  # neither a path nor the output stream: a fault of the program, with its traceback
-        if err.filename is None:
-            _silence_stdout()  # its buffer cannot be written: nothing more is tried at exit
-        where = f"{err.filename}: " if err.filename is not None else "standard output: "
-        print(f"navesc: error: {where}{err.strerror or err}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         print("navesc: interrupted", file=sys.stderr)

@@ -30,7 +30,7 @@ from pathlib import Path
 from ..errors import ScenarioError
 
 __all__ = ["MANIFEST", "OUTPUTS", "check_output_folder", "check_output_path", "clear_stale_staging",
-           "made_parents", "output_folder", "staging_prefix"]
+           "made_parents", "os_errors", "output_folder", "staging_prefix"]
 
 # the files each command may write into its output folder
 OUTPUTS = {
@@ -92,13 +92,24 @@ def _refuse(problem: str, flag: str, path) -> None:
     raise ScenarioError(problem, flag, str(path))
 
 
+@contextlib.contextmanager
+def os_errors(action: str, flag: str, path):
+    """``with os_errors("cannot write", "--out", path):`` an OSError in the block (a name too long, a folder
+    on the way without permission, a full disk) becomes the one-line ScenarioError ``PATH: FLAG: ACTION:
+    what the system said``."""
+    try:
+        yield
+    except OSError as err:
+        raise ScenarioError(f"{action}: {err.strerror or err}", flag, str(path)) from None
+
+
 def check_output_path(path, flag: str) -> None:
     """Raise a one-line ScenarioError (naming ``flag`` and the path) if ``path`` could not be written, before
     anything runs: a file or a dangling symbolic link on the way to it, the nearest existing folder on the way
     (or the path itself, an existing folder) without write permission, a name the system refuses. Creates
     nothing."""
     path = Path(path)
-    try:
+    with os_errors("cannot use", flag, path):  # a name too long, a folder on the way without permission to look in
         if path.is_symlink() and not path.exists():
             _refuse("is a symbolic link to a missing target", flag, path)
         if path.is_dir() and not os.access(path, os.W_OK | os.X_OK):
@@ -115,8 +126,6 @@ def check_output_path(path, flag: str) -> None:
             if not os.access(folder, os.W_OK | os.X_OK):
                 _refuse(f"no permission to write in {folder}", flag, path)
             return
-    except OSError as err:  # a name too long, a folder on the way without permission to look in
-        _refuse(f"cannot use: {err.strerror or err}", flag, path)
 
 
 @contextlib.contextmanager
@@ -148,10 +157,8 @@ def check_output_folder(out, kind: str, flag: str = "--out") -> None:
     """Raise a one-line ScenarioError (naming ``flag``) if ``out`` cannot take ``kind``'s outputs: it is a
     file, it holds another command's outputs, or it could not be written (``check_output_path``)."""
     out = Path(out)
-    try:
+    with os_errors("cannot use", flag, out):  # a name too long, a folder on the way without permission
         exists, is_dir = out.exists(), out.is_dir()
-    except OSError as err:  # a name too long, a folder on the way without permission
-        raise ScenarioError(f"cannot use: {err.strerror or err}", flag, str(out)) from None
     if exists and not is_dir:
         raise ScenarioError("exists and is not a folder", flag, str(out))
     check_output_path(out, flag)

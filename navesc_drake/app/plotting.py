@@ -29,8 +29,11 @@ __all__ = [
 ]
 
 
-def _finish(fig, path):
-    """Save to ``path`` (and close) if given; return the Figure."""
+def _finish(fig, path, tight: bool = True):
+    """Lay the Figure out tight (unless it has its own layout), save it to ``path`` (and close it) if given;
+    return it."""
+    if tight:
+        fig.tight_layout()
     if path is not None:
         fig.savefig(path)
         plt.close(fig)
@@ -75,6 +78,24 @@ def figure_text(text: str) -> tuple[str, dict]:
             out.append(f"U+{ord(ch):04X}")
     props = {"fontfamily": [*matplotlib.rcParams["font.family"], *families]} if families else {}
     return "".join(out), props
+
+
+def _title(target, name: str, text: str, **style):
+    """Title an Axes (``set_title``) or a Figure (``suptitle``) "NAME: TEXT", ``name`` a user's string drawn
+    as ``figure_text`` draws it."""
+    name, props = figure_text(name)
+    set_title = target.suptitle if isinstance(target, matplotlib.figure.Figure) else target.set_title
+    return set_title(f"{name}: {text}", **style, **props)
+
+
+def _outcome(summary: dict) -> str:
+    """A run's outcome for its figure's title: reached or not (or how and when it stopped), its final error
+    and its minimum clearance."""
+    status = "reached" if summary.get("reached") else "not reached"
+    if summary.get("stop_time_s") is not None:  # ended by the CollisionMonitor
+        status = f"{summary['status'].replace('_', ' ')} at t = {summary['stop_time_s']:.4g} s"
+    return (f"{status}, final error {length(summary['final_error_m'])}, "
+            f"min clearance {length(summary['min_clearance_m'])}")
 
 
 def _free(shapes, X, Y) -> np.ndarray:
@@ -230,18 +251,10 @@ def plot_trajectory(result, path=None, show_robot: bool = True):
     ax.plot(*src[0], "o", color="red", mfc="none", ms=10, mew=2, zorder=6, label="source")
     _ring_and_zoom(ax, result)
     s = result.summary
-    status = "reached" if s.get("reached") else "not reached"
     if s.get("stop_time_s") is not None:  # ended by the CollisionMonitor
-        status = f"{s['status'].replace('_', ' ')} at t = {s['stop_time_s']:.4g} s"
         ax.plot(*s["stop_position"], "*", color="red", ms=16, mec="k", zorder=7, label="stop (contact)")
-    name, props = figure_text(sc.name)
-    ax.set_title(
-        f"{name}: {status}, final error {length(s['final_error_m'])}, "
-        f"min clearance {length(s['min_clearance_m'])}",
-        fontsize=10, **props,
-    )
+    _title(ax, sc.name, _outcome(s), fontsize=10)
     ax.legend(loc="lower left", fontsize=8, framealpha=0.9)
-    fig.tight_layout()
     return _finish(fig, path)
 
 
@@ -256,7 +269,6 @@ def plot_deviation(result, path=None):
     ax.set_yscale("log")
     ax.legend(fontsize=8)
     ax.grid(True, which="both", alpha=0.3)
-    fig.tight_layout()
     return _finish(fig, path)
 
 
@@ -278,7 +290,6 @@ def plot_deviation_scaling(scaling: dict, path=None):
     ax.set_ylabel(r"sup $|\hat p - p_{av}|$ on one averaged path [m]")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
-    fig.tight_layout()
     return _finish(fig, path)
 
 
@@ -339,9 +350,7 @@ def plot_discoveries(result, path=None, max_panels: int = 8):
     _panel(axes.ravel()[n - 1], world, final, field, result.p_hat,
            f"final: k = {final.k:g}, {'reached' if s.get('reached') else 'not reached'}\n"
            f"magenta: its gradient flow; x: spurious minima", flow_from=sc.start)
-    name, props = figure_text(sc.name)
-    fig.suptitle(f"{name}: the path on the level sets of phi before each map update", fontsize=10, **props)
-    fig.tight_layout()
+    _title(fig, sc.name, "the path on the level sets of phi before each map update", fontsize=10)
     return _finish(fig, path)
 
 
@@ -391,9 +400,7 @@ def plot_wheel_speeds(result, path=None, window: float = 3.0):
     ax[0, 1].set_title(f"the last {window:g} s", fontsize=9)
     ax[1, 0].set_xlabel("t [s] (band: min to max over two dither periods; dashed: the limits)")
     ax[1, 1].set_xlabel("t [s]")
-    name, props = figure_text(sc.name)
-    fig.suptitle(f"{name}: wheel speeds and speed against the limits", fontsize=10, **props)
-    fig.tight_layout()
+    _title(fig, sc.name, "wheel speeds and speed against the limits", fontsize=10)
     return _finish(fig, path)
 
 
@@ -440,10 +447,7 @@ def plot_tracking(result, path=None):
     b.grid(alpha=0.3)
     b.legend(fontsize=7, loc="upper right")
     b.set_title("tracking error against the prediction", fontsize=9)
-    name, props = figure_text(sc.name)
-    fig.suptitle(f"{name}: following a source that moves at {field.speed:g} m/s for {t1 - t0:.0f} s", fontsize=10,
-                 **props)
-    fig.tight_layout()
+    _title(fig, sc.name, f"following a source that moves at {field.speed:g} m/s for {t1 - t0:.0f} s", fontsize=10)
     return _finish(fig, path)
 
 
@@ -467,9 +471,7 @@ def plot_continuous_vs_discrete(continuous, discrete, path=None):
     ax[1].set_xlabel("t [s]")
     ax[1].set_ylabel(r"$|\hat p_{cont} - \hat p_{disc}|$ [m]")
     ax[1].grid(alpha=0.3)
-    name, props = figure_text(sc.name)
-    fig.suptitle(f"{name}: continuous against discretised ESC", fontsize=10, **props)
-    fig.tight_layout()
+    _title(fig, sc.name, "continuous against discretised ESC", fontsize=10)
     return _finish(fig, path)
 
 
@@ -508,8 +510,7 @@ def plot_sweep(doc: dict, rows: list[dict], success_path=None, clearance_path=No
     ax.set_xticks(x, _point_labels(points, max(10, 70 // len(points))), fontsize=8)
     ax.set_ylim(0, 118)
     ax.set_ylabel("reached the source [%]")
-    name, props = figure_text(doc["name"])
-    ax.set_title(f"{name}: {points[0]['runs']} random worlds per point", **props)
+    _title(ax, doc["name"], f"{points[0]['runs']} random worlds per point")
     horizon = doc["duration_s"]
     for i, p in enumerate(points):
         times = np.sort([r["time_to_reach_s"] for r in rows if r["point"] == p["point"] and r["reached"]])
@@ -523,7 +524,7 @@ def plot_sweep(doc: dict, rows: list[dict], success_path=None, clearance_path=No
     ax2.set_title("time to reach (within the goal tolerance, staying)")
     ax2.grid(alpha=0.3)
     ax2.legend(fontsize=8, loc="lower right")
-    _finish(fig, success_path)
+    _finish(fig, success_path, tight=False)
     fig2, ax3 = plt.subplots(figsize=(6.5, 4.2), constrained_layout=True)
     clear = [r["min_clearance_m"] for r in rows if r["min_clearance_m"] is not None] or [0.0]
     bins = np.linspace(min(0.0, min(clear)), max(max(clear) * 1.02, 1e-3), 30)
@@ -535,7 +536,7 @@ def plot_sweep(doc: dict, rows: list[dict], success_path=None, clearance_path=No
     ax3.set_ylabel("worlds")
     ax3.set_title("clearance (0 = contact)")
     ax3.legend(fontsize=8)
-    _finish(fig2, clearance_path)
+    _finish(fig2, clearance_path, tight=False)
     return fig, fig2
 
 
@@ -584,8 +585,7 @@ def plot_sweep_curve(doc: dict, rows: list[dict], path=None):
     ax.set_ylim(-2, 105)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
-    name, props = figure_text(doc["name"])
-    ax.set_title(f"{name}: {points[0]['runs']} random worlds per point", **props)
+    _title(ax, doc["name"], f"{points[0]['runs']} random worlds per point")
     ax2.set_xlabel(axis)
     ax2.set_ylabel("final distance to the source [m]")
     ax2.set_title("where the runs that did not reach ended")
@@ -593,7 +593,7 @@ def plot_sweep_curve(doc: dict, rows: list[dict], path=None):
     ax2.grid(alpha=0.3)
     if ax2.get_legend_handles_labels()[0]:
         ax2.legend(fontsize=8)
-    return _finish(fig, path)
+    return _finish(fig, path, tight=False)
 
 
 def plot_loops(results: dict, path=None, gradient_flow: bool = False):
@@ -624,8 +624,7 @@ def plot_loops(results: dict, path=None, gradient_flow: bool = False):
     ax.plot(*sc.start, "x", color="k", ms=10, mew=2.5, zorder=7, label="start")
     ax.plot(*first.source[0], "o", color="red", mfc="none", ms=10, mew=2, zorder=7, label="source")
     ax.legend(loc="lower left", fontsize=8, framealpha=0.9)
-    name, props = figure_text(sc.name)
-    ax.set_title(f"{name}: paths of the ESC centre on the level sets of $\\varphi$", fontsize=10, **props)
+    _title(ax, sc.name, "paths of the ESC centre on the level sets of $\\varphi$", fontsize=10)
     ax2.axhline(sc.goal_tolerance, color="0.5", lw=0.8, ls=":")
     ax2.set_xlabel("t [s]")
     ax2.set_ylabel(r"$|\hat p - p^*|$ [m]")
@@ -633,7 +632,6 @@ def plot_loops(results: dict, path=None, gradient_flow: bool = False):
     ax2.grid(alpha=0.3, which="both")
     ax2.legend(fontsize=8)
     ax2.set_title("distance to the source (dotted: goal tolerance)", fontsize=10)
-    fig.tight_layout()
     return _finish(fig, path)
 
 
@@ -653,9 +651,7 @@ def plot_work_precision(result: dict, path) -> None:
                  + (f"{sp:.2f}" if sp else "n/a"), fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7, ncol=2)
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+    _finish(fig, path)
 
 
 def _silhouette(shape, axes: tuple[int, int], n: int = 120) -> np.ndarray:
@@ -736,14 +732,7 @@ def plot_trajectory_3d(result, path=None):
         if axes == (0, 1):
             _phi_slice(ax, result.final_map, sc.make_source_field(), world)
         _projection(ax, result, world, axes)
-    summary = result.summary
-    status = "reached" if summary.get("reached") else "not reached"
-    if summary.get("stop_time_s") is not None:
-        status = f"{summary['status'].replace('_', ' ')} at t = {summary['stop_time_s']:.4g} s"
-    name, props = figure_text(sc.name)
-    fig.suptitle(f"{name}: {status}, final error {length(summary['final_error_m'])}, "
-                 f"min clearance {length(summary['min_clearance_m'])}", fontsize=11, **props)
-    fig.tight_layout()
+    _title(fig, sc.name, _outcome(result.summary), fontsize=11)
     return _finish(fig, path)
 
 
@@ -776,5 +765,4 @@ def plot_newton_unicycle(runs: dict, H: float = 0.01, path=None):
     ax_x.set_title("Newton against gradient forward-speed seeking", fontsize=10)
     ax_x.legend(fontsize=8, loc="lower left")
     ax_x.grid(True, which="both", alpha=0.3)
-    fig.tight_layout()
     return _finish(fig, path)

@@ -33,7 +33,7 @@ from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 from ..config.robots import Quadrotor
 from ..model.footprint import Circle, Rectangle
 
-__all__ = ["QUADROTOR_PARTS", "quadrotor_arm_length", "replay_html"]
+__all__ = ["QUADROTOR_PARTS", "map_at", "map_versions", "quadrotor_arm_length", "replay_html"]
 
 THIN = 0.002  # m: the thickness of the flat shapes, out of the plane
 WALL = Rgba(0.1, 0.1, 0.1, 1.0)
@@ -80,21 +80,29 @@ def _static_scene(meshcat: Meshcat, result) -> None:
         meshcat.SetLine(f"{ROOT}/world/obstacle_{i}", _in_plane(o.outline()), 2.0, TRUE_OBSTACLE)
 
 
-def _map_versions(result) -> list[tuple[float, tuple]]:
-    """(time, obstacles of the agent's map) from the start through every map update."""
-    versions = [(0.0, tuple(result.scenario.make_obstacle_map().obstacles))]
+def map_versions(result) -> list[tuple[float, object]]:
+    """(time, ObstacleMap) from the start through every map update."""
+    out = [(0.0, result.scenario.make_obstacle_map())]
     if result.map_state is not None:
-        for record, m in zip(result.map_state.log, result.map_state.history):
-            versions.append((float(record["time_s"]), tuple(m.obstacles)))
-    return versions
+        out += [(float(r["time_s"]), m) for r, m in zip(result.map_state.log, result.map_state.history)]
+    return out
+
+
+def map_at(versions: list, t: float):
+    """The map of ``versions`` (``map_versions``) in force at time t."""
+    current = versions[0][1]
+    for t_v, m in versions:
+        if t_v <= t:
+            current = m
+    return current
 
 
 def _record_map(meshcat: Meshcat, result) -> None:
     """Each map entry appears at the update that adds it and is replaced when a refit changes it."""
     current: dict[int, tuple[str, object]] = {}
     count = 0
-    for t, obstacles in _map_versions(result):
-        for j, shape in enumerate(obstacles):
+    for t, m in map_versions(result):
+        for j, shape in enumerate(m.obstacles):
             if j in current and current[j][1] == shape:
                 continue
             if j in current:
@@ -169,20 +177,28 @@ def _frames(result, fps: float) -> np.ndarray:
     return np.unique(np.where(nearer, before, np.minimum(after, len(t) - 1)))
 
 
-def _record_motion(meshcat: Meshcat, result, fps: float, trail_segments: int) -> None:
-    heading = result.pose[:, 2] if result.pose is not None else np.zeros(len(result.t))
-    centre = result.pose[:, :2] if result.pose is not None else result.q  # a unicycle's axle, behind its sensor q
+def _record_motion(meshcat: Meshcat, result, fps: float, trail_segments: int, robot, at, vertices) -> None:
+    """At each frame the robot at ``robot(i)`` (its logged sample i), p_hat and the source at ``at(point)``;
+    then p_hat's trail in ``trail_segments`` pieces, each appearing when p_hat has drawn it (``vertices``: the
+    (3, N) Meshcat vertices of (N, d) points)."""
     for i in _frames(result, fps):
         t = float(result.t[i])
-        meshcat.SetTransform(f"{ROOT}/robot", _at(centre[i, 0], centre[i, 1], heading[i]), t)
-        meshcat.SetTransform(f"{ROOT}/p_hat", _at(result.p_hat[i, 0], result.p_hat[i, 1]), t)
-        meshcat.SetTransform(f"{ROOT}/source", _at(result.source[i, 0], result.source[i, 1]), t)
+        meshcat.SetTransform(f"{ROOT}/robot", robot(i), t)
+        for name, p in (("p_hat", result.p_hat[i]), ("source", result.source[i])):
+            meshcat.SetTransform(f"{ROOT}/{name}", at(p), t)
     edges = np.linspace(0, len(result.t) - 1, trail_segments + 1).astype(int)
     for k, (a, b) in enumerate(zip(edges[:-1], edges[1:])):
         path = f"{ROOT}/trail/segment_{k}"
-        meshcat.SetLine(path, _in_plane(result.p_hat[a : b + 1]), 2.0, TRAIL)
+        meshcat.SetLine(path, vertices(result.p_hat[a : b + 1]), 2.0, TRAIL)
         meshcat.SetProperty(path, "visible", False, 0.0)
         meshcat.SetProperty(path, "visible", True, float(result.t[b]))
+
+
+def _record_plane_motion(meshcat: Meshcat, result, fps: float, trail_segments: int) -> None:
+    heading = result.pose[:, 2] if result.pose is not None else np.zeros(len(result.t))
+    centre = result.pose[:, :2] if result.pose is not None else result.q  # a unicycle's axle, behind its sensor q
+    _record_motion(meshcat, result, fps, trail_segments, lambda i: _at(centre[i, 0], centre[i, 1], heading[i]),
+                   lambda p: _at(p[0], p[1]), _in_plane)
 
 
 SPACE_WALL = Rgba(0.3, 0.3, 0.35, 0.06)
@@ -243,8 +259,8 @@ def _space_scene(meshcat: Meshcat, result) -> None:
 
 def _record_space(meshcat: Meshcat, result, fps: float, trail_segments: int) -> None:
     drawn: list = []  # every entry once, at the update that adds it (proximity entries never change)
-    for t, obstacles in _map_versions(result):
-        for shape in obstacles:
+    for t, m in map_versions(result):
+        for shape in m.obstacles:
             if any(shape == d for d in drawn):
                 continue
             drawn.append(shape)
@@ -254,18 +270,9 @@ def _record_space(meshcat: Meshcat, result, fps: float, trail_segments: int) -> 
                 meshcat.SetProperty(path, "visible", False, 0.0)
             meshcat.SetProperty(path, "visible", True, t)
     attitude = result.attitude
-    for i in _frames(result, fps):
-        t = float(result.t[i])
-        turn = RotationMatrix() if attitude is None else RollPitchYaw(attitude[i]).ToRotationMatrix()
-        meshcat.SetTransform(f"{ROOT}/robot", RigidTransform(turn, result.q[i]), t)
-        for name, p in (("p_hat", result.p_hat[i]), ("source", result.source[i])):
-            meshcat.SetTransform(f"{ROOT}/{name}", RigidTransform(p), t)
-    edges = np.linspace(0, len(result.t) - 1, trail_segments + 1).astype(int)
-    for k, (a, b) in enumerate(zip(edges[:-1], edges[1:])):
-        path = f"{ROOT}/trail/segment_{k}"
-        meshcat.SetLine(path, result.p_hat[a : b + 1].T, 2.0, TRAIL)
-        meshcat.SetProperty(path, "visible", False, 0.0)
-        meshcat.SetProperty(path, "visible", True, float(result.t[b]))
+    _record_motion(meshcat, result, fps, trail_segments, lambda i: RigidTransform(
+        RotationMatrix() if attitude is None else RollPitchYaw(attitude[i]).ToRotationMatrix(), result.q[i]),
+        RigidTransform, lambda points: points.T)
 
 
 def replay_html(result, fps: float = 10.0, trail_segments: int = 150, meshcat: Meshcat | None = None) -> str:
@@ -283,23 +290,23 @@ def replay_html(result, fps: float = 10.0, trail_segments: int = 150, meshcat: M
         logging.getLogger("drake").setLevel(logging.WARNING)  # not the "listening at http://localhost" line
         meshcat = Meshcat()
     ws = result.scenario.world.workspace
-    if len(ws.center) == 3:
+    in_space = len(ws.center) == 3
+    if in_space:
         meshcat.SetTransform(ROOT, RigidTransform(-np.asarray(ws.center, dtype=float)))
         _space_scene(meshcat, result)
-        meshcat.StartRecording(frames_per_second=fps, set_visualizations_while_recording=False)
-        _record_space(meshcat, result, fps, trail_segments)
-        meshcat.StopRecording()
-        meshcat.PublishRecording()
-        return meshcat.StaticHtml()
-    pad = 1.05 * ws.radius
-    meshcat.Set2dRenderMode(RigidTransform([0.0, -1.0, 0.0]), -pad, pad, -pad, pad)
-    meshcat.SetTransform(ROOT, RigidTransform([-ws.center[0], 0.0, -ws.center[1]]))
-    _static_scene(meshcat, result)
-    _robot(meshcat, result)
+    else:
+        pad = 1.05 * ws.radius
+        meshcat.Set2dRenderMode(RigidTransform([0.0, -1.0, 0.0]), -pad, pad, -pad, pad)
+        meshcat.SetTransform(ROOT, RigidTransform([-ws.center[0], 0.0, -ws.center[1]]))
+        _static_scene(meshcat, result)
+        _robot(meshcat, result)
     meshcat.StartRecording(frames_per_second=fps, set_visualizations_while_recording=False)
-    _record_map(meshcat, result)
-    _record_hits(meshcat, result)
-    _record_motion(meshcat, result, fps, trail_segments)
+    if in_space:
+        _record_space(meshcat, result, fps, trail_segments)
+    else:
+        _record_map(meshcat, result)
+        _record_hits(meshcat, result)
+        _record_plane_motion(meshcat, result, fps, trail_segments)
     meshcat.StopRecording()
     meshcat.PublishRecording()
     return meshcat.StaticHtml()

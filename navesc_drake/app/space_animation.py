@@ -16,6 +16,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from .plotting import figure_text
+from .replay import map_at, map_versions, quadrotor_arm_length
 
 __all__ = ["ELEVATION_DEG", "FRAMES", "FPS", "TURN_DEG", "SpaceAnimation"]
 
@@ -27,14 +28,6 @@ AZIMUTH_DEG = -60.0  # matplotlib's default azimuth, where the camera starts
 ZOOM = 1.1  # our choice: the wall's sphere fills the picture, the axes' labels still in it
 _U, _V = np.meshgrid(np.linspace(0, 2 * np.pi, 21), np.linspace(0, np.pi, 11))
 UNIT_SPHERE = np.stack([np.cos(_U) * np.sin(_V), np.sin(_U) * np.sin(_V), np.cos(_V)], -1)  # (11, 21, 3)
-
-
-def _versions(result) -> list:
-    """(time, ObstacleMap) from the start through every map update."""
-    out = [(0.0, result.scenario.make_obstacle_map())]
-    if result.map_state is not None:
-        out += [(float(r["time_s"]), m) for r, m in zip(result.map_state.log, result.map_state.history)]
-    return out
 
 
 def _surface(shape) -> np.ndarray:
@@ -51,8 +44,6 @@ def _airframe(robot) -> list[np.ndarray] | None:
 
     if not isinstance(robot, Quadrotor):
         return None
-    from .replay import quadrotor_arm_length
-
     L = quadrotor_arm_length()
     s = np.linspace(0.0, 2.0 * np.pi, 13)
     ring = 0.4 * L * np.column_stack([np.cos(s), np.sin(s), np.zeros_like(s)])
@@ -80,7 +71,7 @@ class SpaceAnimation:
         self.result, self.turn_deg = result, float(turn_deg)
         sc = result.scenario
         self.samples = np.unique(np.linspace(0, len(result.t) - 1, max(1, int(frames))).astype(int))
-        self.versions = _versions(result)
+        self.versions = map_versions(result)
         self.fig = plt.figure(figsize=(6.0, 5.6), dpi=80)
         self.ax = self.fig.add_subplot(projection="3d", computed_zorder=False)
         self.fig.subplots_adjust(left=0.0, right=1.0, bottom=0.02, top=0.93)
@@ -154,14 +145,6 @@ class SpaceAnimation:
         }
 
     # -- at each frame ---------------------------------------------------------------------------------
-    def _map_at(self, t: float):
-        """The agent's map in force at time t."""
-        current = self.versions[0][1]
-        for t_v, m in self.versions:
-            if t_v <= t:
-                current = m
-        return current
-
     def _pose_airframe(self, i: int) -> None:
         """The quadrotor's arms and rotors at sample i: q + R(roll, pitch, yaw) p for p in its body frame."""
         if self.frame_shape is None:
@@ -183,7 +166,7 @@ class SpaceAnimation:
         a["robot"].set_data_3d(*r.q[i : i + 1].T)
         a["source"].set_data_3d(*r.source[i : i + 1].T)
         self._pose_airframe(i)
-        m = self._map_at(t)
+        m = map_at(self.versions, t)
         for shape, solid in self.entries:
             solid.set_visible(any(shape == s for s in m.obstacles))
         done = np.searchsorted(self.samples, i) / max(1, len(self.samples) - 1)
