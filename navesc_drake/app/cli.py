@@ -31,6 +31,7 @@ from ..errors import ScenarioError
 from .output_folder import (check_output_folder, check_output_path, clear_stale_staging, made_parents, os_errors,
                             output_folder, staging_prefix)
 from .progress import Progress
+from .text import first_line
 
 __all__ = ["EXIT_BAD_INPUT", "EXIT_TERMINATED", "main", "safe_name", "write_outputs"]
 
@@ -279,9 +280,8 @@ def _cmd_run(args) -> int:
     scenario = load_scenario(args.scenario)
     if args.duration is not None:  # the run's limits hold for the duration given here too
         scenario = validate(dataclasses.replace(scenario, duration=args.duration), "--duration")
-    out = _out_dir(args.out, Path("out") / safe_name(scenario.name or "scenario"))
     flag = "--out" if args.out is not None else DEFAULT_OUT
-    check_output_folder(out, "run", flag)
+    out = _out_dir(args.out, Path("out") / safe_name(scenario.name or "scenario"), "run", flag)
     html, animation = _extra_paths(args, out)
     _warn(args.scenario, scenario.warnings())
     duration = args.duration if args.duration is not None else scenario.duration
@@ -310,13 +310,14 @@ def _warn_long_run(source: str, scenario, duration: float, implementation: str, 
               f"({estimate.reason}); running anyway", file=sys.stderr)
 
 
-def _out_dir(given, default: Path) -> Path:
-    """--out as given (it must name a folder), or the default."""
-    if given is None:
-        return default
-    if str(given).strip() in ("", "."):
+def _out_dir(given, default: Path | None, kind: str, flag: str = "--out") -> Path:
+    """--out as given (it must name a folder), or the default, checked to take ``kind``'s outputs
+    (``check_output_folder``, naming ``flag``)."""
+    if given is not None and str(given).strip() in ("", "."):
         raise ScenarioError("must name a folder (got an empty path or the current folder)", "--out", repr(str(given)))
-    return Path(given)
+    out = default if given is None else Path(given)
+    check_output_folder(out, kind, flag)
+    return out
 
 
 def _pairs(values) -> list:
@@ -407,11 +408,6 @@ def _cmd_linearize(args) -> int:
     return 0
 
 
-def _first_line(err: BaseException, width: int = 200) -> str:
-    """An error's first line, at most ``width`` characters (its type's name if it has no message)."""
-    return (str(err).splitlines() or [type(err).__name__])[0][:width]
-
-
 FAILURES = (RuntimeError, ValueError, ArithmeticError, np.linalg.LinAlgError)  # a computation that did not work
 
 
@@ -424,7 +420,7 @@ def _linearising(source: str, failures=FAILURES, passed=()):
     except passed:
         raise
     except failures as err:
-        raise ScenarioError(f"cannot linearise this scenario: {_first_line(err)}", "", source) from None
+        raise ScenarioError(f"cannot linearise this scenario: {first_line(err)}", "", source) from None
 
 
 def _linearize_seeker(args, scenario) -> int:
@@ -484,7 +480,7 @@ def _linearize_ring(args, scenario) -> int:
         try:
             fl = ring_floquet(scenario)
         except FAILURES as err:
-            floquet_why = f"the shooting failed: {_first_line(err)}"
+            floquet_why = f"the shooting failed: {first_line(err)}"
         else:
             orbit = fl.orbit_initial_state[[fl.state_names.index("x"), fl.state_names.index("y")]]
             centre = source_time_and_position(scenario)[1]
@@ -540,8 +536,7 @@ def _cmd_bench(args) -> int:
     from .bench_report import format_table
     from .plotting import plot_work_precision
 
-    args.out = _out_dir(args.out, None)
-    check_output_folder(args.out, "bench")
+    args.out = _out_dir(args.out, None, "bench")
     progress = None if args.json else (lambda line: print(line, file=sys.stderr))
     result = run_benchmark(quick=args.quick, with_scaling=not args.no_scaling, progress=progress,
                            with_scenarios=not args.no_scenarios)
@@ -585,8 +580,7 @@ def _cmd_sweep(args) -> int:
     from .text import length
 
     sweep = load_sweep(args.spec)
-    args.out = _out_dir(args.out, None)
-    check_output_folder(args.out, "sweep")
+    args.out = _out_dir(args.out, None, "sweep")
     if not 0 <= args.workers <= max_workers():
         raise ScenarioError(f"must be from 0 (one per core) to {max_workers()} ({WORKERS_PER_CORE} per core of this "
                             f"machine), got {args.workers}", "--workers", args.spec)

@@ -21,6 +21,7 @@ from ..config.sweep_spec import GRID_FIELDS, Sweep, grid_value, world_scenario
 from ..errors import ScenarioError
 from .output_folder import output_folder
 from .progress import Progress
+from .text import first_line
 
 __all__ = ["MAP_FIELDS", "RESULT_FIELDS", "execute", "label", "run_one", "summarize_rows", "write"]
 
@@ -48,7 +49,7 @@ def run_one(base_yaml: str, generator: dict, params: dict, seed: int, duration: 
         s = result.summary
     except Exception as err:  # one failed world is a row, not the end of the sweep
         return {"reached": False, "time_to_reach_s": None, "final_error_m": None, "min_clearance_m": None,
-                "collided": False, "status": "error: " + (str(err).splitlines() or [type(err).__name__])[0][:200],
+                "collided": False, "status": "error: " + first_line(err),
                 "implementation": "", "wall_time_s": round(time.perf_counter() - t0, 3), "simulated_s": None,
                 **dict.fromkeys(MAP_FIELDS)}
     accuracy = {}

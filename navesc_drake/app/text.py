@@ -1,8 +1,14 @@
-"""Numbers as a person reads them: lengths with the precision that shows them, times of events."""
+"""Numbers as a person reads them: lengths with the precision that shows them, times of events; an error's
+first line."""
 
 from __future__ import annotations
 
-__all__ = ["length", "run_line"]
+__all__ = ["first_line", "length", "run_line"]
+
+
+def first_line(err: BaseException, width: int = 200) -> str:
+    """An error's first line, at most ``width`` characters (its type's name if it has no message)."""
+    return (str(err).splitlines() or [type(err).__name__])[0][:width]
 
 
 def length(v: float | None) -> str:
