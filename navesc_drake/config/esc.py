@@ -13,60 +13,54 @@ import dataclasses
 import math
 import typing
 
+from .rules import POSITIVE, POSITIVE_NUMBER, POSITIVE_REAL, Rules, at_most, number, real, rule
+
 __all__ = ["Attenuating", "DemodulationSpec", "EscConfig", "ForwardSpeed", "InPhase", "LoopSpec", "Newton", "NewtonForwardSpeed", "Normalized", "Paper", "TurnRate",
            "PhaseCompensated", "Sampled"]
 
 
-@dataclasses.dataclass
-class Paper:
-    """The paper's continuous loop: HighPassFilter and DemodulatorIntegrator."""
+class _Loop(Rules):
+    """What the loop specs share (a base, not a variant): ``problems()`` of their ``RULES``, and a
+    continuous loop with no speed cap unless they say otherwise."""
 
-    name = "paper"
     discrete = False  # sampled (discrete updates) rather than continuous
     normalized = False  # has a speed cap ``speed`` and a LogBarrier before the filter
 
-    def problems(self) -> list[tuple[str, str]]:
-        """(field, problem) for what cannot make this loop."""
-        return []
+
+@dataclasses.dataclass
+class Paper(_Loop):
+    """The paper's continuous loop: HighPassFilter and DemodulatorIntegrator."""
+
+    name = "paper"
 
 
 @dataclasses.dataclass
-class Sampled:
+class Sampled(_Loop):
     """The paper's loop sampled at omega_s = sample_ratio * omega (zero-order hold on the command)."""
 
     name = "sampled"
     discrete = True
-    normalized = False
     sample_ratio: float = 10.0
-
-    def problems(self) -> list[tuple[str, str]]:
-        """(field, problem) for what cannot make this loop."""
-        r = self.sample_ratio
-        return [] if math.isfinite(r) and r > 0 else [("sample_ratio", f"must be positive, got {r:g}")]
+    RULES = ((("sample_ratio",), POSITIVE),)
 
 
 @dataclasses.dataclass
-class Normalized:
+class Normalized(_Loop):
     """The non-stalling loop: psi = -log(1 - phi) before the filter, the integrator's speed capped near
     ``speed`` [m/s] by the low-passed (``speed_filter`` [rad/s]) mean square of e."""
 
     name = "normalized"
-    discrete = False
     normalized = True
     speed: float = 0.1
     speed_filter: float = 4.0
-
-    def problems(self) -> list[tuple[str, str]]:
-        """(field, problem) for what cannot make this loop."""
-        return [(n, f"must be positive, got {getattr(self, n):g}") for n in ("speed", "speed_filter")
-                if not (math.isfinite(getattr(self, n)) and getattr(self, n) > 0)]
+    RULES = ((("speed", "speed_filter"), POSITIVE),)
 
 
 NEWTON_BOUNDS = {"K": 1e3, "omega_r": 1e3, "gamma0": 1e6, "max_speed": 1e3}  # our choice
 
 
 @dataclasses.dataclass
-class Newton:
+class Newton(_Loop):
     """The Newton-based loop (Ghaffari, Krstic, Nesic 2012): G = M(t) e, H^ = N(t) e,
     Gamma' = omega_r (Gamma - Gamma H^ Gamma), p_hat' = -K Gamma G, each axis perturbed at its own frequency
     (``model.newton``). Near the source the averaged error decays as e' = -K e whatever the Hessian.
@@ -78,28 +72,20 @@ class Newton:
     ``model.newton.newton_gate``)."""
 
     name = "newton"
-    discrete = False
-    normalized = False
     K: float = 0.5
     omega_r: float = 0.5
     gamma0: float = 0.5
     max_speed: float = 0.5
     phi_on: float = 0.1
     phi_off: float = 0.2
+    RULES = ((("K", "omega_r", "gamma0", "max_speed", "phi_on", "phi_off"), POSITIVE_NUMBER),)
 
     def problems(self) -> list[tuple[str, str]]:
         """(field, problem) for what cannot make this loop."""
-        out = [(n, f"must be a positive finite number, got {getattr(self, n)!r}")
-               for n in ("K", "omega_r", "gamma0", "max_speed", "phi_on", "phi_off")
-               if not (isinstance(getattr(self, n), (int, float)) and math.isfinite(getattr(self, n))
-                       and getattr(self, n) > 0)]
+        out = super().problems()
         if not out and not self.phi_on < self.phi_off:
             out.append(("phi_on", f"must be below phi_off = {self.phi_off:g}, got {self.phi_on:g}"))
-        for name, high in NEWTON_BOUNDS.items():  # beyond them the speed cap's norm overflows or Gamma is stiff
-            value = getattr(self, name)
-            if not any(f == name for f, _ in out) and value > high:
-                out.append((name, f"must be at most {high:g}, got {value:g}"))
-        return out
+        return out + at_most(self, NEWTON_BOUNDS, out)  # beyond them the speed cap's norm overflows or Gamma is stiff
 
     def period(self, omega: float, n: int = 2) -> float:
         """The common period of the perturbation and the demodulation (``model.newton.newton_period``)."""
@@ -124,7 +110,7 @@ ATTENUATING_BOUNDS = {"kappa": 1e6, "rate": 1e3, "lpf": 1e3}  # our choice: beyo
 
 
 @dataclasses.dataclass
-class Attenuating:
+class Attenuating(_Loop):
     """The paper's loop with an amplitude the measurement drives down at the source (``model.attenuation``):
     nu = (alpha / a) e, p_hat' = C z nu, s' = lpf (min(nu^2, s_cap) - s), a' = -rate (a - min(alpha,
     alpha_min + kappa s)), the probe at p_hat + a z; a(0) = alpha (``esc.alpha``, the cap).
@@ -136,30 +122,19 @@ class Attenuating:
     shrinking with a)."""
 
     name = "attenuating"
-    discrete = False
-    normalized = False
     alpha_min: float = 0.002
     kappa: float = 30.0
     rate: float = 0.5
     lpf: float = 2.0
     scaled: bool = True
+    RULES = ((("alpha_min", "rate", "lpf"), POSITIVE_REAL),
+             (("kappa",), rule(lambda k: real(k) and k >= 0, "must be a finite number >= 0, got {v!r}")),
+             (("scaled",), rule(lambda v: isinstance(v, bool), "must be true or false, got {v!r}")))
 
     def problems(self) -> list[tuple[str, str]]:
         """(field, problem) for what cannot make this loop."""
-        out = [(n, f"must be a positive finite number, got {getattr(self, n)!r}")
-               for n in ("alpha_min", "rate", "lpf")
-               if not (isinstance(getattr(self, n), (int, float)) and not isinstance(getattr(self, n), bool)
-                       and math.isfinite(getattr(self, n)) and getattr(self, n) > 0)]
-        k = self.kappa
-        if not (isinstance(k, (int, float)) and not isinstance(k, bool) and math.isfinite(k) and k >= 0):
-            out.append(("kappa", f"must be a finite number >= 0, got {k!r}"))
-        if not isinstance(self.scaled, bool):
-            out.append(("scaled", f"must be true or false, got {self.scaled!r}"))
-        for name, high in ATTENUATING_BOUNDS.items():
-            value = getattr(self, name)
-            if not any(f == name for f, _ in out) and value > high:
-                out.append((name, f"must be at most {high:g}, got {value:g}"))
-        return out
+        out = super().problems()
+        return out + at_most(self, ATTENUATING_BOUNDS, out)
 
     def _swing(self, alpha: float) -> float:
         """A bound on |a'|: rate (alpha - alpha_min) (a and its target stay in [alpha_min, alpha])."""
@@ -181,19 +156,12 @@ class Attenuating:
                 + swing * (self.rate + 2.0 * self.lpf) * max_dither_norm(n))
 
 
-
 MEASURES = ("phi", "f0")  # what a unicycle seeker measures: the navigation function (as every loop) or the raw field
-
-
-def _unicycle_period(omega: float, omega0: float) -> float:
-    """The common period of the dither and the turn, 2 pi / omega0 when omega / omega0 is a whole number
-    (the loop is then periodic in t and theta together; otherwise the dither's own period)."""
-    ratio = omega / omega0
-    return 2.0 * math.pi / omega0 if abs(ratio - round(ratio)) < 1e-9 else 2.0 * math.pi / omega
+MEASURE = rule(lambda v: v in MEASURES, f"must be one of {', '.join(MEASURES)}, got {{v!r}}")
 
 
 @dataclasses.dataclass
-class ForwardSpeed:
+class ForwardSpeed(_Loop):
     """The unicycle seeker with a tuned forward speed and a constant turn rate (Zhang, Arnold, Ghods,
     Siranosian, Krstic 2007): v = C e sin(omega t) + alpha omega cos(omega t), Omega = omega0, e the washed-out
     measurement (``model.unicycle_seeking``). It commands the unicycle's twist itself (robot: !Unicycle).
@@ -202,24 +170,17 @@ class ForwardSpeed:
     raw source field)."""
 
     name = "forward_speed"
-    discrete = False
-    normalized = False
     commands_twist = True  # the loop's output is the unicycle's (v, Omega), not a probe reference
     omega0: float = 1.0
     measure: str = "phi"
-
-    def problems(self) -> list[tuple[str, str]]:
-        """(field, problem) for what cannot make this loop."""
-        out = []
-        if not (isinstance(self.omega0, (int, float)) and math.isfinite(self.omega0) and self.omega0 > 0):
-            out.append(("omega0", f"must be a positive finite turn rate, got {self.omega0!r}"))
-        if self.measure not in MEASURES:
-            out.append(("measure", f"must be one of {', '.join(MEASURES)}, got {self.measure!r}"))
-        return out
+    RULES = ((("omega0",), rule(lambda v: number(v) and v > 0, "must be a positive finite turn rate, got {v!r}")),
+             (("measure",), MEASURE))
 
     def period(self, omega: float, n: int = 2) -> float:
-        """2 pi / omega0 for a whole omega / omega0 (the dither's period otherwise)."""
-        return _unicycle_period(omega, self.omega0)
+        """The common period of the dither and the turn, 2 pi / omega0 when omega / omega0 is a whole number
+        (the loop is then periodic in t and theta together; otherwise the dither's own period)."""
+        ratio = omega / self.omega0
+        return 2.0 * math.pi / self.omega0 if abs(ratio - round(ratio)) < 1e-9 else 2.0 * math.pi / omega
 
     def perturbation_speed(self, omega: float, alpha: float, n: int = 2) -> float:
         """The dither's speed amplitude alpha omega."""
@@ -231,28 +192,18 @@ class ForwardSpeed:
 
 
 @dataclasses.dataclass
-class NewtonForwardSpeed:
+class NewtonForwardSpeed(_Loop):
     """The Newton version of ``ForwardSpeed`` (Todorovski, Krstic 2025): v = C d e sin(omega t) +
     alpha omega cos(omega t), d' = omega_d d (1 - sgn(C) d (8 / alpha^2) e cos 2 omega t), d(0) = d0; d
     averages to 1 / H, so the rate does not depend on the Hessian H (``model.unicycle_seeking``)."""
 
     name = "newton_forward_speed"
-    discrete = False
-    normalized = False
     commands_twist = True
     omega0: float = 1.0
     omega_d: float = 0.3
     d0: float = 1.0
     measure: str = "phi"
-
-    def problems(self) -> list[tuple[str, str]]:
-        """(field, problem) for what cannot make this loop."""
-        out = [(n, f"must be a positive finite number, got {getattr(self, n)!r}") for n in ("omega0", "omega_d", "d0")
-               if not (isinstance(getattr(self, n), (int, float)) and math.isfinite(getattr(self, n))
-                       and getattr(self, n) > 0)]
-        if self.measure not in MEASURES:
-            out.append(("measure", f"must be one of {', '.join(MEASURES)}, got {self.measure!r}"))
-        return out
+    RULES = ((("omega0", "omega_d", "d0"), POSITIVE_NUMBER), (("measure",), MEASURE))
 
     period = ForwardSpeed.period
     perturbation_speed = ForwardSpeed.perturbation_speed
@@ -260,7 +211,7 @@ class NewtonForwardSpeed:
 
 
 @dataclasses.dataclass
-class TurnRate:
+class TurnRate(_Loop):
     """The unicycle seeker with a constant forward speed and a tuned turn rate (Cochran, Krstic 2009):
     v = speed, Omega = amplitude omega cos(omega t) + C xi sin(omega t), xi the washed-out measurement
     (``model.unicycle_seeking``). It circles the source on a ring. It commands the unicycle's twist itself
@@ -269,21 +220,11 @@ class TurnRate:
     speed [m/s]: the forward speed V; amplitude [rad]: the heading dither's; measure: "phi" or "f0"."""
 
     name = "turn_rate"
-    discrete = False
-    normalized = False
     commands_twist = True
     speed: float = 0.1
     amplitude: float = 0.2
     measure: str = "phi"
-
-    def problems(self) -> list[tuple[str, str]]:
-        """(field, problem) for what cannot make this loop."""
-        out = [(n, f"must be a positive finite number, got {getattr(self, n)!r}") for n in ("speed", "amplitude")
-               if not (isinstance(getattr(self, n), (int, float)) and math.isfinite(getattr(self, n))
-                       and getattr(self, n) > 0)]
-        if self.measure not in MEASURES:
-            out.append(("measure", f"must be one of {', '.join(MEASURES)}, got {self.measure!r}"))
-        return out
+    RULES = ((("speed", "amplitude"), POSITIVE_NUMBER), (("measure",), MEASURE))
 
     def perturbation_speed(self, omega: float, alpha: float, n: int = 2) -> float:
         """The constant forward speed V."""

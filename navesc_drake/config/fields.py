@@ -21,6 +21,7 @@ import math
 
 from ..model.source_fields import (GaussianField, InverseSquareField, LogDistanceField, PlumeField, QuadraticField,
                                    Shadowing)
+from .rules import SEED
 
 __all__ = ["FieldSpec", "Gaussian", "InverseSquare", "LogDistance", "Plume", "Quadratic"]
 
@@ -57,7 +58,6 @@ class Quadratic:
     """y = f0 = sum_i q_i (p_i - p_s,i)^2 (the paper's); ``q`` empty: ``source.q``."""
 
     q: list[float] = dataclasses.field(default_factory=list)
-    NOT_ESTIMATED = ()
 
     def build(self, n: int):
         """None: the SourceField's own quadratic of q (the field is y = f0 itself)."""
@@ -131,13 +131,11 @@ class LogDistance:
                                 _est(self, "d0"), shadowing)
 
     def problems(self) -> list[tuple[str, str]]:
-        out = (_finite("p0_dbm", self.p0_dbm) + _finite("exponent", self.exponent, positive=True)
-               + _finite("d0", self.d0, positive=True) + _finite("shadowing_db", self.shadowing_db, lo=0.0)
-               + _finite("correlation_m", self.correlation_m, positive=True)
-               + _finite("margin", self.margin, lo=0.0) + _estimates(self, ("exponent", "d0")))
-        if not 0 <= self.seed < 2**32:
-            out.append(("seed", f"must be from 0 to 2^32 - 1, got {self.seed}"))
-        return out
+        return (_finite("p0_dbm", self.p0_dbm) + _finite("exponent", self.exponent, positive=True)
+                + _finite("d0", self.d0, positive=True) + _finite("shadowing_db", self.shadowing_db, lo=0.0)
+                + _finite("correlation_m", self.correlation_m, positive=True)
+                + _finite("margin", self.margin, lo=0.0) + _estimates(self, ("exponent", "d0"))
+                + SEED("seed", self.seed))
 
 
 @dataclasses.dataclass

@@ -81,15 +81,6 @@ def _prepared(raw: dict, source: str) -> None:
     _space_defaults(raw)
 
 
-def _type_name(tp) -> str:
-    origin = typing.get_origin(tp)
-    if origin in (list, typing.List):
-        return "a list"
-    if dataclasses.is_dataclass(tp) or hasattr(tp, "__fields__"):
-        return "a mapping"
-    return {float: "a number", int: "an integer", bool: "true or false", str: "a string"}.get(tp, str(tp))
-
-
 def _fields_of(tp) -> dict[str, typing.Any]:
     if dataclasses.is_dataclass(tp):
         return typing.get_type_hints(tp)
@@ -106,22 +97,19 @@ def _is_union(tp) -> bool:
     return typing.get_origin(tp) in (typing.Union, types.UnionType)
 
 
-def _variant(node, tp, path: str, source: str):
+def _variant(node, tp, fail):
     """The variant of union ``tp`` that the node's ``!Tag`` names (untagged: the first)."""
     options = typing.get_args(tp)
+    tags = ", ".join(f"!{o.__name__}" for o in options)
     if not isinstance(node, dict):
-        raise ScenarioError(f"expected one of {_tags(options)}, got {_brief(node)}", path or "<top level>", source)
+        fail(f"expected one of {tags}, got {_brief(node)}")
     tag = node.get("_tag")
     if tag is None:
         return options[0]
     for option in options:
         if tag.lstrip("!") == option.__name__:
             return option
-    raise ScenarioError(f"unknown type {tag}; one of {_tags(options)}", path or "<top level>", source)
-
-
-def _tags(options) -> str:
-    return ", ".join(f"!{o.__name__}" for o in options)
+    fail(f"unknown type {tag}; one of {tags}")
 
 
 def _number(text: str):
@@ -176,10 +164,10 @@ def check_node(node, tp, path: str, source: str) -> None:
 
     tagged = _is_union(tp)  # only a choice of types takes a !Tag
     if tagged:
-        tp = _variant(node, tp, path, source)
+        tp = _variant(node, tp, fail)
     if typing.get_origin(tp) in (list, typing.List):
         if not isinstance(node, list):
-            fail(f"expected {_type_name(tp)}, got {_brief(node)}")
+            fail(f"expected a list, got {_brief(node)}")
         (item,) = typing.get_args(tp)
         for i, v in enumerate(node):
             check_node(v, item, f"{path}[{i}]", source)

@@ -12,37 +12,38 @@ import typing
 from ..model.disc import DiscObstacle
 from ..model.ellipse import EllipseObstacle
 from ..model.ellipsoid import EllipsoidObstacle
+from .rules import FINITE, Rules, each, rule
 
 __all__ = ["Disc", "Ellipse", "Ellipsoid", "ObstacleSpec", "Sphere", "spec_of"]
 
 
-def _size_problems(name: str, values) -> list[tuple[str, str]]:
-    return [(f"{name}[{i}]" if len(values) > 1 else name, f"must be from 1e-6 to 1e4 m, got {a:g}")
-            for i, a in enumerate(values) if not (math.isfinite(a) and 1e-6 <= a <= 1e4)]
+_SIZE = rule(lambda a: math.isfinite(a) and 1e-6 <= a <= 1e4, "must be from 1e-6 to 1e4 m, got {v:g}")
 
 
 @dataclasses.dataclass
-class Disc:
-    """A disc obstacle, beta_i = |p - center|^2 - radius^2. ``known``: in the agent's map from the start."""
+class _Ball(Rules):
+    """What the disc and the sphere share (a base, not a variant): beta_i = |p - center|^2 - radius^2."""
 
     REQUIRED = ("center", "radius")  # a YAML entry must give them (the defaults serve Python only)
-    DIMENSION = 2
     center: list[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0])
     radius: float = 0.25
     known: bool = True
+    RULES = ((("radius",), _SIZE),)  # the centre is checked by the caller
 
     def build(self) -> DiscObstacle:
-        """The model shape this spec describes."""
+        """The model shape this spec describes (a disc, or a ball in R^3)."""
         return DiscObstacle(tuple(self.center), self.radius, self.known)
-
-    def problems(self) -> list[tuple[str, str]]:
-        """(field, problem) for what cannot make this shape (the centre is checked by the caller)."""
-        return [] if math.isfinite(self.radius) and 1e-6 <= self.radius <= 1e4 else [
-            ("radius", f"must be from 1e-6 to 1e4 m, got {self.radius:g}")]
 
 
 @dataclasses.dataclass
-class Ellipse:
+class Disc(_Ball):
+    """A disc obstacle, beta_i = |p - center|^2 - radius^2. ``known``: in the agent's map from the start."""
+
+    DIMENSION = 2
+
+
+@dataclasses.dataclass
+class Ellipse(Rules):
     """An ellipse obstacle, beta_i = (p - c)^T A (p - c) - 1, semi-axes [a, b] rotated by ``angle_deg``."""
 
     REQUIRED = ("center", "semi_axes")
@@ -51,6 +52,7 @@ class Ellipse:
     semi_axes: list[float] = dataclasses.field(default_factory=lambda: [0.3, 0.2])
     angle_deg: float = 0.0
     known: bool = True
+    RULES = ((("semi_axes",), each(_SIZE)), (("angle_deg",), FINITE))
 
     def build(self) -> EllipseObstacle:
         """The model shape this spec describes."""
@@ -59,34 +61,20 @@ class Ellipse:
     def problems(self) -> list[tuple[str, str]]:
         if len(self.semi_axes) != 2:
             return [("semi_axes", f"expected 2 numbers [a, b], got {len(self.semi_axes)}")]
-        out = [(f"semi_axes[{i}]", f"must be from 1e-6 to 1e4 m, got {a:g}")
-               for i, a in enumerate(self.semi_axes) if not (math.isfinite(a) and 1e-6 <= a <= 1e4)]
-        if not math.isfinite(self.angle_deg):
-            out.append(("angle_deg", "must be finite"))
-        return out
+        return super().problems()
 
 
 @dataclasses.dataclass
-class Sphere:
+class Sphere(_Ball):
     """A sphere obstacle in space, beta_i = |p - center|^2 - radius^2. ``known``: in the agent's map from
     the start."""
 
-    REQUIRED = ("center", "radius")
     DIMENSION = 3
     center: list[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0, 0.0])
-    radius: float = 0.25
-    known: bool = True
-
-    def build(self) -> DiscObstacle:
-        """The model shape this spec describes (a ball in R^3)."""
-        return DiscObstacle(tuple(self.center), self.radius, self.known)
-
-    def problems(self) -> list[tuple[str, str]]:
-        return _size_problems("radius", [self.radius])
 
 
 @dataclasses.dataclass
-class Ellipsoid:
+class Ellipsoid(Rules):
     """An ellipsoid obstacle in space, beta_i = (p - c)^T A (p - c) - 1, semi-axes [a, b, c] along its body
     axes, turned by ``rpy_deg`` (roll, pitch, yaw [deg]: R = Rz(yaw) Ry(pitch) Rx(roll))."""
 
@@ -96,6 +84,8 @@ class Ellipsoid:
     semi_axes: list[float] = dataclasses.field(default_factory=lambda: [0.3, 0.2, 0.2])
     rpy_deg: list[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0, 0.0])
     known: bool = True
+    RULES = ((("semi_axes",), each(_SIZE)),
+             (("rpy_deg",), rule(lambda v: all(map(math.isfinite, v)), "must be finite")))
 
     def build(self) -> EllipsoidObstacle:
         """The model shape this spec describes."""
@@ -107,10 +97,7 @@ class Ellipsoid:
             return [("semi_axes", f"expected 3 numbers [a, b, c], got {len(self.semi_axes)}")]
         if len(self.rpy_deg) != 3:
             return [("rpy_deg", f"expected 3 angles [roll, pitch, yaw], got {len(self.rpy_deg)}")]
-        out = _size_problems("semi_axes", self.semi_axes)
-        if not all(math.isfinite(a) for a in self.rpy_deg):
-            out.append(("rpy_deg", "must be finite"))
-        return out
+        return super().problems()
 
 
 ObstacleSpec = typing.Union[Disc, Ellipse, Sphere, Ellipsoid]

@@ -38,12 +38,19 @@ import numpy as np
 
 from ..model import unicycle
 from .obstacles import Disc, Sphere
+from .rules import problems_of, rule
 from .scenario import Scenario, WorkspaceConfig
 
 __all__ = ["RandomWorldConfig", "facing", "random_world"]
 
 
 MAX_GENERATOR_LENGTH = 1e4  # our choice: the largest length a generator field may give [m] (squares stay finite)
+_LENGTHS = ("workspace_radius", "radius_min", "radius_max", "start_radius", "source_half_width", "gap",
+            "point_clearance")
+_RULES = ((_LENGTHS[:4], rule(lambda v: v > 0, "must be positive, got {v:g}")),
+          (_LENGTHS[4:], rule(lambda v: v >= 0, "must be >= 0, got {v:g}")),
+          (_LENGTHS, rule(lambda v: v <= MAX_GENERATOR_LENGTH,  # NaN fails here too
+                          f"must be finite and at most {MAX_GENERATOR_LENGTH:g} m, got {{v:g}}")))
 
 
 @dataclasses.dataclass
@@ -63,17 +70,7 @@ class RandomWorldConfig:
 
     def check(self) -> list[tuple[str, str]]:
         """(field, problem) for every parameter that cannot make a world."""
-        out = []
-        for name in ("workspace_radius", "radius_min", "radius_max", "start_radius"):
-            if not getattr(self, name) > 0:
-                out.append((name, f"must be positive, got {getattr(self, name):g}"))
-        for name in ("source_half_width", "gap", "point_clearance"):
-            if not getattr(self, name) >= 0:
-                out.append((name, f"must be >= 0, got {getattr(self, name):g}"))
-        for name in ("workspace_radius", "radius_min", "radius_max", "start_radius", "source_half_width", "gap",
-                     "point_clearance"):
-            if not getattr(self, name) <= MAX_GENERATOR_LENGTH:  # NaN fails here too
-                out.append((name, f"must be finite and at most {MAX_GENERATOR_LENGTH:g} m, got {getattr(self, name):g}"))
+        out = problems_of(self, _RULES)
         if out:
             return out
         if self.obstacles < 0:

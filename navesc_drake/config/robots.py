@@ -15,6 +15,7 @@ from ..model.mecanum import LENGTH, WIDTH, mecanum_geometry
 from ..model import unicycle
 from ..model.omni import RADIUS, omni_geometry
 from ..model.wheel_geometry import WheelGeometry
+from .rules import FINITE, POSITIVE, Rules, rule
 
 __all__ = ["FootprintSpec", "Mecanum", "Omni", "Particle", "Quadrotor", "RobotSpec", "Unicycle"]
 
@@ -35,8 +36,17 @@ class Particle:
         return None
 
 
+def _footprint_problems(name, fp) -> list[tuple[str, str]]:
+    sizes = {Circle: ("radius",), Rectangle: ("length", "width")}.get(type(fp), ())
+    return [(f"{name}.{n}", f"must be from 1e-6 to 1e2 m, got {getattr(fp, n):g}") for n in sizes
+            if not (math.isfinite(getattr(fp, n)) and 1e-6 <= getattr(fp, n) <= 1e2)]
+
+
+_GAIN = rule(lambda v: math.isfinite(v) and v >= 0, "must be >= 0 (0: feed-forward only), got {v:g}")
+
+
 @dataclasses.dataclass
-class _Wheeled:
+class _Wheeled(Rules):
     """What the wheeled specs share (a base, not a variant: no variant inherits from another, since the
     YAML union matches variants by type). A wheeled robot follows the probe reference with
     v = v_ref + tracking_gain (q_ref - q) (tracking_gain 0: feed-forward only, as a ROS node that publishes
@@ -52,31 +62,12 @@ class _Wheeled:
     heading_deg: float = 0.0
     anti_windup: bool = True
     footprint: FootprintSpec = dataclasses.field(default_factory=Point)
+    RULES = ((("linear_limit", "time_constant"), POSITIVE), (("tracking_gain",), _GAIN), (("heading_deg",), FINITE),
+             (("footprint",), _footprint_problems))
 
     def geometry(self) -> WheelGeometry:
         """The robot's WheelGeometry (None for the particle)."""
         raise NotImplementedError
-
-    def problems(self) -> list[tuple[str, str]]:
-        """(field, problem) for every value that cannot make this robot."""
-        out = []
-        for name in ("linear_limit", "time_constant"):
-            v = getattr(self, name)
-            if not (math.isfinite(v) and v > 0):
-                out.append((name, f"must be positive, got {v:g}"))
-        if not (math.isfinite(self.tracking_gain) and self.tracking_gain >= 0):
-            out.append(("tracking_gain", f"must be >= 0 (0: feed-forward only), got {self.tracking_gain:g}"))
-        if not math.isfinite(self.heading_deg):
-            out.append(("heading_deg", "must be finite"))
-        for field, problem in _footprint_problems(self.footprint):
-            out.append((f"footprint.{field}", problem))
-        return out
-
-
-def _footprint_problems(fp) -> list[tuple[str, str]]:
-    names = {Circle: ("radius",), Rectangle: ("length", "width")}.get(type(fp), ())
-    return [(n, f"must be from 1e-6 to 1e2 m, got {getattr(fp, n):g}") for n in names
-            if not (math.isfinite(getattr(fp, n)) and 1e-6 <= getattr(fp, n) <= 1e2)]
 
 
 @dataclasses.dataclass
@@ -108,7 +99,7 @@ ARM_LENGTH = 0.15  # Drake's QuadrotorPlant: L = 0.15 m from the centre to each 
 
 
 @dataclasses.dataclass
-class Quadrotor:
+class Quadrotor(Rules):
     """Drake's own QuadrotorPlant (m = 0.775 kg, arm 0.15 m), in space: an LQR about hover tracks the ESC's
     reference and its velocity, each rotor's thrust within [0, ``max_thrust``]. The weights are the LQR's
     Q on position, attitude, velocity and angular rate, and R on the thrusts; the footprint is the ball of
@@ -125,21 +116,16 @@ class Quadrotor:
     rate_weight: float = 0.1  # our choice
     thrust_weight: float = 1.0  # our choice
     footprint: FootprintSpec = dataclasses.field(default_factory=lambda: Circle(ARM_LENGTH))
+    RULES = ((("max_speed", "max_thrust", "position_weight", "attitude_weight", "velocity_weight", "rate_weight",
+               "thrust_weight"), POSITIVE), (("footprint",), _footprint_problems))
 
     def geometry(self) -> None:
         """The robot's WheelGeometry (None: no wheels)."""
         return None
 
-    def problems(self) -> list[tuple[str, str]]:
-        """(field, problem) for every value that cannot make this robot."""
-        names = ("max_speed", "max_thrust", "position_weight", "attitude_weight", "velocity_weight", "rate_weight", "thrust_weight")
-        out = [(n, f"must be positive, got {getattr(self, n):g}") for n in names
-               if not (math.isfinite(getattr(self, n)) and getattr(self, n) > 0)]
-        return out + [(f"footprint.{f}", p) for f, p in _footprint_problems(self.footprint)]
-
 
 @dataclasses.dataclass
-class Unicycle:
+class Unicycle(Rules):
     """A differential-drive base (the TurtleBot3 Burger by default): wheels of ``wheel_radius`` a ``track``
     apart, at most ``max_speed`` and ``max_turn_rate`` (the wheel limit both imply), the wheels' first-order
     lag ``time_constant``. The paper's holonomic loop drives the point ``offset`` ahead of the axle onto its
@@ -160,6 +146,16 @@ class Unicycle:
     heading_deg: float = 0.0  # our choice: along the dither's velocity at t = 0, alpha omega (1, 0)
     anti_windup: bool = True  # our choice: the ESC centre no faster than max_speed
     footprint: FootprintSpec = dataclasses.field(default_factory=lambda: Circle(unicycle.RADIUS))  # TurtleBot3 navigation: robot_radius 0.105 m
+    RULES = ((("wheel_radius", "track", "max_speed", "max_turn_rate", "time_constant"), POSITIVE),
+             (("offset",), rule(lambda v: math.isfinite(v) and 1e-3 <= v <= 10.0, "must be from 1e-3 to 10 m ahead of "
+                                "the axle (feedback linearisation divides by it), got {v:g}")),
+             (("sensor_offset",), rule(lambda v: math.isfinite(v) and abs(v) <= 10.0,
+                                       "must be within 10 m of the axle, got {v:g}")),
+             (("tracking_gain",), _GAIN), (("heading_deg",), FINITE),
+             (("footprint",), rule(lambda fp: not isinstance(fp, Point), "a unicycle's footprint has extent about "
+                                   "its axle (its sensor is elsewhere): !Circle {{radius}} or "
+                                   "!Rectangle {{length, width}}")),
+             (("footprint",), _footprint_problems))
 
     def drive(self) -> unicycle.DiffDrive:
         """The model's DiffDrive."""
@@ -173,27 +169,6 @@ class Unicycle:
     def start_pose(self, q0) -> tuple:
         """The axle's (x, y, theta) at t = 0: the point ``offset`` ahead of it on q0."""
         return unicycle.start_pose(q0, math.radians(self.heading_deg), self.offset)
-
-    def problems(self) -> list[tuple[str, str]]:
-        """(field, problem) for every value that cannot make this robot."""
-        out = []
-        for name in ("wheel_radius", "track", "max_speed", "max_turn_rate", "time_constant"):
-            v = getattr(self, name)
-            if not (math.isfinite(v) and v > 0):
-                out.append((name, f"must be positive, got {v:g}"))
-        if not (math.isfinite(self.offset) and 1e-3 <= self.offset <= 10.0):
-            out.append(("offset", f"must be from 1e-3 to 10 m ahead of the axle (feedback linearisation divides by it), "
-                                  f"got {self.offset:g}"))
-        if not (math.isfinite(self.sensor_offset) and abs(self.sensor_offset) <= 10.0):
-            out.append(("sensor_offset", f"must be within 10 m of the axle, got {self.sensor_offset:g}"))
-        if not (math.isfinite(self.tracking_gain) and self.tracking_gain >= 0):
-            out.append(("tracking_gain", f"must be >= 0 (0: feed-forward only), got {self.tracking_gain:g}"))
-        if not math.isfinite(self.heading_deg):
-            out.append(("heading_deg", "must be finite"))
-        if isinstance(self.footprint, Point):
-            out.append(("footprint", "a unicycle's footprint has extent about its axle (its sensor is elsewhere): "
-                                     "!Circle {radius} or !Rectangle {length, width}"))
-        return out + [(f"footprint.{f}", p) for f, p in _footprint_problems(self.footprint)]
 
 
 RobotSpec = typing.Union[Particle, Mecanum, Omni, Quadrotor, Unicycle]

@@ -21,6 +21,7 @@ from ..systems.sensing.dropout import Dropout as DropoutSystem
 from ..systems.sensing.latency import Latency as LatencySystem
 from ..systems.sensing.quantizer import Quantizer
 from ..systems.sensing.sample_hold import SampleHold as SampleHoldSystem
+from .rules import SEED, Rules, rule
 
 __all__ = ["Dropout", "Latency", "Quantized", "SampleHold", "SensorSpec", "chain_problems", "sample_period"]
 
@@ -30,12 +31,13 @@ MAX_LATENCY_SAMPLES = 1000  # our choice: the longest shift register
 DELAY_TOL = 1e-9  # our choice: how close delay / period must be to a whole number
 
 
-def _positive(name, v, high) -> list[tuple[str, str]]:
-    if not (math.isfinite(v) and v > 0):
-        return [(name, f"must be positive and finite, got {v:g}")]
-    if v > high:
-        return [(name, f"must be at most {high:g}, got {v:g}")]
-    return []
+def _positive(high):
+    """The rule of a positive finite value at most ``high``."""
+    def check(name, v) -> list[tuple[str, str]]:
+        if not (math.isfinite(v) and v > 0):
+            return [(name, f"must be positive and finite, got {v:g}")]
+        return [(name, f"must be at most {high:g}, got {v:g}")] if v > high else []
+    return check
 
 
 @dataclasses.dataclass
@@ -45,7 +47,7 @@ class SampleHold:
     period: float = 0.01  # [s]
 
     def problems(self) -> list[tuple[str, str]]:
-        out = _positive("period", self.period, 1e3)
+        out = _positive(1e3)("period", self.period)
         if not out and self.period < MIN_PERIOD:
             out.append(("period", f"must be at least {MIN_PERIOD:g} s, got {self.period:g}"))
         return out
@@ -55,48 +57,39 @@ class SampleHold:
 
 
 @dataclasses.dataclass
-class Quantized:
+class Quantized(Rules):
     """y rounded to the nearest multiple of ``step``."""
 
     step: float = 1.0
-
-    def problems(self) -> list[tuple[str, str]]:
-        return _positive("step", self.step, MAX_STEP)
+    RULES = ((("step",), _positive(MAX_STEP)),)
 
     def system(self, period: float, initial: float):
         return Quantizer(self.step)
 
 
 @dataclasses.dataclass
-class Dropout:
+class Dropout(Rules):
     """Each sample lost with ``probability``, the last value that arrived held; drawn from ``seed``."""
 
     probability: float = 0.1
     seed: int = 0
-
-    def problems(self) -> list[tuple[str, str]]:
-        out = []
-        if not (math.isfinite(self.probability) and 0.0 <= self.probability < 1.0):
-            out.append(("probability", f"must be from 0 to below 1, got {self.probability:g}"))
-        if not 0 <= self.seed < 2**32:
-            out.append(("seed", f"must be from 0 to 2^32 - 1, got {self.seed}"))
-        return out
+    RULES = ((("probability",), rule(lambda p: math.isfinite(p) and 0.0 <= p < 1.0,
+                                     "must be from 0 to below 1, got {v:g}")),
+             (("seed",), SEED))
 
     def system(self, period: float, initial: float):
         return DropoutSystem(self.probability, period, self.seed, initial)
 
 
 @dataclasses.dataclass
-class Latency:
+class Latency(Rules):
     """y delayed by ``delay`` seconds (a whole number of sample periods)."""
 
     delay: float = 0.01  # [s]
+    RULES = ((("delay",), _positive(1e3)),)
 
     def samples(self, period: float) -> int:
         return int(round(self.delay / period))
-
-    def problems(self) -> list[tuple[str, str]]:
-        return _positive("delay", self.delay, 1e3)
 
     def system(self, period: float, initial: float):
         return LatencySystem(self.samples(period), period, initial)

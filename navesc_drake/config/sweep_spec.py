@@ -118,15 +118,15 @@ def _set_lidar_noise(sc: Scenario, v: float) -> None:
         sc.detection = dataclasses.replace(sc.detection, noise_std=v)
 
 
-def _field_setter(name: str):
+def _field_axis(name: str):
+    """(how the grid field reads a !LogDistance field's parameter ``name``, how it sets a value)."""
     def set_value(sc: Scenario, v) -> None:
         if isinstance(sc.source.field, LogDistance):  # the grid check refuses these for other fields
             sc.source = dataclasses.replace(sc.source, field=dataclasses.replace(sc.source.field, **{name: v}))
-    return set_value
+    return (lambda sc: getattr(sc.source.field, name) if isinstance(sc.source.field, LogDistance) else None), set_value
 
 
-def _field_value(name: str):
-    return lambda sc: getattr(sc.source.field, name) if isinstance(sc.source.field, LogDistance) else None
+_FIELD_AXES = ("shadowing_db", "correlation_m", "margin")  # a !LogDistance field's parameters
 
 
 def field_label(field) -> str:
@@ -141,8 +141,13 @@ _SENSOR_AXES = {"sample_period": (SampleHold, "period"), "quantization": (Quanti
                 "dropout": (Dropout, "probability"), "latency": (Latency, "delay")}
 
 
-def _sensor_setter(key: str):
+def _sensor_axis(key: str):
+    """(how the grid field reads the sensor chain's value ``key``, how it sets a value)."""
     kind, name = _SENSOR_AXES[key]
+
+    def value(sc: Scenario):
+        found = [getattr(m, name) for m in sc.source.sensor if isinstance(m, kind)]
+        return found[0] if found else (None if kind is SampleHold else 0.0)
 
     def set_value(sc: Scenario, v) -> None:
         chain = list(sc.source.sensor)
@@ -156,16 +161,7 @@ def _sensor_setter(key: str):
         else:
             chain.append(kind(**{name: v}))
         sc.source = dataclasses.replace(sc.source, sensor=chain)
-    return set_value
-
-
-def _sensor_value(key: str):
-    kind, name = _SENSOR_AXES[key]
-
-    def value(sc: Scenario):
-        found = [getattr(m, name) for m in sc.source.sensor if isinstance(m, kind)]
-        return found[0] if found else (None if kind is SampleHold else 0.0)
-    return value
+    return value, set_value
 
 
 def _setter(section: str, field: str):
@@ -182,16 +178,14 @@ GRID_FIELDS = {
     "h": (lambda sc: sc.esc.h, _setter("esc", "h")),
     "k": (lambda sc: sc.navigation.k, _setter("navigation", "k")),
     "noise": (lambda sc: sc.source.noise_std, _setter("source", "noise_std")),
-    "loop": (lambda sc: sc.esc.loop.name, lambda sc, v: _setter("esc", "loop")(sc, v)),
+    "loop": (lambda sc: sc.esc.loop.name, _setter("esc", "loop")),
     "speed": (lambda sc: getattr(sc.esc.loop, "speed", None), _set_speed),
     "k_policy": (lambda sc: sc.navigation.k_policy.name, _setter("navigation", "k_policy")),
     "k0_weight": (lambda sc: sc.navigation.k0_weight, _setter("navigation", "k0_weight")),
     "lidar_noise": (lambda sc: sc.detection.noise_std if isinstance(sc.detection, Lidar) else None, _set_lidar_noise),
     "field": (lambda sc: field_label(sc.source.field), _setter("source", "field")),
-    "shadowing_db": (_field_value("shadowing_db"), _field_setter("shadowing_db")),
-    "correlation_m": (_field_value("correlation_m"), _field_setter("correlation_m")),
-    "margin": (_field_value("margin"), _field_setter("margin")),
-    **{key: (_sensor_value(key), _sensor_setter(key)) for key in _SENSOR_AXES},
+    **{key: _field_axis(key) for key in _FIELD_AXES},
+    **{key: _sensor_axis(key) for key in _SENSOR_AXES},
 }
 
 
@@ -211,7 +205,7 @@ def grid_value(params: dict, base: Scenario, key: str):
         return None if not loop.normalized else params.get("speed", loop.speed)
     if key in _SENSOR_AXES:  # the chain the point's sensor values make of the base's
         return GRID_FIELDS[key][0](apply(base, {k: v for k, v in params.items() if k in _SENSOR_AXES}))
-    if key in ("shadowing_db", "correlation_m", "margin"):
+    if key in _FIELD_AXES:
         field = params.get("field", base.source.field)
         return None if not isinstance(field, LogDistance) else params.get(key, getattr(field, key))
     if key in params:
@@ -350,16 +344,13 @@ def _culprit(sweep: Sweep, params: dict, err: ScenarioError) -> tuple[str, str]:
 
 def _check_grid_values(sweep: Sweep, fail) -> None:
     """The base scenario and every grid value must make a valid scenario (checked on the first world)."""
-    try:
-        validate(sweep.scenario({}, sweep.seeds[0]))
-    except ScenarioError as err:
-        fail("base", f"on random world {sweep.seeds[0]}: {err.field}: {err.problem}" if err.field else err.problem)
-    except ValueError as err:
-        fail("worlds.generator", str(err))
-    for params in sweep.points[:MAX_CHECKED_POINTS]:  # every combination must run; name the value at fault
-        try:
+    for base, params in [(True, {})] + [(False, p) for p in sweep.points[:MAX_CHECKED_POINTS]]:
+        try:  # every combination must run; name the value at fault
             validate(sweep.scenario(params, sweep.seeds[0]))
         except ScenarioError as err:
+            if base:
+                fail("base", f"on random world {sweep.seeds[0]}: {err.field}: {err.problem}" if err.field
+                     else err.problem)
             fail(*_culprit(sweep, params, err))
         except ValueError as err:
             fail("worlds.generator", str(err))
@@ -369,7 +360,7 @@ def _check_grid_values(sweep: Sweep, fail) -> None:
     if sweep.spec.grid.lidar_noise and not isinstance(sweep.base.detection, Lidar):
         fail("grid.lidar_noise", "a lidar noise applies to a base scenario with detection: !Lidar only")
     fields = sweep.spec.grid.field or [sweep.base.source.field]
-    for key in ("shadowing_db", "correlation_m", "margin"):
+    for key in _FIELD_AXES:
         if getattr(sweep.spec.grid, key) and not all(isinstance(f, LogDistance) for f in fields):
             fail(f"grid.{key}", "applies to a !LogDistance source field only (the base's, or every grid.field)")
 

@@ -22,6 +22,7 @@ from ..model.shapes import TOUCH, containment_margin, overlap_margin
 from .esc import Attenuating, Newton
 from .obstacles import Sphere
 from .robots import Particle, Unicycle
+from .rules import SEED
 from .sensors import chain_problems, sample_period
 
 __all__ = ["K_MAX", "MAX_LENGTH", "MIN_POSITIVE", "MAX_OBSTACLES", "MAX_PERIODS", "MAX_SAMPLES", "ensure_valid", "validate"]
@@ -154,8 +155,7 @@ def _check_source(c: _Checker, sc) -> None:
     c.non_negative("source.noise_std", s.noise_std)
     c.positive("source.noise_period", s.noise_period, high=LIMITS["duration"])
     c.non_negative("source.start_time", s.start_time)
-    if not 0 <= s.noise_seed < 2**32:
-        c.fail("source.noise_seed", f"must be from 0 to 2^32 - 1, got {s.noise_seed}")
+    c.problems("source", SEED("noise_seed", s.noise_seed))
     for i in range(n):
         c.positive(f"source.q[{i}]", s.q[i])
     _check_field(c, sc, n)
@@ -194,11 +194,8 @@ def _check_esc(c: _Checker, sc) -> None:
     if getattr(e.loop, "commands_twist", False) and not isinstance(sc.robot, Unicycle):
         c.fail("esc.loop", f"!{type(e.loop).__name__} commands a unicycle's forward speed and turn rate "
                f"(robot: !Unicycle {{...}}), got !{type(sc.robot).__name__}")
-    if isinstance(e.loop, Newton) and not isinstance(sc.robot, Particle):
-        c.fail("esc.loop", f"!Newton runs the velocity-actuated particle (robot: !Particle {{}}), "
-               f"got !{type(sc.robot).__name__}")
-    if isinstance(e.loop, Attenuating) and not isinstance(sc.robot, Particle):
-        c.fail("esc.loop", f"!Attenuating runs the velocity-actuated particle (robot: !Particle {{}}), "
+    if isinstance(e.loop, (Newton, Attenuating)) and not isinstance(sc.robot, Particle):
+        c.fail("esc.loop", f"!{type(e.loop).__name__} runs the velocity-actuated particle (robot: !Particle {{}}), "
                f"got !{type(sc.robot).__name__}")
     if isinstance(e.loop, Attenuating) and not e.loop.alpha_min < e.alpha:
         c.fail("esc.loop.alpha_min", f"must be below esc.alpha = {e.alpha:g}, got {e.loop.alpha_min:g}")
@@ -317,11 +314,18 @@ def _check_footprint(c: _Checker, sc) -> None:
             c.fail("start", f"the robot at t = 0 (centred on [{', '.join(f'{v:g}' for v in q0)}]) touches {where}")
 
 
-def _map_shapes(obstacle, inflation: float):
-    """(kind, shape, how) of an obstacle as the checks see it: itself, and as the map holds it once known."""
-    yield 0, obstacle, ""
-    if inflation > 0:
-        yield 1, obstacle.inflated(inflation), " inflated by navigation.inflation"
+def _hits(world, inflation: float, meets) -> list[tuple]:
+    """(first item, obstacle, kind, how) for each obstacle that some item meets, as ``meets(shape, kind)`` (a
+    bool per item) finds; the obstacle as the checks see it: itself (kind 0), and as the map holds it once
+    known (kind 1, inflated by ``inflation``)."""
+    out = []
+    for i, o in enumerate(world.obstacles):
+        inflated = [(1, o.inflated(inflation), " inflated by navigation.inflation")] if inflation > 0 else []
+        for kind, shape, how in [(0, o, "")] + inflated:
+            hit = np.flatnonzero(meets(shape, kind))
+            if len(hit):
+                out.append((hit[0], i, kind, how))
+    return out
 
 
 def _inside(shape, *p: np.ndarray) -> np.ndarray:
@@ -349,12 +353,7 @@ def _check_points(c: _Checker, sc) -> None:
     outside = np.flatnonzero(world.workspace.signed_distance(*xy.T) <= 0)
     if len(outside):
         problems.append((outside[0], -1, 0, ""))
-    for i, o in enumerate(world.obstacles):
-        for kind, shape, how in _map_shapes(o, inflation):
-            inside = shape.beta(*xy.T) <= 0 if kind else _inside(shape, *xy.T)
-            hit = np.flatnonzero(inside)
-            if len(hit):
-                problems.append((hit[0], i, kind, how))
+    problems += _hits(world, inflation, lambda shape, kind: shape.beta(*xy.T) <= 0 if kind else _inside(shape, *xy.T))
     if problems:
         p, i, _, how = min(problems)
         field, point = points[p]
@@ -370,12 +369,7 @@ def _check_path(c: _Checker, world, path: np.ndarray, inflation: float) -> None:
     if len(path) < 2:
         return
     starts, ends = path[:-1], path[1:]
-    problems = []
-    for i, o in enumerate(world.obstacles):
-        for kind, shape, how in _map_shapes(o, inflation):
-            hit = np.flatnonzero(shape.segments_meet(starts, ends))
-            if len(hit):
-                problems.append((hit[0], i, kind, how))
+    problems = _hits(world, inflation, lambda shape, kind: shape.segments_meet(starts, ends))
     if problems:
         k, i, _, how = min(problems)
         c.fail(f"source.waypoints[{k}]", f"the source's path from {starts[k].tolist()} to {ends[k].tolist()} "
