@@ -37,6 +37,7 @@ class Particle:
 
 
 def _footprint_problems(name, fp) -> list[tuple[str, str]]:
+    """The rule of a footprint: each size of a !Circle or a !Rectangle from 1e-6 to 1e2 m, named ``name.size``."""
     sizes = {Circle: ("radius",), Rectangle: ("length", "width")}.get(type(fp), ())
     return [(f"{name}.{n}", f"must be from 1e-6 to 1e2 m, got {getattr(fp, n):g}") for n in sizes
             if not (math.isfinite(getattr(fp, n)) and 1e-6 <= getattr(fp, n) <= 1e2)]
