@@ -37,7 +37,7 @@ from pydrake.systems.primitives import (
 
 from .shared import lift, node_count, shared_subexpressions
 
-__all__ = ["CompiledGroups", "LeafForm", "MIN_SAVING", "compile_groups", "leaf_form"]
+__all__ = ["CompiledGroups", "LeafForm", "MIN_SAVING", "compile_groups", "continuous_offset", "leaf_form"]
 
 # The fewest expression nodes a lifting of shared subexpressions must save: the two systems more (and a
 # Demultiplexer) cost about as much as evaluating 150 nodes (measured: Drake's quadrotor saves 554 nodes,
@@ -157,10 +157,6 @@ class CompiledGroups:
         i = sum(len(self.forms[m].state) for m in members[: members.index(leaf)])
         return g, slice(i, i + n)
 
-    def system_of(self, leaf: str):
-        """The SymbolicVectorSystem that computes ``leaf``'s outputs."""
-        return self.built[self.group_of(leaf)].output
-
     def parameter_systems(self, leaf: str) -> list:
         """The SymbolicVectorSystems that hold the parameters of ``leaf``'s group (each the same vector)."""
         return self.built[self.group_of(leaf)].parameterized
@@ -251,9 +247,7 @@ def _reads(exprs, external, blocks) -> list:
     """The external ports (with their variable blocks) that ``exprs`` read: a system whose expressions
     do not read a port is not wired to it, so evaluating its output never evaluates that port's source
     (a sampled controller's held outputs do not pull phi through the measurement)."""
-    used = set()
-    for e in exprs:
-        used |= {v.get_id() for v in e.GetVariables()}
+    used = {v.get_id() for e in exprs for v in e.GetVariables()}
     return [(src, block) for src, block in zip(external, blocks) if any(v.get_id() in used for v in block)]
 
 
@@ -438,18 +432,29 @@ def _connect_inputs(builder, system, sources) -> None:
     builder.Connect(mux.get_output_port(0), system.get_input_port())
 
 
+def continuous_offset(diagram: Diagram, name: str) -> int:
+    """Where the continuous state of the subsystem ``name`` starts in ``diagram``'s continuous state."""
+    offset = 0
+    for system in diagram.GetSystems():
+        if system.get_name() == name:
+            return offset
+        if isinstance(system, Diagram):
+            try:
+                return offset + continuous_offset(system, name)
+            except KeyError:
+                pass
+        offset += system.num_continuous_states()
+    raise KeyError(f"no subsystem {name!r} in {diagram.get_name()!r}")
+
+
 def _offsets(compiled, built, groups, forms):
     """Where each leaf of a continuous group keeps its state in the compiled Diagram's continuous state
     vector, and that vector at t = 0 (the constant states of stateless systems at 0)."""
-    where, i = {}, 0
-    for system in compiled.GetSystems():
-        where[system.get_name()] = i
-        i += system.num_continuous_states()
-    offsets, x0 = {}, np.zeros(i)
+    offsets, x0 = {}, np.zeros(compiled.num_continuous_states())
     for g, group in built.items():
         if group.hold is not None:
             continue
-        j = where[group.output.get_name()]
+        j = continuous_offset(compiled, group.output.get_name())
         for m in groups[g]:
             offsets[m] = j
             x0[j : j + len(forms[m].state)] = forms[m].x0

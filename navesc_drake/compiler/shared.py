@@ -28,7 +28,8 @@ def _children(e: Expression) -> list:
 
 
 def _graph(exprs):
-    """(the distinct nodes {key: expression}, their children's keys, in post-order)."""
+    """(the distinct nodes {key: expression}, their children's keys, the keys in post-order, the roots' keys,
+    each node's size as a tree)."""
     nodes, children, order = {}, {}, []
 
     def visit(e):
@@ -41,16 +42,16 @@ def _graph(exprs):
         return k
 
     roots = [visit(e) for e in exprs]
-    return nodes, children, order, roots
+    size = {}
+    for k in order:
+        size[k] = 1 + sum(size[c] for c in children[k])
+    return nodes, children, order, roots, size
 
 
 def shared_subexpressions(exprs, min_size: int = 8) -> list:
     """The largest subexpressions of ``exprs`` that occur twice or more, of ``min_size`` nodes or more, none
     inside another, largest first."""
-    nodes, children, order, roots = _graph(exprs)
-    size = {}
-    for k in order:
-        size[k] = 1 + sum(size[c] for c in children[k])
+    nodes, children, order, roots, size = _graph(exprs)
     count = dict.fromkeys(order, 0)
     for k in roots:
         count[k] += 1
@@ -75,10 +76,7 @@ def shared_subexpressions(exprs, min_size: int = 8) -> list:
 
 def node_count(exprs) -> int:
     """The number of nodes of ``exprs`` as trees (every occurrence counted): the work of evaluating them."""
-    nodes, children, order, roots = _graph(exprs)
-    size = {}
-    for k in order:
-        size[k] = 1 + sum(size[c] for c in children[k])
+    *_, roots, size = _graph(exprs)
     return sum(size[k] for k in roots)
 
 

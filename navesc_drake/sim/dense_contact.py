@@ -20,12 +20,12 @@ import math
 
 import numpy as np
 from pydrake.systems.analysis import InitializeParams
-from pydrake.systems.framework import Diagram, EventStatus
+from pydrake.systems.framework import EventStatus
 
 from ..model.certified_clearance import ClearanceSearch, acceleration_bounds, point_bending, search, speed_bounds
 from ..model.footprint import clearance_rows_of
 
-__all__ = ["DenseContact", "continuous_offset"]
+__all__ = ["DenseContact", "contact_stop", "world_bending"]
 
 TOUCH_M = 1e-9  # the robot touches a shape when its clearance is within 1e-9 m of 0
 NEWTON_S = 1e-9  # our choice: the contact's time is taken as found once a Newton step would move it less
@@ -33,19 +33,20 @@ MAX_REDOS = 6  # our choice: Newton steps on the redo's end clearance (each one 
 _NOTHING = EventStatus.DidNothing()
 
 
-def continuous_offset(diagram: Diagram, name: str) -> int:
-    """Where the continuous state of the subsystem ``name`` starts in ``diagram``'s continuous state."""
-    offset = 0
-    for system in diagram.GetSystems():
-        if system.get_name() == name:
-            return offset
-        if isinstance(system, Diagram):
-            try:
-                return offset + continuous_offset(system, name)
-            except KeyError:
-                pass
-        offset += system.num_continuous_states()
-    raise KeyError(f"no subsystem {name!r} in {diagram.get_name()!r}")
+def contact_stop(time_s: float, row: int) -> dict:
+    """The stop record of a run that ends where the robot touches the shape of clearance row ``row``
+    (``clearance_rows_of``: the wall, then the obstacles)."""
+    shape = "the wall" if row == 0 else f"obstacle {row - 1}"
+    return {"time_s": float(time_s), "message": f"robot touches {shape}", "shape": shape}
+
+
+def world_bending(world, speed, accel):
+    """A point robot's second-order bound for ``search`` (``point_bending``) in ``world``; None without a
+    bound on its acceleration (a footprint that turns, a robot bounded by its own limits)."""
+    if accel is None:
+        return None
+    radii = [getattr(o, "curvature_radius", 0.0) for o in world.obstacles]
+    return point_bending(getattr(world.workspace, "radius", None), radii, speed, accel)
 
 
 def _polynomials(t, X, V, cut) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -74,7 +75,7 @@ class DenseContact:
     Args:
         scenario: the validated Scenario (its true world and the robot's footprint).
         motion: the ``wiring.robots.Motion`` of the robot's position in the simulated system's state.
-        first: where that position starts in the continuous state (``continuous_offset``).
+        first: where that position starts in the continuous state (``compiler.groups.continuous_offset``).
         derivative: context -> the continuous state's derivative (at least at the position and heading:
             the plant's own, or the whole system's).
     """
@@ -82,16 +83,14 @@ class DenseContact:
     def __init__(self, scenario, motion, first: int, derivative, origin=None):
         self.world = scenario.make_world()
         self.footprint = scenario.make_footprint()
-        self.extra_speed = motion.extra_speed
+        self.motion = motion
         turn = self.footprint.turn_radius
         self.heading_radius = turn if motion.heading and turn > 0 else 0.0
-        self.dimension = motion.dimension
         # a state that holds the position less q(0): q(0) added to every recorded position
         self.origin = np.r_[np.asarray(origin, dtype=float), np.zeros(int(motion.heading))] \
             if motion.from_start else None
         self.columns = list(range(first, first + motion.dimension)) + ([first + 2] if motion.heading else [])
         self.derivative = derivative
-        self.limits = motion.limits
         self.t: list = []
         self.x: list = []
         self.v: list = []
@@ -135,7 +134,7 @@ class DenseContact:
         del self.t[keep:], self.x[keep:], self.v[keep:], self.cut[keep:]
 
     def _rows(self, P: np.ndarray) -> np.ndarray:
-        n = self.dimension
+        n = self.motion.dimension
         return clearance_rows_of(self.footprint, self.world, P[:, :n], P[:, n] if P.shape[1] > n else None)
 
     def _search(self, lo: int, tol=None) -> ClearanceSearch:
@@ -145,17 +144,15 @@ class DenseContact:
         s = np.linspace(0.0, 1.0, 4)
         values = np.stack([_evaluate(coefficients, np.full(len(h), sj)) for sj in s], axis=1)
         bending = None
-        if self.limits is not None:  # the robot's own
-            speed = np.full(len(h), self.limits[0] + self.heading_radius * self.limits[1])
+        if self.motion.limits is not None:  # the robot's own
+            speed = np.full(len(h), self.motion.limits[0] + self.heading_radius * self.motion.limits[1])
         else:
-            n = self.dimension
-            speed = speed_bounds(values[:, :, :n], h) + self.extra_speed
+            n = self.motion.dimension
+            speed = speed_bounds(values[:, :, :n], h) + self.motion.extra_speed
             if self.heading_radius > 0:
                 speed += self.heading_radius * speed_bounds(values[:, :, n:n + 1], h)
-            elif self.extra_speed == 0:  # a point robot: the second-order bound of ``point_bending``
-                radii = [getattr(o, "curvature_radius", 0.0) for o in self.world.obstacles]
-                bending = point_bending(getattr(self.world.workspace, "radius", None), radii, speed,
-                                        acceleration_bounds(values[:, :, :n], h))
+            elif self.motion.extra_speed == 0:  # a point robot: the second-order bound of ``point_bending``
+                bending = world_bending(self.world, speed, acceleration_bounds(values[:, :, :n], h))
 
         def at(times):
             j = np.clip(np.searchsorted(t, times, side="right") - 1, 0, len(h) - 1)

@@ -46,9 +46,10 @@ import numpy as np
 from pydrake.systems.analysis import ApplySimulatorConfig, InitializeParams, Simulator
 from scipy.optimize import brentq
 
-from ..model.certified_clearance import ClearanceSearch, point_bending, search
+from ..model.certified_clearance import ClearanceSearch, search
 from ..model.dither import max_dither_norm
 from ..model.footprint import clearance_rows_of
+from .dense_contact import TOUCH_M, contact_stop, world_bending
 from .hermite import sample, stencil_switches, step_speed_bounds
 from ..wiring.map_slots import SlotOverflow
 from ..wiring.compiled_loop import build_compiled_loop, runs_probe_loop
@@ -57,9 +58,8 @@ from ..wiring.names import Port, System
 from ..wiring.robots import motion
 from .trajectory import Piece, Trajectory, held
 
-__all__ = ["CHUNK_S", "chunk_ends", "log_times", "run_compiled_loop"]
+__all__ = ["CHUNK_S", "chunk_ends", "configured_simulator", "log_times", "run_compiled_loop"]
 
-TOUCH_M = 1e-9  # the robot touches a shape when its clearance is within 1e-9 m of 0
 LOOP_SPEED_MARGIN = 1.01  # our choice: the interpolant may outrun the loop's bound by its own error (1e-6)
 SWITCH_GAP_S = 1e-9  # our choice: a stencil switch is bracketed this close (a part that short moves < 1e-8 m)
 CLEARANCE_TOL_M = 5e-7  # our choice: the run's least clearance is found within 5e-7 m of the interpolated
@@ -68,6 +68,17 @@ MAX_BATCH = 8  # our choice: at most 8 chunks (4 s) integrated before one look f
 # particle_static at fixed steps T/5.25 with logging, 0.085 s -> 0.078 s a run; 150 s, about 0.01 s)
 CHUNK_S = 0.5  # our choice: every run advances to every multiple of 0.5 s (progress, stop checks), whether or
 # not progress is shown, so that results do not depend on it and a shorter run is the start of a longer one
+
+
+def configured_simulator(scenario, diagram, context=None) -> Simulator:
+    """A Simulator of ``diagram`` (in ``context``, or a new one) with the scenario's SimulatorConfig, its
+    Context's accuracy the integrator's: that also sets the witness isolation window (accuracy x 1 s: with
+    the default 1e-7, an event such as a proximity discovery is placed within 1e-7 s of its crossing)."""
+    simulator = Simulator(diagram, context)
+    ApplySimulatorConfig(scenario.simulator, simulator)
+    if simulator.get_integrator().get_target_accuracy() > 0:
+        simulator.get_mutable_context().SetAccuracy(simulator.get_integrator().get_target_accuracy())
+    return simulator
 
 
 def chunk_ends(duration: float) -> list[float]:
@@ -79,7 +90,7 @@ def chunk_ends(duration: float) -> list[float]:
 class _Event:
     time: float
     kind: str  # "proximity", "collision" or "scan"
-    detail: object = None  # obstacle indices, the shape's name, or the MapState after the scan
+    detail: object = None  # obstacle indices, the shape's clearance row, or the index of the scan
 
 
 def log_times(duration: float, period: float) -> np.ndarray:
@@ -93,15 +104,11 @@ class _Runner:
 
     def __init__(self, scenario, loop):
         self.scenario, self.loop = scenario, loop
-        self.simulator = Simulator(loop.diagram, loop.context)
-        ApplySimulatorConfig(scenario.simulator, self.simulator)
+        self.simulator = configured_simulator(scenario, loop.diagram, loop.context)
         self.integrator = self.simulator.get_integrator()
-        accuracy = self.integrator.get_target_accuracy()
-        if accuracy > 0:
-            self.simulator.get_mutable_context().SetAccuracy(accuracy)
         self.simulator.Initialize()
         self.held_logs = self._held_logs()
-        self.trajectory = Trajectory(self.simulator, self._derivatives, [period for _, period in self.held_logs.values()])
+        self.trajectory = Trajectory(self.simulator, self._derivatives, self.periods)
         self.rules = loop.rules
         self.state = loop.initial_map_state
         self.params = loop.map_parameters(self.state) if self.state is not None else np.zeros(0)
@@ -119,8 +126,9 @@ class _Runner:
         self.heading = (first + 2, turn) if self.motion.heading and turn > 0 else None
         # a piece's own interpolant serves its positions alone (events, the certified clearance): the
         # columns the robot's position and pose read, so a large plant's other equations are not evaluated
-        names = [Port.Q] + ([Port.POSE] if Port.POSE in loop.signal_ports else [])
-        self.trajectory.piece_columns = sorted(set(loop.columns_read(names)) | set(self.position_columns)
+        self.position_ports = [Port.Q] + ([Port.POSE] if Port.POSE in loop.signal_ports else [])
+        self.trajectory.piece_columns = sorted(set(loop.columns_read(self.position_ports))
+                                               | set(self.position_columns)
                                                | ({self.heading[0]} if self.heading else set()))
 
     @property
@@ -176,8 +184,7 @@ class _Runner:
 
     def positions(self, t, X) -> dict:
         """{q: (m, 2), pose: (m, 3) or None} at the times t from the continuous states X (m rows)."""
-        names = [Port.Q] + ([Port.POSE] if Port.POSE in self.loop.signal_ports else [])
-        out = self.loop.evaluate(names, t, self._states(t, X))
+        out = self.loop.evaluate(self.position_ports, t, self._states(t, X))
         return {Port.Q: out[Port.Q], Port.POSE: out.get(Port.POSE)}
 
     def _f0(self, t: float, q) -> float:
@@ -247,25 +254,15 @@ class _Runner:
             return speed + radius * turn, jump + radius * turn_jump, None
         return speed, jump, accel + self.motion.extra_acceleration
 
-    def _bending(self, speed, accel):
-        """A point robot's second-order bound for ``search`` (None for a footprint that turns or a robot
-        bounded by its own limits)."""
-        if accel is None:
-            return None
-        radii = [getattr(o, "curvature_radius", 0.0) for o in self.world.obstacles]
-        return point_bending(getattr(self.world.workspace, "radius", None), radii, speed, accel)
-
     def _certified(self, piece: Piece, tol: float | None = None) -> ClearanceSearch:
         """The certified clearance search (``model.certified_clearance``) on ``piece``'s interpolant:
         its first contact with a real shape, between step ends too."""
         def at(t):
             return self._clearance_rows(self._positions(piece, t))
-        if self.motion.limits is not None:  # the robot's own bound: no interpolant unless a step needs halving
-            B = piece.breaks
-            speed, jump, _ = self._lipschitz(B, None, None, None)
-            return search(B, at(B), speed, at, tol, jump)
-        speed = self._loop_speed(piece)
-        if speed is not None:  # the loop's own bound: no interpolant unless a step needs halving
+        # the robot's own bound, or the loop's: no interpolant unless a step needs halving
+        speed = self._lipschitz(piece.breaks, None, None, None)[0] if self.motion.limits is not None \
+            else self._loop_speed(piece)
+        if speed is not None:
             return search(piece.breaks, at(piece.breaks), speed, at, tol)
         B, X, F, starts = self.trajectory.piece_interpolant(piece)
         speed, jump, _ = self._lipschitz(B, X, F, starts)
@@ -315,16 +312,13 @@ class _Runner:
         part_jump = np.where(is_switch, np.abs(np.diff(c, axis=1)).max(axis=0, initial=0.0) + speed * SWITCH_GAP_S,
                              0.0)
         accel = None if accel is None else accel[step]
-        return search(nodes, c, speed, at, CLEARANCE_TOL_M, part_jump, self._bending(speed, accel))
+        return search(nodes, c, speed, at, CLEARANCE_TOL_M, part_jump, world_bending(self.world, speed, accel))
 
     def _end_clearance(self, piece: Piece) -> float:
         """The robot's least clearance [m] at the end of ``piece`` (exact, also for a point robot)."""
         p = self._positions(piece, piece.breaks)
         last = {k: None if v is None else v[-1:] for k, v in p.items()}
         return float(self._clearance_rows(last)[:, 0].min())
-
-    def _shape_name(self, row: int) -> str:
-        return "the wall" if row == 0 else f"obstacle {row - 1}"
 
     def _scan_times(self, t0: float, t1: float) -> list[tuple[int, float]]:
         rate = self.rules.detection.rate
@@ -339,7 +333,7 @@ class _Runner:
         candidates = []
         hit = self._certified(piece).contact
         if hit is not None:
-            candidates.append(_Event(hit[0], "collision", self._shape_name(hit[1])))
+            candidates.append(_Event(hit[0], "collision", hit[1]))
         if self.rules is not None and self.rules.is_proximity and self.rules.undiscovered(self.state):
             values, at = self._margins(piece)
             found = self._first_crossing(piece, at, values)
@@ -391,7 +385,7 @@ class _Runner:
         x = self.context.get_continuous_state_vector().CopyToVector()[None, :]
         q = self.positions(np.array([t]), x)[Port.Q][0]
         if event.kind == "collision":
-            self.stop = {"time_s": t, "message": f"robot touches {event.detail}", "shape": event.detail}
+            self.stop = contact_stop(t, event.detail)
             return
         if event.kind == "proximity":  # with any other obstacle already within range there (a tie)
             near = event.detail + [i for i in self.rules.within_range(self.state, q) if i not in event.detail]
@@ -434,11 +428,8 @@ class _Runner:
             event = self._first_event(piece, t0, t1)
             if event is None:
                 self.trajectory.pieces.append(piece)
-                continue
-            piece = self._redo_to(saved, event)
-            self.trajectory.pieces.append(piece)
-            if event.kind != "collision" or self._touching(piece):
-                self._apply(event)
+            else:
+                self._redo_to(saved, event)
 
     def advance_chunks(self, ends: list, done) -> tuple[int, bool]:
         """Advance through the chunk ends ``ends``, looking for events once for all of them (``advance``
@@ -469,35 +460,29 @@ class _Runner:
             return len(ends), False
         # located again on its own chunk, whose interpolant a look after every chunk uses (the joined one
         # reaches across chunk ends): the same crossing time
-        event = self._first_event(pieces[j], float(pieces[j].breaks[0]), ends[j]) or event
-        piece = self._redo_to(starts[j], event)
-        self.trajectory.pieces.append(piece)
-        if event.kind != "collision" or self._touching(piece):
-            self._apply(event)
+        self._redo_to(starts[j], self._first_event(pieces[j], float(pieces[j].breaks[0]), ends[j]) or event)
         self.advance(ends[j])
         return j + 1, self.stop is not None or done(ends[j])
 
-    def _redo_to(self, saved, event: _Event) -> Piece:
-        """Integrate again from ``saved`` to the event. The new integration (whose first step is the
-        integrator's last step size, which Drake keeps across a rewind) may cross a clearance a little
-        before the first one did: then again to that crossing, until the
-        robot ends within 1e-9 m of touching."""
+    def _redo_to(self, saved, event: _Event) -> None:
+        """Integrate again from ``saved`` to the event, keep that piece and apply the event. The new
+        integration (whose first step is the integrator's last step size, which Drake keeps across a
+        rewind) may cross a clearance a little before the first one did: then again to that crossing,
+        until the robot ends within 1e-9 m of touching. A collision is applied only where the robot
+        touches something at the end (clearance <= 1e-9 m): one found on the first integration may lie
+        a little later on the second; the run then goes on, and the next check finds it there."""
         for _ in range(8):
             self._rewind(saved)
             piece = self.trajectory.integrate(event.time, self.params)
             if event.kind != "collision":
-                return piece
+                break
             earlier = self._certified(piece).contact if self._end_clearance(piece) < -TOUCH_M else None
             if earlier is None:
-                return piece
-            event.time, event.detail = earlier[0], self._shape_name(earlier[1])
-        return piece
-
-    def _touching(self, piece: Piece) -> bool:
-        """Whether the robot touches something at the end of ``piece`` (clearance <= 1e-9 m): a
-        collision found on the first integration may lie a little later on the second; the run then
-        goes on, and the next check finds it there."""
-        return self._end_clearance(piece) <= TOUCH_M
+                break
+            event.time, event.detail = earlier
+        self.trajectory.pieces.append(piece)
+        if event.kind != "collision" or self._end_clearance(piece) <= TOUCH_M:
+            self._apply(event)
 
     def signals(self, times: np.ndarray, names=None) -> dict:
         """The logged signals (all of them, or ``names``) at ``times``."""
@@ -522,8 +507,8 @@ def run_compiled_loop(scenario, duration: float, progress=None, watch_factory=No
         watch_factory: given a function returning (t, p_hat) logged so far, returns a ReachWatch (or None).
         averaged: with the averaged model beside the loop (the signals then hold p_av).
     Returns:
-        (simulator, log times, signals dict with ``map_state``, ``stop`` and ``watch`` where they apply,
-        (steps, derivative evaluations) of the whole run).
+        (simulator, log times, signals dict with ``clearance``, ``map_state``, ``stop`` and ``watch`` (None
+        where they do not apply), (steps, derivative evaluations) of the whole run).
 
     The loop is compiled with the map slots a run usually needs; a map that outgrows them (a lidar map
     holding two or more clusters of one obstacle at once) is run again from t = 0 with every slot it could need, the same
@@ -587,10 +572,5 @@ def _run_chunks(scenario, runner, duration, progress, watch_factory):
     if runner.stop is not None and times[-1] < t_end:
         times = np.append(times, t_end)  # the state at the stop itself, the touching point
     signals = runner.signals(times)
-    signals["clearance"] = runner.clearance_minimum()
-    if runner.state is not None:
-        signals["map_state"] = runner.state
-    if runner.stop is not None:
-        signals["stop"] = runner.stop
-    signals["watch"] = watch
+    signals.update(clearance=runner.clearance_minimum(), map_state=runner.state, stop=runner.stop, watch=watch)
     return runner.simulator, times, signals, runner.work()

@@ -27,6 +27,20 @@ STEP_RATIO = 8.0  # our choice: a stencil whose two steps differ in length by mo
 # a short step, beside a long one, made a jump of 0.18 m from data 1e-6 m apart)
 
 
+def _pieces(breaks, starts) -> tuple[np.ndarray, np.ndarray]:
+    """(the index of each piece's first break, of its last) for ``starts`` (default: one piece)."""
+    starts = np.array([0] if starts is None else starts, dtype=int)
+    return starts, np.r_[starts[1:] - 1, len(breaks) - 1]
+
+
+def _steps(breaks, starts) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(every step's index, the first and the last break of its piece), the steps of all pieces in order."""
+    starts, ends = _pieces(breaks, starts)
+    counts = np.maximum(ends - starts, 0)
+    steps = np.concatenate([np.arange(a, b) for a, b in zip(starts, ends)] + [np.zeros(0)]).astype(int)
+    return steps, np.repeat(starts, counts), np.repeat(ends, counts)
+
+
 def _usable(breaks, i, lo, hi) -> tuple[np.ndarray, np.ndarray]:
     """For steps i of pieces lo..hi: whether the stencil with the left neighbour (from i - 1) and the one with
     the right neighbour (to i + 2) exist and have steps within ``STEP_RATIO`` of step i's length."""
@@ -105,8 +119,7 @@ def sample(breaks, values, derivatives, t, starts=None) -> np.ndarray:
     breaks = np.asarray(breaks, dtype=float)
     values, derivatives = np.asarray(values, dtype=float), np.asarray(derivatives, dtype=float)
     t = np.atleast_1d(np.asarray(t, dtype=float))
-    starts = np.array([0] if starts is None else starts, dtype=int)
-    ends = np.r_[starts[1:] - 1, len(breaks) - 1]  # index of each piece's last break
+    starts, ends = _pieces(breaks, starts)
     piece = np.clip(np.searchsorted(breaks[ends], t, side="left"), 0, len(starts) - 1)
     lo, hi = starts[piece], ends[piece]
     width = np.minimum(hi - lo + 1, 3)
@@ -167,13 +180,8 @@ def step_speed_bounds(breaks, values, derivatives, starts, columns) -> tuple[np.
     columns = np.asarray(columns, dtype=int)
     values = np.asarray(values, dtype=float)[:, columns]
     derivatives = np.asarray(derivatives, dtype=float)[:, columns]
-    starts = np.array([0] if starts is None else starts, dtype=int)
-    ends = np.r_[starts[1:] - 1, len(breaks) - 1]
-    bounds, jumps = np.zeros(max(len(breaks) - 1, 0)), np.zeros(max(len(breaks) - 1, 0))
-    accelerations = np.zeros(max(len(breaks) - 1, 0))
-    counts = np.maximum(ends - starts, 0)
-    lo_all, hi_all = np.repeat(starts, counts), np.repeat(ends, counts)
-    steps = np.concatenate([np.arange(a, b) for a, b in zip(starts, ends)] + [np.zeros(0)]).astype(int)
+    bounds, jumps, accelerations = np.zeros((3, max(len(breaks) - 1, 0)))
+    steps, lo_all, hi_all = _steps(breaks, starts)
     h = breaks[steps + 1] - breaks[steps]
     width = np.minimum(hi_all - lo_all + 1, 3)
     for w in (2, 3):
@@ -202,11 +210,7 @@ def stencil_switches(breaks, starts=None) -> tuple[np.ndarray, np.ndarray]:
     i - 1 and at i, at the middle of the outer neighbours, (breaks[i - 1] + breaks[i + 2]) / 2, where that
     lies inside the step. Between two switches the interpolant is one polynomial."""
     breaks = np.asarray(breaks, dtype=float)
-    starts = np.array([0] if starts is None else starts, dtype=int)
-    ends = np.r_[starts[1:] - 1, len(breaks) - 1]
-    counts = np.maximum(ends - starts, 0)
-    lo, hi = np.repeat(starts, counts), np.repeat(ends, counts)
-    steps = np.concatenate([np.arange(a, b) for a, b in zip(starts, ends)] + [np.zeros(0)]).astype(int)
+    steps, lo, hi = _steps(breaks, starts)
     left_ok, right_ok = _usable(breaks, steps, lo, hi)
     steps = steps[left_ok & right_ok]
     switch = 0.5 * (breaks[steps - 1] + breaks[steps + 2])

@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .result import norms
+
 __all__ = ["ReachWatch"]
 
 
@@ -32,12 +34,8 @@ class ReachWatch:
         new_t, new_p = t[self.checked :], p_hat[self.checked :]
         self.checked = len(t)
         if len(new_t):
-            source = self.field.source_position(np.asarray(new_t, dtype=float))
-            if len(source) == 2:
-                distance = np.hypot(new_p[:, 0] - source[0], new_p[:, 1] - source[1])
-            else:
-                distance = np.sqrt(sum((new_p[:, i] - c) ** 2 for i, c in enumerate(source)))
-            inside = (distance <= self.tolerance) & (new_t >= self.rest)
+            source = np.column_stack(np.broadcast_arrays(*self.field.source_position(np.asarray(new_t, dtype=float))))
+            inside = (norms(new_p - source) <= self.tolerance) & (new_t >= self.rest)
             for ti, ok in zip(new_t, inside):  # the last entry into the goal region
                 if not ok:
                     self.inside_since = None

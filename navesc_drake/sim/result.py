@@ -6,7 +6,7 @@ import dataclasses
 
 import numpy as np
 
-from .ring import has_ring, ring_summary
+from .ring import has_ring, ring_summary, time_to_reach
 
 __all__ = ["Result", "limit_tolerance", "summarize", "time_to_reach"]
 
@@ -39,12 +39,12 @@ class Result:
     @property
     def error(self) -> np.ndarray:
         """|p_hat - p_s(t)|, the distance from the ESC centre to the (current) source."""
-        return _norms(self.p_hat - self.source)
+        return norms(self.p_hat - self.source)
 
     @property
     def deviation(self) -> np.ndarray | None:
         """|p_hat - p_av|(t), the distance between the ESC centre and the averaged model."""
-        return None if self.p_av is None else _norms(self.p_hat - self.p_av)
+        return None if self.p_av is None else norms(self.p_hat - self.p_av)
 
     def columns(self) -> dict[str, np.ndarray]:
         """The CSV columns, in order."""
@@ -67,15 +67,6 @@ class Result:
         return cols
 
 
-def time_to_reach(t: np.ndarray, error: np.ndarray, tolerance: float) -> float | None:
-    """The first time after which the error stays within ``tolerance`` until the end (None if it does not end there)."""
-    outside = np.nonzero(error > tolerance)[0]
-    if len(outside) == 0:
-        return float(t[0])
-    last = outside[-1]
-    return None if last == len(t) - 1 else float(t[last + 1])
-
-
 def _map_summary(result: Result) -> dict:
     m = result.final_map
     out = {"k": float(m.k), "obstacles": [o.describe() for o in m.obstacles]}
@@ -95,7 +86,7 @@ def _clearance(result: Result):
     return world.clearance(*result.q.T), world.clearances(*result.q.T)
 
 
-def _norms(v: np.ndarray) -> np.ndarray:
+def norms(v: np.ndarray) -> np.ndarray:
     """|v| of each row: hypot in the plane (as always), the 2-norm in space."""
     return np.hypot(v[:, 0], v[:, 1]) if v.shape[1] == 2 else np.linalg.norm(v, axis=1)
 

@@ -22,7 +22,8 @@ from ..config.esc import TurnRate
 from ..model.averaging import hessian_at_source
 from ..model.unicycle_seeking import angular_ring_radius
 
-__all__ = ["RING_TOLERANCE", "RING_WINDOW", "has_ring", "measured_curvature", "predicted_ring", "ring_summary"]
+__all__ = ["RING_TOLERANCE", "RING_WINDOW", "has_ring", "measured_curvature", "predicted_ring", "ring_summary",
+           "time_to_reach"]
 
 RING_WINDOW = 0.2  # the last fifth of the run: the measured ring's window
 RING_TOLERANCE = 0.1  # on the ring: the axle's distance within 10 % of the predicted radius
@@ -46,6 +47,15 @@ def measured_curvature(scenario) -> float:
     if not np.isclose(eig[0], eig[-1], rtol=1e-9):
         raise ValueError(f"the averaged model is for an isotropic Hessian; this one has eigenvalues {eig}")
     return float(eig[0])
+
+
+def time_to_reach(t: np.ndarray, error: np.ndarray, tolerance: float) -> float | None:
+    """The first time after which the error stays within ``tolerance`` until the end (None if it does not end there)."""
+    outside = np.nonzero(error > tolerance)[0]
+    if len(outside) == 0:
+        return float(t[0])
+    last = outside[-1]
+    return None if last == len(t) - 1 else float(t[last + 1])
 
 
 def has_ring(scenario) -> bool:
@@ -91,13 +101,5 @@ def ring_summary(result) -> dict:
         "max_off_ring_rel": worst,
         "tolerance_rel": RING_TOLERANCE,
         "on_ring": bool(worst is not None and worst <= RING_TOLERANCE),
-        "time_to_ring_s": None if off is None else _time_within(t, off, RING_TOLERANCE),
+        "time_to_ring_s": None if off is None else time_to_reach(t, off, RING_TOLERANCE),
     }
-
-
-def _time_within(t, error, tolerance: float) -> float | None:
-    """The first time after which ``error`` stays within ``tolerance`` (None if it ends outside)."""
-    outside = np.nonzero(error > tolerance)[0]
-    if len(outside) == 0:
-        return float(t[0])
-    return None if outside[-1] == len(t) - 1 else float(t[outside[-1] + 1])

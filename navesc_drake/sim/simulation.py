@@ -31,8 +31,9 @@ from typing import Callable
 
 import numpy as np
 from pydrake.common import RandomGenerator
-from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorStatus
+from pydrake.systems.analysis import SimulatorStatus
 
+from ..compiler.groups import continuous_offset
 from ..config.validation import ensure_valid
 from ..wiring.diagrams import (
     build_continuous_and_discrete,
@@ -45,8 +46,8 @@ from ..wiring.names import Port
 from ..wiring.map_slots import SlotOverflow
 from ..wiring.compiled_loop import can_compile
 from ..wiring.robots import motion
-from .dense_contact import DenseContact, continuous_offset
-from .event_run import CLEARANCE_TOL_M, chunk_ends, run_compiled_loop
+from .dense_contact import DenseContact, contact_stop
+from .event_run import CLEARANCE_TOL_M, chunk_ends, configured_simulator, run_compiled_loop
 from .reach_watch import ReachWatch
 from .result import Result, summarize
 
@@ -74,14 +75,10 @@ CAPABILITIES = {"fast": (can_compile, sensor_chain_without_online_map), "modular
 
 
 def _run(simulator, duration: float, progress: Callable[[float], None] | None, watch=None, contact=None):
-    """Advance to ``duration`` in chunks; the stop record if a monitor ended the run (None otherwise, also
-    when ``watch``, a ReachWatch, found the goal reached). ``contact``, a DenseContact, checks each chunk
-    between its step ends and ends the run at a contact found there."""
-    # The Context's accuracy also sets the witness isolation window (accuracy x 1 s): with the default
-    # 1e-7, an event such as a proximity discovery is placed within 1e-7 s of its crossing.
-    config_accuracy = simulator.get_integrator().get_target_accuracy()
-    if config_accuracy > 0:
-        simulator.get_mutable_context().SetAccuracy(config_accuracy)
+    """Advance ``simulator`` (a ``configured_simulator``) to ``duration`` in chunks; the stop record if a
+    monitor ended the run (None otherwise, also when ``watch``, a ReachWatch, found the goal reached).
+    ``contact``, a DenseContact, checks each chunk between its step ends and ends the run at a contact
+    found there."""
     simulator.Initialize()
     if contact is not None:
         contact.start(simulator)
@@ -92,9 +89,7 @@ def _run(simulator, duration: float, progress: Callable[[float], None] | None, w
         if contact is not None:
             found = contact.check(simulator, saved, float(status.return_time()) if stopped else None)
             if found is not None:
-                time_s, row = found
-                shape = "the wall" if row == 0 else f"obstacle {row - 1}"
-                return {"time_s": float(time_s), "message": f"robot touches {shape}", "shape": shape}
+                return contact_stop(*found)
         if stopped:
             return {"time_s": float(status.return_time()), "message": status.FormatMessage()}
         if progress:
@@ -124,8 +119,7 @@ def _contact(scenario, diagram) -> DenseContact:
 
 def _run_modular(build, scenario, duration, progress):
     built = build(scenario, with_loggers=True, with_monitor=True)
-    simulator = Simulator(built.diagram)
-    ApplySimulatorConfig(scenario.simulator, simulator)
+    simulator = configured_simulator(scenario, built.diagram)
     if scenario.source.noise_std > 0:  # the noise's seed lives in the Context
         built.diagram.SetRandomContext(simulator.get_mutable_context(), RandomGenerator(scenario.source.noise_seed))
     p_log = built.loggers[Port.P_HAT]
@@ -139,38 +133,33 @@ def _run_modular(build, scenario, duration, progress):
     # a contact redo rewinds to a chunk start, which the loggers then sample again: each time once
     once = np.r_[np.diff(t) > 0, True] if len(t) else np.zeros(0, bool)
     signals = {n: log.data().T[once] for n, log in logs.items()}
-    if built.loop.detector is not None:
-        detector = built.loop.detector
-        signals["map_state"] = detector.map_state(detector.GetMyContextFromRoot(simulator.get_context()))
-    if stop is not None:
-        signals["stop"] = stop
-    signals["watch"] = watch
-    signals["clearance"] = contact.minimum(CLEARANCE_TOL_M)
-    return simulator, t[once], signals
+    detector = built.loop.detector
+    map_state = None if detector is None else detector.map_state(detector.GetMyContextFromRoot(simulator.get_context()))
+    signals.update(map_state=map_state, stop=stop, watch=watch, clearance=contact.minimum(CLEARANCE_TOL_M))
+    integrator = simulator.get_integrator()
+    return simulator, t[once], signals, (integrator.get_num_steps_taken(), integrator.get_num_derivative_evaluations())
 
 
-def _log_arrays(logger, context, columns=slice(None)):
+def _log_arrays(logger, context):
     log = logger.FindLog(context)
-    return log.sample_times(), log.data().T[:, columns]
+    return log.sample_times(), log.data().T
 
 
 def _run_fast(build, scenario, duration, progress):
-    simulator, t, signals, work = run_compiled_loop(scenario, duration, progress,
-                                                   (lambda read: _watch(scenario, read)),
-                                                   averaged=build is build_side_by_side)
-    signals["work"] = work
-    return simulator, t, signals
+    return run_compiled_loop(scenario, duration, progress, (lambda read: _watch(scenario, read)),
+                             averaged=build is build_side_by_side)
 
 
-RUNNERS = {"fast": _run_fast, "modular": _run_modular}
+RUNNERS = {"fast": _run_fast, "modular": _run_modular}  # each: (simulator, t, signals, (steps, derivative evaluations))
 
 
 _SAID: set = set()  # the reasons already given on stderr for a run off the compiled path
 
 
-def _path_for(scenario, implementation: str) -> str:
-    """The implementation that runs ``scenario`` when ``implementation`` is asked for: the compiled path
-    if the scenario passes its checks in ``CAPABILITIES`` (else modular, saying why on stderr, once)."""
+def implementation_for(scenario, implementation: str) -> str:
+    """The implementation that runs ``scenario`` when ``implementation`` is asked for (before any
+    fallback): the compiled path if the scenario passes its checks in ``CAPABILITIES`` (else modular,
+    saying why on stderr, once)."""
     if implementation not in IMPLEMENTATIONS:
         raise ValueError(f"implementation must be one of {IMPLEMENTATIONS}, got {implementation!r}")
     for check in CAPABILITIES[implementation]:
@@ -183,21 +172,13 @@ def _path_for(scenario, implementation: str) -> str:
     return implementation
 
 
-def implementation_for(scenario, implementation: str) -> str:
-    """The implementation that will run ``scenario`` when ``implementation`` is asked for (before any
-    fallback)."""
-    return _path_for(scenario, implementation)
-
-
 def run_diagram(build, scenario, duration: float, implementation: str = "fast", progress=None):
     """Simulate ``build(scenario, ...)`` on an implementation; returns (t, {signal: array}, stats)."""
     if not duration > 0:
         raise ValueError(f"duration must be positive, got {duration}")
-    implementation = _path_for(scenario, implementation)
+    implementation = implementation_for(scenario, implementation)
     wall0 = time.perf_counter()
-    simulator, t, signals = RUNNERS[implementation](build, scenario, duration, progress)
-    integrator = simulator.get_integrator()
-    steps, derivatives = signals.pop("work", (integrator.get_num_steps_taken(), integrator.get_num_derivative_evaluations()))
+    _, t, signals, (steps, derivatives) = RUNNERS[implementation](build, scenario, duration, progress)
     stats = {
         "implementation": implementation,
         "duration_s": duration,
@@ -239,10 +220,13 @@ def _unsafe(signals) -> str | None:
 
 
 def _simulate_with_fallback(build, scenario, duration, implementation, progress) -> Result:
-    """A compiled run, or (if it fails in the integrator, outgrows its map's slots or ends non-finite) the
-    same run on the modular path, with a warning on stderr and the reason in the summary."""
+    """A compiled run of ``scenario`` (validated here; for ``duration`` s, None: its own), or (if it fails in
+    the integrator, outgrows its map's slots or ends non-finite) the same run on the modular path, with a
+    warning on stderr and the reason in the summary."""
+    ensure_valid(scenario)
+    duration = scenario.duration if duration is None else float(duration)
     reason = None
-    if _path_for(scenario, implementation) != "modular":
+    if implementation_for(scenario, implementation) != "modular":
         try:
             t, signals, stats = run_diagram(build, scenario, duration, implementation, progress)
             reason = _unsafe(signals)
@@ -276,8 +260,6 @@ def simulate(scenario, duration: float | None = None, implementation: str = "fas
     Returns:
         The Result, its ``summary`` filled in.
     """
-    ensure_valid(scenario)
-    duration = scenario.duration if duration is None else float(duration)
     return _simulate_with_fallback(build_diagram, scenario, duration, implementation, progress)
 
 
@@ -293,8 +275,6 @@ def simulate_side_by_side(scenario, duration: float | None = None, implementatio
     Returns:
         The Result, with ``p_av`` and ``summary["averaged_model"]``.
     """
-    ensure_valid(scenario)
-    duration = scenario.duration if duration is None else float(duration)
     return _simulate_with_fallback(build_side_by_side, scenario, duration, implementation, progress)
 
 
@@ -308,8 +288,7 @@ def simulate_continuous_and_discrete(scenario, sample_ratio: float = 10.0,
     ensure_valid(scenario)
     duration = scenario.duration if duration is None else float(duration)
     built = build_continuous_and_discrete(scenario, sample_ratio)
-    simulator = Simulator(built.diagram)
-    ApplySimulatorConfig(scenario.simulator, simulator)
+    simulator = configured_simulator(scenario, built.diagram)
     wall0 = time.perf_counter()
     _run(simulator, duration, None)
     wall = time.perf_counter() - wall0

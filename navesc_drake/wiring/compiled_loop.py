@@ -173,9 +173,7 @@ class CompiledLoop:
         if (leaf, j) not in self._vectorized:
             form = self.compiled.forms[leaf]
             exprs = self._expressions(leaf, j)
-            read = set()
-            for e in exprs:
-                read |= {v.get_id() for v in e.GetVariables()}
+            read = {v.get_id() for e in exprs for v in e.GetVariables()}
             used = {i for i, u in enumerate(form.inputs) if u is not None and any(v.get_id() in read for v in u)}
             self._vectorized[(leaf, j)] = (vectorize(exprs, [self.compiled.time, *form.variables()]), used)
         return self._vectorized[(leaf, j)]
@@ -252,10 +250,7 @@ class CompiledLoop:
 
 
 def _signal_ports(built) -> dict:
-    out = {}
-    for name, p in built.signals().items():
-        out[name] = (p.get_system().get_name(), int(p.get_index()))
-    return out
+    return {name: (p.get_system().get_name(), int(p.get_index())) for name, p in built.signals().items()}
 
 
 def _slot_count(rules, slots) -> int:

@@ -62,12 +62,17 @@ def add_monitor(builder: DiagramBuilder, scenario, loop: EscLoop) -> CollisionMo
     return monitor
 
 
-def _build(builder, loop, name, scenario, with_loggers, with_monitor, averaged=None) -> Built:
+def _build(scenario, suffix, with_loggers, with_monitor, with_plant=True, with_averaged=False) -> Built:
+    """The loop of ``scenario`` (and the averaged model beside it), its loggers and monitor, in a Diagram
+    named ``navesc_<scenario><suffix>``."""
+    builder = DiagramBuilder()
+    loop = add_esc_loop(builder, scenario, with_plant=with_plant)
+    averaged = add_averaged_model(builder, scenario) if with_averaged else None
     signals = loop.signals() | (averaged.signals() if averaged is not None else {})
     logs = add_loggers(builder, signals, scenario.log_period) if with_loggers else {}
     monitor = add_monitor(builder, scenario, loop) if with_monitor else None
     diagram = builder.Build()
-    diagram.set_name(name)
+    diagram.set_name(f"navesc_{scenario.name}{suffix}")
     return Built(diagram, loop, logs, averaged, monitor)
 
 
@@ -83,9 +88,7 @@ def build_diagram(scenario, with_loggers: bool = True, with_monitor: bool = Fals
     Returns:
         A Built: ``.diagram`` and the handles.
     """
-    builder = DiagramBuilder()
-    loop = add_esc_loop(builder, scenario)
-    return _build(builder, loop, f"navesc_{scenario.name}", scenario, with_loggers, with_monitor)
+    return _build(scenario, "", with_loggers, with_monitor)
 
 
 def build_probe_loop(scenario, with_loggers: bool = False) -> Built:
@@ -98,9 +101,7 @@ def build_probe_loop(scenario, with_loggers: bool = False) -> Built:
     Returns:
         A Built (state p_hat, eta: what the Floquet analysis and the fast path use).
     """
-    builder = DiagramBuilder()
-    loop = add_esc_loop(builder, scenario, with_plant=False)
-    return _build(builder, loop, f"navesc_{scenario.name}_probe_loop", scenario, with_loggers, False)
+    return _build(scenario, "_probe_loop", with_loggers, False, with_plant=False)
 
 
 def build_side_by_side(scenario, with_loggers: bool = True, with_monitor: bool = False,
@@ -115,11 +116,7 @@ def build_side_by_side(scenario, with_loggers: bool = True, with_monitor: bool =
     Returns:
         A Built with ``averaged`` set.
     """
-    builder = DiagramBuilder()
-    loop = add_esc_loop(builder, scenario, with_plant=with_plant)
-    averaged = add_averaged_model(builder, scenario)
-    return _build(builder, loop, f"navesc_{scenario.name}_side_by_side", scenario, with_loggers, with_monitor,
-                  averaged)
+    return _build(scenario, "_side_by_side", with_loggers, with_monitor, with_plant, with_averaged=True)
 
 
 def build_continuous_and_discrete(scenario, sample_ratio: float = 10.0) -> Built:

@@ -121,19 +121,17 @@ def add_measurement(builder: DiagramBuilder, scenario, prefix: str = "", noise=N
         builder.Connect(trajectory.GetOutputPort(Port.P_S), sensor.GetInputPort(Port.SOURCE_POSITION))
     nav = builder.AddNamedSystem(prefix + System.NAVIGATION_FUNCTION, NavigationFunction(scenario.make_obstacle_map()))
     f0 = sensor.GetOutputPort(Port.F0)
-    if noisy_y:
+    if src.noise_std > 0:
         noise = add_noise_source(builder, scenario, prefix) if noise is None else noise
         gain = builder.AddNamedSystem(prefix + System.NOISE_GAIN, Gain(src.noise_std, 1))
         builder.Connect(noise, gain.get_input_port(0))
-        builder.Connect(gain.get_output_port(0), sensor.GetInputPort(Port.NOISE))
-    elif src.noise_std > 0:
-        noise = add_noise_source(builder, scenario, prefix) if noise is None else noise
-        gain = builder.AddNamedSystem(prefix + System.NOISE_GAIN, Gain(src.noise_std, 1))
-        adder = builder.AddNamedSystem(prefix + System.NOISY_F0, Adder(2, 1))
-        builder.Connect(noise, gain.get_input_port(0))
-        builder.Connect(f0, adder.get_input_port(0))
-        builder.Connect(gain.get_output_port(0), adder.get_input_port(1))
-        f0 = adder.get_output_port(0)
+        if noisy_y:
+            builder.Connect(gain.get_output_port(0), sensor.GetInputPort(Port.NOISE))
+        else:
+            adder = builder.AddNamedSystem(prefix + System.NOISY_F0, Adder(2, 1))
+            builder.Connect(f0, adder.get_input_port(0))
+            builder.Connect(gain.get_output_port(0), adder.get_input_port(1))
+            f0 = adder.get_output_port(0)
     if chain:
         _add_sensor_chain(builder, scenario, sensor, prefix)
     builder.Connect(f0, nav.GetInputPort(Port.F0))

@@ -22,7 +22,7 @@ from ..systems.esc.newton_integrator import NewtonIntegrator
 from ..systems.esc.turn_rate_seeker import TurnRateSeeker
 from ..systems.esc.normalized_demodulator_integrator import NormalizedDemodulatorIntegrator
 from ..systems.sensing.log_barrier import LogBarrier
-from .names import Port, System
+from .names import Port, System, registered
 
 __all__ = ["LOOP_BUILDERS", "LoopBuilder", "loop_builder", "register_loop"]
 
@@ -121,11 +121,7 @@ def register_loop(spec: type, builder: LoopBuilder) -> type:
 
 def loop_builder(loop) -> LoopBuilder:
     """The registered builder of a loop spec; TypeError for an unregistered type."""
-    try:
-        return LOOP_BUILDERS[type(loop)]
-    except KeyError:
-        raise TypeError(f"no builder for ESC loop {loop!r}; registered: "
-                        + ", ".join(t.__name__ for t in LOOP_BUILDERS)) from None
+    return registered(LOOP_BUILDERS, loop, "builder for ESC loop")
 
 
 def add_filter_input(builder: DiagramBuilder, loop, nav, prefix: str = "", f0=None):

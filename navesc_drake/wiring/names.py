@@ -1,9 +1,10 @@
 """The one table of system and port names. Builders name every system from here, and code that looks a
-system or a port up by name (the compiled paths, the analysis) reads the same constants."""
+system or a port up by name (the compiled paths, the analysis) reads the same constants. ``registered``
+looks a variant's builder up in its registry."""
 
 from __future__ import annotations
 
-__all__ = ["Port", "System", "logger_name"]
+__all__ = ["Port", "System", "logger_name", "registered"]
 
 
 class System:
@@ -60,6 +61,15 @@ class Port:
     P_AV = "p_av"
     STATE = "state"
     THRUSTS = "thrusts"
+
+
+def registered(table: dict, spec, what: str):
+    """The entry of ``table`` (a registry by type) for ``spec``; TypeError naming ``what`` and the registered
+    types for an unregistered one."""
+    try:
+        return table[type(spec)]
+    except KeyError:
+        raise TypeError(f"no {what} {spec!r}; registered: " + ", ".join(t.__name__ for t in table)) from None
 
 
 def logger_name(signal: str, prefix: str = "") -> str:

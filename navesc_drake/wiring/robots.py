@@ -23,7 +23,7 @@ from ..systems.plants.quadrotor import QuadrotorPosition, QuadrotorTracker
 from ..systems.plants.tracking_controller import TrackingController
 from ..systems.plants.unicycle_plant import UnicyclePlant
 from ..systems.plants.wheeled_plant import WheeledPlant
-from .names import Port, System
+from .names import Port, System, registered
 
 __all__ = ["MOTIONS", "Motion", "Plant", "ROBOT_BUILDERS", "add_plant", "motion", "register_robot"]
 
@@ -172,11 +172,7 @@ register_robot(Unicycle, _add_unicycle, _wheeled_motion)
 def motion(robot, esc, probe_loop: bool = False, prefix: str = "", dimension: int = 2) -> Motion:
     """The Motion of ``robot``'s position in a Diagram built by ``add_plant`` (or, with ``probe_loop``, in
     the probe loop of the velocity-actuated particle, which has no plant), in a world of ``dimension``."""
-    try:
-        make = MOTIONS[type(robot)]
-    except KeyError:
-        raise TypeError(f"no motion for robot {robot!r}; registered: "
-                        + ", ".join(t.__name__ for t in MOTIONS)) from None
+    make = registered(MOTIONS, robot, "motion for robot")
     if dimension == 2:
         return make(robot, esc, probe_loop, prefix)
     return make(robot, esc, probe_loop, prefix, dimension=dimension)
@@ -194,9 +190,4 @@ def add_plant(builder: DiagramBuilder, robot, integrator, q0, prefix: str = "") 
     Returns:
         The Plant handles.
     """
-    try:
-        add = ROBOT_BUILDERS[type(robot)]
-    except KeyError:
-        raise TypeError(f"no builder for robot {robot!r}; registered: "
-                        + ", ".join(t.__name__ for t in ROBOT_BUILDERS)) from None
-    return add(builder, robot, integrator, q0, prefix)
+    return registered(ROBOT_BUILDERS, robot, "builder for robot")(builder, robot, integrator, q0, prefix)
