@@ -70,11 +70,7 @@ def dither(omega: float, t, phase: float = 0.0, n: int = 2, phase3: float = 0.0)
 
 def reference(p_hat, omega: float, alpha: float, t):
     """q_ref = p_hat + alpha z(omega t) (n = len(p_hat))."""
-    tau = omega * t
-    planar = (p_hat[0] + alpha * dmath.sin(tau), p_hat[1] - alpha * dmath.cos(tau))
-    if len(p_hat) == 2:
-        return planar
-    return planar + (p_hat[2] + alpha * dmath.sin(THIRD_AXIS_RATIO * omega * t),)
+    return tuple(p + alpha * z for p, z in zip(p_hat, dither(omega, t, n=len(p_hat))))
 
 
 def reference_velocity(p_hat_dot, omega: float, alpha: float, t):

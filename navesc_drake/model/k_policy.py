@@ -45,6 +45,7 @@ import dataclasses
 
 import numpy as np
 
+from .lidar import norms
 from .log_barrier import DELTA
 from .navigation import ObstacleMap, grad_phi_at, phi_at, phi_gap
 from .shapes import offset_points
@@ -58,11 +59,6 @@ def _free(obstacle_map: ObstacleMap, p, margin: float = 0.0):
     for o in obstacle_map.obstacles:
         ok &= o.beta(*p.T) > margin
     return ok
-
-
-def _norms(v) -> np.ndarray:
-    """|v| of each row of ``v`` (N, n)."""
-    return np.hypot(v[:, 0], v[:, 1]) if v.shape[1] == 2 else np.sqrt((v * v).sum(axis=1))
 
 
 GOAL_PHI = 1e-12  # our choice: phi at or below this is the goal's (phi = 0 only where f0 = 0; a spurious
@@ -87,7 +83,7 @@ def _descend(obstacle_map: ObstacleMap, field, p: np.ndarray, t: float, step0: f
             if not active.any():
                 break
             G = np.column_stack(grad_phi_at(obstacle_map, field, *p.T, t=t))
-            size = _norms(G)
+            size = norms(G)
             size = np.where(size > 0, size, 1.0)
             cand = p - (step / size)[:, None] * G
             cv = phi_at(obstacle_map, field, *cand.T, t=t)
@@ -117,10 +113,10 @@ def local_minima(obstacle_map: ObstacleMap, field, t: float = 0.0, grid: int | N
     source = np.array(field.source_position(t), dtype=float)
     with np.errstate(all="ignore"):
         at_goal = phi_at(obstacle_map, field, *p.T, t=t) <= GOAL_PHI
-    ends = p[(_norms(p - source) > source_tolerance) & ~at_goal]
+    ends = p[(norms(p - source) > source_tolerance) & ~at_goal]
     found: list[np.ndarray] = []
     for q in ends:
-        if any(_norms((q - f)[None])[0] < 1e-2 for f in found):
+        if any(norms((q - f)[None])[0] < 1e-2 for f in found):
             continue
         if _is_minimum(obstacle_map, field, q, t):
             found.append(q)
@@ -139,7 +135,7 @@ def field_minima(obstacle_map: ObstacleMap, field, points, t: float = 0.0) -> np
     ends = _descend(bare, field, points.copy(), t, 0.01 * obstacle_map.workspace.radius)
     with np.errstate(all="ignore"):
         at_goal = phi_at(bare, field, *ends.T, t=t) <= GOAL_PHI
-    near = _norms(ends - points) <= FIELD_MINIMUM_RADIUS * obstacle_map.workspace.radius
+    near = norms(ends - points) <= FIELD_MINIMUM_RADIUS * obstacle_map.workspace.radius
     return np.array([bool(n and not g and _is_minimum(bare, field, e, t)) for n, g, e in zip(near, at_goal, ends)])
 
 
@@ -154,7 +150,7 @@ def _is_minimum(obstacle_map, field, q, t, d: float = 1e-6) -> bool:
     grad = np.array(grad_phi_at(obstacle_map, field, *q, t=t), dtype=float)
     scale = np.abs(H).max()
     return bool(scale > 0 and np.all(np.linalg.eigvalsh(H) > 1e-9 * scale)
-                and _norms(grad[None])[0] < 1e-6 * max(scale, 1e-300) ** 0.5 + 1e-9)
+                and norms(grad[None])[0] < 1e-6 * max(scale, 1e-300) ** 0.5 + 1e-9)
 
 
 def barrier_gap(obstacle_map: ObstacleMap, field, t: float = 0.0) -> float:

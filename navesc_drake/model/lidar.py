@@ -5,7 +5,7 @@ closed-form ray intersection: a ray o + r u meets the quadric (p - c)^T A (p - c
 positive root of (u^T A u) r^2 + 2 u^T A (o - c) r + (o - c)^T A (o - c) - 1 = 0), with optional Gaussian
 range noise, and returns every beam (``Scan``): its measured range, and whether it returned from an
 obstacle within ``max_range``. A beam that returned nothing (or the wall) saw free space up to its range;
-one that hit an obstacle saw free space up to the hit. ``scan`` gives the obstacle hits alone, as points.
+one that hit an obstacle saw free space up to the hit; ``Scan.points`` are the obstacle hits alone.
 
 The beams (``directions``): in the plane, beam j at the angle 2 pi j / B; in space, the Fibonacci sphere
 of B directions, z_j = 1 - (2 j + 1) / B, azimuth j pi (3 - sqrt 5) (the golden angle): deterministic,
@@ -16,7 +16,7 @@ hull (``beam_graph``: the spherical Delaunay triangulation), the plane's consecu
 The fits of a set of hits:
 
 * circle (in the plane) and sphere (in space): the algebraic (Kasa) fit, least squares on
-  |p|^2 + D . p + F = 0 (``fit_circle``, ``fit_sphere``), centre -D / 2, radius sqrt(|D|^2 / 4 - F);
+  |p|^2 + D . p + F = 0 (``fit_sphere``, in R^n), centre -D / 2, radius sqrt(|D|^2 / 4 - F);
 * ellipse: the direct least-squares ellipse fit (Fitzgibbon, Pilu & Fisher 1999, in the numerically
   stable form of Halir & Flusser 1998), converted to centre, semi-axes and rotation;
 * auto: the ellipse fit, replaced by the circle fit when its semi-axes differ by less than 5 %.
@@ -42,11 +42,22 @@ from scipy.spatial import ConvexHull
 from .disc import DiscObstacle
 from .ellipse import EllipseObstacle
 
-__all__ = ["Scan", "beam_graph", "boundary_uncertainty", "cast", "covering_angle", "directions", "estimate",
-           "fit_circle", "fit_ellipse", "fit_sphere", "refine", "residuals", "scan", "sphere_directions"]
+__all__ = ["Scan", "beam_graph", "boundary_uncertainty", "cast", "covering_angle", "directions", "distance",
+           "fit_ellipse", "fit_sphere", "norms", "refine", "residuals", "sphere_directions"]
 
 GOLDEN_ANGLE = math.pi * (3.0 - math.sqrt(5.0))  # the Fibonacci sphere's azimuth step [rad]
 SPHERE_SAMPLES = 256  # our choice: boundary points of a sphere tested in space (about 13 degrees apart)
+
+
+def norms(v: np.ndarray) -> np.ndarray:
+    """|v| of each row (N, n): hypot in the plane (as the planar code always was), else the root of the sum."""
+    return np.hypot(v[:, 0], v[:, 1]) if v.shape[1] == 2 else np.sqrt(np.sum(v * v, axis=1))
+
+
+def distance(a, b) -> float:
+    """|a - b| of two points (hypot in the plane, as the planar code always was)."""
+    d = np.subtract(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
+    return float(np.hypot(*d)) if len(d) == 2 else float(np.sqrt(d @ d))
 
 
 @functools.lru_cache(maxsize=8)
@@ -114,13 +125,6 @@ class Scan:
         return len(self.origin)
 
     @property
-    def beam_step(self) -> float:
-        """The angle between two consecutive beams [rad] (in space: the largest between neighbours)."""
-        if self.dimension == 2:
-            return 2.0 * math.pi / len(self.ranges)
-        return float(beam_graph(len(self.ranges))[1].max())
-
-    @property
     def hit_beams(self) -> np.ndarray:
         """The indices of the beams that returned from an obstacle, in beam order."""
         return np.flatnonzero(self.obstacle)
@@ -138,8 +142,11 @@ class Scan:
         return self.origin + reach[:, None] * self.directions
 
 
-def _cast(world, origin: np.ndarray, beams: int, max_range: float, noise_std: float, rng):
-    """(the Scan, the index of the obstacle each beam returned from, -1 for the wall)."""
+def cast(world, origin, beams: int, max_range: float, noise_std: float = 0.0, rng=None) -> Scan:
+    """One scan of ``world`` from ``origin`` (360 degrees, or the whole sphere): a beam returns from an obstacle
+    when the nearest shape along it is an obstacle within ``max_range`` (true range); its measured range
+    carries the noise."""
+    origin = np.asarray(origin, dtype=float)
     d = directions(beams, len(origin))
     best = world.workspace.ray_distances(origin, d)
     which = np.full(beams, -1)
@@ -152,33 +159,12 @@ def _cast(world, origin: np.ndarray, beams: int, max_range: float, noise_std: fl
     if noise_std > 0:
         ranges = ranges + (rng if rng is not None else np.random.default_rng()).normal(0.0, noise_std, beams)
     hit = (which >= 0) & (best <= max_range)
-    return Scan(origin, d, ranges, hit, float(max_range), float(noise_std)), which
-
-
-def cast(world, origin, beams: int, max_range: float, noise_std: float = 0.0, rng=None) -> Scan:
-    """One scan of ``world`` from ``origin`` (360 degrees, or the whole sphere): a beam returns from an obstacle when the nearest
-    shape along it is an obstacle within ``max_range`` (true range); its measured range carries the noise."""
-    return _cast(world, np.asarray(origin, dtype=float), beams, max_range, noise_std, rng)[0]
-
-
-def scan(world, origin, beams: int, max_range: float, noise_std: float = 0.0, rng=None):
-    """One scan: (hit points (N x n), index of the obstacle each hit, ranges of all beams)."""
-    s, which = _cast(world, np.asarray(origin, dtype=float), beams, max_range, noise_std, rng)
-    return s.points, which[s.obstacle], s.ranges
-
-
-def fit_circle(points) -> tuple[tuple[float, float], float]:
-    """Algebraic (Kasa) circle fit: centre and radius."""
-    x, y = points[:, 0], points[:, 1]
-    A = np.column_stack([x, y, np.ones(len(x))])
-    (D, E, F), *_ = np.linalg.lstsq(A, -(x * x + y * y), rcond=None)
-    cx, cy = -D / 2.0, -E / 2.0
-    return (float(cx), float(cy)), float(math.sqrt(max(cx * cx + cy * cy - F, 0.0)))
+    return Scan(origin, d, ranges, hit, float(max_range), float(noise_std))
 
 
 def fit_sphere(points) -> tuple[tuple, float]:
-    """Algebraic (Kasa) ball fit in R^n: least squares on |p|^2 + D . p + F = 0 (columns p, 1), centre
-    c = -D / 2 and radius sqrt(|c|^2 - F) (0 where the hits give a negative square)."""
+    """Algebraic (Kasa) ball fit in R^n (the circle's in the plane): least squares on |p|^2 + D . p + F = 0
+    (columns p, 1), centre c = -D / 2 and radius sqrt(|c|^2 - F) (0 where the hits give a negative square)."""
     pts = np.asarray(points, dtype=float)
     A = np.column_stack([pts, np.ones(len(pts))])
     sol, *_ = np.linalg.lstsq(A, -np.sum(pts * pts, axis=1), rcond=None)
@@ -227,27 +213,12 @@ def fit_ellipse(points):
     return center, (float(axes[0]), float(axes[1])), float(angle)
 
 
-def estimate(points, fit: str = "auto"):
-    """The obstacle (DiscObstacle or EllipseObstacle, known=True) fitted to a cluster of hits; in space
-    the sphere of ``fit_sphere`` whatever ``fit``."""
-    if np.shape(points)[1] != 2:
-        return DiscObstacle(*fit_sphere(points))
-    if fit in ("ellipse", "auto") and len(points) >= 6:
-        e = fit_ellipse(points)
-        if e is not None:
-            center, axes, angle = e
-            if fit == "ellipse" or max(axes) / min(axes) > 1.05:
-                return EllipseObstacle(center, axes, angle)
-    center, radius = fit_circle(points)
-    return DiscObstacle(center, radius)
-
-
 def _circle_distance(params: np.ndarray, points: np.ndarray, jacobian: bool = False):
     """Distance |p - c| - r of each point to the ball (c, r) in R^n, params (c_1 ... c_n, r), positive
     outside (and its Jacobian, N x (n + 1): -(p - c)^T / |p - c|, -1)."""
     n = points.shape[1]
     d = points - params[:n]
-    rho = np.hypot(d[:, 0], d[:, 1]) if n == 2 else np.sqrt(np.sum(d * d, axis=1))
+    rho = norms(d)
     if not jacobian:
         return rho - params[n]
     with np.errstate(divide="ignore", invalid="ignore"):

@@ -94,9 +94,9 @@ tree: the same cut). The hull is the 3-D convex hull (no volume, no beam enters 
 alone (the algebraic fit on |p|^2 + D . p + F = 0, refined; four parameters, so five hits at least, and 1/3
 of the reach for 3.), and the weak test of One obstacle, 2., is the sphere's. A beam sees a held hit again
 within 4 cm (the gate along it stays 1 cm + 5 sigma), and a scan's new hits are thinned against every one
-kept (no beam order to follow). Two exact shortcuts keep the hull test affordable: a hit's own beam that
-arrives at a hull vertex from outside one of its facets meets the hull at that vertex alone, and a beam is
-first tried on 32 facets of the hull (the shrunk hull lies in their shrunk half-spaces).
+kept (no beam order to follow). Two exact shortcuts keep the hull test affordable (in the plane as well): a
+hit's own beam that arrives at a hull vertex from outside one of its facets meets the hull at that vertex
+alone, and a beam is first tried on 32 facets of the hull (the shrunk hull lies in their shrunk half-spaces).
 
 Every number here that is not the user's (``beams``, ``max_range``, ``noise_std``, ``min_hits``,
 ``fit``) is a constant below, marked "our choice" with its reason.
@@ -146,7 +146,7 @@ GATE_NOISE = 5.0  # our choice: ... if the hit lies within 1 cm + 5 sigma of it 
 # 1 cm + 5 sigma): a scan at 1 m puts its hits 4 to 7 cm apart (2000 beams), and a sphere of 0.25 m then holds
 # some hundreds of hits (its area over a cell of 4 cm), not the thousands of 1 cm, whose hull tests cost N^2
 SPACE_RESOLUTION = 0.04
-CULL_DIRECTIONS = 32  # our choice: a beam is first tried on 32 facets of a hull in space (their normals about 40 degrees apart)
+CULL_DIRECTIONS = 32  # our choice: a beam is first tried on 32 facets of a hull (in space, normals ~40 degrees apart)
 ROUND_RATIO = 1.05  # auto: semi-axes within 5 % of each other give the circle fit (``detection.Lidar``)
 
 
@@ -174,7 +174,7 @@ class HitClusters:
 
     def new_hits(self, points: np.ndarray, directions: np.ndarray, resolution: float, gate: float) -> np.ndarray:
         """Whether each hit is new: no held hit lies within ``resolution`` of its beam's line and within
-        ``gate`` of it along the beam (``_seen``)."""
+        ``gate`` of it along the beam (``_seen_pairs``)."""
         if not self.clusters:
             return np.ones(len(points), dtype=bool)
         if self._tree is None:
@@ -184,45 +184,30 @@ class HitClusters:
         if not counts.any():
             return np.ones(len(points), dtype=bool)
         hit = np.repeat(np.arange(len(points)), counts)  # every (hit, held hit near it) pair
-        seen = _seen_pairs(self._tree.data[np.concatenate(near).astype(int)], points[hit], directions[hit],
-                           resolution, gate)
+        held = self._tree.data[np.concatenate(near).astype(int)]
+        seen = _seen_pairs(held, points[hit], directions[hit], resolution, gate)
         return np.bincount(hit, weights=seen, minlength=len(points)) == 0
 
 
-def _seen(held: np.ndarray, point: np.ndarray, direction: np.ndarray, resolution: float, gate: float) -> bool:
-    """Whether the beam ``direction`` that hit ``point`` passes within ``resolution`` of one of the
-    ``held`` hits lying within ``gate`` of ``point`` along the beam: the same surface seen again. The
-    test reads the beam's line and not its noisy range, so that it keeps a hit whatever its range error
-    (a test on the distance between hits would keep the hits that the noise moved away from the held ones,
-    and inflate the residuals of every fit)."""
-    return bool(np.any(_seen_pairs(held, point[None, :], direction[None, :], resolution, gate)))
-
-
 def _seen_pairs(held: np.ndarray, points: np.ndarray, directions: np.ndarray, resolution: float, gate: float):
-    """``_seen`` for pairs: whether each held hit is seen again by the beam (direction) of its hit."""
+    """Whether each held hit (row of ``held``) is seen again by the beam (row of ``directions``) of its hit
+    (row of ``points``; one row serves every held hit): the beam passes within ``resolution`` of it, and
+    it lies within ``gate`` of the hit along the beam, the same surface seen again. The test reads the
+    beam's line and not its noisy range, so that it keeps a hit whatever its range error (a test on the
+    distance between hits would keep the hits that the noise moved away from the held ones, and inflate
+    the residuals of every fit)."""
     d = held - points
     along = np.einsum("ij,ij->i", d, directions)
     if d.shape[1] == 2:
         lateral = np.abs(d[:, 0] * directions[:, 1] - d[:, 1] * directions[:, 0])
     else:  # |d - (d . u) u|, the distance from the held hit to the beam's line
-        lateral = _norms(d - along[:, None] * directions)
+        lateral = lidar.norms(d - along[:, None] * directions)
     return (lateral <= resolution) & (np.abs(along) <= gate)
-
-
-def _norms(v: np.ndarray) -> np.ndarray:
-    """|v| of each row (hypot in the plane, as the planar rule always was)."""
-    return np.hypot(v[:, 0], v[:, 1]) if v.shape[1] == 2 else np.sqrt(np.sum(v * v, axis=1))
-
-
-def _distance(a, b) -> float:
-    """|a - b| of two points."""
-    d = np.subtract(a, b)
-    return float(np.hypot(*d)) if len(d) == 2 else float(np.sqrt(d @ d))
 
 
 def _extent(points: np.ndarray) -> float:
     """Half the diameter of a set of points, at most (its largest distance from the mean)."""
-    return float(_norms(points - points.mean(axis=0)).max()) if len(points) else 0.0
+    return float(lidar.norms(points - points.mean(axis=0)).max()) if len(points) else 0.0
 
 
 def _mean_semi_axis(shape) -> float:
@@ -237,27 +222,25 @@ def _boundary_samples(shape, samples: int) -> np.ndarray:
     return np.asarray(shape.center) + shape.radius * lidar.sphere_directions(lidar.SPHERE_SAMPLES)
 
 
-def _enter_polygon(vertices: np.ndarray, erosion: float, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
-    """Whether each segment start -> end passes through the convex polygon (vertices counter-clockwise)
-    shrunk by ``erosion`` (Cyrus-Beck: the segment's parameter interval inside every edge's half-plane)."""
-    edges = np.roll(vertices, -1, axis=0) - vertices
-    normals = np.column_stack([edges[:, 1], -edges[:, 0]]) / np.hypot(*edges.T)[:, None]  # outward
-    offsets = np.einsum("kj,kj->k", normals, vertices) - erosion
-    return _cyrus_beck(normals, offsets, starts, ends)
-
-
 def _enter_hull(hull, erosion: float, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
     """Whether each segment start -> end passes through the convex hull (scipy's, in R^n: facets
-    n_k . p + b_k <= 0 inside, n_k outward and unit) shrunk by ``erosion``: Cyrus-Beck, as the polygon's.
-    The segments are first tried on a few of the facets (for each of ``CULL_DIRECTIONS`` Fibonacci
-    directions the facet whose normal is nearest it): the shrunk hull lies inside their shrunk half-spaces,
-    so a segment that misses those misses it; the others are tried on every facet."""
+    n_k . p + b_k <= 0 inside, n_k outward and unit; in the plane its edges) shrunk by ``erosion``: Cyrus-Beck,
+    the segment's parameter interval inside every facet's half-space. The segments are first tried on a few
+    of the facets (for each of ``CULL_DIRECTIONS`` beam directions the facet whose normal is nearest it): the
+    shrunk hull lies inside their shrunk half-spaces, so a segment that misses those misses it; the others
+    are tried on every facet."""
     normals, offsets = hull.equations[:, :-1], -hull.equations[:, -1] - erosion
-    pick = np.unique(np.argmax(normals @ lidar.sphere_directions(CULL_DIRECTIONS).T, axis=0))
+    pick = np.unique(np.argmax(normals @ lidar.directions(CULL_DIRECTIONS, normals.shape[1]).T, axis=0))
     out = _cyrus_beck(normals[pick], offsets[pick], starts, ends)
     if out.any():
         out[out] = _cyrus_beck(normals, offsets, starts[out], ends[out])
     return out
+
+
+def _beams(origins: np.ndarray, points: np.ndarray, scan: lidar.Scan) -> tuple[np.ndarray, np.ndarray]:
+    """(starts, ends) of the hits' own beams (origin -> hit) and of every free beam of ``scan``."""
+    starts = np.vstack([origins, np.broadcast_to(scan.origin, (len(scan.ranges), points.shape[1]))])
+    return starts, np.vstack([points, scan.free_ends])
 
 
 def _cyrus_beck(normals: np.ndarray, offsets: np.ndarray, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
@@ -286,33 +269,6 @@ def _through_hull(hull, origins: np.ndarray, points: np.ndarray) -> np.ndarray:
     return ~(facing < 0.0)
 
 
-def _enter_ball(shape, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
-    """Whether each segment start -> end passes through the open ball (c, r) in R^n: |s + t v - c|^2 < r^2
-    at the segment's point nearest to c, t = clip(-(s - c) . v / |v|^2, 0, 1)."""
-    a = starts - np.asarray(shape.center, dtype=float)
-    v = ends - starts
-    vv = np.einsum("ij,ij->i", v, v)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = np.clip(np.where(vv > 0, -np.einsum("ij,ij->i", a, v) / vv, 0.0), 0.0, 1.0)
-    nearest = a + t[:, None] * v
-    return np.einsum("ij,ij->i", nearest, nearest) < shape.radius**2
-
-
-def _enter_shape(shape, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
-    """Whether each segment start -> end passes through the quadric shape (beta < 0 somewhere on it)."""
-    if len(shape.center) != 2:
-        return _enter_ball(shape, starts, ends)
-    (cx, cy), (a, b, c), d = shape.quadric()
-    s = starts - (cx, cy)
-    v = ends - starts
-    Qv = np.column_stack([a * v[:, 0] + b * v[:, 1], b * v[:, 0] + c * v[:, 1]])
-    Qs = np.column_stack([a * s[:, 0] + b * s[:, 1], b * s[:, 0] + c * s[:, 1]])
-    alpha, beta, gamma = np.einsum("ij,ij->i", v, Qv), np.einsum("ij,ij->i", s, Qv), np.einsum("ij,ij->i", s, Qs) - d
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = np.clip(np.where(alpha > 0, -beta / alpha, 0.0), 0.0, 1.0)
-    return alpha * t * t + 2.0 * beta * t + gamma < 0.0
-
-
 @dataclasses.dataclass(frozen=True)
 class LidarMapRule:
     """The map rule of one lidar (see the module docstring): its numbers, and ``update``.
@@ -323,7 +279,7 @@ class LidarMapRule:
         noise_std: the range noise sigma [m] (the sensor's specification, known to the agent).
         min_hits: hits a cluster needs before its fit may enter the map.
         fit: circle, ellipse or auto (in space: the sphere, whatever it says).
-        resolution: a hit whose beam passes this close to a held hit sees it again [m] (``_seen``).
+        resolution: a hit whose beam passes this close to a held hit sees it again [m] (``_seen_pairs``).
         dimension: 2 (the plane) or 3 (space: the beams of ``lidar.sphere_directions``, sphere fits).
 
     Float only: the fits and tests are numpy (the map's shapes, once accepted, are scalar-generic).
@@ -353,13 +309,19 @@ class LidarMapRule:
         """How far along a beam a held hit may lie from its hit and still be the same surface [m]."""
         return (self.resolution if self.dimension == 2 else RESOLUTION) + GATE_NOISE * self.noise_std
 
+    @property
+    def _two_ranges(self) -> float:
+        """The noise of two ranges, 3 sqrt(2) sigma [m]."""
+        return NOISE_SPAN * math.sqrt(2.0) * self.noise_std
+
     def breakpoint(self, r, dphi=None):
         """D(r): the largest spacing of consecutive hits on one surface at range r [m], for beams ``dphi``
         apart (an array in space: each pair of neighbours' angle; default: 2 pi / beams, the plane's)."""
         if dphi is None:
-            dphi = 2.0 * math.pi / self.beams
-            return r * math.sin(min(dphi, 0.5 * math.pi)) / math.sin(INCIDENCE) + NOISE_SPAN * math.sqrt(2.0) * self.noise_std
-        return r * np.sin(np.minimum(dphi, 0.5 * math.pi)) / math.sin(INCIDENCE) + NOISE_SPAN * math.sqrt(2.0) * self.noise_std
+            spacing = math.sin(min(2.0 * math.pi / self.beams, 0.5 * math.pi))
+        else:
+            spacing = np.sin(np.minimum(dphi, 0.5 * math.pi))
+        return r * spacing / math.sin(INCIDENCE) + self._two_ranges
 
     @property
     def beam_step(self) -> float:
@@ -372,8 +334,7 @@ class LidarMapRule:
         """How near a hit must come to a cluster's hits, or its fit, to overlap it [m]: two beams' spacing
         at ``max_range`` (seen face on) and the noise of two ranges; a surface seen again from elsewhere
         puts its hits between the held ones."""
-        dphi = self.beam_step
-        return 2.0 * self.max_range * math.sin(min(dphi, 0.5 * math.pi)) + NOISE_SPAN * math.sqrt(2.0) * self.noise_std
+        return 2.0 * self.max_range * math.sin(min(self.beam_step, 0.5 * math.pi)) + self._two_ranges
 
     def links(self, scan: lidar.Scan) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """In space: (i, j, |p_j - p_i|) for each pair of the scan's hits (indices into ``scan.points``) on
@@ -386,7 +347,7 @@ class LidarMapRule:
         both = (index[edges[:, 0]] >= 0) & (index[edges[:, 1]] >= 0)
         i, j = index[edges[both, 0]], index[edges[both, 1]]
         r = np.maximum(scan.ranges[beams[i]], scan.ranges[beams[j]])
-        step = _norms(pts[j] - pts[i])
+        step = lidar.norms(pts[j] - pts[i])
         ok = step <= self.breakpoint(np.clip(r, 0.0, self.max_range), angles[both])
         return i[ok], j[ok], step[ok]
 
@@ -435,16 +396,10 @@ class LidarMapRule:
             return False
         if len(points) < self.sphere_params + 1:
             return True
-        if self.dimension != 2:
-            sphere = DiscObstacle(*lidar.fit_sphere(points))
-            return self._explains(lidar.refine(sphere, points, REFINED * self._variance(sphere)), points,
-                                  self.sphere_params)
-        e = lidar.fit_ellipse(points) if len(points) >= 6 else None
-        if e is not None:
-            ellipse = EllipseObstacle(*e)
-            return self._explains(lidar.refine(ellipse, points, REFINED * self._variance(ellipse)), points, 5)
-        circle = DiscObstacle(*lidar.fit_circle(points))
-        return self._explains(lidar.refine(circle, points, REFINED * self._variance(circle)), points, 3)
+        ellipse = self._ellipse(points) if self.dimension == 2 else None
+        if ellipse is not None:
+            return self._explains(ellipse, points, 5)
+        return self._explains(self._ball(points), points, self.sphere_params)
 
     def _overlap(self, a: tuple, b: tuple, samples: int = 72) -> bool:
         """Whether two accepted (fit, standard error), each shrunk by 3 SE + 1e-3 of its size, overlap: a
@@ -469,13 +424,8 @@ class LidarMapRule:
         except (QhullError, ValueError):
             return False  # collinear (coplanar in space): no volume for a beam to enter
         erosion = HULL_NOISE * self.noise_std + FLOOR * _extent(points)
-        if points.shape[1] != 2:
-            own = _through_hull(hull, origins, points)
-            starts = np.vstack([origins[own], np.broadcast_to(scan.origin, (len(scan.ranges), points.shape[1]))])
-            return bool(_enter_hull(hull, erosion, starts, np.vstack([points[own], scan.free_ends])).any())
-        starts = np.vstack([origins, np.broadcast_to(scan.origin, (len(scan.ranges), points.shape[1]))])
-        ends = np.vstack([points, scan.free_ends])
-        return bool(_enter_polygon(points[hull.vertices], erosion, starts, ends).any())
+        own = _through_hull(hull, origins, points)
+        return bool(_enter_hull(hull, erosion, *_beams(origins[own], points[own], scan)).any())
 
     def _explains(self, shape, points: np.ndarray, p: int) -> bool:
         """Whether the fit's residuals are within chance, in the noise's variance: their sum of squares at
@@ -497,26 +447,31 @@ class LidarMapRule:
 
     def _fit(self, points: np.ndarray, origins: np.ndarray, scan: lidar.Scan):
         """``accept`` without its count of hits (at least the ball's parameters and one)."""
-        if self.dimension != 2:  # in space the sphere only
-            sphere = DiscObstacle(*lidar.fit_sphere(points))
-            sphere = lidar.refine(sphere, points, REFINED * self._variance(sphere))
-            se = self._plausible(sphere, self.sphere_params, points, origins, scan)
-            return None if se is None else (sphere, se)
-        circle = DiscObstacle(*lidar.fit_circle(points))
-        circle = lidar.refine(circle, points, REFINED * self._variance(circle))
-        candidates = [(circle, 3)]
-        e = lidar.fit_ellipse(points) if self.fit != "circle" and len(points) >= 6 else None
-        if e is not None:
-            ellipse = EllipseObstacle(*e)
-            ellipse = lidar.refine(ellipse, points, REFINED * self._variance(ellipse))
+        ball = self._ball(points)
+        candidates = [(ball, self.sphere_params)]  # in space the sphere only
+        ellipse = self._ellipse(points) if self.dimension == 2 and self.fit != "circle" else None
+        if ellipse is not None:
             round_ = max(ellipse.semi_axes) <= ROUND_RATIO * min(ellipse.semi_axes)
-            if not (self.fit == "auto" and round_) and self._better(ellipse, circle, points):
+            if not (self.fit == "auto" and round_) and self._better(ellipse, ball, points):
                 candidates.insert(0, (ellipse, 5))
         for shape, p in candidates:
             se = self._plausible(shape, p, points, origins, scan)
             if se is not None:
                 return shape, se
         return None
+
+    def _ball(self, points: np.ndarray):
+        """The circle (in space the sphere) fit of the hits, refined (``lidar.fit_sphere``, ``lidar.refine``)."""
+        ball = DiscObstacle(*lidar.fit_sphere(points))
+        return lidar.refine(ball, points, REFINED * self._variance(ball))
+
+    def _ellipse(self, points: np.ndarray):
+        """The ellipse fit of six hits or more, refined; None for fewer, or where the conic is no ellipse."""
+        e = lidar.fit_ellipse(points) if len(points) >= 6 else None
+        if e is None:
+            return None
+        ellipse = EllipseObstacle(*e)
+        return lidar.refine(ellipse, points, REFINED * self._variance(ellipse))
 
     def _variance(self, shape) -> float:
         """sigma^2, and for noise-free ranges the floor (TINY x size)^2."""
@@ -537,7 +492,7 @@ class LidarMapRule:
             return None
         rss = float(np.sum(lidar.residuals(shape, points) ** 2))
         outline, errors = lidar.boundary_uncertainty(shape, points, max(self.noise_std, math.sqrt(rss / (n - p))))
-        reach = _norms(outline - np.asarray(shape.center))  # each boundary point's distance from the centre
+        reach = lidar.norms(outline - np.asarray(shape.center))  # each boundary point's distance from the centre
         if not np.all(errors <= DETERMINED[p] * reach):
             return None
         se = float(errors.max())
@@ -549,9 +504,7 @@ class LidarMapRule:
         margin = HULL_NOISE * self.noise_std + NOISE_SPAN * se + FLOOR * _mean_semi_axis(shape)
         if shape.inradius <= margin:
             return False
-        starts = np.vstack([origins, np.broadcast_to(scan.origin, (len(scan.ranges), points.shape[1]))])
-        ends = np.vstack([points, scan.free_ends])
-        return bool(_enter_shape(shape.inflated(-margin), starts, ends).any())
+        return bool(shape.inflated(-margin).segments_meet(*_beams(origins, points, scan)).any())
 
     def update(self, clusters: HitClusters, scan: lidar.Scan):
         """The clusters after ``scan``, and (for each new cluster the indices of the old clusters it holds,
@@ -638,8 +591,8 @@ class LidarMapRule:
         for i, w in enumerate(work):
             if i == skip:
                 continue
-            if _distance(w.centre, centre) > w.extent + extent + reach:
-                if w.fit is None or _distance(w.fit.center, centre) > w.fit.bounding_radius + extent + reach:
+            if lidar.distance(w.centre, centre) > w.extent + extent + reach:
+                if w.fit is None or lidar.distance(w.fit.center, centre) > w.fit.bounding_radius + extent + reach:
                     continue  # too far for either test
             d = w.nearest(points)
             inside = w.fit is not None and bool(np.any(w.fit.inflated(reach).beta(*points.T) <= 0))
@@ -650,26 +603,20 @@ class LidarMapRule:
     def _place(self, work: list, points: np.ndarray, new: np.ndarray, scan: lidar.Scan, directions) -> None:
         """One piece of a scan into the clusters (module docstring, Placing a piece)."""
         n = points.shape[1]
-        origins = np.broadcast_to(scan.origin, (len(points), n))
+        piece = _Work(points, np.broadcast_to(scan.origin, (len(points), n)), (None, 0.0), set())
         added = _thinned(points[new], directions[new], self.resolution, self.gate, self.dimension != 2)
         added_origins = np.broadcast_to(scan.origin, (len(added), n))
         candidates = self._overlapping(work, points)
-        if len(candidates) > 1:
-            union = [points] + [work[c].points for c in candidates]
-            seen = [origins] + [work[c].origins for c in candidates]
-            if self.one_obstacle(np.vstack(union), np.vstack(seen), scan,
-                                 [(work[c].fit, work[c].fit_error) for c in candidates]):
-                keep = min(candidates)
-                for c in sorted(candidates, reverse=True):
-                    if c != keep:
-                        work[keep].absorb(work.pop(c))
-                work[keep].add(added, added_origins)
-                return
+        if len(candidates) > 1 and self._one(scan, [piece] + [work[c] for c in candidates]):
+            keep = min(candidates)
+            for c in sorted(candidates, reverse=True):
+                if c != keep:
+                    work[keep].absorb(work.pop(c))
+            work[keep].add(added, added_origins)
+            return
         for c in candidates:
-            w = work[c]
-            if self.one_obstacle(np.vstack([points, w.points]), np.vstack([origins, w.origins]), scan,
-                                 [(w.fit, w.fit_error)]):
-                w.add(added, added_origins)
+            if self._one(scan, [piece, work[c]]):
+                work[c].add(added, added_origins)
                 return
         work.append(_Work(np.zeros((0, n)), np.zeros((0, n)), (None, 0.0), set()))
         work[-1].add(added, added_origins)
@@ -683,9 +630,7 @@ class LidarMapRule:
                 if not w.changed:
                     continue
                 for j in self._overlapping(work, w.points, skip=i):
-                    o = work[j]
-                    if self.one_obstacle(np.vstack([w.points, o.points]), np.vstack([w.origins, o.origins]), scan,
-                                         [(w.fit, w.fit_error), (o.fit, o.fit_error)]):
+                    if self._one(scan, [w, work[j]]):
                         keep, gone = min(i, j), max(i, j)
                         work[keep].absorb(work.pop(gone))
                         merged = True
@@ -694,14 +639,21 @@ class LidarMapRule:
                     break
 
 
+    def _one(self, scan: lidar.Scan, parts: list) -> bool:
+        """Whether the hits of ``parts`` (``_Work``: clusters, or a piece with no fit) are one obstacle together."""
+        return self.one_obstacle(np.vstack([w.points for w in parts]), np.vstack([w.origins for w in parts]), scan,
+                                 [(w.fit, w.fit_error) for w in parts])
+
+
 def _thinned(points: np.ndarray, directions: np.ndarray, resolution: float, gate: float,
              every: bool = False) -> np.ndarray:
     """One scan's new hits (in beam order) without those whose beam sees the last one kept again
-    (``_seen``; with ``every``, any one kept so far: in space consecutive beams are no neighbours): a dense
-    scan adds about one hit per ``resolution`` of surface."""
+    (``_seen_pairs``; with ``every``, any one kept so far: in space consecutive beams are no neighbours): a
+    dense scan adds about one hit per ``resolution`` of surface."""
     keep = []
     for p, u in zip(points, directions):
-        if not keep or not _seen(np.array(keep) if every else keep[-1][None, :], p, u, resolution, gate):
+        held = np.array(keep if every else keep[-1:])
+        if not keep or not _seen_pairs(held, p[None, :], u[None, :], resolution, gate).any():
             keep.append(p)
     return np.array(keep).reshape(-1, points.shape[1])
 

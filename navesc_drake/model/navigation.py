@@ -95,15 +95,7 @@ def phi_from_f0(f0, beta, k, k0_weight=K0_WEIGHT):
     """phi = f0 / (f0^k + beta)^(1/k), from the measured f0 and the map's beta (k = 0: phi_0 with weight
     ``k0_weight``); the plain formula (for AutoDiffXd and Expression; floats go through
     ``phi_and_gradient``'s log domain)."""
-    w = k0_weight
-    b = _free(beta)
-    if isinstance(k, Expression):  # k a parameter of a compiled map: both forms, chosen by its value
-        phi = if_then_else(k > 0.0, f0 * (f0**k + b) ** (-1.0 / k), w * f0 / (w * f0 + b))
-    elif k == 0:
-        phi = w * f0 / (w * f0 + b)
-    else:
-        phi = f0 * (f0**k + b) ** (-1.0 / k)
-    return _outside_free_space(beta, phi, 1.0)
+    return _outside_free_space(beta, _plain(f0, (), _free(beta), (), k, k0_weight)[0], 1.0)
 
 
 def _free(beta):
@@ -147,16 +139,7 @@ def _log_domain(obstacle_map: ObstacleMap, f0, grad_f0, p, with_gradient: bool):
         log_beta = sum(logs)
         f0a = np.asarray(f0, dtype=float)
         log_f0 = np.log(f0a)  # -inf at the source
-        if k == 0:
-            log_d = np.logaddexp(np.log(w) + log_f0, log_beta)
-            phi = np.exp(np.log(w) + log_f0 - log_d)
-            power = 2.0
-            c1, c2 = w, w
-        else:
-            log_d = np.logaddexp(k * log_f0, log_beta)
-            phi = np.exp(log_f0 - log_d / k)
-            power = 1.0 + 1.0 / k
-            c1, c2 = 1.0, 1.0 / k
+        phi, log_d, power, c1, c2 = _log_terms(k, w, log_f0, log_beta)
         phi = np.where(inside, 1.0, np.minimum(phi, 1.0))  # phi <= 1 exactly (rounding can give 1 + 1e-16)
         if not with_gradient:
             return phi, None
@@ -170,6 +153,16 @@ def _log_domain(obstacle_map: ObstacleMap, f0, grad_f0, p, with_gradient: bool):
     if np.ndim(phi) == 0:
         return float(phi), tuple(float(gi) for gi in g)
     return phi, tuple(g)
+
+
+def _log_terms(k, w, log_f0, log_beta):
+    """(phi, log D, the power of D and the factors c1, c2 of the gradient's two terms) of ``_log_domain``,
+    numpy: D = f0^k + beta, or w f0 + beta for k = 0 (the caller holds numpy's warnings)."""
+    if k == 0:
+        log_d = np.logaddexp(np.log(w) + log_f0, log_beta)
+        return np.exp(np.log(w) + log_f0 - log_d), log_d, 2.0, w, w
+    log_d = np.logaddexp(k * log_f0, log_beta)
+    return np.exp(log_f0 - log_d / k), log_d, 1.0 + 1.0 / k, 1.0, 1.0 / k
 
 
 def _logaddexp(a: float, b: float) -> float:
@@ -264,15 +257,21 @@ def phi_and_gradient(obstacle_map: ObstacleMap, f0, grad_f0, *p):
         return _log_domain(obstacle_map, f0, grad_f0, p, with_gradient=True)
     k, w = obstacle_map.k, obstacle_map.k0_weight
     beta, grad_beta = obstacle_map.beta_and_gradient(*p)
-    beta_true, beta = beta, _free(beta)
-    if isinstance(k, Expression):  # k a parameter of a compiled map: both forms, chosen by its value
-        zero, positive = _phi_and_gradient_k0(f0, grad_f0, beta, grad_beta, w), _phi_and_gradient_k(f0, grad_f0, beta, grad_beta, k)
-        phi, *g = (if_then_else(k > 0.0, a, b) for a, b in zip(positive, zero))
-    elif k == 0:
-        phi, *g = _phi_and_gradient_k0(f0, grad_f0, beta, grad_beta, w)
-    else:
-        phi, *g = _phi_and_gradient_k(f0, grad_f0, beta, grad_beta, k)
-    return _outside_free_space(beta_true, phi, 1.0), tuple(_outside_free_space(beta_true, gi, 0.0) for gi in g)
+    phi, *g = _plain(f0, grad_f0, _free(beta), grad_beta, k, w)
+    return _outside_free_space(beta, phi, 1.0), tuple(_outside_free_space(beta, gi, 0.0) for gi in g)
+
+
+def _plain(f0, grad_f0, beta, grad_beta, k, w):
+    """(phi, g_1, ..., g_n) by the plain formulas, beta made finite by ``_free`` (no gradient for empty
+    ``grad_f0``, ``grad_beta``); for k an Expression (a parameter of a compiled map) both forms, chosen by
+    its value."""
+    if isinstance(k, Expression):
+        zero, positive = _phi_and_gradient_k0(f0, grad_f0, beta, grad_beta, w), _phi_and_gradient_k(f0, grad_f0,
+                                                                                                    beta, grad_beta, k)
+        return tuple(if_then_else(k > 0.0, a, b) for a, b in zip(positive, zero))
+    if k == 0:
+        return _phi_and_gradient_k0(f0, grad_f0, beta, grad_beta, w)
+    return _phi_and_gradient_k(f0, grad_f0, beta, grad_beta, k)
 
 
 def _phi_and_gradient_k0(f0, grad_f0, beta, grad_beta, w):
@@ -301,22 +300,14 @@ def _stacked(obstacle_map: ObstacleMap, stack: QuadricStack, f0, grad_f0, x, y, 
         logs = np.log(np.where(beta > 0, beta, 1.0))
         log_beta = logs.sum(axis=1)
         log_f0 = np.log(f0)  # -inf at the source
-        if k == 0:
-            log_d = np.logaddexp(np.log(w) + log_f0, log_beta)
-            phi = np.exp(np.log(w) + log_f0 - log_d)
-            power, c1, c2 = 2.0, w, w
-        else:
-            log_d = np.logaddexp(k * log_f0, log_beta)
-            phi = np.exp(log_f0 - log_d / k)
-            power, c1, c2 = 1.0 + 1.0 / k, 1.0, 1.0 / k
+        phi, log_d, power, c1, c2 = _log_terms(k, w, log_f0, log_beta)
         phi = np.where(inside, 1.0, np.minimum(phi, 1.0))
         if not with_gradient:
             return phi, None
         a = c1 * np.exp(log_beta - power * log_d)
         weights = c2 * np.exp((log_f0 + log_beta - power * log_d)[:, None] - logs)
-        gx = a * grad_f0[0] - np.sum(weights * grads[0], axis=1)
-        gy = a * grad_f0[1] - np.sum(weights * grads[1], axis=1)
-    return phi, (np.where(inside, 0.0, gx), np.where(inside, 0.0, gy))
+        g = [a * gf - np.sum(weights * gb, axis=1) for gf, gb in zip(grad_f0, grads)]
+    return phi, tuple(np.where(inside, 0.0, gi) for gi in g)
 
 
 def phi_field(obstacle_map: ObstacleMap, field, *p, t=0.0, with_gradient: bool = True):

@@ -44,12 +44,6 @@ from .navigation import ObstacleMap, phi_value
 __all__ = ["MapState", "OnlineMap"]
 
 
-def _distance(a, b) -> float:
-    """|a - b| (hypot in the plane, as the planar map always was)."""
-    d = np.subtract(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
-    return float(np.hypot(*d)) if len(d) == 2 else float(np.sqrt(d @ d))
-
-
 @dataclasses.dataclass(frozen=True)
 class MapState:
     """Everything the agent knows, replaced whole at each update."""
@@ -137,8 +131,10 @@ class OnlineMap:
         """The world indices of the unknown obstacles not discovered yet."""
         return tuple(i for i in self.unknown if i not in s.discovered)
 
-    def _with_obstacles(self, s: MapState, obstacles: tuple, kind: str, world_index, t, q, f0, **extra):
-        """The new map (k by the policy, bumpless offset) and its log record."""
+    def _with_obstacles(self, s: MapState, obstacles: tuple, entries: tuple, kind: str, world_index, t, q, f0,
+                        **extra) -> MapState:
+        """``s`` with the new map (k by the policy, bumpless offset) of ``obstacles``, the world index of each
+        entry beyond the initial ones (``entries``, also the ones discovered), and its log record."""
         old = s.map
         new = dataclasses.replace(old, obstacles=obstacles)
         k = self.policy.next_k(new, self.field, t) if kind == "discovered" else old.k
@@ -150,7 +146,8 @@ class OnlineMap:
         new = dataclasses.replace(new, offset=float(offset))
         record = {"time_s": float(t), "event": kind, "obstacle": int(world_index), "k_after": float(k),
                   "q": [float(v) for v in q], **extra}
-        return new, record
+        return dataclasses.replace(s, map=new, log=s.log + (record,), history=s.history + (new,), entries=entries,
+                                   discovered=entries)
 
     def discover(self, s: MapState, indices, t: float, q, f0: float) -> MapState:
         """``s`` with the world obstacles ``indices`` discovered at time t, robot at q, measuring f0."""
@@ -158,11 +155,8 @@ class OnlineMap:
         for i in indices:
             if i in s.discovered:
                 continue
-            o = self.mapped_shape(i)
-            new, record = self._with_obstacles(s, s.map.obstacles + (o,), "discovered", i, t, q, f0,
-                                               witness_m=self.margin(i, q))
-            s = dataclasses.replace(s, map=new, discovered=s.discovered + (i,), log=s.log + (record,),
-                                    entries=s.entries + (i,), history=s.history + (new,))
+            s = self._with_obstacles(s, s.map.obstacles + (self.mapped_shape(i),), s.entries + (i,), "discovered", i,
+                                     t, q, f0, witness_m=self.margin(i, q))
         return s
 
     def within_range(self, s: MapState, q) -> list:
@@ -171,7 +165,7 @@ class OnlineMap:
         return [i for i, mi in zip(self.undiscovered(s), m) if mi <= 0.0]
 
     def _nearest_world_obstacle(self, shape) -> int:
-        d = [_distance(o.center, shape.center) for o in self.world.obstacles]
+        d = [lidar.distance(o.center, shape.center) for o in self.world.obstacles]
         return int(np.argmin(d))
 
     def scan(self, s: MapState, t: float, q, f0: float) -> MapState:
@@ -189,7 +183,7 @@ class OnlineMap:
         # only the ones whose bounding disc (ball) reaches within range: a beam's hit on any other lies beyond
         # max_range, where the scan keeps nothing, so the hits are the same
         within = tuple(o for o in self._unknown_world.obstacles
-                       if _distance(q, o.center) - o.bounding_radius <= cfg.max_range)
+                       if lidar.distance(q, o.center) - o.bounding_radius <= cfg.max_range)
         if not within:
             return s
         world = dataclasses.replace(self._unknown_world, obstacles=within)
@@ -226,11 +220,8 @@ class OnlineMap:
         n0 = len(self.initial_map.obstacles)
         obstacles = s.map.obstacles[:gone] + s.map.obstacles[gone + 1:]
         kind, world_index = ("withdrawn", s.entries[gone - n0]) if kept is None else ("merged", s.entries[kept - n0])
-        new, record = self._with_obstacles(s, obstacles, kind, world_index, t, q, f0,
-                                           removed=s.map.obstacles[gone].describe())
-        entries = s.entries[:gone - n0] + s.entries[gone - n0 + 1:]
-        return dataclasses.replace(s, map=new, log=s.log + (record,), history=s.history + (new,),
-                                   entries=entries, discovered=entries)
+        return self._with_obstacles(s, obstacles, s.entries[:gone - n0] + s.entries[gone - n0 + 1:], kind, world_index,
+                                    t, q, f0, removed=s.map.obstacles[gone].describe())
 
     def _map_fit(self, s: MapState, cluster, entry: int, t, q, f0):
         """(``s`` with the cluster's fit in the map at ``entry`` (-1: a new entry), the entry's index). An
@@ -251,8 +242,5 @@ class OnlineMap:
             obstacles[entry] = est
             entries[entry - n0] = world_index
             kind = "refined"
-        new, record = self._with_obstacles(s, tuple(obstacles), kind, world_index, t, q, f0,
-                                           hits=int(len(cluster.points)), estimate=est.describe())
-        entries = tuple(entries)
-        return dataclasses.replace(s, map=new, log=s.log + (record,), history=s.history + (new,),
-                                   entries=entries, discovered=entries), entry
+        return self._with_obstacles(s, tuple(obstacles), tuple(entries), kind, world_index, t, q, f0,
+                                    hits=int(len(cluster.points)), estimate=est.describe()), entry

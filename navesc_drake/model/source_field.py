@@ -26,6 +26,8 @@ import functools
 import numpy as np
 import pydrake.math as dmath
 
+from .source_fields import QuadraticField
+
 __all__ = ["SourceField"]
 
 
@@ -53,18 +55,15 @@ class SourceField:
     @property
     def is_static(self) -> bool:
         """No waypoints, no speed, or a path of length 0 (every waypoint at the start)."""
-        return not self.waypoints or self.speed == 0.0 or not self._segments()
+        return not self.waypoints or self.speed == 0.0 or not self._segments
 
     @property
     def final_position(self) -> tuple[float, float]:
         return tuple(self.waypoints[-1]) if not self.is_static else tuple(self.position)
 
+    @functools.cached_property
     def _segments(self):
         """(arc length at its start, length, a, b) of each segment of positive length, computed once."""
-        return self._segment_table
-
-    @functools.cached_property
-    def _segment_table(self):
         pts = [tuple(self.position)] + [tuple(w) for w in self.waypoints]
         segs = []
         s0 = 0.0
@@ -77,7 +76,7 @@ class SourceField:
 
     @property
     def path_length(self) -> float:
-        return sum(seg[1] for seg in self._segments())
+        return sum(seg[1] for seg in self._segments)
 
     def arrival_time(self) -> float:
         """Time at which the source reaches its last waypoint (start_time for a static source)."""
@@ -91,7 +90,7 @@ class SourceField:
             return tuple(self.position)
         s = self.speed * (t - self.start_time)
         out = list(self.position)
-        for s0, length, a, b in self._segments():
+        for s0, length, a, b in self._segments:
             frac = _clamp((s - s0) / length, 0.0, 1.0)
             for i in range(len(out)):
                 out[i] = out[i] + (b[i] - a[i]) * frac
@@ -111,7 +110,7 @@ class SourceField:
         if self.is_static:
             return np.array([self.start_time]), np.array([self.position], dtype=float)
         times, points = [self.start_time], [tuple(self.position)]
-        for s0, length, a, b in self._segments():
+        for s0, length, a, b in self._segments:
             times.append(self.start_time + (s0 + length) / self.speed)
             points.append(tuple(b))
         return np.array(times), np.array(points, dtype=float)
@@ -134,14 +133,20 @@ class SourceField:
         """Whether f0 is a transform g(y) of another measurement y (not the quadratic, y = f0)."""
         return self.measurement is not None and not self.measurement.identity
 
+    @functools.cached_property
+    def _field(self):
+        """The measurement; without one, the quadratic of q (y = f0)."""
+        return QuadraticField(tuple(self.q)) if self.measurement is None else self.measurement
+
+    def _offset(self, p, source) -> tuple:
+        """p - source, once the point is checked."""
+        self._check(p)
+        return tuple(pi - si for pi, si in zip(p, source))
+
     def measured_f0_from(self, *p, source, noise=None):
         """f0 = g(y(p) + noise) with the source at ``source``: the noise (None: none) is additive on the
         measured y, in its units, before the agent's transform (for the quadratic, on f0 = y)."""
-        if self.measurement is None:
-            f0 = self.f0_from(*p, source=source)
-            return f0 if noise is None else f0 + noise
-        self._check(p)
-        return self.measurement.f0(p, tuple(pi - si for pi, si in zip(p, source)), noise)
+        return self._field.f0(p, self._offset(p, source), noise)
 
     def measured_f0(self, *p, t=0.0, noise=None):
         """``measured_f0_from`` with the source at p_s(t)."""
@@ -155,25 +160,12 @@ class SourceField:
 
     def measure_from(self, *p, source):
         """y(p), what the sensor reads before the transform (f0 itself for the quadratic)."""
-        if self.measurement is None:
-            return self.f0_from(*p, source=source)
-        self._check(p)
-        return self.measurement.measure(p, tuple(pi - si for pi, si in zip(p, source)))
+        return self._field.measure(p, self._offset(p, source))
 
     def f0_from(self, *p, source):
         """f0 with the source at ``source`` (n coordinates), scalar-generic."""
-        self._check(p)
-        if self.measurement is not None:
-            return self.measurement.f0(p, tuple(pi - si for pi, si in zip(p, source)))
-        out = None
-        for qi, pi, si in zip(self.q, p, source):
-            d = pi - si
-            out = qi * d * d if out is None else out + qi * d * d
-        return out
+        return self._field.f0(p, self._offset(p, source))
 
     def grad_f0_from(self, *p, source):
         """grad f0 with the source at ``source``, scalar-generic."""
-        self._check(p)
-        if self.measurement is not None:
-            return tuple(self.measurement.grad_f0(p, tuple(pi - si for pi, si in zip(p, source))))
-        return tuple(2.0 * qi * (pi - si) for qi, pi, si in zip(self.q, p, source))
+        return tuple(self._field.grad_f0(p, self._offset(p, source)))

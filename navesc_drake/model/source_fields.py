@@ -60,20 +60,13 @@ def _is_array(v) -> bool:
     return isinstance(v, np.ndarray)
 
 
-def _exp(v):
-    return np.exp(v) if _is_array(v) else dmath.exp(v)
+def _either(name: str):
+    """The function ``name`` of numpy for arrays, of pydrake.math for the other scalars."""
+    of_arrays, of_scalars = getattr(np, name), getattr(dmath, name)
+    return lambda v: of_arrays(v) if _is_array(v) else of_scalars(v)
 
 
-def _log(v):
-    return np.log(v) if _is_array(v) else dmath.log(v)
-
-
-def _cos(v):
-    return np.cos(v) if _is_array(v) else dmath.cos(v)
-
-
-def _sin(v):
-    return np.sin(v) if _is_array(v) else dmath.sin(v)
+_exp, _log, _cos, _sin, _sqrt = (_either(name) for name in ("exp", "log", "cos", "sin", "sqrt"))
 
 
 def _max(v, lo):
@@ -140,11 +133,24 @@ class QuadraticField:
         return tuple(2.0 * qi * di for qi, di in zip(self.q, d))
 
 
-@dataclasses.dataclass(frozen=True)
-class _Radial:
-    """y = h(r2) (+ S(p)), f0 = g(y): the chain rule shared by the radial fields."""
+class _Transformed:
+    """f0 = max(g(y), 0): what the fields with a transform g share."""
 
     identity = False
+
+    def f0_of(self, y):
+        """f0 = max(g(y), 0) of a measured y."""
+        return _max(self.transform(y), 0.0)
+
+    def f0(self, p, d, noise=None):
+        """f0 = max(g(y(p) + noise), 0)."""
+        y = self.measure(p, d)
+        return self.f0_of(y if noise is None else y + noise)
+
+
+@dataclasses.dataclass(frozen=True)
+class _Radial(_Transformed):
+    """y = h(r2) (+ S(p)), f0 = g(y): the chain rule shared by the radial fields."""
 
     def goal_offset(self, n: int) -> tuple:
         """Where f0 = 0 with the estimates right, from the source: at it (a radial field)."""
@@ -160,15 +166,6 @@ class _Radial:
         y = self.h(_r2(d))
         s = self.shadow(p)
         return y if s is None else y + s
-
-    def f0_of(self, y):
-        """f0 = max(g(y), 0) of a measured y."""
-        return _max(self.transform(y), 0.0)
-
-    def f0(self, p, d, noise=None):
-        """f0 = max(g(y(p) + noise), 0)."""
-        y = self.measure(p, d)
-        return _max(self.transform(y if noise is None else y + noise), 0.0)
 
     def grad_f0(self, p, d):
         """grad f0 = H(g) g'(y) (2 h'(r2) d + grad S), noise-free (H the unit step of g(y))."""
@@ -336,12 +333,8 @@ class LogDistanceField(_Radial):
         return self.d0_est**2 * (10.0 ** ((self.p0_est - self.p0_dbm) / (5.0 * self.exponent_est)) - 1.0)
 
 
-def _sqrt(v):
-    return np.sqrt(v) if _is_array(v) else dmath.sqrt(v)
-
-
 @dataclasses.dataclass(frozen=True)
-class PlumeField:
+class PlumeField(_Transformed):
     """A point source of rate Q in a uniform wind u (speed U, direction w) with eddy diffusivity K: the steady
     solution of the advection-diffusion equation U dc/ds = K lap c, smoothed at the source (its size d0),
 
@@ -366,7 +359,6 @@ class PlumeField:
     floor: float = 1e-6
     rate_est: float = 1.0
     floor_est: float = 1e-6
-    identity = False
 
     @property
     def speed(self) -> float:
@@ -435,11 +427,6 @@ class PlumeField:
         m = _max(y - self.floor_est, self._tiny())
         big = self.rate_est / self.rate * self.plume_peak
         return -2.0 * self.size * self.size * big * big / (m * m * m)
-
-    def f0(self, p, d, noise=None):
-        """f0 = max(g(y(p) + noise), 0)."""
-        y = self.measure(p, d)
-        return _max(self.transform(y if noise is None else y + noise), 0.0)
 
     def grad_f0(self, p, d):
         """grad f0 = H(g) g'(y) grad y, grad y = (y - b) (-(1 / r_e + a) d / r_e + a w), noise-free."""
