@@ -212,15 +212,13 @@ def ring_prediction(scenario) -> RingPrediction:
     eigenvalues +-j sqrt(2 K V_bar) = +-j sqrt(2) V_bar / rho*: neutral to first order. The washout's slow
     part in the turn-rate command couples the washout's state nu in and damps the ring
     (``angular_ring_matrix``): ``eigenvalues`` are that 3 x 3 matrix's."""
-    from scipy.special import j0
-
-    from ..model.unicycle_seeking import angular_ring_matrix, angular_ring_radius, effective_offset
+    from ..model.unicycle_seeking import angular_ring_matrix, angular_ring_radius, effective_offset, mean_speed_factor
 
     e, loop, robot = scenario.esc, scenario.esc.loop, scenario.robot
     H = _curvature(scenario)
     rho = angular_ring_radius(e.C, loop.speed, loop.amplitude, H, e.omega, e.h, robot.sensor_offset,
                               robot.time_constant)
-    v_bar = loop.speed * float(j0(loop.amplitude * abs(1.0 / (1.0 + 1j * e.omega * robot.time_constant))))
+    v_bar = loop.speed * mean_speed_factor(loop.amplitude, e.omega, robot.time_constant)
     A = angular_ring_matrix(e.C, loop.speed, loop.amplitude, H, e.omega, e.h, robot.sensor_offset,
                             robot.time_constant)
     eigenvalues = tuple(sorted(np.linalg.eigvals(np.array(A)), key=lambda x: (-x.real, -x.imag))) \

@@ -22,13 +22,14 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pydrake.math as dmath
 
 from .dither import THIRD_AXIS_RATIO
 
 __all__ = [
     "PRIOR_GRADIENT", "averaged_gain", "averaged_jacobian_at_source", "averaged_matrix", "compensated_gain",
     "default_s0", "hessian_at_source",
-    "mean_square_of_e",
+    "mean_square_of_e", "speed_gain",
 ]
 
 PRIOR_GRADIENT = 50.0  # our choice: |grad psi| assumed at the start, before s has measured it
@@ -97,3 +98,9 @@ def default_s0(alpha: float) -> float:
 def mean_square_of_e(omega: float, alpha: float, h: float, gx, gy):
     """(alpha |H|)^2 |g|^2 / 2: the mean of e^2 for the dither on a gradient g, scalar-generic."""
     return 0.5 * alpha**2 * omega**2 / (omega**2 + h**2) * (gx * gx + gy * gy)
+
+
+def speed_gain(C: float, V: float, s):
+    """1 / sqrt(1 + C^2 s / (2 V^2)), the normalised loop's speed gain on the mean square s of e (taken as 0
+    where negative), scalar-generic."""
+    return 1.0 / dmath.sqrt(1.0 + C * C * dmath.max(s, 0.0) / (2.0 * V * V))

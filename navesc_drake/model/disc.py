@@ -17,7 +17,7 @@ import types
 
 import numpy as np
 
-from .shapes import ray_quadratic_roots, segment_nearest
+from .shapes import norms, ray_quadratic_roots, segment_nearest
 
 __all__ = ["DiscObstacle", "DiscWorkspace"]
 
@@ -168,8 +168,7 @@ class DiscObstacle(_Ball):
         c = np.asarray(self.center, dtype=float)
         nearest = segment_nearest(np.asarray(starts, dtype=float).reshape(-1, self.dimension) - c,
                                   np.asarray(ends, dtype=float).reshape(-1, self.dimension) - c)
-        norm = np.hypot(nearest[:, 0], nearest[:, 1]) if self.dimension == 2 else np.linalg.norm(nearest, axis=1)
-        return np.maximum(norm - self.radius, 0.0)
+        return np.maximum(norms(nearest) - self.radius, 0.0)
 
     def segments_meet(self, starts, ends) -> np.ndarray:
         """Whether each closed segment meets the closed disc: ``segment_distance`` is 0."""

@@ -45,10 +45,9 @@ import dataclasses
 
 import numpy as np
 
-from .lidar import norms
 from .log_barrier import DELTA
 from .navigation import ObstacleMap, grad_phi_at, phi_at, phi_gap
-from .shapes import offset_points
+from .shapes import norms, offset_points
 
 __all__ = ["Adaptive", "BARRIER_DISTANCE", "BARRIER_GAP", "FIELD_MINIMUM_RADIUS", "Fixed", "GOAL_PHI", "GRID",
            "Increment", "KPolicy", "adaptive_k", "barrier_gap", "barrier_resolved", "field_minima", "local_minima"]

@@ -41,23 +41,13 @@ from scipy.spatial import ConvexHull
 
 from .disc import DiscObstacle
 from .ellipse import EllipseObstacle
+from .shapes import norms
 
-__all__ = ["Scan", "beam_graph", "boundary_uncertainty", "cast", "covering_angle", "directions", "distance",
-           "fit_ellipse", "fit_sphere", "norms", "refine", "residuals", "sphere_directions"]
+__all__ = ["Scan", "beam_graph", "boundary_uncertainty", "cast", "covering_angle", "directions", "fit_ellipse",
+           "fit_sphere", "refine", "residuals", "sphere_directions"]
 
 GOLDEN_ANGLE = math.pi * (3.0 - math.sqrt(5.0))  # the Fibonacci sphere's azimuth step [rad]
 SPHERE_SAMPLES = 256  # our choice: boundary points of a sphere tested in space (about 13 degrees apart)
-
-
-def norms(v: np.ndarray) -> np.ndarray:
-    """|v| of each row (N, n): hypot in the plane (as the planar code always was), else the root of the sum."""
-    return np.hypot(v[:, 0], v[:, 1]) if v.shape[1] == 2 else np.sqrt(np.sum(v * v, axis=1))
-
-
-def distance(a, b) -> float:
-    """|a - b| of two points (hypot in the plane, as the planar code always was)."""
-    d = np.subtract(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
-    return float(np.hypot(*d)) if len(d) == 2 else float(np.sqrt(d @ d))
 
 
 @functools.lru_cache(maxsize=8)

@@ -128,6 +128,7 @@ from scipy.special import chdtri, ndtri
 from . import lidar
 from .disc import DiscObstacle
 from .ellipse import EllipseObstacle
+from .shapes import distance, norms
 
 __all__ = ["Cluster", "HitClusters", "LidarMapRule"]
 
@@ -201,13 +202,13 @@ def _seen_pairs(held: np.ndarray, points: np.ndarray, directions: np.ndarray, re
     if d.shape[1] == 2:
         lateral = np.abs(d[:, 0] * directions[:, 1] - d[:, 1] * directions[:, 0])
     else:  # |d - (d . u) u|, the distance from the held hit to the beam's line
-        lateral = lidar.norms(d - along[:, None] * directions)
+        lateral = norms(d - along[:, None] * directions)
     return (lateral <= resolution) & (np.abs(along) <= gate)
 
 
 def _extent(points: np.ndarray) -> float:
     """Half the diameter of a set of points, at most (its largest distance from the mean)."""
-    return float(lidar.norms(points - points.mean(axis=0)).max()) if len(points) else 0.0
+    return float(norms(points - points.mean(axis=0)).max()) if len(points) else 0.0
 
 
 def _mean_semi_axis(shape) -> float:
@@ -347,7 +348,7 @@ class LidarMapRule:
         both = (index[edges[:, 0]] >= 0) & (index[edges[:, 1]] >= 0)
         i, j = index[edges[both, 0]], index[edges[both, 1]]
         r = np.maximum(scan.ranges[beams[i]], scan.ranges[beams[j]])
-        step = lidar.norms(pts[j] - pts[i])
+        step = norms(pts[j] - pts[i])
         ok = step <= self.breakpoint(np.clip(r, 0.0, self.max_range), angles[both])
         return i[ok], j[ok], step[ok]
 
@@ -365,7 +366,7 @@ class LidarMapRule:
         if len(beams) == 0:
             return []
         r = np.maximum(scan.ranges[beams], np.roll(scan.ranges[beams], -1))
-        step = np.hypot(*(np.roll(pts, -1, axis=0) - pts).T)
+        step = norms(np.roll(pts, -1, axis=0) - pts)
         linked = (np.roll(beams, -1) - beams) % len(scan.ranges) == 1
         linked &= step <= self.breakpoint(np.clip(r, 0.0, self.max_range))
         if len(beams) == 1 or linked.all():
@@ -492,7 +493,7 @@ class LidarMapRule:
             return None
         rss = float(np.sum(lidar.residuals(shape, points) ** 2))
         outline, errors = lidar.boundary_uncertainty(shape, points, max(self.noise_std, math.sqrt(rss / (n - p))))
-        reach = lidar.norms(outline - np.asarray(shape.center))  # each boundary point's distance from the centre
+        reach = norms(outline - np.asarray(shape.center))  # each boundary point's distance from the centre
         if not np.all(errors <= DETERMINED[p] * reach):
             return None
         se = float(errors.max())
@@ -579,7 +580,7 @@ class LidarMapRule:
             _, label = connected_components(cut, directed=False)
             parts = [piece[label == k] for k in range(label.max() + 1)]
             return [q for part in parts for q in self._split(part, pts, scan, links)]
-        jumps = np.hypot(*np.diff(pts[piece], axis=0).T)
+        jumps = norms(np.diff(pts[piece], axis=0))
         cut = int(np.argmax(jumps)) + 1
         return self._split(piece[:cut], pts, scan) + self._split(piece[cut:], pts, scan)
 
@@ -591,8 +592,8 @@ class LidarMapRule:
         for i, w in enumerate(work):
             if i == skip:
                 continue
-            if lidar.distance(w.centre, centre) > w.extent + extent + reach:
-                if w.fit is None or lidar.distance(w.fit.center, centre) > w.fit.bounding_radius + extent + reach:
+            if distance(w.centre, centre) > w.extent + extent + reach:
+                if w.fit is None or distance(w.fit.center, centre) > w.fit.bounding_radius + extent + reach:
                     continue  # too far for either test
             d = w.nearest(points)
             inside = w.fit is not None and bool(np.any(w.fit.inflated(reach).beta(*points.T) <= 0))

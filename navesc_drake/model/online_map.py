@@ -40,6 +40,7 @@ from .detection import Lidar, Proximity
 from .k_policy import Increment
 from .log_barrier import psi
 from .navigation import ObstacleMap, phi_value
+from .shapes import distance
 
 __all__ = ["MapState", "OnlineMap"]
 
@@ -165,7 +166,7 @@ class OnlineMap:
         return [i for i, mi in zip(self.undiscovered(s), m) if mi <= 0.0]
 
     def _nearest_world_obstacle(self, shape) -> int:
-        d = [lidar.distance(o.center, shape.center) for o in self.world.obstacles]
+        d = [distance(o.center, shape.center) for o in self.world.obstacles]
         return int(np.argmin(d))
 
     def scan(self, s: MapState, t: float, q, f0: float) -> MapState:
@@ -183,7 +184,7 @@ class OnlineMap:
         # only the ones whose bounding disc (ball) reaches within range: a beam's hit on any other lies beyond
         # max_range, where the scan keeps nothing, so the hits are the same
         within = tuple(o for o in self._unknown_world.obstacles
-                       if lidar.distance(q, o.center) - o.bounding_radius <= cfg.max_range)
+                       if distance(q, o.center) - o.bounding_radius <= cfg.max_range)
         if not within:
             return s
         world = dataclasses.replace(self._unknown_world, obstacles=within)

@@ -21,12 +21,23 @@ from typing import Protocol, Sequence
 import numpy as np
 
 __all__ = ["OFFSET_BISECTIONS", "OFFSET_BRACKET", "TOUCH", "ConvexShape", "QuadricStack", "containment_margin",
-           "offset_points", "overlap_margin", "product_and_gradient", "segment_nearest", "segments_meet_frame",
-           "sphere_directions", "unit_disc_minimum"]
+           "distance", "norms", "offset_points", "overlap_margin", "product_and_gradient", "segment_nearest",
+           "segments_meet_frame", "sphere_directions", "unit_disc_minimum"]
 
 # our choice: a margin (normalised beta, about 2 gap / size) at or below this is contact: well above the
 # rounding of the computation (1e-15) and far below any gap a scenario means
 TOUCH = 1e-9
+
+
+def norms(v: np.ndarray) -> np.ndarray:
+    """|v| of each row (N, n): hypot in the plane (as the planar code always was), else the root of the sum."""
+    return np.hypot(v[:, 0], v[:, 1]) if v.shape[1] == 2 else np.sqrt(np.sum(v * v, axis=1))
+
+
+def distance(a, b) -> float:
+    """|a - b| of two points (hypot in the plane, as the planar code always was)."""
+    d = np.subtract(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
+    return float(np.hypot(*d)) if len(d) == 2 else float(np.sqrt(d @ d))
 
 
 class ConvexShape(Protocol):
@@ -213,7 +224,7 @@ def unit_disc_minimum(M, g, c, boundary: bool = False) -> np.ndarray:
     gt = np.einsum("nji,nj->ni", V, g)
     planar = gt.shape[1] == 2
     lo = -m[:, 0]
-    hi = lo + (np.hypot(gt[:, 0], gt[:, 1]) if planar else np.linalg.norm(gt, axis=1))
+    hi = lo + norms(gt)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         for _ in range(BISECTIONS):
             mid = 0.5 * (lo + hi)
@@ -228,8 +239,7 @@ def unit_disc_minimum(M, g, c, boundary: bool = False) -> np.ndarray:
         u = np.where(np.isfinite(u), u, 0.0)
         u1 = np.sqrt(np.maximum(1.0 - (u[:, 1] ** 2 if planar else np.sum(u[:, 1:] ** 2, axis=1)), 0.0))
         u[:, 0] = np.where(np.abs(u[:, 0]) < u1, np.where(gt[:, 0] > 0, -u1, u1), u[:, 0])  # the hard case
-        norm = np.hypot(u[:, 0], u[:, 1]) if planar else np.linalg.norm(u, axis=1)
-        u /= np.maximum(norm, np.finfo(float).tiny)[:, None]
+        u /= np.maximum(norms(u), np.finfo(float).tiny)[:, None]
         on_circle = np.sum(m * u * u, axis=1) + 2.0 * np.sum(gt * u, axis=1) + c
         if boundary:
             return on_circle

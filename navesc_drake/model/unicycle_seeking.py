@@ -55,7 +55,7 @@ import pydrake.math as dmath
 __all__ = ["averaged_eigenvalues", "averaged_matrix", "averaged_rate", "dither_displacement", "forward_speed",
            "lag_factors", "newton_d_rate", "newton_d_star", "ring_radius",
            "turning_factor", "turn_rate", "heading_dither_offset", "effective_offset",
-           "angular_ring_radius", "angular_ring_matrix", "lever"]
+           "angular_ring_radius", "angular_ring_matrix", "lever", "mean_speed_factor"]
 
 
 def forward_speed(C, d, e, a, omega, t):
@@ -143,6 +143,14 @@ def effective_offset(sensor_offset: float, speed: float, omega: float, h: float,
     return lever(sensor_offset, speed, omega, h, tau).real
 
 
+def mean_speed_factor(amplitude: float, omega: float, tau: float) -> float:
+    """J0(a |G_tau(j omega)|), G_tau = 1 / (1 + j omega tau): the heading dither's share of the mean speed,
+    V_bar = V J0(a |G_tau|), and of the sensor's mean offset, s_bar = s J0(a |G_tau|)."""
+    from scipy.special import j0
+
+    return float(j0(amplitude * abs(1.0 / (1.0 + 1j * omega * tau))))
+
+
 def angular_ring_radius(C: float, speed: float, amplitude: float, H: float, omega: float, h: float,
                         sensor_offset: float, tau: float = 0.0) -> float:
     """The averaged ring's radius sqrt(V_bar / (|kappa| H)) about the source, for J = (H / 2) |x - x*|^2.
@@ -152,13 +160,10 @@ def angular_ring_radius(C: float, speed: float, amplitude: float, H: float, omeg
     (``effective_offset``), n the heading's left normal. A circle about the source of radius rho, the
     source on its left, has theta_bar' = V_bar / rho and grad J . n = -H rho; on its right the signs of both
     flip. Either way rho^2 = V_bar / (-kappa H), which needs kappa < 0 (C < 0 descends); inf otherwise."""
-    from scipy.special import j0
-
-    gain = abs(1.0 / (1.0 + 1j * omega * tau))
     kappa = C * amplitude * effective_offset(sensor_offset, speed, omega, h, tau) / 2.0
     if not kappa < 0:
         return math.inf
-    return math.sqrt(speed * j0(amplitude * gain) / (-kappa * H))
+    return math.sqrt(speed * mean_speed_factor(amplitude, omega, tau) / (-kappa * H))
 
 
 def angular_ring_matrix(C: float, speed: float, amplitude: float, H: float, omega: float, h: float,
@@ -180,16 +185,13 @@ def angular_ring_matrix(C: float, speed: float, amplitude: float, H: float, omeg
 
     (the first-order ring's [[0, -V_bar], [2 K, 0]], neutral, and the washout's coupling, of order C^2 V / omega^2,
     which damps it: the true loop's damping). inf entries where there is no ring."""
-    from scipy.special import j0
-
-    gain = abs(1.0 / (1.0 + 1j * omega * tau))
     rho = angular_ring_radius(C, speed, amplitude, H, omega, h, sensor_offset, tau)
     if not math.isfinite(rho):
         return [[math.inf] * 3 for _ in range(3)]
     X = lever(sensor_offset, speed, omega, h, tau)
     K = -C * amplitude * X.real * H / 2.0
-    v_bar = speed * float(j0(amplitude * gain))
-    s_bar = sensor_offset * float(j0(amplitude * gain))
+    mean = mean_speed_factor(amplitude, omega, tau)
+    v_bar, s_bar = speed * mean, sensor_offset * mean
     g = -C * C * H * rho * X.imag / (2.0 * omega)
     return [[0.0, -v_bar, 0.0],
             [2.0 * K + g * H * rho, -g * H * rho * s_bar, -g],

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .result import norms
+from ..model.shapes import norms
 
 __all__ = ["ReachWatch"]
 

@@ -6,6 +6,7 @@ import dataclasses
 
 import numpy as np
 
+from ..model.shapes import norms
 from .ring import has_ring, ring_summary, time_to_reach
 
 __all__ = ["Result", "limit_tolerance", "summarize", "time_to_reach"]
@@ -84,11 +85,6 @@ def _clearance(result: Result):
         shapes = result.scenario.make_footprint().clearances(world, x, y, th)
         return np.min(np.vstack(list(shapes.values())), axis=0), {k: float(np.min(v)) for k, v in shapes.items()}
     return world.clearance(*result.q.T), world.clearances(*result.q.T)
-
-
-def norms(v: np.ndarray) -> np.ndarray:
-    """|v| of each row: hypot in the plane (as always), the 2-norm in space."""
-    return np.hypot(v[:, 0], v[:, 1]) if v.shape[1] == 2 else np.linalg.norm(v, axis=1)
 
 
 def limit_tolerance(scenario) -> float:

@@ -26,10 +26,9 @@ Ports: input ``grad_phi`` (n; grad psi for the non-stalling loop); output ``p_av
 
 from __future__ import annotations
 
-import pydrake.math as dmath
 from pydrake.systems.framework import LeafSystem_
 
-from ...model.averaging import averaged_gain, averaged_matrix, default_s0, mean_square_of_e
+from ...model.averaging import averaged_gain, averaged_matrix, default_s0, mean_square_of_e, speed_gain
 from .._scalar import basic_vector, set_vector, template_system
 
 __all__ = ["AveragedModel", "AveragedModel_"]
@@ -84,7 +83,7 @@ def AveragedModel_(T):
                 return
             omega, alpha, C, h = self._args
             s = context.get_continuous_state_vector().GetAtIndex(2)
-            gain = 1.0 / dmath.sqrt(1.0 + C * C * dmath.max(s, 0.0) / (2.0 * self._speed**2))
+            gain = speed_gain(C, self._speed, s)
             mean_square = mean_square_of_e(omega, alpha, h, g[0], g[1])
             set_vector(derivatives.get_mutable_vector(), (gain * v[0], gain * v[1], self._omega_l * (mean_square - s)))
 

@@ -27,10 +27,9 @@ DemodulatorIntegrator's, and ``speed_gain`` (1): the factor 1 / sqrt(1 + C^2 s /
 
 from __future__ import annotations
 
-import pydrake.math as dmath
 from pydrake.systems.framework import LeafSystem_
 
-from ...model.averaging import default_s0
+from ...model.averaging import default_s0, speed_gain
 from ...model.dither import dither
 from .._scalar import basic_vector, set_vector, template_system
 from ._centre import CentreIntegrator
@@ -70,8 +69,7 @@ def NormalizedDemodulatorIntegrator_(T):
         speed_filter = property(lambda self: self._omega_l)
 
         def _gain(self, context):
-            s = context.get_continuous_state_vector().GetAtIndex(2)
-            return 1.0 / dmath.sqrt(1.0 + self._C * self._C * dmath.max(s, 0.0) / (2.0 * self._V * self._V))
+            return speed_gain(self._C, self._V, context.get_continuous_state_vector().GetAtIndex(2))
 
         def _p_hat_dot(self, context):
             zx, zy = dither(self._omega, context.get_time(), self._phase)
