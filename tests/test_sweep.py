@@ -30,6 +30,16 @@ workers: 2
 """
 
 
+def test_every_grid_field_has_an_axis_and_every_axis_a_field():
+    """The YAML schema (GridConfig) and the table that reads and sets each axis (GRID_FIELDS) name the same
+    fields in the same order: a field without an axis would be read and ignored."""
+    import dataclasses
+
+    from navesc_drake.config.sweep_spec import GRID_FIELDS, GridConfig
+
+    assert [f.name for f in dataclasses.fields(GridConfig)] == list(GRID_FIELDS)
+
+
 def test_generator_is_seeded_and_meets_its_constraints():
     cfg = RandomWorldConfig()
     base = load_scenario("particle_static")

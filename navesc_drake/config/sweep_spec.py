@@ -69,6 +69,45 @@ class WorldsConfig:
     wind_towards_start: bool = False  # a !Plume's wind turned to blow from the source towards the start
 
 
+@dataclasses.dataclass
+class GridConfig:
+    """For each grid field a list of values (empty: the base scenario's value); see the module docstring."""
+
+    alpha: list[float] = dataclasses.field(default_factory=list)
+    omega: list[float] = dataclasses.field(default_factory=list)
+    C: list[float] = dataclasses.field(default_factory=list)
+    h: list[float] = dataclasses.field(default_factory=list)
+    k: list[float] = dataclasses.field(default_factory=list)
+    noise: list[float] = dataclasses.field(default_factory=list)
+    loop: list[LoopSpec] = dataclasses.field(default_factory=list)
+    speed: list[float] = dataclasses.field(default_factory=list)
+    k_policy: list[KPolicy] = dataclasses.field(default_factory=list)
+    k0_weight: list[float] = dataclasses.field(default_factory=list)
+    lidar_noise: list[float] = dataclasses.field(default_factory=list)
+    field: list[FieldSpec] = dataclasses.field(default_factory=list)
+    shadowing_db: list[float] = dataclasses.field(default_factory=list)
+    correlation_m: list[float] = dataclasses.field(default_factory=list)
+    margin: list[float] = dataclasses.field(default_factory=list)
+    sample_period: list[float] = dataclasses.field(default_factory=list)
+    quantization: list[float] = dataclasses.field(default_factory=list)
+    dropout: list[float] = dataclasses.field(default_factory=list)
+    latency: list[float] = dataclasses.field(default_factory=list)
+
+
+@dataclasses.dataclass
+class SweepSpec:
+    """A sweep: a base scenario, seeded random worlds, a grid, and where to run it."""
+
+    name: str = "sweep"
+    base: str = "particle_static"  # a bundled scenario, or a YAML path relative to the spec
+    duration: float = 200.0  # simulated seconds per run
+    worlds: WorldsConfig = dataclasses.field(default_factory=WorldsConfig)
+    grid: GridConfig = dataclasses.field(default_factory=GridConfig)
+    stop_when_reached: bool = False  # end each run once p_hat has stayed at the source (the base's reach_hold_s)
+    workers: int = 0  # local processes; 0: one per core
+    scheduler: str = ""  # a Dask scheduler address (tcp://host:port); empty: local processes
+
+
 def _set_speed(sc: Scenario, v: float) -> None:
     if sc.esc.is_normalized:  # the speed cap exists only in a normalized loop
         sc.esc = dataclasses.replace(sc.esc, loop=dataclasses.replace(sc.esc.loop, speed=v))
@@ -148,26 +187,6 @@ GRID_FIELDS = {
     **{key: _field_axis(key) for key in _FIELD_AXES},
     **{key: _sensor_axis(key) for key in _SENSOR_AXES},
 }
-
-_GRID_TYPES = {"loop": LoopSpec, "k_policy": KPolicy, "field": FieldSpec}  # the others' values are floats
-GridConfig = dataclasses.make_dataclass("GridConfig", [(key, list[_GRID_TYPES.get(key, float)],
-                                                       dataclasses.field(default_factory=list)) for key in GRID_FIELDS])
-GridConfig.__module__ = __name__  # picklable (for the sweep's workers) as the module's own class
-GridConfig.__doc__ = "For each grid field a list of values (empty: the base scenario's value); see the module docstring"
-
-
-@dataclasses.dataclass
-class SweepSpec:
-    """A sweep: a base scenario, seeded random worlds, a grid, and where to run it."""
-
-    name: str = "sweep"
-    base: str = "particle_static"  # a bundled scenario, or a YAML path relative to the spec
-    duration: float = 200.0  # simulated seconds per run
-    worlds: WorldsConfig = dataclasses.field(default_factory=WorldsConfig)
-    grid: GridConfig = dataclasses.field(default_factory=GridConfig)
-    stop_when_reached: bool = False  # end each run once p_hat has stayed at the source (the base's reach_hold_s)
-    workers: int = 0  # local processes; 0: one per core
-    scheduler: str = ""  # a Dask scheduler address (tcp://host:port); empty: local processes
 
 
 def loop_label(loop) -> str:
