@@ -22,7 +22,7 @@ import numpy as np
 
 from ..errors import ScenarioError
 from .plotting import draw_headings, draw_ring, draw_world, figure_text, phi_grid, predicted_ring_radius
-from .replay import map_at, map_versions
+from ..sim.result import map_at, map_versions
 
 __all__ = ["FORMATS", "animate", "check_path", "ffmpeg_path"]
 

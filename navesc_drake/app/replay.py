@@ -32,8 +32,9 @@ from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 
 from ..config.robots import Quadrotor
 from ..model.footprint import Circle, Rectangle
+from ..sim.result import map_versions
 
-__all__ = ["QUADROTOR_PARTS", "map_at", "map_versions", "quadrotor_arm_length", "replay_html"]
+__all__ = ["QUADROTOR_PARTS", "quadrotor_arm_length", "replay_html"]
 
 THIN = 0.002  # m: the thickness of the flat shapes, out of the plane
 WALL = Rgba(0.1, 0.1, 0.1, 1.0)
@@ -78,23 +79,6 @@ def _static_scene(meshcat: Meshcat, result) -> None:
     meshcat.SetLine(f"{ROOT}/world/wall", _in_plane(world.workspace.outline()), 3.0, WALL)
     for i, o in enumerate(world.obstacles):
         meshcat.SetLine(f"{ROOT}/world/obstacle_{i}", _in_plane(o.outline()), 2.0, TRUE_OBSTACLE)
-
-
-def map_versions(result) -> list[tuple[float, object]]:
-    """(time, ObstacleMap) from the start through every map update."""
-    out = [(0.0, result.scenario.make_obstacle_map())]
-    if result.map_state is not None:
-        out += [(float(r["time_s"]), m) for r, m in zip(result.map_state.log, result.map_state.history)]
-    return out
-
-
-def map_at(versions: list, t: float):
-    """The map of ``versions`` (``map_versions``) in force at time t."""
-    current = versions[0][1]
-    for t_v, m in versions:
-        if t_v <= t:
-            current = m
-    return current
 
 
 def _record_map(meshcat: Meshcat, result) -> None:

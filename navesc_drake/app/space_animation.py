@@ -16,7 +16,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from .plotting import figure_text
-from .replay import map_at, map_versions, quadrotor_arm_length
+from ..sim.result import map_at, map_versions
+from .replay import quadrotor_arm_length
 
 __all__ = ["ELEVATION_DEG", "FRAMES", "FPS", "TURN_DEG", "SpaceAnimation"]
 

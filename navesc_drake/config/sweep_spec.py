@@ -351,7 +351,8 @@ def _check_grid_values(sweep: Sweep, fail) -> None:
             if base:
                 fail("base", f"on random world {sweep.seeds[0]}: {err.field}: {err.problem}" if err.field
                      else err.problem)
-            fail(*_culprit(sweep, params, err))
+            else:
+                fail(*_culprit(sweep, params, err))
         except ValueError as err:
             fail("worlds.generator", str(err))
     loops = sweep.spec.grid.loop or [sweep.base.esc.loop]

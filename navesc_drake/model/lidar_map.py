@@ -639,7 +639,6 @@ class LidarMapRule:
                 if merged:
                     break
 
-
     def _one(self, scan: lidar.Scan, parts: list) -> bool:
         """Whether the hits of ``parts`` (``_Work``: clusters, or a piece with no fit) are one obstacle together."""
         return self.one_obstacle(np.vstack([w.points for w in parts]), np.vstack([w.origins for w in parts]), scan,

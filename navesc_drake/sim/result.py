@@ -9,7 +9,7 @@ import numpy as np
 from ..model.shapes import norms
 from .ring import has_ring, ring_summary, time_to_reach
 
-__all__ = ["Result", "limit_tolerance", "summarize", "time_to_reach"]
+__all__ = ["Result", "limit_tolerance", "map_at", "map_versions", "summarize", "time_to_reach"]
 
 
 @dataclasses.dataclass
@@ -66,6 +66,23 @@ class Result:
         if self.attitude is not None:
             cols.update({a: self.attitude[:, i] for i, a in enumerate(("roll", "pitch", "yaw"))})
         return cols
+
+
+def map_versions(result) -> list[tuple[float, object]]:
+    """(time, ObstacleMap) from the start through every map update."""
+    out = [(0.0, result.scenario.make_obstacle_map())]
+    if result.map_state is not None:
+        out += [(float(r["time_s"]), m) for r, m in zip(result.map_state.log, result.map_state.history)]
+    return out
+
+
+def map_at(versions: list, t: float):
+    """The map of ``versions`` (``map_versions``) in force at time t."""
+    current = versions[0][1]
+    for t_v, m in versions:
+        if t_v <= t:
+            current = m
+    return current
 
 
 def _map_summary(result: Result) -> dict:

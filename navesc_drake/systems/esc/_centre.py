@@ -21,6 +21,11 @@ class CentreIntegrator:
 
     ``_set_demodulation`` keeps the parameters, ``_declare_centre`` declares the shared ports; by default
     q_ref = p_hat + alpha z(omega t) and v_ref = p_hat' + alpha dz/dt (p_hat' the class's ``_p_hat_dot``).
+
+    The host class provides ``_p_hat_dot(context)`` (p_hat' as n scalars) and calls ``_declare_centre``; it
+    calls ``_set_demodulation`` unless it overrides ``omega``, ``alpha``, the reference outputs and
+    ``_demodulated`` (the Newton integrator, whose gain is its Hessian estimate: it has no ``C``). A host whose
+    p_hat is not the continuous state's first n components (a sampled integrator) overrides ``_p_hat``.
     """
 
     omega = property(lambda self: self._omega)

@@ -99,14 +99,14 @@ def AttenuatingIntegrator_(T):
 
         def _calc_reference(self, context, output):
             p, alpha, _ = self._state(context)
-            set_vector(output, reference(p, self._args[0], alpha, context.get_time()))
+            set_vector(output, reference(p, self._omega, alpha, context.get_time()))
 
         def _calc_reference_velocity(self, context, output):
             _, alpha, s = self._state(context)
-            v = reference_velocity(self._demodulated(context.get_time(), self._nu(context, alpha)), self._args[0],
+            v = reference_velocity(self._demodulated(context.get_time(), self._nu(context, alpha)), self._omega,
                                    alpha, context.get_time())
             da = self._alpha_dot(alpha, s)
-            z = dither(self._args[0], context.get_time(), 0.0, self._n)
+            z = dither(self._omega, context.get_time(), 0.0, self._n)
             set_vector(output, [vi + da * zi for vi, zi in zip(v, z)])
 
     return Impl
