@@ -5,8 +5,9 @@ k_above_obstacles: true, barrier_gap: 1e-11}``) with one method, ``next_k(new_ma
 * ``Fixed``: k stays.
 * ``Increment``: the paper's rule, k + 1 at every discovery (from k = 0 in an unknown world).
 * ``Adaptive``: the smallest k, not below the current one, for which phi on the current map has no local
-  minimum other than the source (and short of losing the barrier to rounding; see below). A Rimon-Koditschek function is a navigation function for k large enough,
-  but "large enough" depends on the map; the paper's +1 rule can fall short (in the bundled omni world,
+  minimum other than the source, short of a k that loses the barrier to rounding (see below: that may
+  lower k). A Rimon-Koditschek function is a navigation function for k large enough, but "large enough"
+  depends on the map; the paper's +1 rule can fall short (in the bundled omni world,
   k = 3 after three discoveries leaves a spurious minimum that k = 4 removes). Its check uses the true
   source potential, which the agent itself would not have.
 
