@@ -252,10 +252,6 @@ def discrete_row(base, duration: float, ref: np.ndarray, repeats: int) -> dict:
 # -- every scenario as ``navesc run`` runs it ---------------------------------------------------------------
 
 
-def _map_kind(scenario) -> str:
-    return "known" if not scenario.has_online_map else scenario.detection.name
-
-
 def scenario_rates(names=None, progress=None) -> list[dict]:
     """Each bundled scenario (or ``names``) run as ``navesc run NAME`` runs it: the default path, its own
     duration, SimulatorConfig and logging. The wall time is the simulation's, as summary.json reports it
@@ -269,7 +265,8 @@ def scenario_rates(names=None, progress=None) -> list[dict]:
         result = simulate(sc)
         run = result.summary["run"]
         simulated = float(result.t[-1])  # a run that stops (a collision, the goal held) simulates less
-        rows.append({"scenario": name, "robot": type(sc.robot).__name__, "map": _map_kind(sc),
+        rows.append({"scenario": name, "robot": type(sc.robot).__name__,
+                     "map": sc.detection.name if sc.has_online_map else "known",
                      "loop": type(sc.esc.loop).__name__, "path": run["implementation"],
                      "simulated_s": simulated, "wall_s": run["wall_time_s"],
                      "realtime_factor": simulated / run["wall_time_s"], "steps": run["steps"],
@@ -280,22 +277,6 @@ def scenario_rates(names=None, progress=None) -> list[dict]:
 
 
 # -- the public simulate() against scipy, both logging -----------------------------------------------------
-
-
-def _simulate_row(base, duration, config, ref, repeats) -> dict:
-    from ..sim.simulation import simulate
-
-    sc = dataclasses.replace(base, simulator=config)
-    best, result = _best_of(repeats, lambda: simulate(sc, duration=duration))
-    run = result.summary["run"]
-    return {"wall_s": best, "evaluations": run["derivative_evaluations"], "samples": int(len(result.t)),
-            "error_m": float(np.hypot(*(result.p_hat[-1] - ref)))}
-
-
-def _scipy_logged_row(base, duration, method, rtol, log_period, ref, repeats) -> dict:
-    r = run_scipy(base, duration, method, rtol, repeats, t_eval=log_times(duration, log_period))
-    return {"wall_s": r["wall_s"], "evaluations": r["evaluations"], "samples": r["samples"],
-            "error_m": float(np.hypot(*(r["p_hat"] - ref)))}
 
 
 def _logged_plan(quick: bool, omega: float):
@@ -323,21 +304,29 @@ def logged_comparison(quick: bool = False, duration: float = 60.0, log_period: f
     SimulatorConfigs, against scipy's ``solve_ivp`` with ``t_eval`` on the same equations over rtol grids;
     the final error of p_hat against DOP853 at rtol 1e-11. Returns the rows and, at 1e-4 m and at 1e-6 m,
     each side's best time and their ratio."""
+    from ..sim.simulation import simulate
+
     base = dataclasses.replace(load_scenario("particle_static"), log_period=log_period)
     repeats = 1 if quick else 3
     ref = reference_final(base, duration)
     project, scipy = _logged_plan(quick, base.esc.omega)
     rows = []
     for label, config in project:
-        rows.append({"family": "simulate()", "label": label, **_simulate_row(base, duration, config, ref, repeats)})
+        sc = dataclasses.replace(base, simulator=config)
+        best, result = _best_of(repeats, lambda: simulate(sc, duration=duration))
+        rows.append({"family": "simulate()", "label": label, "wall_s": best,
+                     "evaluations": result.summary["run"]["derivative_evaluations"], "samples": int(len(result.t)),
+                     "error_m": float(np.hypot(*(result.p_hat[-1] - ref)))})
         if progress:
             progress(f"simulate()        {label:34s} {rows[-1]['wall_s']:8.4f} s  error {rows[-1]['error_m']:.2e} m")
     for method, rtols in scipy.items():
         for rtol in rtols:
-            r = _scipy_logged_row(base, duration, method, rtol, log_period, ref, repeats)
-            rows.append({"family": f"scipy {method}", "label": f"rtol {rtol:g}", **r})
+            r = run_scipy(base, duration, method, rtol, repeats, t_eval=log_times(duration, log_period))
+            rows.append({"family": f"scipy {method}", "label": f"rtol {rtol:g}", "wall_s": r["wall_s"],
+                         "evaluations": r["evaluations"], "samples": r["samples"],
+                         "error_m": float(np.hypot(*(r["p_hat"] - ref)))})
             if progress:
-                progress(f"scipy {method:11s} rtol {rtol:<29g} {r['wall_s']:8.4f} s  error {r['error_m']:.2e} m")
+                progress(f"scipy {method:11s} rtol {rtol:<29g} {r['wall_s']:8.4f} s  error {rows[-1]['error_m']:.2e} m")
     at = {}
     for target in (TARGET_ERROR, TIGHT_ERROR):
         project_best = time_at_error(rows, "simulate()", target)

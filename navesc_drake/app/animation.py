@@ -146,8 +146,7 @@ def animate(result, path, frames: int | None = None, fps: int = 12, grid: int = 
         X, Y, Z = cache[key]
         ax.contourf(X, Y, Z, levels=np.linspace(0, 1, 21), cmap="viridis", alpha=0.8)
         for o in m.obstacles:  # the agent's map, filled
-            pts = o.outline()
-            ax.fill(pts[:, 0], pts[:, 1], color="0.55", alpha=0.7, zorder=2)
+            ax.fill(*o.outline().T, color="0.55", alpha=0.7, zorder=2)
         draw_world(ax, world)
         ax.plot(result.p_hat[: i + 1, 0], result.p_hat[: i + 1, 1], "k-", lw=1.2, label=r"ESC centre $\hat p$")
         ax.plot(result.q[: i + 1, 0], result.q[: i + 1, 1], "-", color="0.5", lw=0.4, alpha=0.7)

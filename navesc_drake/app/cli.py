@@ -335,26 +335,6 @@ PLANT_MODEL = ("the true loop averaged over a dither period with p_hat frozen (t
 NO_PLANT_MODEL = "not computed: the normalized loop's speed cap is not averaged with the plant"
 
 
-def _plant_data(plant) -> dict:
-    """The JSON of a PlantAveragedLinearization."""
-    return {
-        "eigenvalues": _pairs(plant.eigenvalues_full),
-        "A_plant": plant.A.tolist(),
-        "A_plant_eigenvalues": _pairs(plant.eigenvalues),
-        "L": plant.L.tolist(),
-        "L_eigenvalues": _pairs(np.linalg.eigvals(plant.L)),
-        "dither_gain": plant.dither_gain,
-        "phase_lag_deg": float(np.degrees(plant.phase_lag)),
-    }
-
-
-def _print_plant(scenario, plant) -> None:
-    print(f"with the {scenario.robot.name} in the loop: {PLANT_MODEL}")
-    print(f"  the sensor sees {plant.dither_gain:.3f} of the dither, {np.degrees(plant.phase_lag):.1f} deg late;"
-          f" A_plant eigenvalues {_fmt(plant.eigenvalues)}; L eigenvalues {_fmt(np.linalg.eigvals(plant.L))}")
-    print(f"  eigenvalues (p_hat, q_bar): {_fmt(plant.eigenvalues_full)}")
-
-
 def _cmd_linearize(args) -> int:
     from ..analysis.floquet import floquet_analysis
     from ..analysis.linearization import linearization_map, linearize_averaged, models_used
@@ -398,7 +378,15 @@ def _cmd_linearize(args) -> int:
     }
     if plant is not None:
         data["model"]["averaged_with_plant"] = PLANT_MODEL
-        data["averaged_with_plant"] = _plant_data(plant)
+        data["averaged_with_plant"] = {
+            "eigenvalues": _pairs(plant.eigenvalues_full),
+            "A_plant": plant.A.tolist(),
+            "A_plant_eigenvalues": _pairs(plant.eigenvalues),
+            "L": plant.L.tolist(),
+            "L_eigenvalues": _pairs(np.linalg.eigvals(plant.L)),
+            "dither_gain": plant.dither_gain,
+            "phase_lag_deg": float(np.degrees(plant.phase_lag)),
+        }
     elif scenario.is_wheeled:
         data["model"]["averaged_with_plant"] = NO_PLANT_MODEL
     if args.json:
@@ -517,7 +505,10 @@ def _print_linearization(scenario, data, lin, fl, plant) -> None:
     print(f"  A (closed form)     = {lin.A_closed_form.tolist()}   relative difference {lin.relative_error:.2e}")
     print(f"  eigenvalues: {_fmt(lin.eigenvalues)}   closed form: {_fmt(lin.eigenvalues_closed_form)}")
     if plant is not None:
-        _print_plant(scenario, plant)
+        print(f"with the {scenario.robot.name} in the loop: {PLANT_MODEL}")
+        print(f"  the sensor sees {plant.dither_gain:.3f} of the dither, {np.degrees(plant.phase_lag):.1f} deg "
+              f"late; A_plant eigenvalues {_fmt(plant.eigenvalues)}; L eigenvalues {_fmt(np.linalg.eigvals(plant.L))}")
+        print(f"  eigenvalues (p_hat, q_bar): {_fmt(plant.eigenvalues_full)}")
     elif scenario.is_wheeled:
         print(f"with the {scenario.robot.name} in the loop: {NO_PLANT_MODEL}")
     print(f"true loop: {data['model']['floquet']}; state ({', '.join(fl.state_names)}), periodic orbit by shooting "
@@ -703,8 +694,7 @@ def _dispatch(args) -> int:
         sys.stdout.flush()  # a full or closed stdout fails here, inside the handlers, not at exit
         return status
     except BrokenPipeError:  # e.g. `navesc list | head -1`: the reader left; no traceback
-        devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, sys.stdout.fileno())
+        _silence_stdout()
         return 0
     except (ScenarioError, OSError) as err:
         if _terminated(err):  # e.g. an extra's write cut short by SIGTERM: terminated, not bad input

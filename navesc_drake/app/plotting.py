@@ -130,8 +130,7 @@ def phi_grid(obstacle_map, field, world, n: int = 300, t: float = 0.0, mask=None
 def draw_world(ax, world, obstacle_map=None):
     """The wall and the obstacles (known ones filled dark, unknown ones hatched), each kind one collection
     of polygons (one artist, however many obstacles)."""
-    wall = world.workspace.outline()
-    ax.plot(wall[:, 0], wall[:, 1], color="k", lw=1.5)
+    ax.plot(*world.workspace.outline().T, color="k", lw=1.5)
     for known, style in ((True, {"facecolors": "0.35", "edgecolors": "0.35"}),
                          (False, {"facecolors": "none", "edgecolors": "0.35", "hatch": "///"})):
         outlines = [o.outline() for o in world.obstacles if o.known == known]
@@ -228,12 +227,10 @@ def plot_trajectory(result, path=None, show_robot: bool = True):
         fp = sc.make_footprint()
         every = max(1, int(round(4.0 / sc.log_period)))
         for x, y, th in result.pose[::every]:
-            pts = fp.outline(x, y, th)
-            ax.plot(pts[:, 0], pts[:, 1], color="tab:blue", lw=0.6, alpha=0.5, zorder=4)
+            ax.plot(*fp.outline(x, y, th).T, color="tab:blue", lw=0.6, alpha=0.5, zorder=4)
         draw_headings(ax, result.pose[::every], _heading_size(fp, world))  # the heading at the same poses
         for o in nav_map.obstacles:  # the agent's inflated obstacles
-            pts = o.outline()
-            ax.plot(pts[:, 0], pts[:, 1], "--", color="0.4", lw=0.8, zorder=3)
+            ax.plot(*o.outline().T, "--", color="0.4", lw=0.8, zorder=3)
         ax.plot(result.q[:, 0], result.q[:, 1], color="k", lw=1.0, label="robot trail", zorder=5)
         ax.plot(result.p_hat[:, 0], result.p_hat[:, 1], color="tab:blue", lw=0.8, label=r"ESC centre $\hat p$", zorder=5)
     else:
@@ -300,14 +297,11 @@ def _panel(ax, world, obstacle_map, field, path, title, marker=None, n: int = 16
     norm = matplotlib.colors.Normalize(0.0, 1.0)
     ax.contour(X, Y, Z, levels=np.linspace(0.0, 1.0, 31)[1:-1] ** 1.5, cmap="viridis", norm=norm,
                linewidths=0.6, zorder=1)
-    wall = world.workspace.outline()
-    ax.plot(wall[:, 0], wall[:, 1], color="k", lw=1.2)
+    ax.plot(*world.workspace.outline().T, color="k", lw=1.2)
     for o in world.obstacles:  # the real obstacles, as outlines
-        pts = o.outline()
-        ax.plot(pts[:, 0], pts[:, 1], color="0.3", lw=0.8, zorder=3)
+        ax.plot(*o.outline().T, color="0.3", lw=0.8, zorder=3)
     for o in obstacle_map.obstacles:  # what the agent knows, filled
-        pts = o.outline()
-        ax.fill(pts[:, 0], pts[:, 1], color="0.35", alpha=0.8, zorder=3)
+        ax.fill(*o.outline().T, color="0.35", alpha=0.8, zorder=3)
     ax.plot(path[:, 0], path[:, 1], color="k", lw=1.2, zorder=5)
     if flow_from is not None and obstacle_map.k > 0:
         flow = gradient_flow_path(obstacle_map, field, flow_from)
@@ -365,13 +359,6 @@ def _envelope(t, values, bins: int):
     return 0.5 * (edges[:-1] + edges[1:]), lo, hi
 
 
-def _speeds(result, g):
-    vx, vy = g.world_velocity(result.wheel_speeds, result.pose[:, 2])
-    if g.limit_kind == "norm":
-        return {"|v|": np.hypot(vx, vy)}
-    return {"$v_x$": vx, "$v_y$": vy}
-
-
 def plot_wheel_speeds(result, path=None, window: float = 3.0):
     """Wheel speeds and the robot's speed against their limits: over the whole run as envelopes (the band
     each signal fills over two dither periods; a plain trace would be a solid block), and in a zoomed window
@@ -384,9 +371,11 @@ def plot_wheel_speeds(result, path=None, window: float = 3.0):
     bins = max(1, int((result.t[-1] - result.t[0]) / (2 * period)))
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     wheels = {f"wheel {i + 1}": result.wheel_speeds[:, i] for i in range(result.wheel_speeds.shape[1])}
+    vx, vy = g.world_velocity(result.wheel_speeds, result.pose[:, 2])
+    speeds = {"|v|": np.hypot(vx, vy)} if g.limit_kind == "norm" else {"$v_x$": vx, "$v_y$": vy}
     for row, (signals, limit, symmetric, label) in enumerate((
             (wheels, g.max_wheel_speed, True, "wheel speed [rad/s]"),
-            (_speeds(result, g), g.linear_limit, g.limit_kind != "norm", "speed [m/s]"))):
+            (speeds, g.linear_limit, g.limit_kind != "norm", "speed [m/s]"))):
         for k, (name, v) in enumerate(signals.items()):
             tc, lo, hi = _envelope(result.t, v, bins)
             ax[row, 0].fill_between(tc, lo, hi, color=colors[k % len(colors)], alpha=0.35, lw=0, label=name)
@@ -703,8 +692,7 @@ def _projection(ax, result, world, axes: tuple[int, int]) -> None:
     s = np.linspace(0, 2 * np.pi, 200)
     ax.plot(ws.center[axes[0]] + ws.radius * np.cos(s), ws.center[axes[1]] + ws.radius * np.sin(s), "k", lw=1.2)
     for o in world.obstacles:
-        pts = _silhouette(o, axes)
-        ax.fill(pts[:, 0], pts[:, 1], color="0.35" if o.known else "none", ec="0.35" if o.known else "tab:red",
+        ax.fill(*_silhouette(o, axes).T, color="0.35" if o.known else "none", ec="0.35" if o.known else "tab:red",
                 hatch=None if o.known else "///", zorder=3)
     ax.plot(result.q[:, axes[0]], result.q[:, axes[1]], color="0.6", lw=0.3, alpha=0.6, zorder=4)
     ax.plot(result.p_hat[:, axes[0]], result.p_hat[:, axes[1]], color="k", lw=1.4, zorder=5)

@@ -25,9 +25,10 @@ from .text import first_line
 
 __all__ = ["MAP_FIELDS", "RESULT_FIELDS", "execute", "label", "run_one", "summarize_rows", "write"]
 
+# a run's fields copied from its summary.json
+SUMMARY_FIELDS = ("reached", "time_to_reach_s", "final_error_m", "min_clearance_m", "collided", "status")
 RESULT_FIELDS = (
-    "reached", "time_to_reach_s", "final_error_m", "min_clearance_m", "collided", "status",
-    "implementation", "wall_time_s", "simulated_s",
+    *SUMMARY_FIELDS, "implementation", "wall_time_s", "simulated_s",
     "unknown_obstacles", "map_entries", "obstacles_matched", "duplicates", "phantoms",
 )
 MAP_FIELDS = {"unknown_obstacles": "obstacles", "map_entries": "entries", "obstacles_matched": "matched",
@@ -48,21 +49,15 @@ def run_one(base_yaml: str, generator: dict, params: dict, seed: int, duration: 
         result = simulate(sc)
         s = result.summary
     except Exception as err:  # one failed world is a row, not the end of the sweep
-        return {"reached": False, "time_to_reach_s": None, "final_error_m": None, "min_clearance_m": None,
-                "collided": False, "status": "error: " + first_line(err),
-                "implementation": "", "wall_time_s": round(time.perf_counter() - t0, 3), "simulated_s": None,
-                **dict.fromkeys(MAP_FIELDS)}
+        return {**dict.fromkeys(RESULT_FIELDS), "reached": False, "collided": False,
+                "status": "error: " + first_line(err), "implementation": "",
+                "wall_time_s": round(time.perf_counter() - t0, 3)}
     accuracy = {}
     if result.map_state is not None:  # an online map: its entries against the true obstacles
         accuracy = map_accuracy(sc.make_world(), result.final_map, len(sc.make_obstacle_map().obstacles),
                                 sc.navigation.inflation)
     return {
-        "reached": s["reached"],
-        "time_to_reach_s": s["time_to_reach_s"],
-        "final_error_m": s["final_error_m"],
-        "min_clearance_m": s["min_clearance_m"],
-        "collided": s["collided"],
-        "status": s["status"],
+        **{field: s[field] for field in SUMMARY_FIELDS},
         "implementation": s["run"]["implementation"],
         "wall_time_s": round(time.perf_counter() - t0, 3),
         "simulated_s": float(s["run"]["duration_s"] if s["stopped_when_reached_s"] is None else s["stopped_when_reached_s"]),
@@ -138,14 +133,8 @@ def execute(sweep: Sweep, scheduler: str = "", workers: int = 0, progress: bool 
         results = _run_on_dask(sweep, args, scheduler, progress, connect_timeout)
     else:
         results = _run_locally(args, workers or sweep.spec.workers or os.cpu_count() or 1, progress)
-    rows = []
-    for (point, params, seed), res in zip(runs, results):
-        row = {"point": point, "seed": seed}
-        for key in GRID_FIELDS:
-            row[key] = grid_value(params, sweep.base, key)
-        row.update(res)
-        rows.append(row)
-    return rows
+    return [{"point": point, "seed": seed, **{key: grid_value(params, sweep.base, key) for key in GRID_FIELDS}, **res}
+            for (point, params, seed), res in zip(runs, results)]
 
 
 def _map_totals(rows: list[dict]) -> dict:
