@@ -13,10 +13,10 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import types
 
 import numpy as np
 
+from .scalar import FLOATS, total
 from .shapes import norms, ray_quadratic_roots, segment_nearest
 
 __all__ = ["DiscObstacle", "DiscWorkspace"]
@@ -24,11 +24,8 @@ __all__ = ["DiscObstacle", "DiscWorkspace"]
 
 def _squared_distance(center, p):
     """|p - c|^2, scalar-generic, summed in coordinate order (in the plane: dx dx + dy dy)."""
-    out = None
-    for pi, ci in zip(p, center):
-        d = pi - ci
-        out = d * d if out is None else out + d * d
-    return out
+    d = [pi - ci for pi, ci in zip(p, center)]
+    return total(di * di for di in d)
 
 
 def _distance(center, p):
@@ -45,10 +42,6 @@ def _float_distance(a, b) -> float:
 def _check_point(center, p) -> None:
     if len(p) != len(center):
         raise ValueError(f"a point of {len(p)} coordinates for a shape in R^{len(center)}")
-
-
-# the maths of one pose in plain floats (a witness function's per-step call), beside numpy's for arrays
-_FLOATS = types.SimpleNamespace(cos=math.cos, sin=math.sin, hypot=math.hypot, maximum=max, minimum=min)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -92,7 +85,7 @@ class _Ball:
     def rectangle_clearance_at(self, x: float, y: float, theta: float, half_length: float,
                                half_width: float) -> float:
         """``rectangle_clearance`` for one pose in plain floats (a witness function's per-step call)."""
-        return self._rectangle(_FLOATS, x, y, theta, half_length, half_width)
+        return self._rectangle(FLOATS, x, y, theta, half_length, half_width)
 
 
 @dataclasses.dataclass(frozen=True)

@@ -26,6 +26,8 @@ import math
 
 import pydrake.math as dmath
 
+from .scalar import total
+
 __all__ = ["THIRD_AXIS_RATIO", "capped", "dither", "dither_frequencies", "loop_period", "max_dither_acceleration",
            "max_dither_norm", "max_dither_speed", "reference", "reference_velocity"]
 
@@ -89,6 +91,5 @@ def capped(*v, max_speed):
     """v (n components) scaled down to |v| <= max_speed (unchanged for ``max_speed`` None)."""
     if max_speed is None:
         return v
-    squares = v[0] * v[0] + v[1] * v[1] if len(v) == 2 else sum(c * c for c in v)
-    k = dmath.max(1.0, dmath.sqrt(squares + 1e-30) / max_speed)
+    k = dmath.max(1.0, dmath.sqrt(total(c * c for c in v) + 1e-30) / max_speed)
     return tuple(c / k for c in v)

@@ -15,6 +15,7 @@ import math
 
 import numpy as np
 
+from .scalar import total
 from .shapes import BISECTIONS, ray_quadratic_roots, segments_meet_frame
 
 __all__ = ["Ellipsoidal", "EllipsoidObstacle", "boundary_distance", "ellipsoid_distance", "rotation_rpy"]
@@ -76,21 +77,11 @@ class Ellipsoidal:
 
     def beta(self, *p):
         d = [pi - ci for pi, ci in zip(p, self.center)]
-        out = None
-        for k, i, j in self._terms:
-            term = k * d[i] * d[j]
-            out = term if out is None else out + term
-        return out - 1.0
+        return total(k * d[i] * d[j] for k, i, j in self._terms) - 1.0
 
     def grad_beta(self, *p):
         d = [pi - ci for pi, ci in zip(p, self.center)]
-        out = []
-        for row in self._rows:
-            s = row[0] * d[0]
-            for a, di in zip(row[1:], d[1:]):
-                s = s + a * di
-            out.append(2.0 * s)
-        return tuple(out)
+        return tuple(2.0 * total(a * di for a, di in zip(row, d)) for row in self._rows)
 
     def quadric(self):
         """beta = (p - c)^T A (p - c) - 1 as the planar quadric (c, (A_xx, A_xy, A_yy), 1); None in space (the

@@ -43,7 +43,7 @@ from .disc import DiscObstacle
 from .ellipse import EllipseObstacle
 from .shapes import norms
 
-__all__ = ["Scan", "beam_graph", "boundary_uncertainty", "cast", "covering_angle", "directions", "fit_ellipse",
+__all__ = ["Scan", "beam_graph", "boundary_points", "boundary_uncertainty", "cast", "covering_angle", "directions", "fit_ellipse",
            "fit_sphere", "refine", "residuals", "sphere_directions"]
 
 GOLDEN_ANGLE = math.pi * (3.0 - math.sqrt(5.0))  # the Fibonacci sphere's azimuth step [rad]
@@ -304,6 +304,15 @@ def residuals(shape, points) -> np.ndarray:
     return model(params, np.asarray(points, dtype=float))
 
 
+def boundary_points(shape, samples: int = 72) -> np.ndarray:
+    """Points of a fit's boundary: ``samples`` of its outline in the plane, evenly spaced (the outline's
+    last point, its first again, left out); in space the sphere's centre plus r times ``SPHERE_SAMPLES``
+    Fibonacci directions."""
+    if len(shape.center) == 2:
+        return shape.outline(samples + 1)[:-1]
+    return np.asarray(shape.center) + shape.radius * sphere_directions(SPHERE_SAMPLES)
+
+
 def boundary_uncertainty(shape, points, noise_std: float, samples: int = 72) -> tuple[np.ndarray, np.ndarray]:
     """(``samples`` points of the fitted boundary (K x n; in space ``SPHERE_SAMPLES`` of them, the sphere's
     centre plus r times the Fibonacci directions), the standard error [m] of the boundary's normal
@@ -318,10 +327,7 @@ def boundary_uncertainty(shape, points, noise_std: float, samples: int = 72) -> 
     fit the hits constrain, and far from rounding, about 1e-16 relative)."""
     pts = np.asarray(points, dtype=float)
     model, params = _model(shape)
-    if len(shape.center) == 2:
-        outline = shape.outline(samples + 1)[:-1]
-    else:
-        outline = np.asarray(shape.center) + shape.radius * sphere_directions(SPHERE_SAMPLES)
+    outline = boundary_points(shape, samples)
     undetermined = outline, np.full(len(outline), math.inf)
     if len(pts) < len(params) or not np.isfinite(pts).all():
         return undetermined

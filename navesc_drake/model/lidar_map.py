@@ -215,14 +215,6 @@ def _mean_semi_axis(shape) -> float:
     return 0.5 * (shape.bounding_radius + shape.inradius)
 
 
-def _boundary_samples(shape, samples: int) -> np.ndarray:
-    """Points of the shape's boundary: ``samples`` of its outline in the plane; in space the sphere's
-    centre plus r times ``lidar.SPHERE_SAMPLES`` Fibonacci directions."""
-    if len(shape.center) == 2:
-        return shape.outline(samples)
-    return np.asarray(shape.center) + shape.radius * lidar.sphere_directions(lidar.SPHERE_SAMPLES)
-
-
 def _enter_hull(hull, erosion: float, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
     """Whether each segment start -> end passes through the convex hull (scipy's, in R^n: facets
     n_k . p + b_k <= 0 inside, n_k outward and unit; in the plane its edges) shrunk by ``erosion``: Cyrus-Beck,
@@ -355,16 +347,15 @@ class LidarMapRule:
     def segments(self, scan: lidar.Scan, links=None) -> list[np.ndarray]:
         """The scan's hits (indices into ``scan.points``) in runs of consecutive beams on one surface
         (the run across beam 0 joined); in space the connected parts of the graph of ``links``."""
+        beams = scan.hit_beams
+        if len(beams) == 0:
+            return []
         if scan.dimension != 2:
-            n = len(scan.hit_beams)
-            if n == 0:
-                return []
+            n = len(beams)
             i, j, _ = self.links(scan) if links is None else links
             parts, label = connected_components(coo_matrix((np.ones(len(i)), (i, j)), shape=(n, n)), directed=False)
             return [np.flatnonzero(label == k) for k in range(parts)]
-        beams, pts = scan.hit_beams, scan.points
-        if len(beams) == 0:
-            return []
+        pts = scan.points
         r = np.maximum(scan.ranges[beams], np.roll(scan.ranges[beams], -1))
         step = norms(np.roll(pts, -1, axis=0) - pts)
         linked = (np.roll(beams, -1) - beams) % len(scan.ranges) == 1
@@ -402,7 +393,7 @@ class LidarMapRule:
             return self._explains(ellipse, points, 5)
         return self._explains(self._ball(points), points, self.sphere_params)
 
-    def _overlap(self, a: tuple, b: tuple, samples: int = 72) -> bool:
+    def _overlap(self, a: tuple, b: tuple, samples: int = 71) -> bool:
         """Whether two accepted (fit, standard error), each shrunk by 3 SE + 1e-3 of its size, overlap: a
         centre, or one of ``samples`` boundary points of one, inside the other."""
         shrunk = []
@@ -412,7 +403,7 @@ class LidarMapRule:
                 return False
             shrunk.append(fit.inflated(-margin))
         for one, other in (shrunk, shrunk[::-1]):
-            pts = np.vstack([_boundary_samples(one, samples), np.asarray(one.center)[None, :]])
+            pts = np.vstack([lidar.boundary_points(one, samples), np.asarray(one.center)[None, :]])
             if np.any(np.asarray(other.beta(*pts.T)) < 0.0):
                 return True
         return False
@@ -664,7 +655,6 @@ class _Work:
     def __init__(self, points, origins, fit: tuple, sources: set, fitted: int = 0):
         self.points, self.origins, self.sources, self.changed, self.fitted = points, origins, sources, False, fitted
         self.fit, self.fit_error = fit
-        self._tree = None
         self._bounds()
 
     def _bounds(self) -> None:

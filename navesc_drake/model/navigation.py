@@ -35,6 +35,7 @@ import pydrake.math as dmath
 from pydrake.symbolic import Expression, if_then_else
 
 from .disc import DiscWorkspace
+from .scalar import FLOATS
 from .shapes import QuadricStack, product_and_gradient
 
 __all__ = [
@@ -155,23 +156,15 @@ def _log_domain(obstacle_map: ObstacleMap, f0, grad_f0, p, with_gradient: bool):
     return phi, tuple(g)
 
 
-def _log_terms(k, w, log_f0, log_beta):
-    """(phi, log D, the power of D and the factors c1, c2 of the gradient's two terms) of ``_log_domain``,
-    numpy: D = f0^k + beta, or w f0 + beta for k = 0 (the caller holds numpy's warnings)."""
+def _log_terms(k, w, log_f0, log_beta, m=np):
+    """(phi, log D, the power of D and the factors c1, c2 of the gradient's two terms) of ``_log_domain``:
+    D = f0^k + beta, or w f0 + beta for k = 0 (m: the maths, numpy, whose warnings the caller holds, or
+    ``scalar.FLOATS`` for one point)."""
     if k == 0:
-        log_d = np.logaddexp(np.log(w) + log_f0, log_beta)
-        return np.exp(np.log(w) + log_f0 - log_d), log_d, 2.0, w, w
-    log_d = np.logaddexp(k * log_f0, log_beta)
-    return np.exp(log_f0 - log_d / k), log_d, 1.0 + 1.0 / k, 1.0, 1.0 / k
-
-
-def _logaddexp(a: float, b: float) -> float:
-    if a == -math.inf:
-        return b
-    if b == -math.inf:
-        return a
-    m = max(a, b)
-    return m + math.log1p(math.exp(-abs(a - b)))
+        log_d = m.logaddexp(m.log(w) + log_f0, log_beta)
+        return m.exp(m.log(w) + log_f0 - log_d), log_d, 2.0, w, w
+    log_d = m.logaddexp(k * log_f0, log_beta)
+    return m.exp(log_f0 - log_d / k), log_d, 1.0 + 1.0 / k, 1.0, 1.0 / k
 
 
 def _log_domain_scalar(obstacle_map: ObstacleMap, f0, grad_f0, p, with_gradient: bool):
@@ -185,14 +178,7 @@ def _log_domain_scalar(obstacle_map: ObstacleMap, f0, grad_f0, p, with_gradient:
     logs = [math.log(b) for b in betas]
     log_beta = math.fsum(logs)
     log_f0 = math.log(f0) if f0 > 0.0 else -math.inf
-    if k == 0:
-        log_d = _logaddexp(math.log(w) + log_f0, log_beta)
-        phi = math.exp(math.log(w) + log_f0 - log_d)
-        power, c1, c2 = 2.0, w, w
-    else:
-        log_d = _logaddexp(k * log_f0 if log_f0 > -math.inf else -math.inf, log_beta)
-        phi = math.exp(log_f0 - log_d / k) if log_f0 > -math.inf else 0.0
-        power, c1, c2 = 1.0 + 1.0 / k, 1.0, 1.0 / k
+    phi, log_d, power, c1, c2 = _log_terms(k, w, log_f0, log_beta, FLOATS)
     phi = min(phi, 1.0)
     if not with_gradient:
         return phi, None

@@ -86,7 +86,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import pydrake.math as dmath
+
+from .scalar import clamp, cos, sin
 
 __all__ = [
     "NEWTON_RATIOS", "circle_demodulation", "newton_gate", "filter_response", "gamma_entries", "gamma_matrix",
@@ -95,14 +96,6 @@ __all__ = [
 ]
 
 NEWTON_RATIOS = (1.0, 1.5, 2.25)  # our choice: omega_i / omega of the Newton loop's axes (see the docstring)
-
-
-def _sin(x):
-    return np.sin(x) if isinstance(x, np.ndarray) else dmath.sin(x)
-
-
-def _cos(x):
-    return np.cos(x) if isinstance(x, np.ndarray) else dmath.cos(x)
 
 
 def newton_frequencies(omega: float, n: int = 2) -> tuple:
@@ -150,15 +143,15 @@ def filter_response(nu: float, h: float) -> tuple[float, float]:
 def newton_perturbation(omega: float, t, n: int = 2) -> tuple:
     """S(t) = (sin omega_1 t, -cos omega_2 t[, sin omega_3 t])."""
     w = newton_frequencies(omega, n)
-    out = (_sin(w[0] * t), -_cos(w[1] * t))
-    return out if n == 2 else out + (_sin(w[2] * t),)
+    out = (sin(w[0] * t), -cos(w[1] * t))
+    return out if n == 2 else out + (sin(w[2] * t),)
 
 
 def newton_perturbation_rate(omega: float, t, n: int = 2) -> tuple:
     """dS/dt = (omega_1 cos omega_1 t, omega_2 sin omega_2 t[, omega_3 cos omega_3 t])."""
     w = newton_frequencies(omega, n)
-    out = (w[0] * _cos(w[0] * t), w[1] * _sin(w[1] * t))
-    return out if n == 2 else out + (w[2] * _cos(w[2] * t),)
+    out = (w[0] * cos(w[0] * t), w[1] * sin(w[1] * t))
+    return out if n == 2 else out + (w[2] * cos(w[2] * t),)
 
 
 def newton_demodulation(omega: float, alpha: float, h: float, t, n: int = 2):
@@ -169,17 +162,17 @@ def newton_demodulation(omega: float, alpha: float, h: float, t, n: int = 2):
     M = []
     for i in range(n):
         gain, lead = filter_response(w[i], h)
-        M.append((2.0 / (alpha * gain)) * _sin(theta[i] + lead))
+        M.append((2.0 / (alpha * gain)) * sin(theta[i] + lead))
     N = []
     for i, j in _pairs(n):
         if i == j:
             gain, lead = filter_response(2.0 * w[i], h)
-            N.append((-8.0 / (alpha * alpha * gain)) * _cos(2.0 * theta[i] + lead))
+            N.append((-8.0 / (alpha * alpha * gain)) * cos(2.0 * theta[i] + lead))
             continue
         g_minus, l_minus = filter_response(w[j] - w[i], h)
         g_plus, l_plus = filter_response(w[i] + w[j], h)
-        N.append((2.0 / (alpha * alpha)) * (_cos(theta[j] - theta[i] + l_minus) / g_minus
-                                            - _cos(theta[i] + theta[j] + l_plus) / g_plus))
+        N.append((2.0 / (alpha * alpha)) * (cos(theta[j] - theta[i] + l_minus) / g_minus
+                                            - cos(theta[i] + theta[j] + l_plus) / g_plus))
     return M, N
 
 
@@ -194,11 +187,7 @@ def circle_demodulation(omega: float, alpha: float, t) -> np.ndarray:
 def newton_gate(y, phi_on: float, phi_off: float):
     """sigma(y) = s^2 (3 - 2 s), s = clamp((phi_off - y) / (phi_off - phi_on), 0, 1): 1 at and below phi_on,
     0 at and above phi_off, C^1 between (scalar-generic)."""
-    s = (phi_off - y) / (phi_off - phi_on)
-    if isinstance(s, np.ndarray):
-        s = np.clip(s, 0.0, 1.0)
-    else:
-        s = dmath.min(dmath.max(s, 0.0), 1.0)
+    s = clamp((phi_off - y) / (phi_off - phi_on), 0.0, 1.0)
     return s * s * (3.0 - 2.0 * s)
 
 

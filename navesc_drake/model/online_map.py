@@ -165,10 +165,6 @@ class OnlineMap:
         m = self.margins(s, *q)[:, 0]
         return [i for i, mi in zip(self.undiscovered(s), m) if mi <= 0.0]
 
-    def _nearest_world_obstacle(self, shape) -> int:
-        d = [distance(o.center, shape.center) for o in self.world.obstacles]
-        return int(np.argmin(d))
-
     def scan(self, s: MapState, t: float, q, f0: float) -> MapState:
         """``s`` after the lidar scan taken at time t from q (the same object if the scan saw nothing new;
         a state with the same ``map`` object if it changed only the clusters).
@@ -232,7 +228,7 @@ class OnlineMap:
         obstacles = list(s.map.obstacles)
         if entry >= 0 and obstacles[entry].same_as(est, max(1e-3, cluster.fit_error)):
             return s, entry
-        world_index = self._nearest_world_obstacle(est)
+        world_index = int(np.argmin([distance(o.center, est.center) for o in self.world.obstacles]))  # the nearest
         n0 = len(self.initial_map.obstacles)
         entries = list(s.entries)
         if entry < 0:

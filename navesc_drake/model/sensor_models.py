@@ -16,18 +16,13 @@ measured y before the agent's transform f0 = g(y).
 
 from __future__ import annotations
 
-import numpy as np
-import pydrake.math as dmath
+from .scalar import floor as _floor
 
 __all__ = ["LCG_A", "LCG_B", "LCG_M", "dropout_draw", "dropout_kept", "dropout_next", "dropout_state", "quantize"]
 
 LCG_A = 16598013.0  # the multiplier (Visual Basic's generator, 1140671485 mod 2^24)
 LCG_B = 12820163.0  # the increment (odd)
 LCG_M = 16777216.0  # 2^24
-
-
-def _floor(v):
-    return np.floor(v) if isinstance(v, np.ndarray) else dmath.floor(v)
 
 
 def quantize(y, step: float):

@@ -222,7 +222,6 @@ def unit_disc_minimum(M, g, c, boundary: bool = False) -> np.ndarray:
     M, g, c = np.asarray(M, dtype=float), np.asarray(g, dtype=float), np.asarray(c, dtype=float)
     m, V = np.linalg.eigh(M)
     gt = np.einsum("nji,nj->ni", V, g)
-    planar = gt.shape[1] == 2
     lo = -m[:, 0]
     hi = lo + norms(gt)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
@@ -237,7 +236,7 @@ def unit_disc_minimum(M, g, c, boundary: bool = False) -> np.ndarray:
         lam = hi
         u = -gt / (m + lam[:, None])
         u = np.where(np.isfinite(u), u, 0.0)
-        u1 = np.sqrt(np.maximum(1.0 - (u[:, 1] ** 2 if planar else np.sum(u[:, 1:] ** 2, axis=1)), 0.0))
+        u1 = np.sqrt(np.maximum(1.0 - np.sum(u[:, 1:] ** 2, axis=1), 0.0))
         u[:, 0] = np.where(np.abs(u[:, 0]) < u1, np.where(gt[:, 0] > 0, -u1, u1), u[:, 0])  # the hard case
         u /= np.maximum(norms(u), np.finfo(float).tiny)[:, None]
         on_circle = np.sum(m * u * u, axis=1) + 2.0 * np.sum(gt * u, axis=1) + c

@@ -24,17 +24,12 @@ import dataclasses
 import functools
 
 import numpy as np
-import pydrake.math as dmath
 
+from .scalar import clamp
+from .shapes import distance
 from .source_fields import QuadraticField
 
 __all__ = ["SourceField"]
-
-
-def _clamp(v, lo, hi):
-    if isinstance(v, np.ndarray):
-        return np.clip(v, lo, hi)
-    return dmath.min(dmath.max(v, lo), hi)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -68,7 +63,7 @@ class SourceField:
         segs = []
         s0 = 0.0
         for a, b in zip(pts[:-1], pts[1:]):
-            length = float(np.hypot(b[0] - a[0], b[1] - a[1])) if len(a) == 2 else float(np.linalg.norm(np.subtract(b, a)))
+            length = distance(b, a)
             if length > 0.0:
                 segs.append((s0, length, a, b))
                 s0 += length
@@ -91,7 +86,7 @@ class SourceField:
         s = self.speed * (t - self.start_time)
         out = list(self.position)
         for s0, length, a, b in self._segments:
-            frac = _clamp((s - s0) / length, 0.0, 1.0)
+            frac = clamp((s - s0) / length, 0.0, 1.0)
             for i in range(len(out)):
                 out[i] = out[i] + (b[i] - a[i]) * frac
         return tuple(out)

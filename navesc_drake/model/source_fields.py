@@ -47,6 +47,8 @@ import pydrake.math as dmath
 from pydrake.autodiffutils import AutoDiffXd
 from pydrake.symbolic import Expression, if_then_else
 
+from .scalar import cos as _cos, exp as _exp, log as _log, sin as _sin, sqrt as _sqrt, total
+
 __all__ = ["FEATURES", "G_ROUNDING", "GaussianField", "InverseSquareField", "LogDistanceField", "PlumeField", "QuadraticField", "Shadowing",
            "Y_FLOOR"]
 
@@ -58,15 +60,6 @@ G_ROUNDING = 1e-12  # our choice [m^2]: a g(y) above -1e-12 counts as >= 0 for t
 
 def _is_array(v) -> bool:
     return isinstance(v, np.ndarray)
-
-
-def _either(name: str):
-    """The function ``name`` of numpy for arrays, of pydrake.math for the other scalars."""
-    of_arrays, of_scalars = getattr(np, name), getattr(dmath, name)
-    return lambda v: of_arrays(v) if _is_array(v) else of_scalars(v)
-
-
-_exp, _log, _cos, _sin, _sqrt = (_either(name) for name in ("exp", "log", "cos", "sin", "sqrt"))
 
 
 def _max(v, lo):
@@ -86,18 +79,7 @@ def _where_positive(g, v):
 
 
 def _r2(d):
-    out = None
-    for di in d:
-        out = di * di if out is None else out + di * di
-    return out
-
-
-def _vector_grad(dy_dr2, d, extra=None):
-    """dy/dp = 2 h'(r2) d (+ grad S)."""
-    out = [2.0 * dy_dr2 * di for di in d]
-    if extra is not None:
-        out = [o + e for o, e in zip(out, extra)]
-    return out
+    return total(di * di for di in d)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -117,10 +99,7 @@ class QuadraticField:
         return tuple(self.q)
 
     def measure(self, p, d):
-        out = None
-        for qi, di in zip(self.q, d):
-            out = qi * di * di if out is None else out + qi * di * di
-        return out
+        return total(qi * di * di for qi, di in zip(self.q, d))
 
     def transform(self, y):
         return y
@@ -172,7 +151,10 @@ class _Radial(_Transformed):
         r2 = _r2(d)
         y = self.measure(p, d)
         slope = self.transform_slope(y)
-        dy = _vector_grad(self.h_slope(r2), d, self.grad_shadow(p))
+        dy_dr2, grad_s = self.h_slope(r2), self.grad_shadow(p)
+        dy = [2.0 * dy_dr2 * di for di in d]  # dy/dp = 2 h'(r2) d (+ grad S)
+        if grad_s is not None:
+            dy = [o + e for o, e in zip(dy, grad_s)]
         g = self.transform(y)
         return tuple(_where_positive(g, slope * v) for v in dy)
 
@@ -266,26 +248,18 @@ class Shadowing:
         return cls(float(std), tuple(tuple(float(c) for c in row) for row in w), tuple(float(c) for c in b))
 
     def _args(self, p):
+        """(w_j, w_j . p + b_j) for each feature j (b_j + w_j1 p_1 + ..., in that order)."""
         for w, b in zip(self.omegas, self.phases):
-            a = b
-            for wi, pi in zip(w, p):
-                a = a + wi * pi
-            yield w, a
+            yield w, total([b] + [wi * pi for wi, pi in zip(w, p)])
 
     def value(self, p):
         c = self.std * math.sqrt(2.0 / len(self.phases))
-        out = None
-        for _, a in self._args(p):
-            out = _cos(a) if out is None else out + _cos(a)
-        return c * out
+        return c * total(_cos(a) for _, a in self._args(p))
 
     def gradient(self, p):
         c = self.std * math.sqrt(2.0 / len(self.phases))
-        out = [None] * len(p)
-        for w, a in self._args(p):
-            s = _sin(a)
-            out = [-wi * s if o is None else o - wi * s for o, wi in zip(out, w)]
-        return [c * o for o in out]
+        sines = [(w, _sin(a)) for w, a in self._args(p)]
+        return [c * total(-w[i] * s for w, s in sines) for i in range(len(p))]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -406,11 +380,7 @@ class PlumeField(_Transformed):
         return self._plume(math.hypot(s, self.size), s)
 
     def _geometry(self, d):
-        r_e = _sqrt(_r2(d) + self.size * self.size)
-        s = None
-        for di, wi in zip(d, self.direction):
-            s = di * wi if s is None else s + di * wi
-        return r_e, s
+        return _sqrt(_r2(d) + self.size * self.size), total(di * wi for di, wi in zip(d, self.direction))
 
     def measure(self, p, d):
         r_e, s = self._geometry(d)
