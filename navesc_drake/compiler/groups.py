@@ -228,18 +228,12 @@ class _Group:
 def _input_variables(members, forms, sources, external):
     """(the group's input variables as one block (a list) per external port, and the substitution that
     aliases every member's variables for the same port to that block)."""
+    reads = [(u, src) for leaf in members for i, u in enumerate(forms[leaf].inputs)
+             if u is not None and (src := sources.get((leaf, i))) is not None and src[0] not in members]
     seen = {}
-    for leaf in members:
-        for i, u in enumerate(forms[leaf].inputs):
-            src = sources.get((leaf, i))
-            if u is not None and src is not None and src[0] not in members:
-                seen.setdefault(src, u)
-    substitution = {}
-    for leaf in members:
-        for i, u in enumerate(forms[leaf].inputs):
-            src = sources.get((leaf, i))
-            if u is not None and src in seen and seen[src] is not u:
-                substitution.update({v: Expression(w) for v, w in zip(u, seen[src])})
+    for u, src in reads:
+        seen.setdefault(src, u)
+    substitution = {v: Expression(w) for u, src in reads if seen[src] is not u for v, w in zip(u, seen[src])}
     return [list(seen[src]) for src in external], substitution
 
 

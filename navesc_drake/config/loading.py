@@ -87,16 +87,6 @@ def _fields_of(tp) -> dict[str, typing.Any]:
     return {f.name: f.type for f in tp.__fields__}  # pydrake-bound structs such as SimulatorConfig
 
 
-def _required(tp) -> tuple[str, ...]:
-    """The fields a YAML mapping of this type must give (a type's ``REQUIRED``; the dataclass keeps
-    defaults for Python and for pydrake's loader, which builds every value from its default first)."""
-    return tuple(getattr(tp, "REQUIRED", ()))
-
-
-def _is_union(tp) -> bool:
-    return typing.get_origin(tp) in (typing.Union, types.UnionType)
-
-
 def _variant(node, tp, fail):
     """The variant of union ``tp`` that the node's ``!Tag`` names (untagged: the first)."""
     options = typing.get_args(tp)
@@ -162,7 +152,7 @@ def check_node(node, tp, path: str, source: str) -> None:
     def fail(problem):
         raise ScenarioError(problem, path or "<top level>", source)
 
-    tagged = _is_union(tp)  # only a choice of types takes a !Tag
+    tagged = typing.get_origin(tp) in (typing.Union, types.UnionType)  # only a choice of types takes a !Tag
     if tagged:
         tp = _variant(node, tp, fail)
     if typing.get_origin(tp) in (list, typing.List):
@@ -195,7 +185,9 @@ def check_node(node, tp, path: str, source: str) -> None:
                 raise ScenarioError("unknown key; expected one of " + ", ".join(fields) if fields
                                     else "unknown key; this type has no fields", sub, source)
             check_node(value, fields[key], sub, source)
-        for name in _required(tp):
+        # the fields a mapping of this type must give (its ``REQUIRED``; the dataclass keeps defaults for Python
+        # and for pydrake's loader, which builds every value from its default first)
+        for name in getattr(tp, "REQUIRED", ()):
             if name not in node:
                 raise ScenarioError(f"missing; {tp.__name__} requires it", f"{path}.{name}" if path else name, source)
         return

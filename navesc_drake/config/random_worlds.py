@@ -138,11 +138,12 @@ def _draw(cfg: RandomWorldConfig, rng: np.random.Generator, space: bool = False,
     else:
         angle = rng.uniform(0.0, 2.0 * math.pi)
         start = cfg.start_radius * np.array([math.cos(angle), math.sin(angle)])
-    keep_out: list[tuple[np.ndarray, float]] = []
+    keep_out = [(source, cfg.point_clearance), (start, cfg.point_clearance)]  # (point, distance) to keep clear of
     if base is not None:
-        keep_out, fits = _keep_out(base, cfg, source, start)
+        robot, fits = _keep_out(base, cfg, source, start)
         if not fits:
             return None
+        keep_out += robot
     shapes: list[tuple[np.ndarray, float]] = []
     for _ in range(cfg.obstacles):
         for _ in range(10_000):
@@ -151,10 +152,6 @@ def _draw(cfg: RandomWorldConfig, rng: np.random.Generator, space: bool = False,
             if reach <= 0:
                 continue
             c = (_in_ball if space else _in_disc)(reach, rng)
-            if np.linalg.norm(c - source) < r + cfg.point_clearance:
-                continue
-            if np.linalg.norm(c - start) < r + cfg.point_clearance:
-                continue
             if any(np.linalg.norm(c - p) < r + d for p, d in keep_out):
                 continue
             if any(np.linalg.norm(c - c2) < r + r2 + cfg.gap for c2, r2 in shapes):

@@ -182,11 +182,15 @@ class Scenario:
         """Theorem 1's assumptions |C| << h << omega, alpha << 1, with our thresholds for '<<'
         (a factor of 2 for the gains, alpha <= 0.2 m): the paper's particle runs meet them,
         its robot runs (C = -200 against h = 3.9) do not."""
+        return {key: holds for key, (holds, _) in self._assumptions().items()}
+
+    def _assumptions(self) -> dict[str, tuple[bool, str]]:
+        """{assumption: (whether it holds, how a warning says it does not)}, as ``assumption_report``."""
         e = self.esc
         return {
-            "C_much_less_than_h": abs(e.C) <= 0.5 * e.h,
-            "h_much_less_than_omega": e.h <= 0.5 * e.omega,
-            "alpha_much_less_than_1": e.alpha <= 0.2,
+            "C_much_less_than_h": (abs(e.C) <= 0.5 * e.h, f"|C| = {abs(e.C):g} is not << h = {e.h:g}"),
+            "h_much_less_than_omega": (e.h <= 0.5 * e.omega, f"h = {e.h:g} is not << omega = {e.omega:g}"),
+            "alpha_much_less_than_1": (e.alpha <= 0.2, f"alpha = {e.alpha:g} is not << 1"),
         }
 
     def warnings(self) -> list[str]:
@@ -194,12 +198,7 @@ class Scenario:
         scenario waives them), a climbing C, a coarse sampled dither, a paced run, unknown obstacles never
         discovered."""
         e = self.esc
-        text = {
-            "C_much_less_than_h": f"|C| = {abs(e.C):g} is not << h = {e.h:g}",
-            "h_much_less_than_omega": f"h = {e.h:g} is not << omega = {e.omega:g}",
-            "alpha_much_less_than_1": f"alpha = {e.alpha:g} is not << 1",
-        }
-        broken = [text[key] for key, ok in self.assumption_report().items() if not ok]
+        broken = [text for holds, text in self._assumptions().values() if not holds]
         if broken and self.waive_theorem_assumptions:
             out = ["note: this scenario breaks Theorem 1's assumptions on purpose (" + "; ".join(broken) + ")"]
         else:

@@ -136,6 +136,14 @@ def field_label(field) -> str:
                                                   for k, v in values.items()) + ")"
 
 
+def loop_label(loop) -> str:
+    """A variant (loop or k policy) as plain data: its name, and its fields where it has any
+    (``normalized(speed=0.2, speed_filter=4)``)."""
+    fields = dataclasses.asdict(loop)
+    return loop.name + ("(" + ", ".join(f"{k}={str(v).lower() if isinstance(v, bool) else format(v, 'g')}"
+                                   for k, v in fields.items()) + ")" if fields else "")
+
+
 DEFAULT_HOLD_S = 0.01  # our choice: the sample period a sensor axis gives a chain with no !SampleHold [s]
 _SENSOR_AXES = {"sample_period": (SampleHold, "period"), "quantization": (Quantized, "step"),
                 "dropout": (Dropout, "probability"), "latency": (Latency, "delay")}
@@ -170,7 +178,7 @@ def _setter(section: str, field: str):
     return set_value
 
 
-# grid field -> (how it reads the base scenario, how it sets a value); ``loop`` is applied before ``speed``
+# grid field -> (its value in a scenario, as plain data; how it sets a value); ``loop`` is applied before ``speed``
 GRID_FIELDS = {
     "alpha": (lambda sc: sc.esc.alpha, _setter("esc", "alpha")),
     "omega": (lambda sc: sc.esc.omega, _setter("esc", "omega")),
@@ -178,23 +186,15 @@ GRID_FIELDS = {
     "h": (lambda sc: sc.esc.h, _setter("esc", "h")),
     "k": (lambda sc: sc.navigation.k, _setter("navigation", "k")),
     "noise": (lambda sc: sc.source.noise_std, _setter("source", "noise_std")),
-    "loop": (lambda sc: sc.esc.loop.name, _setter("esc", "loop")),
+    "loop": (lambda sc: loop_label(sc.esc.loop), _setter("esc", "loop")),
     "speed": (lambda sc: getattr(sc.esc.loop, "speed", None), _set_speed),
-    "k_policy": (lambda sc: sc.navigation.k_policy.name, _setter("navigation", "k_policy")),
+    "k_policy": (lambda sc: loop_label(sc.navigation.k_policy), _setter("navigation", "k_policy")),
     "k0_weight": (lambda sc: sc.navigation.k0_weight, _setter("navigation", "k0_weight")),
     "lidar_noise": (lambda sc: sc.detection.noise_std if isinstance(sc.detection, Lidar) else None, _set_lidar_noise),
     "field": (lambda sc: field_label(sc.source.field), _setter("source", "field")),
     **{key: _field_axis(key) for key in _FIELD_AXES},
     **{key: _sensor_axis(key) for key in _SENSOR_AXES},
 }
-
-
-def loop_label(loop) -> str:
-    """A variant (loop or k policy) as plain data: its name, and its fields where it has any
-    (``normalized(speed=0.2, speed_filter=4)``)."""
-    fields = dataclasses.asdict(loop)
-    return loop.name + ("(" + ", ".join(f"{k}={str(v).lower() if isinstance(v, bool) else format(v, 'g')}"
-                                   for k, v in fields.items()) + ")" if fields else "")
 
 
 def grid_value(params: dict, base: Scenario, key: str):
@@ -211,9 +211,7 @@ def grid_value(params: dict, base: Scenario, key: str):
     if key in params:
         v = params[key]
         return loop_label(v) if key in ("loop", "k_policy") else field_label(v) if key == "field" else v
-    if key == "loop":
-        return loop_label(base.esc.loop)
-    return loop_label(base.navigation.k_policy) if key == "k_policy" else GRID_FIELDS[key][0](base)
+    return GRID_FIELDS[key][0](base)
 
 
 def apply(base: Scenario, params: dict) -> Scenario:

@@ -185,9 +185,8 @@ def _check_field(c: _Checker, sc, n: int) -> None:
 
 def _check_esc(c: _Checker, sc) -> None:
     e = sc.esc
-    c.positive("esc.omega", e.omega)
-    c.positive("esc.alpha", e.alpha)
-    c.positive("esc.h", e.h)
+    for name in ("omega", "alpha", "h"):
+        c.positive(f"esc.{name}", getattr(e, name))
     if not math.isfinite(e.C) or e.C == 0:
         c.fail("esc.C", f"must be a nonzero number (C < 0 descends), got {e.C:g}")
     c.problems("esc.loop", e.loop.problems())

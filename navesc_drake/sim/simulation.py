@@ -122,8 +122,10 @@ def _run_modular(build, scenario, duration, progress):
     simulator = configured_simulator(scenario, built.diagram)
     if scenario.source.noise_std > 0:  # the noise's seed lives in the Context
         built.diagram.SetRandomContext(simulator.get_mutable_context(), RandomGenerator(scenario.source.noise_seed))
-    p_log = built.loggers[Port.P_HAT]
-    watch = _watch(scenario, lambda: _log_arrays(p_log, simulator.get_context()))
+    def read():  # (t, p_hat) logged so far
+        log = built.loggers[Port.P_HAT].FindLog(simulator.get_context())
+        return log.sample_times(), log.data().T
+    watch = _watch(scenario, read)
     contact = _contact(scenario, built.diagram)
     stop = _run(simulator, duration, progress, watch, contact)
     if stop is not None:  # log the state at the stop itself, the touching point
@@ -138,11 +140,6 @@ def _run_modular(build, scenario, duration, progress):
     signals.update(map_state=map_state, stop=stop, watch=watch, clearance=contact.minimum(CLEARANCE_TOL_M))
     integrator = simulator.get_integrator()
     return simulator, t[once], signals, (integrator.get_num_steps_taken(), integrator.get_num_derivative_evaluations())
-
-
-def _log_arrays(logger, context):
-    log = logger.FindLog(context)
-    return log.sample_times(), log.data().T
 
 
 def _run_fast(build, scenario, duration, progress):

@@ -249,10 +249,6 @@ class CompiledLoop:
         return out
 
 
-def _signal_ports(built) -> dict:
-    return {name: (p.get_system().get_name(), int(p.get_index())) for name, p in built.signals().items()}
-
-
 def _slot_count(rules, slots) -> int:
     if rules.is_proximity:
         return rules.max_entries
@@ -307,7 +303,8 @@ def build_compiled_loop(scenario, slots: int | None = None, averaged: bool = Fal
     context.SetContinuousState(compiled.x0)
     for g, x in compiled.discrete_x0.items():
         compiled.built[g].hold.GetMyMutableContextFromRoot(context).SetDiscreteState(x)
-    loop = CompiledLoop(diagram, context, compiled, _signal_ports(modular), n_fixed, n_slots, map_state,
+    ports = {name: (p.get_system().get_name(), int(p.get_index())) for name, p in modular.signals().items()}
+    loop = CompiledLoop(diagram, context, compiled, ports, n_fixed, n_slots, map_state,
                         None if detector is None else detector.rules,
                         scenario.source.noise_period if scenario.source.noise_std > 0 else 0.0,
                         field if System.SOURCE_TRAJECTORY in names else None)

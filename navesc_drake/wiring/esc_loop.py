@@ -46,10 +46,6 @@ class EscLoop:
     barrier: object = None  # the LogBarrier of a normalized loop
     q: object = None  # OutputPort: the robot's (or the probe's) position
 
-    @property
-    def tracker(self):
-        return None if self.plant is None else self.plant.tracker
-
     def signals(self) -> dict:
         """The logged signals as {name: OutputPort}: the position q, the ESC centre p_hat, phi and e (and
         for a wheeled robot its pose and wheel speeds, for the quadrotor its attitude)."""

@@ -54,7 +54,6 @@ class Port:
     PSI = "psi"
     GRAD_PSI = "grad_psi"
     E = "e"
-    ETA = "eta"
     P_HAT = "p_hat"
     REFERENCE = "reference"
     REFERENCE_VELOCITY = "reference_velocity"
