@@ -40,6 +40,25 @@ def test_show_output_round_trips(name):
     assert dataclasses.replace(again, simulator=None) == dataclasses.replace(s, simulator=None)
 
 
+@pytest.mark.parametrize("name", bundled_scenarios())
+def test_every_bundled_scenario_reads_as_a_sweep_base(name):
+    """A sweep's rows give each grid field of the base as plain data: a loop or k policy by its name and
+    fields, a name-valued field (a seeker's ``measure``) as written, a number in %g."""
+    import json
+
+    from navesc_drake.config.sweep_spec import GRID_FIELDS, grid_value
+
+    s = load_scenario(name)
+    row = {key: grid_value({}, s, key) for key in GRID_FIELDS}
+    json.dumps(row)
+    loop = dataclasses.asdict(s.esc.loop)
+    assert row["loop"].startswith(s.esc.loop.name) and all(f"{k}=" in row["loop"] for k in loop)
+    if "measure" in loop:
+        assert f"measure={loop['measure']}" in row["loop"]
+    if name == "turtlebot_ring":
+        assert row["loop"] == "turn_rate(speed=0.06, amplitude=0.2, measure=f0)"
+
+
 def test_constructible_in_python():
     s = Scenario(name="two", world=dataclasses.replace(Scenario().world, obstacles=[ObstacleConfig([1.0, 1.0], 0.3)]))
     s.validate()

@@ -139,9 +139,10 @@ def field_label(field) -> str:
 def loop_label(loop) -> str:
     """A variant (loop or k policy) as plain data: its name, and its fields where it has any
     (``normalized(speed=0.2, speed_filter=4)``)."""
+    def shown(v) -> str:  # a number in %g, true/false as YAML writes them, a name (or None) as it is
+        return str(v).lower() if isinstance(v, bool) else format(v, "g") if isinstance(v, (int, float)) else str(v)
     fields = dataclasses.asdict(loop)
-    return loop.name + ("(" + ", ".join(f"{k}={str(v).lower() if isinstance(v, bool) else format(v, 'g')}"
-                                   for k, v in fields.items()) + ")" if fields else "")
+    return loop.name + ("(" + ", ".join(f"{k}={shown(v)}" for k, v in fields.items()) + ")" if fields else "")
 
 
 DEFAULT_HOLD_S = 0.01  # our choice: the sample period a sensor axis gives a chain with no !SampleHold [s]

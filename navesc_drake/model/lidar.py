@@ -43,8 +43,8 @@ from .disc import DiscObstacle
 from .ellipse import EllipseObstacle
 from .shapes import norms
 
-__all__ = ["Scan", "beam_graph", "boundary_points", "boundary_uncertainty", "cast", "covering_angle", "directions", "fit_ellipse",
-           "fit_sphere", "refine", "residuals", "sphere_directions"]
+__all__ = ["Scan", "beam_graph", "boundary_points", "boundary_uncertainty", "cast", "covering_angle", "directions",
+           "fit_ellipse", "fit_sphere", "refine", "residuals", "sphere_directions"]
 
 GOLDEN_ANGLE = math.pi * (3.0 - math.sqrt(5.0))  # the Fibonacci sphere's azimuth step [rad]
 SPHERE_SAMPLES = 256  # our choice: boundary points of a sphere tested in space (about 13 degrees apart)
