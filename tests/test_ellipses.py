@@ -86,3 +86,44 @@ def test_phi_on_an_ellipse_world():
 def test_known_ellipse_world_reaches_the_source():
     r = simulate(load_scenario("particle_ellipses"))
     assert r.summary["reached"] and not r.summary["collided"] and r.summary["min_clearance_m"] > 0
+
+
+def _rectangle_clearance_by_samples(e, x, y, theta, hl, hw, n=4_000):
+    """The least signed distance over n points a side of the rectangle's boundary (within a spacing of the
+    truth where the rectangle and ellipse are apart: the signed distance is 1-Lipschitz), and whether
+    some sample is inside the ellipse or the rectangle holds its centre."""
+    t = np.linspace(-1.0, 1.0, n)
+    local = np.concatenate([np.column_stack([hl * t, np.full(n, hw)]), np.column_stack([np.full(n, -hl), hw * t]),
+                            np.column_stack([-hl * t, np.full(n, -hw)]), np.column_stack([np.full(n, hl), -hw * t])])
+    c, s = np.cos(theta), np.sin(theta)
+    least = e.signed_distance(x + c * local[:, 0] - s * local[:, 1], y + s * local[:, 0] + c * local[:, 1]).min()
+    u = c * (e.center[0] - x) + s * (e.center[1] - y)
+    v = -s * (e.center[0] - x) + c * (e.center[1] - y)
+    return least, least <= 0 or (abs(u) <= hl and abs(v) <= hw), 2 * max(hl, hw) / (n - 1)
+
+
+def test_a_rectangle_clears_an_ellipse_exactly():
+    """The rectangle's clearance to an ellipse against dense samples of its boundary, for random ellipses
+    (aspect up to 40), rectangles and poses: apart, it is the samples' least to within their spacing
+    (and never above it); meeting (a sample inside, or the centre held), it is <= 0; and it is 0 where the
+    rectangle touches: an ellipse's tip between two corners, which a few boundary samples would miss."""
+    rng = np.random.default_rng(7)
+    apart = 0
+    for _ in range(250):
+        a, b = rng.uniform(0.02, 0.8, 2)
+        e = EllipseObstacle(tuple(rng.uniform(-0.5, 0.5, 2)), (a, b), rng.uniform(0.0, np.pi))
+        hl, hw = rng.uniform(0.05, 0.4), rng.uniform(0.05, 0.3)
+        x, y, theta = *rng.uniform(-1.2, 1.2, 2), rng.uniform(-np.pi, np.pi)
+        value = e.rectangle_clearance(x, y, theta, hl, hw)[0]
+        assert value == e.rectangle_clearance_at(x, y, theta, hl, hw)
+        least, meet, spacing = _rectangle_clearance_by_samples(e, x, y, theta, hl, hw)
+        if meet:
+            assert value <= 0.0
+        else:
+            apart += 1
+            assert least - spacing <= value <= least + 1e-12
+    assert apart > 60
+    # a thin ellipse's tip 1 mm into the middle of a 0.6 m side: a sample of every 2 cm misses it
+    e = EllipseObstacle((0.0, 0.5), (0.3, 0.01), np.pi / 2)  # its tip at y = 0.2
+    for gap in (-1e-3, 0.0, 1e-3):
+        np.testing.assert_allclose(e.rectangle_clearance(0.0, 0.2 - 0.15 - gap, 0.0, 0.3, 0.15), [gap], atol=1e-12)

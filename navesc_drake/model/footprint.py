@@ -7,7 +7,8 @@ witness function), ``outline`` and ``describe``:
 * Point (the particle): the signed distance of q itself;
 * Circle of radius r: signed distance of the centre minus r;
 * Rectangle length x width, centred on the robot and turned by its heading: each shape's own
-  ``rectangle_clearance`` (exact for discs and the wall, sampled for ellipses).
+  ``rectangle_clearance`` (exact: in closed form for discs and the wall, by golden sections of the
+  convex signed distance along each edge for ellipses).
 """
 
 
