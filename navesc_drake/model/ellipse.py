@@ -73,8 +73,8 @@ class EllipseObstacle(Ellipsoidal):
         within = (foot >= 0.0) & (foot <= 1.0)
         edges = np.where(meets | ((line_gap > 0) & within), np.minimum(line_gap, nearer_end), nearer_end).min(axis=1)
         dx, dy = self.center[0] - x, self.center[1] - y
-        depth = np.minimum(hl - np.abs(np.cos(theta) * dx + np.sin(theta) * dy),
-                           hw - np.abs(-np.sin(theta) * dx + np.cos(theta) * dy))  # c's, in the body frame
+        c, s = c[:, 0], s[:, 0]
+        depth = np.minimum(hl - np.abs(c * dx + s * dy), hw - np.abs(c * dy - s * dx))  # c's, in the body frame
         return np.where(depth >= 0.0, np.minimum(edges, -depth), edges)
 
     def rectangle_clearance_at(self, x: float, y: float, theta: float, half_length: float,
