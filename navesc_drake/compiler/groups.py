@@ -228,6 +228,7 @@ class _Group:
 def _input_variables(members, forms, sources, external):
     """(the group's input variables as one block (a list) per external port, and the substitution that
     aliases every member's variables for the same port to that block)."""
+    # each member input read from outside the group: (its variables, the output port it reads)
     reads = [(u, src) for leaf in members for i, u in enumerate(forms[leaf].inputs)
              if u is not None and (src := sources.get((leaf, i))) is not None and src[0] not in members]
     seen = {}
